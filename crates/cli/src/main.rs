@@ -1,0 +1,43 @@
+//! `vitrail`: render, check and inspect GLSL 1.10 shaders on the CPU.
+//!
+//! Exit codes: 0 ok, 1 shader errors (or failed tests), 2 usage, scene or I/O errors.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod check;
+mod render;
+
+#[derive(Parser)]
+#[command(name = "vitrail", version, about = "A software GPU for OpenGL 2.x shaders")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Compile (and link, given both stages) shaders and report diagnostics.
+    Check(check::Args),
+    /// Render shaders with a scene to a PNG.
+    Render(render::Args),
+    /// Print a program's interface: attributes, varyings, uniforms, samplers.
+    Info(check::InfoArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Render(args) => render::run(args),
+        Command::Info(args) => check::info(args),
+    }
+}

@@ -1,0 +1,1 @@
+//! Math helpers shared by both executors, with their accuracy.
