@@ -1,1 +1,111 @@
-//! vitrail-raster
+//! vitrail-raster: the software GPU's fixed-function middle. It sits between the GL state
+//! machine (`vitrail-gl`, which calls [`Renderer::draw`]) and the compiled shaders, which it only
+//! sees through the `vitrail_kernel::{VertexKernel, FragmentKernel}` traits.
+//!
+//! Data path of one draw: vertex kernel over the referenced vertices ([`vertex`]) → primitive
+//! assembly ([`assemble`]) → homogeneous clipping ([`clip`]) → perspective divide, viewport,
+//! culling, fixed-point setup ([`setup`]) → binning into tiles → per-tile workers: coverage with
+//! the top-left rule, 2x2 quads, interpolation, fragment kernel ([`tile`]) → per-fragment
+//! operations ([`fragment_ops`]) → [`Framebuffer`].
+//!
+//! Output is byte-identical for any thread count and tile size: setup is sequential in draw
+//! order, each tile replays its bin in that order, and every per-pixel value is computed from
+//! absolute window coordinates only.
+
+mod framebuffer;
+mod state;
+
+pub use framebuffer::{Framebuffer, float_to_unorm8};
+pub use state::{
+    Blend, BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, PrimitiveMode,
+    RasterState, Rect,
+};
+pub use vitrail_kernel::{KernelEnv, KernelError, ProgramKernels};
+
+/// One `glDrawArrays` / `glDrawElements` worth of work.
+#[derive(Clone, Copy, Debug)]
+pub struct DrawCall<'a> {
+    pub mode: PrimitiveMode,
+    /// Vertex shader inputs, AoS: vertex `v`'s slot `s` is `attribs[v * n + s]` with
+    /// `n = kernels.vertex.io().inputs.len()`. A vertex past the end of `attribs` reads
+    /// (0, 0, 0, 1) for every slot (a robust zero, never an out-of-bounds read).
+    pub attribs: &'a [[f32; 4]],
+    /// Vertices `0..vertex_count` may be referenced.
+    pub vertex_count: usize,
+    /// Optional element indices. A primitive that uses an index `>= vertex_count` is skipped.
+    pub indices: Option<&'a [u32]>,
+    pub kernels: &'a ProgramKernels,
+    pub env: KernelEnv<'a>,
+    pub state: &'a RasterState,
+}
+
+/// Counters of one draw, for tests and benchmarks.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DrawStats {
+    /// Vertices run through the vertex kernel.
+    pub vertices_shaded: u64,
+    /// Primitives produced by assembly (triangles after splitting quads/polygons, lines, points).
+    pub primitives_in: u64,
+    /// Primitives that reached rasterization (after clipping, which may split a triangle into a
+    /// fan, and culling).
+    pub primitives_out: u64,
+    /// Covered fragments sent to the fragment kernel (helper lanes not counted).
+    pub fragments_shaded: u64,
+    /// Fragments that passed every test and were written.
+    pub fragments_written: u64,
+}
+
+impl std::ops::AddAssign for DrawStats {
+    fn add_assign(&mut self, o: DrawStats) {
+        self.vertices_shaded += o.vertices_shaded;
+        self.primitives_in += o.primitives_in;
+        self.primitives_out += o.primitives_out;
+        self.fragments_shaded += o.fragments_shaded;
+        self.fragments_written += o.fragments_written;
+    }
+}
+
+/// Default tile edge in pixels.
+pub const DEFAULT_TILE_SIZE: u32 = 64;
+
+/// The rasterizer: a thread count and a tile size. Cheap to create; threads are scoped to each
+/// draw (`std::thread::scope`).
+#[derive(Clone, Debug)]
+pub struct Renderer {
+    threads: usize,
+    tile_size: u32,
+}
+
+impl Renderer {
+    /// A renderer using `threads` worker threads (0 = the machine's available parallelism).
+    pub fn new(threads: usize) -> Self {
+        let threads = if threads == 0 {
+            std::thread::available_parallelism().map_or(1, |n| n.get())
+        } else {
+            threads
+        };
+        Renderer { threads, tile_size: DEFAULT_TILE_SIZE }
+    }
+
+    /// Use square tiles of `px` pixels, rounded up to an even number in 8..=1024 (quads must not
+    /// straddle tiles).
+    pub fn with_tile_size(mut self, px: u32) -> Self {
+        self.tile_size = px.clamp(8, 1024).next_multiple_of(2);
+        self
+    }
+
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    pub fn tile_size(&self) -> u32 {
+        self.tile_size
+    }
+
+    /// Run one draw into `fb`. Errors come only from the kernels (e.g. a loop budget exceeded);
+    /// the framebuffer may then hold part of the draw.
+    pub fn draw(&self, fb: &mut Framebuffer, call: &DrawCall<'_>) -> Result<DrawStats, KernelError> {
+        let _ = (fb, call);
+        Err(KernelError::Unsupported("vitrail-raster: draw not implemented yet (API skeleton)".into()))
+    }
+}

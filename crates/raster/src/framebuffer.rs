@@ -1,0 +1,164 @@
+//! The RGBA8 + f32 depth framebuffer, stored bottom row first (GL window coordinates).
+
+use crate::state::Rect;
+
+/// A colour buffer of RGBA8 pixels and a depth buffer of window depths in [0, 1].
+/// Pixel (x, y) is at index `y * width + x`, row 0 is the bottom row.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Framebuffer {
+    pub width: u32,
+    pub height: u32,
+    pub color: Vec<[u8; 4]>,
+    pub depth: Vec<f32>,
+}
+
+/// float → unorm8 as llvmpipe does it: clamp to [0, 1], then round-half-to-even of the float32
+/// product `c * 255` (GL 2.1 §2.14.9 allows any conversion within 1/2 ulp of the formula).
+#[inline]
+pub fn float_to_unorm8(c: f32) -> u8 {
+    // NaN clamps to 0 (f32::clamp keeps NaN, so max/min spell it out).
+    let c = c.max(0.0).min(1.0);
+    (c * 255.0).round_ties_even() as u8
+}
+
+impl Framebuffer {
+    /// A `width` x `height` framebuffer, colour (0, 0, 0, 0) and depth 1 (GL's clear defaults).
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = width as usize * height as usize;
+        Framebuffer { width, height, color: vec![[0; 4]; n], depth: vec![1.0; n] }
+    }
+
+    /// The pixel rectangle `r` clipped to the framebuffer as `(x0, y0, x1, y1)` half-open.
+    fn clip_rect(&self, r: Option<Rect>) -> (usize, usize, usize, usize) {
+        let (w, h) = (self.width as i64, self.height as i64);
+        match r {
+            None => (0, 0, w as usize, h as usize),
+            Some(r) => {
+                let x0 = (r.x as i64).clamp(0, w);
+                let y0 = (r.y as i64).clamp(0, h);
+                let x1 = (r.x as i64 + r.w as i64).clamp(x0, w);
+                let y1 = (r.y as i64 + r.h as i64).clamp(y0, h);
+                (x0 as usize, y0 as usize, x1 as usize, y1 as usize)
+            }
+        }
+    }
+
+    /// `glClear(GL_COLOR_BUFFER_BIT)` with `glClearColor(rgba)`, the colour mask and the
+    /// scissor rectangle if the scissor test is enabled (GL 2.1 §4.2.3).
+    pub fn clear_color(&mut self, rgba: [f32; 4], mask: [bool; 4], scissor: Option<Rect>) {
+        let value = rgba.map(float_to_unorm8);
+        let (x0, y0, x1, y1) = self.clip_rect(scissor);
+        let w = self.width as usize;
+        for y in y0..y1 {
+            for px in &mut self.color[y * w + x0..y * w + x1] {
+                for c in 0..4 {
+                    if mask[c] {
+                        px[c] = value[c];
+                    }
+                }
+            }
+        }
+    }
+
+    /// `glClear(GL_DEPTH_BUFFER_BIT)` with `glClearDepth(d)` (clamped to [0, 1]).
+    pub fn clear_depth(&mut self, d: f32, scissor: Option<Rect>) {
+        let d = if d.is_nan() { 0.0 } else { d.clamp(0.0, 1.0) };
+        let (x0, y0, x1, y1) = self.clip_rect(scissor);
+        let w = self.width as usize;
+        for y in y0..y1 {
+            self.depth[y * w + x0..y * w + x1].fill(d);
+        }
+    }
+
+    /// `glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE)`: `w * h * 4` bytes, bottom row
+    /// first. Pixels outside the framebuffer read as 0 (GL 2.1 §4.3.2 leaves them undefined).
+    pub fn read_pixels(&self, x: i32, y: i32, w: u32, h: u32) -> Vec<u8> {
+        let mut out = vec![0u8; w as usize * h as usize * 4];
+        for row in 0..h as i64 {
+            let fy = y as i64 + row;
+            if fy < 0 || fy >= self.height as i64 {
+                continue;
+            }
+            for col in 0..w as i64 {
+                let fx = x as i64 + col;
+                if fx < 0 || fx >= self.width as i64 {
+                    continue;
+                }
+                let src = self.color[fy as usize * self.width as usize + fx as usize];
+                let dst = (row as usize * w as usize + col as usize) * 4;
+                out[dst..dst + 4].copy_from_slice(&src);
+            }
+        }
+        out
+    }
+
+    /// The depth of pixel (x, y), if it is inside the framebuffer.
+    pub fn depth_at(&self, x: u32, y: u32) -> Option<f32> {
+        (x < self.width && y < self.height)
+            .then(|| self.depth[y as usize * self.width as usize + x as usize])
+    }
+
+    /// The colour of pixel (x, y), if it is inside the framebuffer.
+    pub fn color_at(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        (x < self.width && y < self.height)
+            .then(|| self.color[y as usize * self.width as usize + x as usize])
+    }
+
+    /// The colour buffer as RGBA bytes, top row first (image file order).
+    pub fn to_rgba_top_down(&self) -> Vec<u8> {
+        let w = self.width as usize;
+        let mut out = Vec::with_capacity(self.color.len() * 4);
+        for y in (0..self.height as usize).rev() {
+            for px in &self.color[y * w..(y + 1) * w] {
+                out.extend_from_slice(px);
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unorm8_rounds_half_to_even() {
+        // 0.5 * 255 = 127.5 exactly in f32 → 128 (the even neighbour).
+        assert_eq!(float_to_unorm8(0.5), 128);
+        assert_eq!(float_to_unorm8(0.0), 0);
+        assert_eq!(float_to_unorm8(1.0), 255);
+        assert_eq!(float_to_unorm8(-3.0), 0);
+        assert_eq!(float_to_unorm8(7.0), 255);
+        assert_eq!(float_to_unorm8(f32::NAN), 0);
+        // float32(0.3) * 255 rounds to exactly 76.5 in f32 → 76 (even), not 77.
+        assert_eq!(float_to_unorm8(0.3), 76);
+    }
+
+    #[test]
+    fn clear_respects_mask_and_scissor() {
+        let mut fb = Framebuffer::new(4, 3);
+        fb.clear_color([1.0, 0.5, 0.0, 1.0], [true, true, false, true], None);
+        assert_eq!(fb.color[0], [255, 128, 0, 255]);
+        fb.clear_color([0.0; 4], [true; 4], Some(Rect::new(1, 1, 2, 5)));
+        assert_eq!(fb.color_at(0, 1), Some([255, 128, 0, 255]));
+        assert_eq!(fb.color_at(1, 1), Some([0, 0, 0, 0]));
+        assert_eq!(fb.color_at(2, 2), Some([0, 0, 0, 0]));
+        assert_eq!(fb.color_at(3, 2), Some([255, 128, 0, 255]));
+        assert_eq!(fb.color_at(1, 0), Some([255, 128, 0, 255]));
+        fb.clear_depth(0.25, Some(Rect::new(-5, -5, 6, 6)));
+        assert_eq!(fb.depth_at(0, 0), Some(0.25));
+        assert_eq!(fb.depth_at(1, 0), Some(1.0));
+    }
+
+    #[test]
+    fn read_pixels_and_top_down_order() {
+        let mut fb = Framebuffer::new(2, 2);
+        fb.color[0] = [1, 2, 3, 4]; // (0, 0), bottom left
+        fb.color[3] = [9, 9, 9, 9]; // (1, 1), top right
+        let top = fb.to_rgba_top_down();
+        assert_eq!(&top[4..8], &[9, 9, 9, 9]);
+        assert_eq!(&top[8..12], &[1, 2, 3, 4]);
+        let px = fb.read_pixels(-1, 0, 2, 1);
+        assert_eq!(px, vec![0, 0, 0, 0, 1, 2, 3, 4]);
+    }
+}
