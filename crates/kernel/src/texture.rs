@@ -1,12 +1,32 @@
 //! GL 2.1 texture objects and sampling (GL 2.1 §3.8), shared by both executors.
 //!
 //! Texel data is stored already expanded to RGBA `f32` per GL 2.1 table 3.20 (LUMINANCE →
-//! (L, L, L, 1), …); depth textures keep the depth in R and are expanded at sampling time
-//! according to `DEPTH_TEXTURE_MODE`.
+//! (L, L, L, 1), …, see [`expand_texel`]); depth textures keep the depth in R and are expanded at
+//! sampling time according to `DEPTH_TEXTURE_MODE`.
+//!
+//! The sampling path of one quad: completeness ([`complete`], §3.8.10) → level of detail
+//! ([`lod`], §3.8.8) → per lane the magnification/minification choice and level selection
+//! (§3.8.9) → wrap and filter on one level ([`filter`], §3.8.7–3.8.8) → shadow comparison and
+//! depth-texture expansion (§3.8.14). Cube maps first pick a face per lane ([`cube`], §3.8.6).
+
+mod complete;
+mod cube;
+mod filter;
+mod format;
+mod lod;
 
 use std::sync::Arc;
 
 use crate::abi::SamplerKind;
+
+pub use format::{build_mipmaps, expand_texel};
+
+/// `MAX_TEXTURE_LOD_BIAS` (GL 2.1 §3.8.8): the sum of the object, unit and shader biases is
+/// clamped to ±this value. 16 is llvmpipe's value.
+pub const MAX_TEXTURE_LOD_BIAS: f32 = 16.0;
+
+/// What an absent or incomplete texture samples as (GL 2.1 §3.11.2, "Texture Access").
+pub const INCOMPLETE_TEXEL: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
 
 /// The four GL 2.1 texture targets.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -183,6 +203,11 @@ pub enum Lod {
 /// in r (t ignored); shadow 2D: s, t and the reference in r.
 /// `unit` is `None` for a unit number out of range; an absent or incomplete texture samples
 /// (0, 0, 0, 1) (GL 2.1 §3.8.10).
+///
+/// With [`Lod::Implicit`] the scale factor ρ is computed **once per quad** from lane 0's
+/// differences (lanes 1 − 0 for x, 2 − 0 for y), as llvmpipe and GPUs do; the shader bias is
+/// still applied per lane. Non-finite coordinates never panic: a NaN coordinate reads as 0 and a
+/// NaN level of detail as `min_lod`.
 pub fn sample_quad(
     unit: Option<&TextureUnit>,
     kind: SamplerKind,
@@ -190,7 +215,59 @@ pub fn sample_quad(
     lod: Lod,
     out: &mut [[f32; 4]; 4],
 ) {
-    // Placeholder until the sampling module lands: every lookup reads as incomplete.
-    let _ = (unit, kind, coords, lod);
-    *out = [[0.0, 0.0, 0.0, 1.0]; 4];
+    let Some(unit) = unit else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
+    let Some(tex) = unit.texture_for(kind) else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
+    let Some(levels) = complete::check(tex, kind) else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
+    if kind == SamplerKind::Cube {
+        cube::sample_quad(tex, &levels, unit.lod_bias, coords, lod, out);
+        return;
+    }
+    let dims = complete::dims_of(kind);
+    // Coordinates actually used: 1D ignores t (and a shadow 1D lookup's t), 2D ignores r.
+    let mut stp = [[0.0f32; 3]; 4];
+    for (lane, c) in coords.iter().enumerate() {
+        stp[lane] = [c[0], if dims >= 2 { c[1] } else { 0.0 }, if dims >= 3 { c[2] } else { 0.0 }];
+    }
+    let base = levels.image(0, levels.base);
+    let lambdas = lod::lambdas(lod, &stp, base.scale(dims), tex, unit.lod_bias);
+    let is_shadow = matches!(kind, SamplerKind::Shadow1D | SamplerKind::Shadow2D);
+    let compare = is_shadow && tex.format == BaseFormat::DepthComponent && tex.params.compare;
+    for lane in 0..4 {
+        let reference = if compare { Some(coords[lane][2]) } else { None };
+        out[lane] = filter::sample_lane(tex, &levels, 0, lambdas[lane], stp[lane], reference);
+    }
+    if tex.format == BaseFormat::DepthComponent {
+        for texel in out.iter_mut() {
+            *texel = depth_texel(tex.params.depth_mode, texel[0]);
+        }
+    }
+}
+
+/// The `DEPTH_TEXTURE_MODE` expansion of a depth value or comparison result (GL 2.1 §3.8.14,
+/// table 3.20).
+#[inline]
+fn depth_texel(mode: DepthMode, d: f32) -> [f32; 4] {
+    match mode {
+        DepthMode::Luminance => [d, d, d, 1.0],
+        DepthMode::Intensity => [d, d, d, d],
+        DepthMode::Alpha => [0.0, 0.0, 0.0, d],
+    }
+}
+
+impl MinFilter {
+    /// Whether the filter reads more than the base level (GL 2.1 §3.8.10: only then does
+    /// completeness need the whole mip chain).
+    #[inline]
+    pub fn needs_mipmaps(self) -> bool {
+        !matches!(self, MinFilter::Nearest | MinFilter::Linear)
+    }
 }

@@ -1,0 +1,198 @@
+//! Texture completeness (GL 2.1 §3.8.10), checked at sample time.
+//!
+//! `Texture`'s fields are public and built by the GL crate, so there is no cache to keep in step:
+//! the check walks at most one mip chain per face (≤ 15 levels for 16k textures), which is cheap
+//! next to the filtering it guards. A texture the check refuses samples (0, 0, 0, 1).
+
+use super::{Image, Texture};
+use crate::abi::SamplerKind;
+
+/// Texel-space dimensionality of a sampler type: 1D, 2D (also each cube face) or 3D.
+#[inline]
+pub(super) fn dims_of(kind: SamplerKind) -> usize {
+    match kind {
+        SamplerKind::D1 | SamplerKind::Shadow1D => 1,
+        SamplerKind::D2 | SamplerKind::Shadow2D | SamplerKind::Cube => 2,
+        SamplerKind::D3 => 3,
+    }
+}
+
+/// A level image viewed with the dimensionality of the lookup: the unused dimensions are 1, so
+/// a 1D lookup reads row 0 of its image whatever its `height`.
+#[derive(Clone, Copy)]
+pub(super) struct LevelView<'a> {
+    pub(super) texels: &'a [[f32; 4]],
+    pub(super) width: i32,
+    pub(super) height: i32,
+    pub(super) depth: i32,
+    /// Whether the lookup uses t (2D, 3D, cube) and r (3D): an unused coordinate is never
+    /// wrapped or filtered, so it cannot reach a border texel.
+    pub(super) uses_t: bool,
+    pub(super) uses_r: bool,
+    /// Row stride in texels (the image's own width) and slice stride (width × height).
+    row: usize,
+    slice: usize,
+}
+
+impl<'a> LevelView<'a> {
+    /// The view of `img` for a `dims`-dimensional lookup, or `None` if the image has a zero
+    /// used dimension or fewer texels than its dimensions say (both make the texture incomplete
+    /// rather than panic later).
+    fn new(img: &'a Image, dims: usize) -> Option<Self> {
+        let w = img.width as u64;
+        let h = if dims >= 2 { img.height as u64 } else { 1 };
+        let d = if dims >= 3 { img.depth as u64 } else { 1 };
+        if w == 0 || h == 0 || d == 0 || w > i32::MAX as u64 || h > i32::MAX as u64 {
+            return None;
+        }
+        // Index of the last texel a lookup may touch: ((d-1)*H + (h-1))*W + (w-1) with the
+        // image's own strides.
+        let row = w;
+        let slice = w * img.height.max(1) as u64;
+        let last = (d - 1) * slice + (h - 1) * row + (w - 1);
+        if last >= img.texels.len() as u64 || d > i32::MAX as u64 {
+            return None;
+        }
+        Some(LevelView {
+            texels: &img.texels,
+            width: w as i32,
+            height: h as i32,
+            depth: d as i32,
+            uses_t: dims >= 2,
+            uses_r: dims >= 3,
+            row: row as usize,
+            slice: slice as usize,
+        })
+    }
+
+    /// The texel at integer coordinates, or `None` outside the image (a border texel: the
+    /// caller substitutes `TEXTURE_BORDER_COLOR`, GL 2.1 §3.8.8).
+    #[inline]
+    pub(super) fn texel(&self, i: i32, j: i32, k: i32) -> Option<&'a [f32; 4]> {
+        if i < 0 || j < 0 || k < 0 || i >= self.width || j >= self.height || k >= self.depth {
+            return None;
+        }
+        // In range by the check above and the length check of `new`.
+        self.texels.get(k as usize * self.slice + j as usize * self.row + i as usize)
+    }
+
+    /// (w_t, h_t, d_t) of GL 2.1 §3.8.8 for the used dimensions, 0 for the others (so they add
+    /// nothing to ρ).
+    #[inline]
+    pub(super) fn scale(&self, dims: usize) -> [f32; 3] {
+        [
+            self.width as f32,
+            if dims >= 2 { self.height as f32 } else { 0.0 },
+            if dims >= 3 { self.depth as f32 } else { 0.0 },
+        ]
+    }
+
+    fn extent(&self) -> (i32, i32, i32) {
+        (self.width, self.height, self.depth)
+    }
+}
+
+/// The usable levels of a complete texture: `base` (level_base) to `q` (GL 2.1 §3.8.9,
+/// q = min(p, level_max)); `q == base` when the minification filter needs no mipmaps.
+/// Views are rebuilt on demand (a few bounds checks) rather than stored, so a lookup does not
+/// initialise a table per quad.
+pub(super) struct Levels<'a> {
+    pub(super) base: usize,
+    pub(super) q: usize,
+    tex: &'a Texture,
+    dims: usize,
+}
+
+impl<'a> Levels<'a> {
+    /// The view of `level` (clamped to base..=q) of `face`.
+    #[inline]
+    pub(super) fn image(&self, face: usize, level: usize) -> LevelView<'a> {
+        let level = level.clamp(self.base, self.q);
+        let view = self
+            .tex
+            .faces
+            .get(face)
+            .and_then(|chain| chain.get(level))
+            .and_then(Option::as_ref)
+            .and_then(|img| LevelView::new(img, self.dims));
+        // `check` validated every face and level in base..=q, so this is always `Some`; the
+        // fallback keeps the function total instead of panicking.
+        view.unwrap_or_else(unreachable_view)
+    }
+}
+
+#[cold]
+fn unreachable_view<'a>() -> LevelView<'a> {
+    static EMPTY: [[f32; 4]; 1] = [[0.0, 0.0, 0.0, 1.0]];
+    LevelView {
+        texels: &EMPTY,
+        width: 1,
+        height: 1,
+        depth: 1,
+        uses_t: false,
+        uses_r: false,
+        row: 1,
+        slice: 1,
+    }
+}
+
+/// The usable levels of `tex` sampled as `kind`, or `None` if the texture is incomplete
+/// (GL 2.1 §3.8.10):
+///
+/// * the base level must exist with positive dimensions (cube maps: all six faces, square,
+///   equal sizes — "cube complete");
+/// * if the minification filter needs mipmaps: `level_base ≤ level_max`, and every level
+///   base+1..=q of every face exists with dimensions max(1, ⌊size_base / 2^(i−base)⌋)
+///   ("mipmap complete" / "cube mipmap complete").
+///
+/// All levels share the texture's one `format`, so format consistency holds by construction.
+pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
+    let dims = dims_of(kind);
+    let n_faces = if kind == SamplerKind::Cube { 6 } else { 1 };
+    if tex.faces.len() < n_faces {
+        return None;
+    }
+    let params = &tex.params;
+    let base = params.base_level as usize;
+    let mut levels = Levels { base, q: base, tex, dims };
+
+    let base_view = |face: usize| -> Option<LevelView<'_>> {
+        let img = tex.faces[face].get(base)?.as_ref()?;
+        LevelView::new(img, dims)
+    };
+    let first = base_view(0)?;
+    let (w, h, d) = first.extent();
+    if n_faces == 6 && w != h {
+        return None;
+    }
+    for face in 0..n_faces {
+        let v = base_view(face)?;
+        if v.extent() != (w, h, d) {
+            return None;
+        }
+    }
+    if !params.min_filter.needs_mipmaps() {
+        return Some(levels);
+    }
+
+    if params.base_level > params.max_level {
+        return None;
+    }
+    // p = ⌊log2(max size)⌋ + level_base (GL 2.1 §3.8.9).
+    let max_size = w.max(h).max(d) as u32;
+    let p = base + (31 - max_size.leading_zeros()) as usize;
+    let q = p.min(params.max_level as usize);
+    for face in 0..n_faces {
+        for level in base + 1..=q {
+            let k = (level - base) as u32;
+            let want = ((w >> k).max(1), (h >> k).max(1), (d >> k).max(1));
+            let img = tex.faces[face].get(level)?.as_ref()?;
+            let v = LevelView::new(img, dims)?;
+            if v.extent() != want {
+                return None;
+            }
+        }
+    }
+    levels.q = q;
+    Some(levels)
+}

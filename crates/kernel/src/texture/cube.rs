@@ -1,0 +1,67 @@
+//! Cube map lookups (GL 2.1 §3.8.6): face selection by the major axis, then a 2D lookup of the
+//! face at (s, t).
+
+use super::complete::Levels;
+use super::{BaseFormat, Lod, Texture, depth_texel, filter, lod};
+
+/// The face (GL order +X, −X, +Y, −Y, +Z, −Z) whose major axis `dir` points along. Ties go to
+/// x, then y (the spec lets the implementation choose; this is softpipe's and llvmpipe's order).
+#[inline]
+pub(super) fn face_of(dir: [f32; 3]) -> usize {
+    let [x, y, z] = dir.map(f32::abs);
+    if x >= y && x >= z {
+        if dir[0] >= 0.0 { 0 } else { 1 }
+    } else if y >= z {
+        if dir[1] >= 0.0 { 2 } else { 3 }
+    } else if dir[2] >= 0.0 {
+        4
+    } else {
+        5
+    }
+}
+
+/// (s, t) of `dir` on `face` per GL 2.1 table 3.21: s = ½(s_c/|m_a| + 1), t = ½(t_c/|m_a| + 1).
+/// A zero direction gives NaN, which the wrap step reads as 0.
+#[inline]
+pub(super) fn face_coords(dir: [f32; 3], face: usize) -> [f32; 3] {
+    let [rx, ry, rz] = dir;
+    let (sc, tc, ma) = match face {
+        0 => (-rz, -ry, rx),
+        1 => (rz, -ry, rx),
+        2 => (rx, rz, ry),
+        3 => (rx, -rz, ry),
+        4 => (rx, -ry, rz),
+        _ => (-rx, -ry, rz),
+    };
+    let inv = 1.0 / ma.abs();
+    [0.5 * (sc * inv + 1.0), 0.5 * (tc * inv + 1.0), 0.0]
+}
+
+/// Sample a quad of a (cube complete) cube map. Each lane reads its own face; ρ is computed
+/// from all four directions projected on lane 0's face, so a quad straddling an edge still
+/// gets continuous derivatives.
+pub(super) fn sample_quad(
+    tex: &Texture,
+    levels: &Levels<'_>,
+    unit_bias: f32,
+    coords: &[[f32; 4]; 4],
+    lod: Lod,
+    out: &mut [[f32; 4]; 4],
+) {
+    let dirs = coords.map(|c| [c[0], c[1], c[2]]);
+    let face0 = face_of(dirs[0]);
+    let projected = dirs.map(|d| face_coords(d, face0));
+    let scale = levels.image(0, levels.base).scale(2);
+    let lambdas = lod::lambdas(lod, &projected, scale, tex, unit_bias);
+    for lane in 0..4 {
+        let face = face_of(dirs[lane]);
+        let st = if face == face0 { projected[lane] } else { face_coords(dirs[lane], face) };
+        out[lane] = filter::sample_lane(tex, levels, face, lambdas[lane], st, None);
+    }
+    // GL 2.1 has no depth cube maps; expanding keeps a depth texture consistent with 2D.
+    if tex.format == BaseFormat::DepthComponent {
+        for texel in out.iter_mut() {
+            *texel = depth_texel(tex.params.depth_mode, texel[0]);
+        }
+    }
+}
