@@ -5,11 +5,23 @@
 //! naga parse and validation, and linking of a vertex and a fragment stage into a [`Program`]
 //! with its [`InterfaceTable`]. Diagnostics always point into the user's own files.
 
+mod checks;
 pub mod diag;
+mod items;
+mod layout;
+mod link;
+mod lower;
+mod naga_run;
+mod names;
+mod pp;
+mod prelude;
+mod render;
+mod scan;
 pub mod types;
 
 pub use diag::{Diagnostic, Diagnostics, Severity, SourceLocation};
 pub use types::GlslType;
+pub use render::{ErrorFormat, render_diagnostics};
 pub use vitrail_kernel::{BindingMap, BindingTarget, SamplerKind};
 
 /// A pipeline stage.
@@ -113,4 +125,122 @@ pub struct Program {
     pub interface: InterfaceTable,
     /// Warnings of both stages and of linking (portability, unused, …).
     pub warnings: Vec<Diagnostic>,
+}
+
+/// A stage after preprocessing and scanning (all its units).
+struct Front {
+    stage: Stage,
+    units: Vec<SourceUnit>,
+    toks: Vec<pp::Tok>,
+    items: Vec<items::Item>,
+    scan: scan::StageScan,
+    diags: Vec<Diagnostic>,
+}
+
+impl Front {
+    fn new(stage: Stage, units: &[SourceUnit], opts: &Options) -> Front {
+        let mut toks = Vec::new();
+        let mut diags = Vec::new();
+        for (k, u) in units.iter().enumerate() {
+            let p = pp::preprocess(k, u, opts);
+            toks.extend(p.toks);
+            diags.extend(p.diags);
+        }
+        let items = items::scan(&toks);
+        let scan = scan::scan_stage(&toks, &items);
+        diags.extend(checks::check(stage, &toks, &items, &scan, units, opts));
+        Front { stage, units: units.to_vec(), toks, items, scan, diags }
+    }
+
+    fn locate(&self, tok: usize) -> Option<SourceLocation> {
+        let t = self.toks.get(tok)?;
+        Some(pp::location(self.units.get(t.unit)?, t.start))
+    }
+
+    /// Lower, parse and validate with `map`. Errors include the front diagnostics.
+    fn back(&self, map: &lower::LinkMap) -> Result<(StageModule, Vec<Diagnostic>), Vec<Diagnostic>> {
+        let mut diags = self.diags.clone();
+        let lowered = lower::lower(self.stage, &self.units, &self.toks, &self.items, &self.scan, map);
+        diags.extend(lowered.diags.iter().cloned());
+        if diags.iter().any(|d| d.severity == Severity::Error) {
+            return Err(diags);
+        }
+        let m = naga_run::Mapper { lowered: &lowered, toks: &self.toks, units: &self.units };
+        match naga_run::parse_validate(self.stage, &m) {
+            Ok((module, info)) => {
+                Ok((StageModule { stage: self.stage, module, info, lowered: lowered.text }, diags))
+            }
+            Err(e) => {
+                diags.extend(e);
+                Err(diags)
+            }
+        }
+    }
+}
+
+fn sorted(mut d: Vec<Diagnostic>) -> Diagnostics {
+    // Errors first (in source order), then warnings; GL's info log lists errors first.
+    d.sort_by(|a, b| b.severity.cmp(&a.severity));
+    Diagnostics { items: d }
+}
+
+/// glCompileShader: compile one shader object on its own (status + info log). Warnings on Ok.
+pub fn compile_unit(stage: Stage, unit: &SourceUnit, opts: &Options) -> Result<Vec<Diagnostic>, Diagnostics> {
+    let front = Front::new(stage, std::slice::from_ref(unit), opts);
+    let map = link::assign(&[&front.scan], opts);
+    match front.back(&map) {
+        Ok((_, warnings)) => Ok(warnings),
+        Err(d) => Err(sorted(d)),
+    }
+}
+
+/// Lower, parse and validate one stage made of several units, as `link_program` does but
+/// without the other stage (for `vitrail check` on a single file and for `--dump`).
+pub fn compile_stage(stage: Stage, units: &[SourceUnit], opts: &Options) -> Result<(StageModule, Vec<Diagnostic>), Diagnostics> {
+    let front = Front::new(stage, units, opts);
+    let map = link::assign(&[&front.scan], opts);
+    front.back(&map).map_err(sorted)
+}
+
+/// glLinkProgram: lower, parse, validate and link all units of both stages.
+pub fn link_program(vertex: &[SourceUnit], fragment: &[SourceUnit], opts: &Options) -> Result<Program, Diagnostics> {
+    let vs = Front::new(Stage::Vertex, vertex, opts);
+    let fs = Front::new(Stage::Fragment, fragment, opts);
+    let map = link::assign(&[&vs.scan, &fs.scan], opts);
+    let mut diags = Vec::new();
+    let vat = |t: usize| vs.locate(t);
+    let fat = |t: usize| fs.locate(t);
+    let link_errors = link::check(
+        &link::StageRef { scan: &vs.scan, at: &vat },
+        &link::StageRef { scan: &fs.scan, at: &fat },
+    );
+    let v = vs.back(&map);
+    let f = fs.back(&map);
+    let (v, f) = match (v, f) {
+        (Ok((v, wv)), Ok((f, wf))) => {
+            diags.extend(wv);
+            diags.extend(wf);
+            (v, f)
+        }
+        (v, f) => {
+            for r in [v.map(|x| x.1), f.map(|x| x.1)] {
+                match r {
+                    Ok(w) | Err(w) => diags.extend(w),
+                }
+            }
+            diags.extend(link_errors);
+            return Err(sorted(diags));
+        }
+    };
+    if !link_errors.is_empty() {
+        diags.extend(link_errors);
+        return Err(sorted(diags));
+    }
+    match link::interface((&vs.scan, &v), (&fs.scan, &f), &map, &fat) {
+        Ok(interface) => Ok(Program { vertex: v, fragment: f, interface, warnings: diags }),
+        Err(e) => {
+            diags.extend(e);
+            Err(sorted(diags))
+        }
+    }
 }

@@ -63,3 +63,37 @@ impl GlslType {
         }
     }
 }
+
+impl GlslType {
+    /// The non-sampler type a GLSL type name denotes (`vec3`, `mat4`, `mat2x3`), if any.
+    pub fn from_name(name: &str) -> Option<GlslType> {
+        use GlslType as T;
+        Some(match name {
+            "float" => T::Float,
+            "vec2" => T::Vec2,
+            "vec3" => T::Vec3,
+            "vec4" => T::Vec4,
+            "int" => T::Int,
+            "ivec2" => T::IVec2,
+            "ivec3" => T::IVec3,
+            "ivec4" => T::IVec4,
+            "bool" => T::Bool,
+            "bvec2" => T::BVec2,
+            "bvec3" => T::BVec3,
+            "bvec4" => T::BVec4,
+            _ => {
+                let rest = name.strip_prefix("mat")?;
+                let (c, r) = match rest.as_bytes() {
+                    [c] => (*c, *c),
+                    [c, b'x', r] => (*c, *r),
+                    _ => return None,
+                };
+                let (c, r) = (c.wrapping_sub(b'0'), r.wrapping_sub(b'0'));
+                if !(2..=4).contains(&c) || !(2..=4).contains(&r) {
+                    return None;
+                }
+                T::Mat { columns: c, rows: r }
+            }
+        })
+    }
+}

@@ -1,0 +1,591 @@
+//! Legacy lowering: GLSL 1.10 tokens → the GLSL 4.50 dialect naga parses (notes §2.2). The
+//! prelude is one physical line on line 1; every user token is printed on its own line, and a
+//! segment map sends each printed byte range back to the token it came from.
+
+use std::collections::{HashMap, HashSet};
+
+use vitrail_kernel::SamplerKind;
+
+use crate::diag::{Diagnostic, Severity};
+use crate::items::{Decl, Func, Item, Storage, matching};
+use crate::names::naga_reserved;
+use crate::pp::Tok;
+use crate::prelude;
+use crate::scan::{FLOATISH, StageScan};
+use crate::types::GlslType;
+use crate::{SourceUnit, Stage};
+
+/// Program-wide assignments that lowering reads (same name → same number in both stages).
+#[derive(Debug, Default)]
+pub(crate) struct LinkMap {
+    /// Uniform name → first binding (a sampler takes two per element: texture, sampler).
+    pub(crate) bindings: HashMap<String, u32>,
+    /// Varying name → first location.
+    pub(crate) varyings: HashMap<String, u32>,
+    /// Attribute name → first location.
+    pub(crate) attributes: HashMap<String, u32>,
+}
+
+/// A printed byte range `out..out_end` that came from token `tok`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Seg {
+    pub(crate) out: u32,
+    pub(crate) tok: usize,
+}
+
+#[derive(Debug)]
+pub(crate) struct Lowered {
+    pub(crate) text: String,
+    pub(crate) prelude_len: usize,
+    pub(crate) segs: Vec<Seg>,
+    pub(crate) diags: Vec<Diagnostic>,
+}
+
+/// A matrix-typed varying or attribute: naga allows no matrix IO, so it travels as columns and
+/// a generated `main` copies between them and the user's matrix (notes §2.2).
+struct MatIo {
+    name: String,
+    cols: u8,
+    rows: u8,
+    len: Option<u32>,
+    input: bool,
+    tok: usize,
+}
+
+struct Lowerer<'a> {
+    stage: Stage,
+    toks: &'a [Tok],
+    scan: &'a StageScan,
+    map: &'a LinkMap,
+    units: &'a [SourceUnit],
+    out: Vec<(String, usize)>,
+    diags: Vec<Diagnostic>,
+    sampler_params: HashMap<String, SamplerKind>,
+    mat_io: Vec<MatIo>,
+    anon: u32,
+    emitted: HashSet<String>,
+}
+
+/// Lower one stage (all its units' tokens, concatenated).
+pub(crate) fn lower(
+    stage: Stage,
+    units: &[SourceUnit],
+    toks: &[Tok],
+    items: &[Item],
+    scan: &StageScan,
+    map: &LinkMap,
+) -> Lowered {
+    let mut l = Lowerer {
+        stage,
+        toks,
+        scan,
+        map,
+        units,
+        out: Vec::new(),
+        diags: Vec::new(),
+        sampler_params: HashMap::new(),
+        mat_io: Vec::new(),
+        anon: 0,
+        emitted: HashSet::new(),
+    };
+    for item in items {
+        match item {
+            Item::Decl(d) => l.decl(d),
+            Item::Func(f) => l.func(f),
+            Item::Other(r) => l.range(r.clone()),
+        }
+    }
+    l.wrapper_main();
+    let mut needs = prelude::Needs::default();
+    needs.idents = scan.idents.keys().cloned().collect();
+    needs.user_declared = scan.declared.clone();
+    let pre = prelude::prelude(stage, &needs);
+    l.print(pre)
+}
+
+impl Lowerer<'_> {
+    fn emit(&mut self, s: impl Into<String>, origin: usize) {
+        self.out.push((s.into(), origin));
+    }
+
+    fn error(&mut self, at: usize, msg: String) {
+        let t = &self.toks[at];
+        let unit = &self.units[t.unit];
+        self.diags.push(crate::pp::diag_at(Severity::Error, unit, t.start, msg));
+    }
+
+    /// Emit `toks[r]` with identifier rewriting.
+    fn range(&mut self, r: std::ops::Range<usize>) {
+        let mut i = r.start;
+        while i < r.end {
+            i += self.tok(i, r.end);
+        }
+    }
+
+    /// Emit token `i` (rewritten), returning how many tokens it consumed.
+    fn tok(&mut self, i: usize, end: usize) -> usize {
+        let t = &self.toks[i];
+        if !t.is_ident() {
+            self.emit(t.text.clone(), i);
+            return 1;
+        }
+        let n = t.text.as_str();
+        let call = self.toks.get(i + 1).is_some_and(|t| t.is("("));
+        let after_dot = i > 0 && self.toks[i - 1].is(".");
+        if after_dot {
+            let s = if naga_reserved(n) { format!("_r_{n}") } else { n.to_string() };
+            self.emit(s, i);
+            return 1;
+        }
+        if call && prelude::is_texture_function(n) && !self.scan.declared.contains(n) {
+            self.emit(format!("__glx_{n}"), i);
+            return 1;
+        }
+        if self.sampler_params.contains_key(n) {
+            self.emit(format!("{n}__t"), i);
+            self.emit(",", i);
+            self.emit(format!("{n}__s"), i);
+            return 1;
+        }
+        if let Some((_, len)) = self.scan.sampler(n) {
+            if len.is_none() {
+                self.emit(format!("{n}__t"), i);
+                self.emit(",", i);
+                self.emit(format!("{n}__s"), i);
+                return 1;
+            }
+            let idx = self.toks.get(i + 1..i + 4);
+            if let Some([a, k, b]) = idx {
+                if a.is("[") && b.is("]") && k.kind == crate::pp::TokKind::Int {
+                    let k = k.text.clone();
+                    self.emit(format!("{n}__{k}__t"), i);
+                    self.emit(",", i);
+                    self.emit(format!("{n}__{k}__s"), i);
+                    return 4;
+                }
+            }
+            self.error(
+                i,
+                format!("sampler array `{n}` can only be indexed with an integer literal here"),
+            );
+            self.emit(format!("{n}__0__t"), i);
+            self.emit(",", i);
+            self.emit(format!("{n}__0__s"), i);
+            return 1;
+        }
+        if let Some(u) = self.scan.uniforms.iter().find(|u| u.name == n) {
+            if let Some(b @ (GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4)) = u.ty {
+                let ctor = b.glsl_name();
+                self.emit(ctor, i);
+                self.emit("(", i);
+                self.emit(format!("{n}__b"), i);
+                let mut used = 1;
+                if u.array_len.is_some() && self.toks.get(i + 1).is_some_and(|t| t.is("[")) {
+                    let close = matching(self.toks, i + 1, "[", "]").min(end.saturating_sub(1));
+                    self.range(i + 1..close + 1);
+                    used = close + 1 - i;
+                }
+                self.emit(")", i);
+                return used;
+            }
+        }
+        if naga_reserved(n) {
+            // Texture type names followed by `(` are naga constructors: keep those.
+            let keep = call && n.starts_with("texture");
+            self.emit(if keep { n.to_string() } else { format!("_r_{n}") }, i);
+            return 1;
+        }
+        self.emit(n.to_string(), i);
+        1
+    }
+
+    fn decl(&mut self, d: &Decl) {
+        match d.storage {
+            Storage::Uniform => self.uniform(d),
+            Storage::Varying => self.io(d, true),
+            Storage::Attribute => {
+                if self.stage == Stage::Fragment {
+                    self.error(
+                        d.range.start,
+                        "`attribute` is only allowed in a vertex shader (GLSL 1.10 §4.3.3)".into(),
+                    );
+                    return;
+                }
+                self.io(d, false)
+            }
+            Storage::None | Storage::Const => self.plain_decl(d),
+        }
+    }
+
+    /// Quals + type tokens of `d` (an inline struct replaced by its name once emitted).
+    fn type_prefix(&mut self, d: &Decl, ty_name: &str, skip: &[&str]) {
+        let at = d.ty.start;
+        for q in d.quals.clone() {
+            if !skip.contains(&self.toks[q].text.as_str()) {
+                self.tok(q, d.quals.end);
+            }
+        }
+        if d.struct_body.is_some() {
+            self.emit(ty_name.to_string(), at);
+        } else {
+            self.range(d.ty.clone());
+        }
+    }
+
+    /// Emit an inline `struct N { … }` on its own, returning the name to use.
+    fn struct_def(&mut self, d: &Decl) -> String {
+        let name = if d.ty_name.is_empty() {
+            self.anon += 1;
+            format!("__glx_anon{}", self.anon)
+        } else {
+            d.ty_name.clone()
+        };
+        if let Some(b) = d.struct_body.clone() {
+            self.emit("struct", d.ty.start);
+            self.emit(name.clone(), d.ty.start);
+            self.range(b.clone());
+            self.emit(";", b.end - 1);
+        }
+        name
+    }
+
+    fn plain_decl(&mut self, d: &Decl) {
+        if d.decls.len() <= 1 && !d.ty_name.is_empty() {
+            self.range(d.range.clone());
+            return;
+        }
+        // Split `T a[2], b;` (naga mistypes later declarators, notes §1.4).
+        let ty_name = if d.struct_body.is_some() { self.struct_def(d) } else { d.ty_name.clone() };
+        for dc in &d.decls {
+            self.type_prefix(d, &ty_name, &[]);
+            let end = dc.init.as_ref().map_or_else(
+                || dc.array.as_ref().map_or(dc.name + 1, |a| a.end + 1),
+                |r| r.end,
+            );
+            self.range(dc.name..end);
+            self.emit(";", dc.name);
+        }
+    }
+
+    fn uniform(&mut self, d: &Decl) {
+        let ty_name = if d.struct_body.is_some() { self.struct_def(d) } else { d.ty_name.clone() };
+        for dc in &d.decls {
+            let n = self.toks[dc.name].text.clone();
+            if !self.emitted.insert(format!("u:{n}")) {
+                continue; // declared again in another unit of the stage
+            }
+            let Some(&b) = self.map.bindings.get(&n) else {
+                self.error(dc.name, format!("internal: no binding assigned to uniform `{n}`"));
+                continue;
+            };
+            let at = dc.name;
+            let arr = |l: &mut Self| {
+                if let Some(a) = dc.array.clone() {
+                    l.emit("[", a.start.saturating_sub(1));
+                    l.range(a.clone());
+                    l.emit("]", a.end);
+                }
+            };
+            if let Some((tex, _)) = prelude::sampler_lowering(&d.ty_name) {
+                let len = self.scan.sampler(&n).and_then(|s| s.1);
+                let names: Vec<String> = match len {
+                    None => vec![n.clone()],
+                    Some(len) => (0..len).map(|k| format!("{n}__{k}")).collect(),
+                };
+                for (k, base) in names.iter().enumerate() {
+                    let bt = b + 2 * k as u32;
+                    self.emit(format!("layout(binding={bt}) uniform {tex}"), at);
+                    self.emit(format!("{base}__t"), at);
+                    self.emit(";", at);
+                    self.emit(format!("layout(binding={}) uniform sampler", bt + 1), at);
+                    self.emit(format!("{base}__s"), at);
+                    self.emit(";", at);
+                }
+                if dc.array.is_some() && len.is_none() {
+                    self.error(at, format!("sampler array `{n}` needs a constant integer size"));
+                }
+                continue;
+            }
+            let lowered_ty = match GlslType::from_name(&d.ty_name) {
+                Some(GlslType::Bool) => Some("int"),
+                Some(GlslType::BVec2) => Some("ivec2"),
+                Some(GlslType::BVec3) => Some("ivec3"),
+                Some(GlslType::BVec4) => Some("ivec4"),
+                _ => None,
+            };
+            self.emit(format!("layout(binding={b}) uniform"), d.range.start);
+            match lowered_ty {
+                Some(t) => {
+                    self.emit(t, d.ty.start);
+                    self.emit(format!("{n}__b"), at);
+                }
+                None => {
+                    self.type_prefix(d, &ty_name, &["uniform"]);
+                    self.tok(at, at + 1);
+                }
+            }
+            arr(self);
+            self.emit(";", at);
+        }
+    }
+
+    fn io(&mut self, d: &Decl, varying: bool) {
+        let input = !varying || self.stage == Stage::Fragment;
+        let dir = if input { "in" } else { "out" };
+        for dc in &d.decls {
+            let n = self.toks[dc.name].text.clone();
+            let at = dc.name;
+            // Redeclaring a built-in varying (`varying vec4 gl_TexCoord[4];`): the prelude
+            // declares it with the maximum size.
+            if n.starts_with("gl_") {
+                continue;
+            }
+            if !self.emitted.insert(format!("v:{n}")) {
+                continue;
+            }
+            let map = if varying { &self.map.varyings } else { &self.map.attributes };
+            let Some(&loc) = map.get(&n) else {
+                self.error(at, format!("internal: no location assigned to `{n}`"));
+                continue;
+            };
+            if let Some(GlslType::Mat { columns, rows }) = GlslType::from_name(&d.ty_name) {
+                let len = dc.array.as_ref().and_then(|r| self.scan.array_len(self.toks, r));
+                if dc.array.is_some() && len.is_none() {
+                    self.error(at, format!("array `{n}` needs a constant integer size"));
+                }
+                for e in 0..len.unwrap_or(1) {
+                    for c in 0..columns {
+                        let l = loc + e * columns as u32 + c as u32;
+                        let col = col_name(&n, len.map(|_| e), c);
+                        self.emit(format!("layout(location={l}) {dir} vec{rows} {col};"), at);
+                    }
+                }
+                self.range(d.ty.clone());
+                self.emit(n.clone(), at);
+                if let Some(a) = dc.array.clone() {
+                    self.emit("[", at);
+                    self.range(a);
+                    self.emit("]", at);
+                }
+                self.emit(";", at);
+                self.mat_io.push(MatIo { name: n, cols: columns, rows, len, input, tok: at });
+                continue;
+            }
+            self.emit(format!("layout(location={loc}) {dir}"), d.range.start);
+            self.range(d.ty.clone());
+            self.tok(at, at + 1);
+            if let Some(a) = dc.array.clone() {
+                self.emit("[", at);
+                self.range(a);
+                self.emit("]", at);
+            }
+            self.emit(";", at);
+        }
+    }
+
+    fn func(&mut self, f: &Func) {
+        let name = self.toks[f.name].text.clone();
+        self.sampler_params.clear();
+        let wrap = name == "main" && !self.mat_io.is_empty();
+        self.range(f.ret.clone());
+        self.emit(if wrap { "__glx_user_main".to_string() } else { name }, f.name);
+        self.emit("(", f.lparen);
+        for (k, p) in f.params.iter().enumerate() {
+            if k > 0 {
+                self.emit(",", p.range.start.saturating_sub(1));
+            }
+            let quals: Vec<usize> = p.quals.clone().filter(|&q| !self.toks[q].is("const")).collect();
+            let ty = self.toks[p.ty].text.clone();
+            if let Some((tex, kind)) = prelude::sampler_lowering(&ty) {
+                let pname = p.name.map(|i| self.toks[i].text.clone()).unwrap_or_else(|| format!("__glx_p{k}"));
+                for &q in &quals {
+                    self.tok(q, q + 1);
+                }
+                self.emit(tex, p.ty);
+                self.emit(format!("{pname}__t"), p.ty);
+                self.emit(",", p.ty);
+                for &q in &quals {
+                    self.tok(q, q + 1);
+                }
+                self.emit("sampler", p.ty);
+                self.emit(format!("{pname}__s"), p.ty);
+                self.sampler_params.insert(pname, kind);
+                continue;
+            }
+            for &q in &quals {
+                self.tok(q, q + 1);
+            }
+            self.range(p.ty..p.range.end);
+        }
+        if f.params.is_empty() && f.rparen == f.lparen + 2 {
+            self.emit("void", f.lparen + 1);
+        }
+        self.emit(")", f.rparen);
+        match f.body.clone() {
+            None => self.emit(";", f.range.end - 1),
+            Some(b) => self.body(f, b),
+        }
+        self.sampler_params.clear();
+    }
+
+    fn body(&mut self, f: &Func, b: std::ops::Range<usize>) {
+        let ret: String =
+            f.ret.clone().map(|i| self.toks[i].text.as_str()).filter(|t| !matches!(*t, "highp" | "mediump" | "lowp")).collect::<Vec<_>>().join(" ");
+        let wrap_return = FLOATISH.contains(&ret.as_str());
+        let close = b.end - 1;
+        let mut i = b.start;
+        let mut paren = 0i32;
+        while i < close {
+            let t = &self.toks[i];
+            match t.text.as_str() {
+                "(" => paren += 1,
+                ")" => paren -= 1,
+                _ => {}
+            }
+            let stmt_start =
+                paren == 0 && i > b.start && matches!(self.toks[i - 1].text.as_str(), "{" | "}" | ";");
+            if stmt_start && t.is("return") && wrap_return {
+                let end = stmt_end(self.toks, i, close);
+                if end > i + 1 {
+                    self.emit("return", i);
+                    self.emit(ret.clone(), i);
+                    self.emit("(", i);
+                    self.range(i + 1..end);
+                    self.emit(")", end);
+                    self.emit(";", end);
+                    i = end + 1;
+                    continue;
+                }
+            }
+            if stmt_start && self.local_decl(i, close) {
+                i = stmt_end(self.toks, i, close) + 1;
+                continue;
+            }
+            i += self.tok(i, close);
+        }
+        // A non-void function whose end is reachable fails naga's validation; GLSL leaves the
+        // value undefined (§6.1), so return an uninitialised local there.
+        if ret != "void" && !ret.is_empty() {
+            self.emit(format!("{ret} __glx_ret; return __glx_ret;"), close);
+        }
+        self.emit("}", close);
+    }
+
+    /// A local `T a, b[2];` at `i`: split it into one declaration per declarator.
+    fn local_decl(&mut self, i: usize, close: usize) -> bool {
+        let mut j = i;
+        while j < close && matches!(self.toks[j].text.as_str(), "const" | "highp" | "mediump" | "lowp") {
+            j += 1;
+        }
+        let Some(ty) = self.toks.get(j) else { return false };
+        if !(ty.is_ident() && self.scan.is_type(&ty.text)) {
+            return false;
+        }
+        if !self.toks.get(j + 1).is_some_and(|t| t.is_ident()) {
+            return false;
+        }
+        let end = stmt_end(self.toks, i, close);
+        // Declarator starts: after the type, and after each depth-0 comma.
+        let mut starts = vec![j + 1];
+        let mut depth = 0;
+        for k in j + 1..end {
+            match self.toks[k].text.as_str() {
+                "(" | "[" | "{" => depth += 1,
+                ")" | "]" | "}" => depth -= 1,
+                "," if depth == 0 => starts.push(k + 1),
+                _ => {}
+            }
+        }
+        if starts.len() == 1 {
+            return false;
+        }
+        for (n, &s) in starts.iter().enumerate() {
+            let e = starts.get(n + 1).map_or(end, |&x| x - 1);
+            self.range(i..j + 1);
+            self.range(s..e);
+            self.emit(";", e.min(end));
+        }
+        true
+    }
+
+    /// The generated `main` around a renamed user main for matrix varyings/attributes.
+    fn wrapper_main(&mut self) {
+        if self.mat_io.is_empty() {
+            return;
+        }
+        let at = self.mat_io[0].tok;
+        let mut pre = String::new();
+        let mut post = String::new();
+        for m in &self.mat_io {
+            for e in 0..m.len.unwrap_or(1) {
+                let elem = match m.len {
+                    Some(_) => format!("{}[{e}]", m.name),
+                    None => m.name.clone(),
+                };
+                if m.input {
+                    let cols: Vec<String> = (0..m.cols).map(|c| col_name(&m.name, m.len.map(|_| e), c)).collect();
+                    let ty = if m.cols == m.rows { format!("mat{}", m.cols) } else { format!("mat{}x{}", m.cols, m.rows) };
+                    pre.push_str(&format!("{elem} = {ty}({}); ", cols.join(", ")));
+                } else {
+                    for c in 0..m.cols {
+                        post.push_str(&format!("{} = {elem}[{c}]; ", col_name(&m.name, m.len.map(|_| e), c)));
+                    }
+                }
+            }
+        }
+        self.emit(format!("void main() {{ {pre}__glx_user_main(); {post}}}"), at);
+    }
+
+    /// Print the prelude and the tokens, each on its original line (per unit, after the lines
+    /// of the previous units).
+    fn print(self, prelude: String) -> Lowered {
+        let mut text = prelude;
+        text.push(' ');
+        let prelude_len = text.len();
+        let mut segs = Vec::with_capacity(self.out.len());
+        let mut line = 1u32;
+        let mut unit = 0usize;
+        let mut base = 0u32;
+        for (s, origin) in &self.out {
+            let t = &self.toks[*origin];
+            if t.unit != unit {
+                base = line;
+                unit = t.unit;
+            }
+            let want = base + t.line;
+            while line < want {
+                text.push('\n');
+                line += 1;
+            }
+            segs.push(Seg { out: text.len() as u32, tok: *origin });
+            text.push_str(s);
+            text.push(' ');
+        }
+        text.push('\n');
+        Lowered { text, prelude_len, segs, diags: self.diags }
+    }
+}
+
+fn col_name(n: &str, elem: Option<u32>, c: u8) -> String {
+    match elem {
+        Some(e) => format!("{n}__{e}_{c}"),
+        None => format!("{n}__c{c}"),
+    }
+}
+
+/// The `;` ending the statement that starts at `i` (depth 0), or `close`.
+fn stmt_end(toks: &[Tok], i: usize, close: usize) -> usize {
+    let mut depth = 0i32;
+    for (k, t) in toks.iter().enumerate().take(close).skip(i) {
+        match t.text.as_str() {
+            "(" | "[" | "{" => depth += 1,
+            ")" | "]" | "}" => depth -= 1,
+            ";" if depth == 0 => return k,
+            _ => {}
+        }
+        if depth < 0 {
+            return k;
+        }
+    }
+    close
+}

@@ -1,0 +1,119 @@
+//! naga parse and validation of lowered text, with every error mapped back to the user's
+//! `unit:line:col` and demangled. A panic inside naga becomes an "internal compiler error"
+//! diagnostic (naga has known panics on malformed input).
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+
+use naga::valid::{Capabilities, ValidationFlags, Validator};
+
+use crate::diag::{Diagnostic, Severity};
+use crate::lower::Lowered;
+use crate::names::demangle;
+use crate::pp::{Tok, location};
+use crate::{SourceUnit, Stage};
+
+pub(crate) struct Mapper<'a> {
+    pub(crate) lowered: &'a Lowered,
+    pub(crate) toks: &'a [Tok],
+    pub(crate) units: &'a [SourceUnit],
+}
+
+impl Mapper<'_> {
+    /// The user location of byte `at` of the lowered text (`None` inside the prelude).
+    pub(crate) fn locate(&self, at: u32) -> Option<crate::SourceLocation> {
+        if (at as usize) < self.lowered.prelude_len {
+            return None;
+        }
+        let segs = &self.lowered.segs;
+        let k = segs.partition_point(|s| s.out <= at).checked_sub(1)?;
+        let t = self.toks.get(segs[k].tok)?;
+        Some(location(self.units.get(t.unit)?, t.start))
+    }
+
+    fn diag(&self, msg: String, span: Option<naga::Span>) -> Diagnostic {
+        let loc = span.filter(|s| s.is_defined()).and_then(|s| self.locate(s.to_range()?.start as u32));
+        let mut notes = vec![];
+        let in_prelude = span.is_some_and(|s| s.is_defined()) && loc.is_none();
+        if in_prelude {
+            notes.push("reported inside the built-in prelude (internal: likely a vitrail bug)".into());
+        }
+        Diagnostic { severity: Severity::Error, message: demangle(&msg), location: loc, notes }
+    }
+}
+
+fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Parse and validate; errors are mapped through `m`.
+pub(crate) fn parse_validate(
+    stage: Stage,
+    m: &Mapper<'_>,
+) -> Result<(naga::Module, naga::valid::ModuleInfo), Vec<Diagnostic>> {
+    let text = m.lowered.text.as_str();
+    let ns = match stage {
+        Stage::Vertex => naga::ShaderStage::Vertex,
+        Stage::Fragment => naga::ShaderStage::Fragment,
+    };
+    let parsed = catch_unwind(AssertUnwindSafe(|| {
+        let mut fe = naga::front::glsl::Frontend::default();
+        fe.parse(&naga::front::glsl::Options::from(ns), text)
+    }));
+    let module = match parsed {
+        Err(p) => return Err(vec![internal(&panic_text(&*p), "parsing")]),
+        Ok(Err(errs)) => {
+            let mut out: Vec<Diagnostic> =
+                errs.errors.iter().map(|e| m.diag(parse_message(&e.kind), Some(e.meta))).collect();
+            out.dedup();
+            return Err(out);
+        }
+        Ok(Ok(module)) => module,
+    };
+    let flags = ValidationFlags::all() - ValidationFlags::STRUCT_LAYOUTS - ValidationFlags::CONTROL_FLOW_UNIFORMITY;
+    let validated = catch_unwind(AssertUnwindSafe(|| Validator::new(flags, Capabilities::all()).validate(&module)));
+    match validated {
+        Err(p) => Err(vec![internal(&panic_text(&*p), "validation")]),
+        Ok(Err(e)) => {
+            let mut msg = e.as_inner().to_string();
+            let mut src = std::error::Error::source(e.as_inner());
+            while let Some(s) = src {
+                msg.push_str(": ");
+                msg.push_str(&s.to_string());
+                src = s.source();
+            }
+            // The innermost span that lies in user code.
+            let span = e
+                .spans()
+                .map(|(s, _)| *s)
+                .filter(|s| s.to_range().is_some_and(|r| m.locate(r.start as u32).is_some()))
+                .last()
+                .or_else(|| e.spans().next().map(|(s, _)| *s));
+            Err(vec![m.diag(msg, span)])
+        }
+        Ok(Ok(info)) => Ok((module, info)),
+    }
+}
+
+fn internal(msg: &str, phase: &str) -> Diagnostic {
+    Diagnostic {
+        severity: Severity::Error,
+        message: format!("internal compiler error during {phase}: {}", demangle(msg)),
+        location: None,
+        notes: vec!["the shader was rejected instead of crashing; please report it".into()],
+    }
+}
+
+/// naga's parse messages, reworded where they would confuse a GLSL 1.10 user.
+fn parse_message(kind: &naga::front::glsl::ErrorKind) -> String {
+    let s = kind.to_string();
+    if let Some(rest) = s.strip_prefix("Unknown variable: ") {
+        return format!("undeclared identifier `{rest}`");
+    }
+    if s.contains("Unknown function") {
+        return format!("{s} (no function with this name takes these argument types)");
+    }
+    s
+}

@@ -1,0 +1,224 @@
+//! The built-in prelude: GLSL 1.10 §7 (built-in variables, uniform state, constants) and §8
+//! (the legacy built-in functions naga lacks), declared in naga's GLSL 4.50 dialect under their
+//! real names. Only what a stage uses is declared, except the fixed-layout state block.
+
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+use vitrail_kernel::state::{self, LEGACY_STATE_GLSL};
+
+use crate::Stage;
+
+/// Built-in vertex attributes: name, type, fixed location (notes §2.3).
+pub(crate) const ATTRIBUTES: &[(&str, &str, u32)] = &[
+    ("gl_Vertex", "vec4", 0),
+    ("gl_Normal", "vec3", 2),
+    ("gl_Color", "vec4", 3),
+    ("gl_SecondaryColor", "vec4", 4),
+    ("gl_FogCoord", "float", 5),
+    ("gl_MultiTexCoord0", "vec4", 8),
+    ("gl_MultiTexCoord1", "vec4", 9),
+    ("gl_MultiTexCoord2", "vec4", 10),
+    ("gl_MultiTexCoord3", "vec4", 11),
+    ("gl_MultiTexCoord4", "vec4", 12),
+    ("gl_MultiTexCoord5", "vec4", 13),
+    ("gl_MultiTexCoord6", "vec4", 14),
+    ("gl_MultiTexCoord7", "vec4", 15),
+];
+
+/// Built-in varyings written by the vertex stage: name, type, array length, location.
+pub(crate) const VS_VARYINGS: &[(&str, &str, u32, u32)] = &[
+    ("gl_FrontColor", "vec4", 0, 0),
+    ("gl_BackColor", "vec4", 0, 1),
+    ("gl_FrontSecondaryColor", "vec4", 0, 2),
+    ("gl_BackSecondaryColor", "vec4", 0, 3),
+    ("gl_FogFragCoord", "float", 0, 4),
+    ("gl_ClipVertex", "vec4", 0, 5),
+    ("gl_TexCoord", "vec4", 8, 6),
+];
+
+/// Built-in varyings read by the fragment stage (GLSL 1.10 §7.6).
+pub(crate) const FS_VARYINGS: &[(&str, &str, u32, u32)] = &[
+    ("gl_Color", "vec4", 0, 0),
+    ("gl_SecondaryColor", "vec4", 0, 2),
+    ("gl_FogFragCoord", "float", 0, 4),
+    ("gl_TexCoord", "vec4", 8, 6),
+];
+
+/// First location of user varyings and user attributes.
+pub(crate) const FIRST_USER_LOCATION: u32 = 16;
+
+/// Names of the uniform state members of the legacy block (GLSL 1.10 §7.5).
+pub(crate) fn is_legacy_state(name: &str) -> bool {
+    state::legacy_member_offsets().iter().any(|(n, _)| *n == name)
+}
+
+/// Implementation-dependent constants (GLSL 1.10 §7.4).
+pub(crate) fn constants() -> Vec<(&'static str, usize)> {
+    vec![
+        ("gl_MaxLights", state::MAX_LIGHTS),
+        ("gl_MaxClipPlanes", state::MAX_CLIP_PLANES),
+        ("gl_MaxTextureUnits", state::MAX_TEXTURE_UNITS),
+        ("gl_MaxTextureCoords", state::MAX_TEXTURE_COORDS),
+        ("gl_MaxVertexAttribs", 16),
+        ("gl_MaxVertexUniformComponents", 4096),
+        ("gl_MaxVaryingFloats", 64),
+        ("gl_MaxVertexTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
+        ("gl_MaxCombinedTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
+        ("gl_MaxTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
+        ("gl_MaxFragmentUniformComponents", 4096),
+        ("gl_MaxDrawBuffers", state::MAX_DRAW_BUFFERS),
+    ]
+}
+
+/// Legacy texture functions: (GLSL name, lowered texture type, coordinate type, how the
+/// coordinate becomes naga's, naga sampler constructor). Each exists in plain, bias and (for
+/// `…Lod`) explicit-LOD forms.
+const TEX_FUNCS: &[(&str, &str, &str, &str, &str)] = &[
+    ("texture1D", "texture2D", "float", "vec2(p, 0.0)", "sampler2D"),
+    ("texture1DProj", "texture2D", "vec2", "vec2(p.x / p.y, 0.0)", "sampler2D"),
+    ("texture1DProj", "texture2D", "vec4", "vec2(p.x / p.w, 0.0)", "sampler2D"),
+    ("texture2D", "texture2D", "vec2", "p", "sampler2D"),
+    ("texture2DProj", "texture2D", "vec3", "p.xy / p.z", "sampler2D"),
+    ("texture2DProj", "texture2D", "vec4", "p.xy / p.w", "sampler2D"),
+    ("texture3D", "texture3D", "vec3", "p", "sampler3D"),
+    ("texture3DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
+    ("textureCube", "textureCube", "vec3", "p", "samplerCube"),
+    // Shadow samplers are naga 3D textures with the depth reference in r (see the kernel's
+    // `BindingTarget::Texture`); the executor compares and applies DEPTH_TEXTURE_MODE.
+    ("shadow1D", "texture3D", "vec3", "vec3(p.x, 0.0, p.z)", "sampler3D"),
+    ("shadow1DProj", "texture3D", "vec4", "vec3(p.x / p.w, 0.0, p.z / p.w)", "sampler3D"),
+    ("shadow2D", "texture3D", "vec3", "p", "sampler3D"),
+    ("shadow2DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
+];
+
+/// Whether `name` is a legacy texture function (plain or `Lod`).
+pub(crate) fn is_texture_function(name: &str) -> bool {
+    let base = name.strip_suffix("Lod").unwrap_or(name);
+    TEX_FUNCS.iter().any(|f| f.0 == base)
+}
+
+/// Lowered texture type for a sampler type name, and its kind.
+pub(crate) fn sampler_lowering(ty: &str) -> Option<(&'static str, vitrail_kernel::SamplerKind)> {
+    use vitrail_kernel::SamplerKind as K;
+    Some(match ty {
+        "sampler1D" => ("texture2D", K::D1),
+        "sampler2D" => ("texture2D", K::D2),
+        "sampler3D" => ("texture3D", K::D3),
+        "samplerCube" => ("textureCube", K::Cube),
+        "sampler1DShadow" => ("texture3D", K::Shadow1D),
+        "sampler2DShadow" => ("texture3D", K::Shadow2D),
+        _ => return None,
+    })
+}
+
+/// What a stage's prelude must declare.
+#[derive(Debug, Default)]
+pub(crate) struct Needs {
+    /// Every identifier the stage's tokens use.
+    pub(crate) idents: BTreeSet<String>,
+    /// Names the user declared themselves (they win over built-ins).
+    pub(crate) user_declared: BTreeSet<String>,
+}
+
+impl Needs {
+    fn uses(&self, n: &str) -> bool {
+        self.idents.contains(n) && !self.user_declared.contains(n)
+    }
+}
+
+/// The prelude text (one line, no newline) for `stage`.
+pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
+    let mut p = String::new();
+    for (n, v) in constants() {
+        let _ = write!(p, "const int {n} = {v}; ");
+    }
+    let legacy = needs.idents.iter().any(|n| is_legacy_state(n)) || needs.uses("ftransform");
+    if legacy {
+        p.push_str(&LEGACY_STATE_GLSL.replace('\n', " "));
+    }
+    match stage {
+        Stage::Vertex => {
+            let ftransform = needs.uses("ftransform");
+            for &(n, t, loc) in ATTRIBUTES {
+                if needs.uses(n) || (ftransform && n == "gl_Vertex") {
+                    let _ = write!(p, "layout(location={loc}) in {t} {n}; ");
+                }
+            }
+            for &(n, t, len, loc) in VS_VARYINGS {
+                if needs.uses(n) {
+                    let arr = if len > 0 { format!("[{len}]") } else { String::new() };
+                    let _ = write!(p, "layout(location={loc}) out {t} {n}{arr}; ");
+                }
+            }
+            if ftransform {
+                p.push_str(
+                    "vec4 ftransform() { return gl_ModelViewProjectionMatrix * gl_Vertex; } ",
+                );
+            }
+        }
+        Stage::Fragment => {
+            for &(n, t, len, loc) in FS_VARYINGS {
+                if needs.uses(n) {
+                    let arr = if len > 0 { format!("[{len}]") } else { String::new() };
+                    let _ = write!(p, "layout(location={loc}) in {t} {n}{arr}; ");
+                }
+            }
+            if needs.uses("gl_FragColor") {
+                p.push_str("layout(location=0) out vec4 gl_FragColor; ");
+            }
+            if needs.uses("gl_FragData") {
+                p.push_str("layout(location=0) out vec4 gl_FragData[gl_MaxDrawBuffers]; ");
+            }
+        }
+    }
+    if needs.uses("matrixCompMult") {
+        for n in 2..=4 {
+            let body: Vec<String> = (0..n).map(|c| format!("a[{c}] * b[{c}]")).collect();
+            let _ = write!(
+                p,
+                "mat{n} matrixCompMult(mat{n} a, mat{n} b) {{ return mat{n}({}); }} ",
+                body.join(", ")
+            );
+        }
+    }
+    // GLSL 1.10 §8.9: noise may return 0 (the spec allows a constant result of 0 for
+    // implementations without noise).
+    for (n, t) in [("noise1", "float"), ("noise2", "vec2"), ("noise3", "vec3"), ("noise4", "vec4")] {
+        if needs.uses(n) {
+            for a in ["float", "vec2", "vec3", "vec4"] {
+                let _ = write!(p, "{t} {n}({a} x) {{ return {t}(0.0); }} ");
+            }
+        }
+    }
+    for &(name, tex, coord, expr, ctor) in TEX_FUNCS {
+        let s = format!("{ctor}(t, s)");
+        let head = |n: &str| format!("vec4 __glx_{n}({tex} t, sampler s, {coord} p");
+        if needs.uses(name) {
+            match stage {
+                // No implicit derivatives in a vertex shader: GLSL 1.10 §8.7 uses level 0
+                // there, and the bias form is not available.
+                Stage::Vertex => {
+                    let _ = write!(p, "{}) {{ return textureLod({s}, {expr}, 0.0); }} ", head(name));
+                }
+                Stage::Fragment => {
+                    let _ = write!(p, "{}) {{ return texture({s}, {expr}); }} ", head(name));
+                    let _ = write!(
+                        p,
+                        "{}, float b) {{ return texture({s}, {expr}, b); }} ",
+                        head(name)
+                    );
+                }
+            }
+        }
+        let lod = format!("{name}Lod");
+        if needs.uses(&lod) {
+            let _ = write!(
+                p,
+                "{}, float l) {{ return textureLod({s}, {expr}, l); }} ",
+                head(&lod)
+            );
+        }
+    }
+    p
+}
