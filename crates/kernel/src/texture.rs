@@ -206,8 +206,8 @@ pub enum Lod {
 ///
 /// With [`Lod::Implicit`] the scale factor ρ is computed **once per quad** from lane 0's
 /// differences (lanes 1 − 0 for x, 2 − 0 for y), as llvmpipe and GPUs do; the shader bias is
-/// still applied per lane. Non-finite coordinates never panic: a NaN coordinate reads as 0 and a
-/// NaN level of detail as `min_lod`.
+/// still applied per lane. Non-finite coordinates never panic: a non-finite coordinate (NaN, ±∞) reads
+/// as 0 and a NaN level of detail as `min_lod`.
 pub fn sample_quad(
     unit: Option<&TextureUnit>,
     kind: SamplerKind,

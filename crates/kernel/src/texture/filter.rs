@@ -147,7 +147,7 @@ fn mirror(f: f32) -> f32 {
 /// same as clamping ⌊u⌋ to [0, size − 1], which is what is done here.
 #[inline]
 fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
-    let s = if s.is_nan() { 0.0 } else { s };
+    let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
     match wrap {
         // frac(s)·size can round up to size for tiny negative s: wrap the index too.
@@ -171,7 +171,7 @@ fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
 /// Indices outside [0, size) are border texels (CLAMP and CLAMP_TO_BORDER reach them).
 #[inline]
 fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
-    let s = if s.is_nan() { 0.0 } else { s };
+    let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
     let u = match wrap {
         Wrap::Repeat => fract(s) * n,
