@@ -1,6 +1,6 @@
 //! The GL 2.1 entry points the scene loader calls, as a trait: the loader issues exactly the call
 //! sequence a course C program would, and tests record that sequence. `vitrail_gl::Context`
-//! implements it (crate `gl_context` module); names and arguments follow the GL/GLU functions.
+//! implements it (through the CLI's adapter); names and arguments follow the GL/GLU functions.
 
 use crate::uniforms::UniformDecl;
 

@@ -67,7 +67,13 @@ pub fn typed_value(value: &toml::Value, decl: &UniformDecl) -> Result<UniformVal
     // Flatten one element: a number, or an array of numbers (matrices also as arrays of columns).
     let element = |v: &toml::Value| -> Result<Vec<f64>, String> {
         let mut out = Vec::new();
-        flatten(v, &mut out, 0)?;
+        // Matrices may be written as an array of columns.
+        let max_depth = if matches!(decl.ty, GlslType::Mat { .. }) {
+            2
+        } else {
+            1
+        };
+        flatten(v, &mut out, 0, max_depth)?;
         if out.len() != per {
             return Err(format!(
                 "expected {per} component(s) for a `{}`, found {}",
@@ -131,14 +137,14 @@ pub fn typed_value(value: &toml::Value, decl: &UniformDecl) -> Result<UniformVal
     })
 }
 
-fn flatten(v: &toml::Value, out: &mut Vec<f64>, depth: u32) -> Result<(), String> {
+fn flatten(v: &toml::Value, out: &mut Vec<f64>, depth: u32, max_depth: u32) -> Result<(), String> {
     match v {
         toml::Value::Integer(i) => out.push(*i as f64),
         toml::Value::Float(f) => out.push(*f),
         toml::Value::Boolean(b) => out.push(*b as i32 as f64),
-        toml::Value::Array(items) if depth < 1 => {
+        toml::Value::Array(items) if depth < max_depth => {
             for it in items {
-                flatten(it, out, depth + 1)?;
+                flatten(it, out, depth + 1, max_depth)?;
             }
         }
         other => {

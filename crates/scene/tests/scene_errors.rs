@@ -1,0 +1,117 @@
+//! Scene-file errors carry the file, line and column of the offending text.
+
+use std::path::{Path, PathBuf};
+
+use vitrail_scene::{Scene, SceneError};
+
+fn parse(text: &str) -> Result<Scene, SceneError> {
+    Scene::from_str(Path::new("dir/s.toml"), text)
+}
+
+fn err_at(text: &str) -> (u32, u32, String) {
+    let e = parse(text).expect_err("the scene should be rejected");
+    let l = e
+        .location
+        .clone()
+        .unwrap_or_else(|| panic!("no location in {e}"));
+    assert_eq!(l.file, PathBuf::from("dir/s.toml"));
+    (l.line, l.column, e.message)
+}
+
+#[test]
+fn syntax_error_is_located() {
+    let (line, col, msg) = err_at("[render]\nsize = [64, 64\nclear_color = [0, 0, 0]\n");
+    // toml reports the unclosed array where it expected `,` or `]`.
+    assert!(line >= 2, "line {line}: {msg}");
+    assert!(col >= 1);
+    let (line, col, _) = err_at("[render]\nsize = = 3\n");
+    assert_eq!((line, col), (2, 8));
+}
+
+#[test]
+fn unknown_key_is_located() {
+    let (line, col, msg) = err_at("[render]\nsize = [8, 8]\n  clear_colour = [1, 0, 0]\n");
+    assert_eq!((line, col), (3, 3), "{msg}");
+    assert!(msg.contains("clear_colour"), "{msg}");
+    let (line, col, msg) = err_at("[[object]]\nmesh = \"cube\"\n[object.material]\nshine = 3\n");
+    assert_eq!((line, col), (4, 1), "{msg}");
+    assert!(msg.contains("shine"), "{msg}");
+}
+
+#[test]
+fn wrong_type_is_located() {
+    let (line, col, msg) = err_at("[render]\ndepth_test = \"yes\"\n");
+    assert_eq!((line, col), (2, 14), "{msg}");
+    let (line, col, msg) = err_at("[camera]\neye = [0, 1]\n");
+    assert_eq!((line, col), (2, 7), "{msg}");
+    let (line, col, msg) = err_at("[render]\ncull = \"sideways\"\n");
+    assert_eq!((line, col), (2, 8), "{msg}");
+    assert!(msg.contains("sideways"), "{msg}");
+}
+
+#[test]
+fn missing_files_are_located() {
+    let (line, col, msg) = err_at("# shaders\n[shaders]\nvertex = \"nope.vert\"\n");
+    assert_eq!((line, col), (3, 10), "{msg}");
+    assert!(
+        msg.contains("dir/nope.vert"),
+        "paths resolve from the scene's directory: {msg}"
+    );
+    let (line, col, msg) =
+        err_at("[[object]]\nmesh = \"square\"\n[[object.texture]]\nfile = \"missing.png\"\n");
+    assert_eq!((line, col), (4, 8), "{msg}");
+    let (line, col, msg) = err_at("[[object]]\nmesh   = \"models/none.obj\"\n");
+    assert_eq!((line, col), (2, 10), "{msg}");
+}
+
+#[test]
+fn bad_mesh_and_procedural_specs_are_located() {
+    let (line, col, msg) = err_at("[[object]]\nmesh = \"teacup\"\n");
+    assert_eq!((line, col), (2, 8));
+    assert!(msg.contains("teacup") && msg.contains("sphere"), "{msg}");
+    // The column points into the string at the faulty field.
+    let (line, col, msg) =
+        err_at("[[object]]\nmesh = \"square\"\n[[object.texture]]\nprocedural = \"checker:8:x\"\n");
+    assert_eq!((line, col), (4, 25), "{msg}");
+    assert!(msg.contains("CELL"), "{msg}");
+}
+
+#[test]
+fn defaults_are_gl_defaults() {
+    let s = parse("[[object]]\nmesh = \"cube8\"\n").unwrap();
+    let d = &s.desc;
+    assert_eq!(d.render.size, [512, 512]);
+    assert_eq!(d.render.clear_color.0, [0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(d.light_model.ambient.0, [0.2, 0.2, 0.2, 1.0]);
+    let m = vitrail_scene::model::MaterialDesc::default();
+    assert_eq!(
+        (m.ambient.0, m.diffuse.0, m.specular.0, m.shininess),
+        (
+            [0.2, 0.2, 0.2, 1.0],
+            [0.8, 0.8, 0.8, 1.0],
+            [0.0, 0.0, 0.0, 1.0],
+            0.0
+        )
+    );
+    assert_eq!(s.objects.len(), 1);
+    assert_eq!(s.objects[0].mesh.positions.len(), 8);
+}
+
+#[test]
+fn transforms_parse_in_order() {
+    use vitrail_scene::model::Transform;
+    let s = parse(
+        "[[object]]\nmesh = \"cube\"\ntransform = [{ translate = [1, 2, 3] }, { rotate = [30, 0, 1, 0] }, { scale = [2, 2, 2] }]\n",
+    )
+    .unwrap();
+    assert_eq!(
+        s.objects[0].desc.transform,
+        vec![
+            Transform::Translate([1.0, 2.0, 3.0]),
+            Transform::Rotate([30.0, 0.0, 1.0, 0.0]),
+            Transform::Scale([2.0; 3])
+        ]
+    );
+    let (line, _, msg) = err_at("[[object]]\nmesh = \"cube\"\ntransform = [{ spin = 3 }]\n");
+    assert_eq!(line, 3, "{msg}");
+}
