@@ -53,6 +53,25 @@ pub(crate) fn is_legacy_state(name: &str) -> bool {
     state::legacy_member_offsets().iter().any(|(n, _)| *n == name)
 }
 
+/// [`LEGACY_STATE_GLSL`] with explicit padding members where naga's std140 differs from the
+/// std140 of GLSL 4.50 §7.6.2.2 rule 9 (and from `LegacyState`): naga aligns a struct to its
+/// largest member instead of rounding that up to 16, so the scalar-only structs
+/// `gl_DepthRangeParameters` and `gl_PointParameters` would get alignment 4 and sizes 12 and 28,
+/// and `gl_DepthRange` would follow `gl_NormalScale` at 2868 instead of 2880. The pads mirror
+/// the `_pad` fields of the Rust structs; the layout test below pins the result.
+pub(crate) fn legacy_block_glsl() -> String {
+    LEGACY_STATE_GLSL
+        .replace("float diff; };", "float diff; float __glx_pad_dr; };")
+        .replace(
+            "float distanceQuadraticAttenuation; };",
+            "float distanceQuadraticAttenuation; float __glx_pad_pt; };",
+        )
+        .replace(
+            "float gl_NormalScale;\n",
+            "float gl_NormalScale;\nfloat __glx_pad_ns0; float __glx_pad_ns1; float __glx_pad_ns2;\n",
+        )
+}
+
 /// Implementation-dependent constants (GLSL 1.10 §7.4).
 pub(crate) fn constants() -> Vec<(&'static str, usize)> {
     vec![
@@ -135,7 +154,7 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
     }
     let legacy = needs.idents.iter().any(|n| is_legacy_state(n)) || needs.uses("ftransform");
     if legacy {
-        p.push_str(&LEGACY_STATE_GLSL.replace('\n', " "));
+        p.push_str(&legacy_block_glsl().replace('\n', " "));
     }
     match stage {
         Stage::Vertex => {
@@ -221,4 +240,55 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
         }
     }
     p
+}
+
+#[cfg(test)]
+mod tests {
+    use vitrail_kernel::state::{LEGACY_STATE_GLSL, LegacyState, legacy_member_offsets};
+
+    /// `(member name, offset)` of the binding-0 block naga builds from `block`, and its size.
+    fn naga_layout(block: &str) -> (Vec<(String, usize)>, usize) {
+        let src = format!("{block}\nvoid main() {{ }}\n");
+        let mut fe = naga::front::glsl::Frontend::default();
+        let module = fe
+            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), &src)
+            .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+        let (_, g) = module
+            .global_variables
+            .iter()
+            .find(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 0))
+            .expect("the block is a global at binding 0");
+        let naga::TypeInner::Struct { members, span } = &module.types[g.ty].inner else {
+            panic!("the block is a struct");
+        };
+        let offs = members
+            .iter()
+            .filter_map(|m| m.name.clone().map(|n| (n, m.offset as usize)))
+            .filter(|(n, _)| !n.starts_with("__glx_pad"))
+            .collect();
+        (offs, *span as usize)
+    }
+
+    #[test]
+    fn prelude_block_matches_legacy_state() {
+        let (offs, size) = naga_layout(&super::legacy_block_glsl());
+        let rust: Vec<(String, usize)> =
+            legacy_member_offsets().into_iter().map(|(n, o)| (n.to_string(), o)).collect();
+        assert_eq!(offs, rust);
+        assert_eq!(size, LegacyState::SIZE);
+    }
+
+    /// Pins the naga deviation the padding works around: on the unpadded text naga puts
+    /// `gl_DepthRange` 12 bytes early and everything after it 16 bytes early.
+    #[test]
+    fn verbatim_block_shows_naga_struct_alignment_deviation() {
+        let (offs, size) = naga_layout(LEGACY_STATE_GLSL);
+        let rust = legacy_member_offsets();
+        let at = |n: &str| offs.iter().find(|(m, _)| m == n).map(|x| x.1);
+        let rust_at = |n: &str| rust.iter().find(|(m, _)| *m == n).map(|x| x.1);
+        assert_eq!(at("gl_NormalScale"), rust_at("gl_NormalScale"));
+        assert_eq!(at("gl_DepthRange").zip(rust_at("gl_DepthRange")).map(|(a, b)| b - a), Some(12));
+        assert_eq!(at("gl_Fog").zip(rust_at("gl_Fog")).map(|(a, b)| b - a), Some(16));
+        assert_eq!(LegacyState::SIZE - size, 16);
+    }
 }
