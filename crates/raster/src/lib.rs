@@ -2,18 +2,27 @@
 //! machine (`vitrail-gl`, which calls [`Renderer::draw`]) and the compiled shaders, which it only
 //! sees through the `vitrail_kernel::{VertexKernel, FragmentKernel}` traits.
 //!
-//! Data path of one draw: vertex kernel over the referenced vertices ([`vertex`]) → primitive
-//! assembly ([`assemble`]) → homogeneous clipping ([`clip`]) → perspective divide, viewport,
-//! culling, fixed-point setup ([`setup`]) → binning into tiles → per-tile workers: coverage with
-//! the top-left rule, 2x2 quads, interpolation, fragment kernel ([`tile`]) → per-fragment
-//! operations ([`fragment_ops`]) → [`Framebuffer`].
+//! Data path of one draw: vertex kernel over the referenced vertices (`vertex`) → primitive
+//! assembly (`assemble`) → homogeneous clipping (`clip`) → perspective divide, viewport,
+//! culling, fixed-point setup (`setup`, driven by `primitive`) → binning into tiles (`draw`) →
+//! per-tile workers: coverage with the top-left rule, 2x2 quads, interpolation, fragment
+//! kernel (`tile`) → per-fragment operations (`fragment_ops`) → [`Framebuffer`].
 //!
 //! Output is byte-identical for any thread count and tile size: setup is sequential in draw
 //! order, each tile replays its bin in that order, and every per-pixel value is computed from
 //! absolute window coordinates only.
 
+mod assemble;
+mod clip;
+mod draw;
+mod fragment_ops;
 mod framebuffer;
+mod interface;
+mod primitive;
+mod setup;
 mod state;
+mod tile;
+mod vertex;
 
 pub use framebuffer::{Framebuffer, float_to_unorm8};
 pub use state::{
@@ -105,7 +114,6 @@ impl Renderer {
     /// Run one draw into `fb`. Errors come only from the kernels (e.g. a loop budget exceeded);
     /// the framebuffer may then hold part of the draw.
     pub fn draw(&self, fb: &mut Framebuffer, call: &DrawCall<'_>) -> Result<DrawStats, KernelError> {
-        let _ = (fb, call);
-        Err(KernelError::Unsupported("vitrail-raster: draw not implemented yet (API skeleton)".into()))
+        draw::draw(self, fb, call)
     }
 }

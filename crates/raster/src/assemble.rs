@@ -1,0 +1,195 @@
+//! Primitive assembly (GL 2.1 §2.6.1): vertex numbers → points, lines and triangles in GL's
+//! order, with the provoking vertex of GL 2.1 table 2.12 (§2.14.7) for flat shading.
+
+use crate::state::PrimitiveMode;
+
+/// An assembled primitive. Vertex numbers index the draw's vertices (after element lookup).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Assembled {
+    Point(u32),
+    Line { v: [u32; 2], provoking: u32 },
+    /// `edges` bit i set: edge (v[i], v[i+1 mod 3]) is a boundary edge of the original
+    /// polygon (GL 2.1 §3.5.4 edge flags; interior edges of quads/polygons split into fans are
+    /// not drawn in `PolygonMode::Line`).
+    Tri { v: [u32; 3], provoking: u32, edges: u8 },
+}
+
+/// The vertex numbers referenced by a draw, and how many there are.
+pub(crate) struct Elements<'a> {
+    pub(crate) indices: Option<&'a [u32]>,
+    pub(crate) len: usize,
+    pub(crate) vertex_count: usize,
+}
+
+impl Elements<'_> {
+    /// Vertex number of element `i`, `None` if it is out of range (the primitive is skipped).
+    #[inline]
+    fn get(&self, i: usize) -> Option<u32> {
+        let v = match self.indices {
+            Some(ix) => *ix.get(i)? as usize,
+            None => i,
+        };
+        (v < self.vertex_count).then_some(v as u32)
+    }
+
+    /// The smallest and largest valid vertex numbers referenced, if any.
+    pub(crate) fn range(&self) -> Option<(usize, usize)> {
+        match self.indices {
+            None => (self.len > 0).then(|| (0, self.len - 1)),
+            Some(ix) => {
+                let valid = ix[..self.len].iter().map(|&v| v as usize).filter(|&v| v < self.vertex_count);
+                let (lo, hi) = valid.fold((usize::MAX, 0), |(lo, hi), v| (lo.min(v), hi.max(v)));
+                (lo != usize::MAX).then_some((lo, hi))
+            }
+        }
+    }
+}
+
+/// Calls `emit` for every primitive of `mode` over `el`, in GL order.
+pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(Assembled)) {
+    let n = el.len;
+    let g = |i: usize| el.get(i);
+    let mut tri = |a: usize, b: usize, c: usize, p: usize, edges: u8| {
+        if let (Some(a), Some(b), Some(c), Some(p)) = (g(a), g(b), g(c), g(p)) {
+            emit(Assembled::Tri { v: [a, b, c], provoking: p, edges });
+        }
+    };
+    match mode {
+        PrimitiveMode::Points | PrimitiveMode::Lines | PrimitiveMode::LineStrip | PrimitiveMode::LineLoop => {
+            drop(tri);
+            assemble_lines(mode, el, emit);
+        }
+        PrimitiveMode::Triangles => {
+            for k in 0..n / 3 {
+                tri(3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 2, 0b111);
+            }
+        }
+        PrimitiveMode::TriangleStrip => {
+            for k in 0..n.saturating_sub(2) {
+                // Odd triangles swap their first two vertices so every triangle keeps the
+                // strip's winding (GL 2.1 §2.6.1).
+                if k % 2 == 0 {
+                    tri(k, k + 1, k + 2, k + 2, 0b111);
+                } else {
+                    tri(k + 1, k, k + 2, k + 2, 0b111);
+                }
+            }
+        }
+        PrimitiveMode::TriangleFan => {
+            for k in 0..n.saturating_sub(2) {
+                tri(0, k + 1, k + 2, k + 2, 0b111);
+            }
+        }
+        PrimitiveMode::Quads => {
+            // Quad k is (4k, 4k+1, 4k+2, 4k+3), provoking vertex 4k+3; split along 4k–4k+2.
+            for k in 0..n / 4 {
+                let b = 4 * k;
+                tri(b, b + 1, b + 2, b + 3, 0b011);
+                tri(b, b + 2, b + 3, b + 3, 0b110);
+            }
+        }
+        PrimitiveMode::QuadStrip => {
+            // Quad k is (2k, 2k+1, 2k+3, 2k+2) as a polygon, provoking vertex 2k+3.
+            for k in 0..(n / 2).saturating_sub(1) {
+                let b = 2 * k;
+                tri(b, b + 1, b + 3, b + 3, 0b011);
+                tri(b, b + 3, b + 2, b + 3, 0b110);
+            }
+        }
+        PrimitiveMode::Polygon => {
+            // A fan from vertex 0; the provoking vertex of a polygon is its first.
+            let m = n.saturating_sub(2);
+            for k in 0..m {
+                let mut edges = 0b010;
+                if k == 0 {
+                    edges |= 0b001;
+                }
+                if k + 1 == m {
+                    edges |= 0b100;
+                }
+                tri(0, k + 1, k + 2, 0, edges);
+            }
+        }
+    }
+}
+
+fn assemble_lines(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(Assembled)) {
+    let n = el.len;
+    let mut line = |a: usize, b: usize, p: usize| {
+        if let (Some(a), Some(b), Some(p)) = (el.get(a), el.get(b), el.get(p)) {
+            emit(Assembled::Line { v: [a, b], provoking: p });
+        }
+    };
+    match mode {
+        PrimitiveMode::Points => {
+            for i in 0..n {
+                if let Some(v) = el.get(i) {
+                    emit(Assembled::Point(v));
+                }
+            }
+        }
+        PrimitiveMode::Lines => {
+            for k in 0..n / 2 {
+                line(2 * k, 2 * k + 1, 2 * k + 1);
+            }
+        }
+        PrimitiveMode::LineStrip | PrimitiveMode::LineLoop => {
+            for k in 0..n.saturating_sub(1) {
+                line(k, k + 1, k + 1);
+            }
+            // The closing segment's provoking vertex is the first vertex (table 2.12).
+            if mode == PrimitiveMode::LineLoop && n >= 2 {
+                line(n - 1, 0, 0);
+            }
+        }
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(mode: PrimitiveMode, n: usize) -> Vec<Assembled> {
+        let mut out = Vec::new();
+        assemble(mode, &Elements { indices: None, len: n, vertex_count: n }, |p| out.push(p));
+        out
+    }
+
+    #[test]
+    fn strips_fans_quads_follow_gl_order() {
+        use Assembled::Tri;
+        assert_eq!(
+            run(PrimitiveMode::TriangleStrip, 5),
+            vec![
+                Tri { v: [0, 1, 2], provoking: 2, edges: 7 },
+                Tri { v: [2, 1, 3], provoking: 3, edges: 7 },
+                Tri { v: [2, 3, 4], provoking: 4, edges: 7 },
+            ]
+        );
+        assert_eq!(
+            run(PrimitiveMode::QuadStrip, 4),
+            vec![Tri { v: [0, 1, 3], provoking: 3, edges: 3 }, Tri { v: [0, 3, 2], provoking: 3, edges: 6 }]
+        );
+        assert_eq!(run(PrimitiveMode::Quads, 7).len(), 2);
+        assert_eq!(run(PrimitiveMode::Polygon, 5)[2], Tri { v: [0, 3, 4], provoking: 0, edges: 6 });
+        assert_eq!(run(PrimitiveMode::Triangles, 2), vec![]);
+    }
+
+    #[test]
+    fn line_loop_closes_with_first_vertex_provoking() {
+        let l = run(PrimitiveMode::LineLoop, 3);
+        assert_eq!(l.len(), 3);
+        assert_eq!(l[2], Assembled::Line { v: [2, 0], provoking: 0 });
+    }
+
+    #[test]
+    fn out_of_range_indices_skip_the_primitive() {
+        let ix = [0, 1, 2, 0, 9, 2];
+        let mut out = Vec::new();
+        let el = Elements { indices: Some(&ix), len: 6, vertex_count: 3 };
+        assemble(PrimitiveMode::Triangles, &el, |p| out.push(p));
+        assert_eq!(out.len(), 1);
+        assert_eq!(el.range(), Some((0, 2)));
+    }
+}

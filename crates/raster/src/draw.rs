@@ -1,0 +1,138 @@
+//! One draw, end to end: vertex stage (parallel) → assembly, clipping and setup (sequential,
+//! in draw order) → binning into tiles → workers draining bands of tiles (parallel).
+//!
+//! Determinism: each tile replays its bin in primitive order and a pixel's value depends only
+//! on its window coordinates and that order, so the thread count and tile size cannot change
+//! a single byte.
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use vitrail_kernel::KernelError;
+use vitrail_kernel::state::MAX_CLIP_PLANES;
+
+use crate::assemble::{Elements, assemble};
+use crate::clip::Clipper;
+use crate::fragment_ops::FragOps;
+use crate::interface::IoPlan;
+use crate::primitive::PrimBuilder;
+use crate::setup::{PixRect, SetupCtx};
+use crate::tile::{Band, RasterJob, Worker};
+use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
+
+pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> Result<DrawStats, KernelError> {
+    let mut stats = DrawStats::default();
+    let st = call.state;
+    let plan = IoPlan::new(call.kernels.vertex.io(), call.kernels.fragment.io(), st);
+    // Without gl_Position nothing can be rasterized; an empty framebuffer has no pixels.
+    let Some(pos) = plan.vs_position else { return Ok(stats) };
+    if fb.width == 0 || fb.height == 0 || fb.color.len() != fb.width as usize * fb.height as usize {
+        return Ok(stats);
+    }
+    let len = call.indices.map_or(call.vertex_count, <[u32]>::len);
+    let el = Elements { indices: call.indices, len, vertex_count: call.vertex_count };
+    let Some((lo, hi)) = el.range() else { return Ok(stats) };
+    let verts = vertex::shade(call, &plan, r.threads(), lo, hi - lo + 1)?;
+    stats.vertices_shaded = verts.count as u64;
+
+    let user_planes = (0..MAX_CLIP_PLANES)
+        .filter(|i| st.clip_planes & (1 << i) != 0)
+        .map(|i| call.env.legacy.clip_plane[i]);
+    let mut builder = PrimBuilder {
+        ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
+        clipper: Clipper::new(verts.n_out, pos, plan.vs_clip_vertex, user_planes, (st.viewport.w, st.viewport.h)),
+        verts: &verts,
+        pos,
+        prims: Vec::new(),
+        arena: Vec::new(),
+    };
+    assemble(call.mode, &el, |a| {
+        stats.primitives_in += 1;
+        builder.push(a);
+    });
+    let PrimBuilder { prims, arena, .. } = builder;
+    stats.primitives_out = prims.len() as u64;
+    if prims.is_empty() {
+        return Ok(stats);
+    }
+
+    // Bin by bounding box, in draw order.
+    let ts = r.tile_size() as i32;
+    let (w, h) = (fb.width as i32, fb.height as i32);
+    let tiles_x = (w + ts - 1) / ts;
+    let tiles_y = (h + ts - 1) / ts;
+    let mut bins: Vec<Vec<u32>> = vec![Vec::new(); (tiles_x * tiles_y) as usize];
+    for (i, p) in prims.iter().enumerate() {
+        for ty in p.bbox.y0 / ts..=(p.bbox.y1 - 1) / ts {
+            for tx in p.bbox.x0 / ts..=(p.bbox.x1 - 1) / ts {
+                bins[(ty * tiles_x + tx) as usize].push(i as u32);
+            }
+        }
+    }
+
+    let fs = &*call.kernels.fragment;
+    let ops = FragOps::new(st);
+    let job = RasterJob {
+        call,
+        plan: &plan,
+        ops,
+        prims: &prims,
+        arena: &arena,
+        early_z: ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth(),
+        fb_width: fb.width as usize,
+    };
+    // Bands of one tile row each: disjoint slices of the framebuffer, handed out in order.
+    let band_px = (ts * w) as usize;
+    let bands: Vec<Mutex<Option<Band<'_>>>> = fb
+        .color
+        .chunks_mut(band_px)
+        .zip(fb.depth.chunks_mut(band_px))
+        .enumerate()
+        .map(|(i, (color, depth))| Mutex::new(Some(Band { y0: i as i32 * ts, color, depth })))
+        .collect();
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let run = || -> Result<(u64, u64), KernelError> {
+        let mut worker = Worker::new(&job);
+        loop {
+            let b = next.fetch_add(1, Ordering::Relaxed);
+            if b >= bands.len() || failed.load(Ordering::Relaxed) {
+                return Ok((worker.shaded, worker.written));
+            }
+            let taken = bands[b].lock().map_or(None, |mut g| g.take());
+            let Some(mut band) = taken else { continue };
+            let ty = b as i32;
+            let rows = (band.color.len() / fb_width(&job)) as i32;
+            for tx in 0..tiles_x {
+                let tile = PixRect { x0: tx * ts, y0: ty * ts, x1: ((tx + 1) * ts).min(w), y1: ty * ts + rows };
+                let bin = &bins[(ty * tiles_x + tx) as usize];
+                if let Err(e) = worker.tile(&mut band, tile, bin) {
+                    failed.store(true, Ordering::Relaxed);
+                    return Err(e);
+                }
+            }
+        }
+    };
+    let threads = r.threads().min(tiles_y as usize).max(1);
+    let results: Vec<Result<(u64, u64), KernelError>> = if threads == 1 {
+        vec![run()]
+    } else {
+        std::thread::scope(|s| {
+            let handles: Vec<_> = (0..threads).map(|_| s.spawn(&run)).collect();
+            handles
+                .into_iter()
+                .map(|h| h.join().unwrap_or_else(|_| Err(KernelError::Internal("raster worker panicked".into()))))
+                .collect()
+        })
+    };
+    for res in results {
+        let (shaded, written) = res?;
+        stats.fragments_shaded += shaded;
+        stats.fragments_written += written;
+    }
+    Ok(stats)
+}
+
+fn fb_width(job: &RasterJob<'_>) -> usize {
+    job.fb_width
+}

@@ -1,0 +1,196 @@
+//! Per-fragment operations after the fragment kernel (GL 2.1 §4.1), in GL's order: alpha test
+//! (§4.1.4), depth test (§4.1.5), blending (§4.1.8), colour mask (§4.2.2). The scissor test
+//! (§4.1.2) is applied earlier, as a clip of every primitive's pixel bounds. There is no
+//! stencil buffer, dithering or logic op.
+
+use crate::framebuffer::float_to_unorm8;
+use crate::state::{Blend, BlendEquation, BlendFactor, CompareFunc, RasterState};
+
+/// The per-fragment state of a draw, with GL's clamps applied once.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FragOps {
+    alpha: Option<(CompareFunc, f32)>,
+    depth: Option<CompareFunc>,
+    depth_write: bool,
+    blend: Option<Blend>,
+    mask: [bool; 4],
+    clamp: bool,
+}
+
+#[inline]
+fn clamp01(x: f32) -> f32 {
+    x.max(0.0).min(1.0)
+}
+
+impl FragOps {
+    pub(crate) fn new(s: &RasterState) -> Self {
+        FragOps {
+            // The reference value is clamped to [0, 1] (GL 2.1 §4.1.4).
+            alpha: s.alpha_test.map(|(f, r)| (f, clamp01(r))),
+            depth: s.depth_test.then_some(s.depth_func),
+            // With the depth test disabled the depth buffer is not updated (GL 2.1 §4.1.5).
+            depth_write: s.depth_test && s.depth_write,
+            // GL 2.1 §4.1.8: the constant colour is clamped to [0, 1] when specified.
+            blend: s.blend.map(|b| Blend { color: b.color.map(clamp01), ..b }),
+            mask: s.color_mask,
+            clamp: s.clamp_color,
+        }
+    }
+
+    /// Whether the depth test can run before shading with the same result (the shader neither
+    /// discards nor writes depth; alpha test and depth write still run after shading).
+    pub(crate) fn depth_enabled(&self) -> bool {
+        self.depth.is_some()
+    }
+
+    /// The depth test alone (used for early-Z).
+    #[inline]
+    pub(crate) fn depth_pass(&self, z: f32, stored: f32) -> bool {
+        self.depth.is_none_or(|f| f.test(clamp01(z), stored))
+    }
+
+    /// Run the fragment through the tests and write it. `depth_tested`: the depth test already
+    /// passed before shading. Returns whether the colour or depth was written.
+    #[inline]
+    pub(crate) fn apply(&self, color: [f32; 4], z: f32, px: &mut [u8; 4], depth: &mut f32, depth_tested: bool) -> bool {
+        let color = if self.clamp { color.map(clamp01) } else { color };
+        if let Some((func, reference)) = self.alpha
+            && !func.test(color[3], reference)
+        {
+            return false;
+        }
+        let z = clamp01(z);
+        if !depth_tested && !self.depth_pass(z, *depth) {
+            return false;
+        }
+        if self.depth_write {
+            *depth = z;
+        }
+        let out = match &self.blend {
+            None => color,
+            Some(b) => blend(b, color, px.map(|c| c as f32 / 255.0)),
+        };
+        for c in 0..4 {
+            if self.mask[c] {
+                px[c] = float_to_unorm8(out[c]);
+            }
+        }
+        true
+    }
+}
+
+/// GL 2.1 tables 4.1 and 4.2.
+fn blend(b: &Blend, s: [f32; 4], d: [f32; 4]) -> [f32; 4] {
+    let k = b.color;
+    let rgb_factor = |f: BlendFactor| -> [f32; 3] {
+        match f {
+            BlendFactor::Zero => [0.0; 3],
+            BlendFactor::One => [1.0; 3],
+            BlendFactor::SrcColor => [s[0], s[1], s[2]],
+            BlendFactor::OneMinusSrcColor => [1.0 - s[0], 1.0 - s[1], 1.0 - s[2]],
+            BlendFactor::DstColor => [d[0], d[1], d[2]],
+            BlendFactor::OneMinusDstColor => [1.0 - d[0], 1.0 - d[1], 1.0 - d[2]],
+            BlendFactor::SrcAlpha => [s[3]; 3],
+            BlendFactor::OneMinusSrcAlpha => [1.0 - s[3]; 3],
+            BlendFactor::DstAlpha => [d[3]; 3],
+            BlendFactor::OneMinusDstAlpha => [1.0 - d[3]; 3],
+            BlendFactor::ConstantColor => [k[0], k[1], k[2]],
+            BlendFactor::OneMinusConstantColor => [1.0 - k[0], 1.0 - k[1], 1.0 - k[2]],
+            BlendFactor::ConstantAlpha => [k[3]; 3],
+            BlendFactor::OneMinusConstantAlpha => [1.0 - k[3]; 3],
+            BlendFactor::SrcAlphaSaturate => [s[3].min(1.0 - d[3]); 3],
+        }
+    };
+    let alpha_factor = |f: BlendFactor| -> f32 {
+        match f {
+            BlendFactor::Zero => 0.0,
+            BlendFactor::One | BlendFactor::SrcAlphaSaturate => 1.0,
+            BlendFactor::SrcColor | BlendFactor::SrcAlpha => s[3],
+            BlendFactor::OneMinusSrcColor | BlendFactor::OneMinusSrcAlpha => 1.0 - s[3],
+            BlendFactor::DstColor | BlendFactor::DstAlpha => d[3],
+            BlendFactor::OneMinusDstColor | BlendFactor::OneMinusDstAlpha => 1.0 - d[3],
+            BlendFactor::ConstantColor | BlendFactor::ConstantAlpha => k[3],
+            BlendFactor::OneMinusConstantColor | BlendFactor::OneMinusConstantAlpha => 1.0 - k[3],
+        }
+    };
+    let eq = |e: BlendEquation, s: f32, sf: f32, d: f32, df: f32| match e {
+        BlendEquation::Add => s * sf + d * df,
+        BlendEquation::Subtract => s * sf - d * df,
+        BlendEquation::ReverseSubtract => d * df - s * sf,
+        // MIN and MAX ignore the factors (GL 2.1 table 4.1).
+        BlendEquation::Min => s.min(d),
+        BlendEquation::Max => s.max(d),
+    };
+    let (sf, df) = (rgb_factor(b.src_rgb), rgb_factor(b.dst_rgb));
+    let (sa, da) = (alpha_factor(b.src_alpha), alpha_factor(b.dst_alpha));
+    [
+        eq(b.eq_rgb, s[0], sf[0], d[0], df[0]),
+        eq(b.eq_rgb, s[1], sf[1], d[1], df[1]),
+        eq(b.eq_rgb, s[2], sf[2], d[2], df[2]),
+        eq(b.eq_alpha, s[3], sa, d[3], da),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ops(blend: Blend) -> FragOps {
+        FragOps::new(&RasterState { blend: Some(blend), ..RasterState::default() })
+    }
+
+    #[test]
+    fn blend_equations_on_known_values() {
+        let mut px = [100, 200, 40, 255];
+        let over = Blend {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            src_alpha: BlendFactor::One,
+            dst_alpha: BlendFactor::Zero,
+            ..Blend::default()
+        };
+        ops(over).apply([1.0, 0.0, 0.0, 0.25], 0.5, &mut px, &mut 1.0, false);
+        // r: 0.25 * 255 + 0.75 * 100 = 138.75 → 139; g: 0.75 * 200 = 150; b: 0.75 * 40 = 30;
+        // a: 0.25 * 255 = 63.75 → 64.
+        assert_eq!(px, [139, 150, 30, 64]);
+
+        let mut px = [100, 200, 50, 10];
+        let minmax = Blend { eq_rgb: BlendEquation::Min, eq_alpha: BlendEquation::Max, ..Blend::default() };
+        ops(minmax).apply([0.2, 0.9, 0.5, 0.0], 0.5, &mut px, &mut 1.0, false);
+        // min(0.2 → 51, 100), min(0.9, 200), min(0.5, 50); max(0, 10).
+        assert_eq!(px, [51, 200, 50, 10]);
+
+        let mut px = [255, 255, 255, 255];
+        let rsub = Blend {
+            src_rgb: BlendFactor::ConstantColor,
+            dst_rgb: BlendFactor::One,
+            eq_rgb: BlendEquation::ReverseSubtract,
+            color: [0.2, 2.0, -1.0, 1.0],
+            ..Blend::default()
+        };
+        ops(rsub).apply([1.0, 0.5, 1.0, 1.0], 0.5, &mut px, &mut 1.0, false);
+        // dst - src * clamp(k): 1 - 0.2 = 0.8 → 204; 1 - 0.5 * 1 = 0.5 → 128; 1 - 0 → 255.
+        assert_eq!(px, [204, 128, 255, 255]);
+    }
+
+    #[test]
+    fn alpha_then_depth_then_mask() {
+        let s = RasterState {
+            alpha_test: Some((CompareFunc::Greater, 0.5)),
+            depth_test: true,
+            depth_func: CompareFunc::Less,
+            color_mask: [true, false, true, true],
+            ..RasterState::default()
+        };
+        let o = FragOps::new(&s);
+        let (mut px, mut d) = ([0, 7, 0, 0], 0.5);
+        assert!(o.apply([1.0; 4], 0.2, &mut px, &mut d, false));
+        assert!(!o.apply([1.0, 1.0, 1.0, 0.5], 0.1, &mut px, &mut d, false));
+        assert!(!o.apply([1.0; 4], 0.6, &mut px, &mut d, false));
+        assert_eq!(d, 0.2);
+        assert_eq!(px, [255, 7, 255, 255]);
+        // Depth writes clamp to [0, 1].
+        assert!(o.apply([1.0; 4], -3.0, &mut px, &mut d, false));
+        assert_eq!(d, 0.0);
+    }
+}

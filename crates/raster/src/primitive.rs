@@ -1,0 +1,196 @@
+//! From assembled primitives to set-up ones: NaN/inf rejection, clipping, projection, facing,
+//! culling, polygon mode, and the attribute tables. Runs sequentially in draw order.
+
+use crate::assemble::Assembled;
+use crate::clip::{Clipper, MAX_PLANES};
+use crate::setup::{Prim, PrimKind, SetupCtx, WinVertex};
+use crate::state::PolygonMode;
+use crate::vertex::ShadedVertices;
+
+pub(crate) struct PrimBuilder<'a> {
+    pub(crate) ctx: SetupCtx<'a>,
+    pub(crate) clipper: Clipper,
+    pub(crate) verts: &'a ShadedVertices,
+    pub(crate) pos: usize,
+    pub(crate) prims: Vec<Prim>,
+    pub(crate) arena: Vec<f32>,
+}
+
+/// Most vertices of a clipped triangle.
+const MAX_POLY: usize = 3 + MAX_PLANES;
+
+impl PrimBuilder<'_> {
+    pub(crate) fn push(&mut self, a: Assembled) {
+        match a {
+            Assembled::Point(v) => {
+                if let Some(v) = self.verts.get(v) {
+                    self.point(v);
+                }
+            }
+            Assembled::Line { v, provoking } => {
+                let verts = self.verts;
+                if let (Some(a), Some(b), Some(p)) = (verts.get(v[0]), verts.get(v[1]), verts.get(provoking)) {
+                    self.line(a, b, p, true);
+                }
+            }
+            Assembled::Tri { v, provoking, edges } => {
+                let verts = self.verts;
+                if let (Some(a), Some(b), Some(c), Some(p)) =
+                    (verts.get(v[0]), verts.get(v[1]), verts.get(v[2]), verts.get(provoking))
+                {
+                    self.triangle([a, b, c], p, edges);
+                }
+            }
+        }
+    }
+
+    fn point(&mut self, v: &[[f32; 4]]) {
+        if !self.clipper.point_inside(v) {
+            return;
+        }
+        let st = self.ctx.state;
+        let size = match self.ctx.plan.vs_point_size {
+            Some(s) if st.program_point_size => v[s][0],
+            _ => st.point_size,
+        };
+        let w = self.ctx.to_window(v[self.pos]);
+        if let Some((p, bbox)) = self.ctx.point(w, size) {
+            let attrs = self.ctx.push_attrs(&mut self.arena, [v, v, v], v, true);
+            self.prims.push(Prim { bbox, attrs, front: true, kind: PrimKind::Point(p) });
+        }
+    }
+
+    fn line(&mut self, a: &[[f32; 4]], b: &[[f32; 4]], provoking: &[[f32; 4]], front: bool) {
+        if !self.clipper.finite(a) || !self.clipper.finite(b) {
+            return;
+        }
+        let Some((t0, t1)) = self.clipper.clip_line(a, b) else { return };
+        let lerp = |t: f32| -> Vec<[f32; 4]> {
+            a.iter().zip(b).map(|(x, y)| std::array::from_fn(|c| x[c] + t * (y[c] - x[c]))).collect()
+        };
+        // Clipped endpoints are rare: allocate only then.
+        let (ca, cb);
+        let a = if t0 > 0.0 {
+            ca = lerp(t0);
+            &ca[..]
+        } else {
+            a
+        };
+        let b = if t1 < 1.0 {
+            cb = lerp(t1);
+            &cb[..]
+        } else {
+            b
+        };
+        if !(a[self.pos][3] > 0.0 && b[self.pos][3] > 0.0) {
+            return;
+        }
+        let (wa, wb) = (self.ctx.to_window(a[self.pos]), self.ctx.to_window(b[self.pos]));
+        if let Some((l, bbox)) = self.ctx.line(wa, wb, self.ctx.state.line_width) {
+            let attrs = self.ctx.push_attrs(&mut self.arena, [a, b, a], provoking, front);
+            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Line(l) });
+        }
+    }
+
+    fn triangle(&mut self, v: [&[[f32; 4]]; 3], provoking: &[[f32; 4]], edges: u8) {
+        if !v.iter().all(|v| self.clipper.finite(v)) {
+            return;
+        }
+        let codes = v.map(|v| self.clipper.outcode(v));
+        if codes[0] & codes[1] & codes[2] != 0 {
+            return;
+        }
+        let clip_mask = codes[0] | codes[1] | codes[2];
+        let pos = self.pos;
+        if clip_mask == 0 {
+            let w = v.map(|v| self.ctx.to_window(v[pos]));
+            let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else { return };
+            // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
+            let front = self.ctx.is_front(if swapped { -1 } else { 1 });
+            if self.ctx.culled(front) || self.non_fill(v, provoking, edges, front) {
+                return;
+            }
+            let vs = if swapped { [v[0], v[2], v[1]] } else { v };
+            let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
+            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Tri(tri) });
+            return;
+        }
+        // Clip, then fan the convex polygon from its first vertex.
+        let n = self.verts.n_out;
+        let poly = self.clipper.clip_polygon(&v, clip_mask);
+        let m = poly.len() / n;
+        if !(3..=MAX_POLY).contains(&m) {
+            return;
+        }
+        let mut win = [WinVertex { x: 0.0, y: 0.0, z: 0.0, inv_w: 0.0 }; MAX_POLY];
+        for k in 0..m {
+            let p = poly[k * n + pos];
+            // Clipping against near/far leaves w >= |z|; w == 0 is a degenerate sliver.
+            if !(p[3] > 0.0) {
+                return;
+            }
+            win[k] = self.ctx.to_window(p);
+        }
+        // Facing of the whole clipped polygon (GL 2.1 §2.14.1: the signed area of the polygon).
+        let fx: [(i64, i64); MAX_POLY] = std::array::from_fn(|k| win[k].fixed());
+        let area2: i64 = (1..m - 1)
+            .map(|k| {
+                let (a, b, c) = (fx[0], fx[k], fx[k + 1]);
+                (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)
+            })
+            .sum();
+        if area2 == 0 {
+            return;
+        }
+        let front = self.ctx.is_front(area2);
+        if self.ctx.culled(front) {
+            return;
+        }
+        if self.ctx.state.polygon_mode != (PolygonMode::Fill, PolygonMode::Fill) {
+            // The original edges are clipped again as lines.
+            let mode = if front { self.ctx.state.polygon_mode.0 } else { self.ctx.state.polygon_mode.1 };
+            if mode != PolygonMode::Fill {
+                self.non_fill(v, provoking, edges, front);
+                return;
+            }
+        }
+        let poly = self.clipper.last_polygon();
+        for k in 1..m - 1 {
+            let Some((tri, bbox, swapped)) = self.ctx.triangle([win[0], win[k], win[k + 1]]) else { continue };
+            // A fan triangle winding against its polygon is a rounding sliver: skip it.
+            if swapped != (area2 < 0) {
+                continue;
+            }
+            let (a, b, c) = (&poly[0..n], &poly[k * n..(k + 1) * n], &poly[(k + 1) * n..(k + 2) * n]);
+            let vs = if swapped { [a, c, b] } else { [a, b, c] };
+            let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
+            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Tri(tri) });
+        }
+    }
+
+    /// `glPolygonMode(LINE | POINT)` for this face (GL 2.1 §3.5.4): draw the polygon's boundary
+    /// edges (`edges` bit i: edge v[i] → v[i+1]) or the vertices starting them instead.
+    /// Returns whether the triangle was handled so.
+    fn non_fill(&mut self, v: [&[[f32; 4]]; 3], provoking: &[[f32; 4]], edges: u8, front: bool) -> bool {
+        let mode = if front { self.ctx.state.polygon_mode.0 } else { self.ctx.state.polygon_mode.1 };
+        match mode {
+            PolygonMode::Fill => false,
+            PolygonMode::Line => {
+                for i in 0..3 {
+                    if edges & (1 << i) != 0 {
+                        self.line(v[i], v[(i + 1) % 3], provoking, front);
+                    }
+                }
+                true
+            }
+            PolygonMode::Point => {
+                for (i, v) in v.iter().enumerate() {
+                    if edges & (1 << i) != 0 {
+                        self.point(v);
+                    }
+                }
+                true
+            }
+        }
+    }
+}

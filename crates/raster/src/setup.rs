@@ -1,0 +1,344 @@
+//! Primitive setup: perspective divide and viewport transform (GL 2.1 §2.11.1), face
+//! determination and culling (§2.14.1, §3.5.1), polygon offset (§3.5.5), 8-bit sub-pixel fixed
+//! point with the top-left rule, and the per-primitive attribute table in the draw's arena.
+//!
+//! Fill rule: a pixel centre exactly on an edge belongs to the triangle if the edge is a *left*
+//! or *bottom* edge in GL window coordinates (y up) — what llvmpipe does, so edges shared by
+//! two triangles are drawn exactly once.
+
+use crate::interface::{InSource, IoPlan};
+use crate::state::{Face, FrontFace, RasterState};
+
+/// Sub-pixel bits of the fixed-point window coordinates.
+pub(crate) const SUBPIXEL_BITS: u32 = 8;
+const ONE: i64 = 1 << SUBPIXEL_BITS;
+const HALF: i64 = ONE / 2;
+/// Fixed-point coordinates are clamped to this magnitude so edge products cannot overflow i64
+/// even for a viewport far larger than the guard band expects.
+const FIXED_LIMIT: i64 = 1 << 28;
+/// The "minimum resolvable difference" r of polygon offset (GL 2.1 §3.5.5), taken as for a
+/// 24-bit depth buffer (llvmpipe's default Z24 visual) although depth is stored as f32.
+const DEPTH_UNIT: f32 = 1.0 / (1 << 24) as f32;
+/// Largest rasterized point size and line width (`GL_ALIASED_POINT_SIZE_RANGE` upper bound).
+pub(crate) const MAX_POINT_SIZE: f32 = 255.0;
+
+/// A pixel rectangle `[x0, x1) x [y0, y1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct PixRect {
+    pub(crate) x0: i32,
+    pub(crate) y0: i32,
+    pub(crate) x1: i32,
+    pub(crate) y1: i32,
+}
+
+impl PixRect {
+    pub(crate) fn intersect(self, o: PixRect) -> PixRect {
+        PixRect { x0: self.x0.max(o.x0), y0: self.y0.max(o.y0), x1: self.x1.min(o.x1), y1: self.y1.min(o.y1) }
+    }
+    pub(crate) fn is_empty(self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+}
+
+/// An edge function `E(x, y) = a x + b y + c` evaluated at the centre of pixel (x, y), in
+/// fixed-point area units; the pixel is inside when `E > thresh` for all three edges.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Edge {
+    pub(crate) a: i64,
+    pub(crate) b: i64,
+    pub(crate) c: i64,
+    pub(crate) thresh: i64,
+}
+
+impl Edge {
+    #[inline]
+    pub(crate) fn at(&self, x: i32, y: i32) -> i64 {
+        self.a * x as i64 + self.b * y as i64 + self.c
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct TriSetup {
+    /// `edges[i]` is the edge opposite vertex i; `E_i / area2` is vertex i's barycentric.
+    pub(crate) edges: [Edge; 3],
+    pub(crate) inv_area2: f32,
+    /// Window depth of vertex 0 and the differences to vertices 1 and 2 (offset applied).
+    pub(crate) z: [f32; 3],
+    pub(crate) inv_w: [f32; 3],
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LineSetup {
+    /// Whether the line is x-major (|dx| >= |dy|); coordinates below are swapped if not.
+    pub(crate) x_major: bool,
+    /// Start and direction along (major, minor) in window coordinates.
+    pub(crate) start: [f32; 2],
+    pub(crate) slope: f32,
+    pub(crate) inv_len_major: f32,
+    /// Covered pixel columns (along the major axis), half-open.
+    pub(crate) major_range: (i32, i32),
+    pub(crate) width: i32,
+    pub(crate) z: [f32; 2],
+    pub(crate) inv_w: [f32; 2],
+}
+
+impl LineSetup {
+    /// The first covered pixel along the minor axis in major column `m`.
+    #[inline]
+    pub(crate) fn minor_start(&self, m: i32) -> i32 {
+        let c = self.start[1] + (m as f32 + 0.5 - self.start[0]) * self.slope;
+        (c - self.width as f32 * 0.5 + 0.5).floor() as i32
+    }
+    /// Line parameter of pixel column `m`, clamped to [0, 1].
+    #[inline]
+    pub(crate) fn t(&self, m: i32) -> f32 {
+        ((m as f32 + 0.5 - self.start[0]) * self.inv_len_major).clamp(0.0, 1.0)
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PointSetup {
+    pub(crate) center: [f32; 2],
+    pub(crate) size: f32,
+    pub(crate) z: f32,
+    pub(crate) inv_w: f32,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum PrimKind {
+    Tri(TriSetup),
+    Line(LineSetup),
+    Point(PointSetup),
+}
+
+/// A set-up primitive: what a tile worker needs to rasterize and shade it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Prim {
+    /// Pixels it may cover, already clipped to the viewport, scissor and framebuffer.
+    pub(crate) bbox: PixRect,
+    /// Offset of its attribute table in the arena: for varying k, component c,
+    /// `[v0, v1 - v0, v2 - v0]` at `attrs + (k * 4 + c) * 3`.
+    pub(crate) attrs: u32,
+    pub(crate) front: bool,
+    pub(crate) kind: PrimKind,
+}
+
+/// A vertex after the perspective divide and viewport transform.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WinVertex {
+    pub(crate) x: f32,
+    pub(crate) y: f32,
+    pub(crate) z: f32,
+    pub(crate) inv_w: f32,
+}
+
+impl WinVertex {
+    #[inline]
+    pub(crate) fn fixed(&self) -> (i64, i64) {
+        let f = |v: f32| ((v * ONE as f32).round_ties_even() as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT);
+        (f(self.x), f(self.y))
+    }
+}
+
+/// Per-draw constants of setup.
+pub(crate) struct SetupCtx<'a> {
+    pub(crate) state: &'a RasterState,
+    pub(crate) plan: &'a IoPlan,
+    /// Viewport ∩ scissor ∩ framebuffer: where triangles may write.
+    pub(crate) tri_clip: PixRect,
+    /// Scissor ∩ framebuffer: points and wide lines may leave the viewport (GL 2.1 §2.12).
+    pub(crate) wide_clip: PixRect,
+    vp_scale: [f32; 3],
+    vp_offset: [f32; 3],
+}
+
+impl<'a> SetupCtx<'a> {
+    pub(crate) fn new(state: &'a RasterState, plan: &'a IoPlan, fb: (u32, u32)) -> Self {
+        let vp = state.viewport;
+        let (n, f) = (state.depth_range.0.clamp(0.0, 1.0), state.depth_range.1.clamp(0.0, 1.0));
+        let fb_rect = PixRect { x0: 0, y0: 0, x1: fb.0 as i32, y1: fb.1 as i32 };
+        let scissor = state.scissor.map_or(fb_rect, |s| PixRect {
+            x0: s.x,
+            y0: s.y,
+            x1: s.x.saturating_add_unsigned(s.w),
+            y1: s.y.saturating_add_unsigned(s.h),
+        });
+        let vp_rect = PixRect {
+            x0: vp.x,
+            y0: vp.y,
+            x1: vp.x.saturating_add_unsigned(vp.w),
+            y1: vp.y.saturating_add_unsigned(vp.h),
+        };
+        let wide_clip = fb_rect.intersect(scissor);
+        SetupCtx {
+            state,
+            plan,
+            tri_clip: wide_clip.intersect(vp_rect),
+            wide_clip,
+            // GL 2.1 §2.11.1: x_w = (p_x / 2) x_d + o_x, z_w = ((f - n) / 2) z_d + (n + f) / 2.
+            vp_scale: [vp.w as f32 * 0.5, vp.h as f32 * 0.5, (f - n) * 0.5],
+            vp_offset: [vp.x as f32 + vp.w as f32 * 0.5, vp.y as f32 + vp.h as f32 * 0.5, (n + f) * 0.5],
+        }
+    }
+
+    /// Perspective divide and viewport transform of a clip-space position (w > 0 assumed).
+    #[inline]
+    pub(crate) fn to_window(&self, p: [f32; 4]) -> WinVertex {
+        let inv_w = 1.0 / p[3];
+        WinVertex {
+            x: p[0] * inv_w * self.vp_scale[0] + self.vp_offset[0],
+            y: p[1] * inv_w * self.vp_scale[1] + self.vp_offset[1],
+            z: p[2] * inv_w * self.vp_scale[2] + self.vp_offset[2],
+            inv_w,
+        }
+    }
+
+    /// Whether a polygon with this facing is culled (GL 2.1 §3.5.1).
+    pub(crate) fn culled(&self, front: bool) -> bool {
+        match self.state.cull {
+            None => false,
+            Some(Face::FrontAndBack) => true,
+            Some(Face::Front) => front,
+            Some(Face::Back) => !front,
+        }
+    }
+
+    /// Facing of a polygon from its doubled signed window area (counter-clockwise is positive).
+    pub(crate) fn is_front(&self, area2: i64) -> bool {
+        (area2 > 0) == (self.state.front_face == FrontFace::Ccw)
+    }
+
+    /// Append a varying table for a primitive with up to 3 vertices (`verts`, VS output
+    /// slots), `provoking` for flat inputs; returns its arena offset.
+    pub(crate) fn push_attrs(
+        &self,
+        arena: &mut Vec<f32>,
+        verts: [&[[f32; 4]]; 3],
+        provoking: &[[f32; 4]],
+        front: bool,
+    ) -> u32 {
+        const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+        let base = arena.len() as u32;
+        for src in &self.plan.fs_inputs {
+            let InSource::Varying { front: f_slot, back: b_slot, flat } = *src else { continue };
+            let slot = if front { f_slot } else { b_slot };
+            let val = |v: &[[f32; 4]]| slot.map_or(MISSING, |s| v[s]);
+            let vals = if flat { [val(provoking); 3] } else { verts.map(val) };
+            for c in 0..4 {
+                let v0 = vals[0][c];
+                arena.extend_from_slice(&[v0, vals[1][c] - v0, vals[2][c] - v0]);
+            }
+        }
+        base
+    }
+
+    /// Set up one triangle of window vertices (any winding). Returns the setup, its pixel
+    /// bounds and whether vertices 1 and 2 were swapped to make it counter-clockwise (the
+    /// triangle was clockwise: the caller swaps its varyings the same way), or `None` for a
+    /// zero-area triangle or one outside the viewport/scissor.
+    pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
+        let mut f = w.map(|v| v.fixed());
+        let mut w = w;
+        let mut area2 = (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+        if area2 == 0 {
+            return None;
+        }
+        // Work on a counter-clockwise triangle; the caller swaps the varyings with `swapped`.
+        let swapped = area2 < 0;
+        if swapped {
+            f.swap(1, 2);
+            w.swap(1, 2);
+            area2 = -area2;
+        }
+        let edge = |a: (i64, i64), b: (i64, i64)| {
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            // E(p) = dx (p_y - a_y) - dy (p_x - a_x) > 0 on the interior (left) side.
+            let (ea, eb) = (-dy, dx);
+            let c0 = -(ea * a.0 + eb * a.1);
+            // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
+            // counter-clockwise triangle with y up: those include their ties.
+            let inclusive = dy < 0 || (dy == 0 && dx > 0);
+            Edge { a: ea * ONE, b: eb * ONE, c: c0 + HALF * (ea + eb), thresh: if inclusive { -1 } else { 0 } }
+        };
+        let edges = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
+        let (minx, maxx) = (f[0].0.min(f[1].0).min(f[2].0), f[0].0.max(f[1].0).max(f[2].0));
+        let (miny, maxy) = (f[0].1.min(f[1].1).min(f[2].1), f[0].1.max(f[1].1).max(f[2].1));
+        // Pixel x is a candidate if its centre x * ONE + HALF lies in [minx, maxx].
+        let lo = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
+        let hi = |m: i64| ((m - HALF).div_euclid(ONE) + 1) as i32;
+        let bbox = PixRect { x0: lo(minx), y0: lo(miny), x1: hi(maxx), y1: hi(maxy) }.intersect(self.tri_clip);
+        if bbox.is_empty() {
+            return None;
+        }
+        let mut z = [w[0].z, w[1].z - w[0].z, w[2].z - w[0].z];
+        if let Some((factor, units)) = self.state.polygon_offset {
+            // GL 2.1 §3.5.5: o = m * factor + r * units, m = max(|dz/dx|, |dz/dy|).
+            let p = |i: usize| ((f[i].0 - f[0].0) as f32 / ONE as f32, (f[i].1 - f[0].1) as f32 / ONE as f32);
+            let ((x1, y1), (x2, y2)) = (p(1), p(2));
+            let det = x1 * y2 - x2 * y1;
+            let dzdx = (z[1] * y2 - z[2] * y1) / det;
+            let dzdy = (z[2] * x1 - z[1] * x2) / det;
+            let m = dzdx.abs().max(dzdy.abs());
+            z[0] += m * factor + DEPTH_UNIT * units;
+        }
+        let tri = TriSetup { edges, inv_area2: (1.0 / area2 as f64) as f32, z, inv_w: w.map(|v| v.inv_w) };
+        Some((tri, bbox, swapped))
+    }
+
+    /// Set up a line between two window vertices (GL 2.1 §3.4.2 non-antialiased wide-line rule:
+    /// for an x-major line, each pixel column whose centre lies in the half-open span from the
+    /// first endpoint to the second gets `width` pixels vertically centred on the line; a
+    /// width of 1 gives the diamond-exit result for all but endpoint ties).
+    pub(crate) fn line(&self, a: WinVertex, b: WinVertex, width_px: f32) -> Option<(LineSetup, PixRect)> {
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let x_major = dx.abs() >= dy.abs();
+        let (sa, sb) = if x_major { ([a.x, a.y], [b.x, b.y]) } else { ([a.y, a.x], [b.y, b.x]) };
+        let dm = sb[0] - sa[0];
+        if dm == 0.0 || !dm.is_finite() {
+            return None;
+        }
+        // Columns m whose centre m + 0.5 is in [start, end) (or (end, start] going backwards).
+        let range = if dm > 0.0 {
+            ((sa[0] - 0.5).ceil() as i32, (sb[0] - 0.5).ceil() as i32)
+        } else {
+            ((sb[0] - 0.5).floor() as i32 + 1, (sa[0] - 0.5).floor() as i32 + 1)
+        };
+        if range.0 >= range.1 {
+            return None;
+        }
+        let width = width_px.round().clamp(1.0, MAX_POINT_SIZE) as i32;
+        let setup = LineSetup {
+            x_major,
+            start: sa,
+            slope: (sb[1] - sa[1]) / dm,
+            inv_len_major: 1.0 / dm,
+            major_range: range,
+            width,
+            z: [a.z, b.z],
+            inv_w: [a.inv_w, b.inv_w],
+        };
+        let m0 = setup.minor_start(range.0);
+        let m1 = setup.minor_start(range.1 - 1);
+        let minor = (m0.min(m1), m0.max(m1) + width);
+        let bbox = if x_major {
+            PixRect { x0: range.0, x1: range.1, y0: minor.0, y1: minor.1 }
+        } else {
+            PixRect { x0: minor.0, x1: minor.1, y0: range.0, y1: range.1 }
+        };
+        let bbox = bbox.intersect(if width > 1 { self.wide_clip } else { self.tri_clip });
+        (!bbox.is_empty()).then_some((setup, bbox))
+    }
+
+    /// Set up a point (GL 2.1 §3.3.1 non-antialiased points: a square of the rounded size,
+    /// centred on the pixel-grid point nearest the vertex as the spec's formula gives).
+    pub(crate) fn point(&self, v: WinVertex, size: f32) -> Option<(PointSetup, PixRect)> {
+        let s = if size.is_nan() { 1.0 } else { size.round().clamp(1.0, MAX_POINT_SIZE) };
+        let x0 = (v.x - s * 0.5 + 0.5).floor() as i32;
+        let y0 = (v.y - s * 0.5 + 0.5).floor() as i32;
+        let si = s as i32;
+        let bbox = PixRect { x0, y0, x1: x0.saturating_add(si), y1: y0.saturating_add(si) };
+        let bbox = bbox.intersect(self.wide_clip);
+        let setup = PointSetup { center: [v.x, v.y], size: s, z: v.z, inv_w: v.inv_w };
+        (!bbox.is_empty()).then_some((setup, bbox))
+    }
+}
