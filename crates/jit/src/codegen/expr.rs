@@ -1,0 +1,583 @@
+//! Expressions: values, places (pointer expressions), operators, conversions, derivatives and
+//! texture sampling.
+
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::types::{F32X4, I32, I32X4};
+use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
+use naga::{BinaryOperator as Bo, Expression as E, Handle, Literal, TypeInner, UnaryOperator};
+use vitrail_kernel::BindingTarget;
+
+use super::{Arg, Cached, Comp, Frame, Gen, Place, Val};
+use crate::JitError;
+use crate::env;
+use crate::layout::{self, Kind};
+
+impl<'a> Gen<'a, '_> {
+    pub(super) fn ty_of(&self, fr: &Frame<'a>, h: Handle<naga::Expression>) -> &'a TypeInner {
+        fr.finfo[h].ty.inner_with(&self.m.types)
+    }
+
+    pub(super) fn is_pointer(&self, fr: &Frame<'a>, h: Handle<naga::Expression>) -> bool {
+        matches!(self.ty_of(fr, h), TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. })
+    }
+
+    pub(super) fn resolve_global(
+        &mut self,
+        fr: &Frame<'a>,
+        h: Handle<naga::Expression>,
+    ) -> Result<Handle<naga::GlobalVariable>, JitError> {
+        match fr.fun.expressions[h] {
+            E::GlobalVariable(g) => Ok(g),
+            E::FunctionArgument(i) => match fr.args.get(i as usize) {
+                Some(Arg::Global(g)) => Ok(*g),
+                _ => Err(JitError::internal("image argument not bound to a global")),
+            },
+            ref other => Err(JitError::unsupported(format!("texture or sampler from {other:?}"))),
+        }
+    }
+
+    pub(super) fn eval_place(&mut self, fr: &mut Frame<'a>, h: Handle<naga::Expression>) -> Result<Place, JitError> {
+        if let Some(Cached::Place(p)) = &fr.cache[h.index()] {
+            return Ok(p.clone());
+        }
+        match fr.fun.expressions[h] {
+            E::LocalVariable(l) => {
+                let ty = self.m.types[fr.fun.local_variables[l].ty].inner.clone();
+                Ok(Place { root: super::Root::Vars(fr.locals[l.index()]), base: 0, dyns: Vec::new(), ty })
+            }
+            E::GlobalVariable(g) => self.global_place(g),
+            E::FunctionArgument(i) => match fr.args.get(i as usize) {
+                Some(Arg::Place(p)) => Ok(p.clone()),
+                _ => Err(JitError::internal("pointer argument not bound to a place")),
+            },
+            E::AccessIndex { base, index } => {
+                let p = self.eval_place(fr, base)?;
+                self.place_child(p, index)
+            }
+            E::Access { base, index } => {
+                let p = self.eval_place(fr, base)?;
+                let i = self.eval(fr, index)?;
+                let idx = self.index_lanes(&i.0[0]);
+                self.place_dyn(p, idx)
+            }
+            ref other => Err(JitError::unsupported(format!("pointer expression {other:?}"))),
+        }
+    }
+
+    fn index_lanes(&mut self, c: &Comp) -> Vec<Value> {
+        match c.kind {
+            Kind::F => c.q.iter().map(|&v| self.b.ins().fcvt_to_sint_sat(I32X4, v)).collect(),
+            // An unsigned index above i32::MAX reads as negative and clamps to 0; fine for GLSL
+            // where out-of-range indices are undefined.
+            _ => c.q.clone(),
+        }
+    }
+
+    fn literal(&mut self, lit: Literal) -> Result<Comp, JitError> {
+        Ok(match lit {
+            Literal::F32(x) => self.comp_const(Kind::F, x.to_bits()),
+            Literal::AbstractFloat(x) => self.comp_const(Kind::F, (x as f32).to_bits()),
+            Literal::I32(x) => self.comp_const(Kind::I, x as u32),
+            Literal::AbstractInt(x) => self.comp_const(Kind::I, x as i32 as u32),
+            Literal::U32(x) => self.comp_const(Kind::U, x),
+            Literal::Bool(x) => self.comp_const(Kind::B, x as u32),
+            other => return Err(JitError::unsupported(format!("literal {other:?}"))),
+        })
+    }
+
+    fn zero_of(&mut self, ty: Handle<naga::Type>) -> Result<Val, JitError> {
+        let kinds = layout::flat_kinds(self.m, &self.m.types[ty].inner)?;
+        Ok(Val(kinds.into_iter().map(|k| self.comp_const(k, 0)).collect()))
+    }
+
+    /// A constant expression of `module.global_expressions` (constants, global initialisers).
+    pub(super) fn const_expr(&mut self, h: Handle<naga::Expression>) -> Result<Val, JitError> {
+        match self.m.global_expressions[h] {
+            E::Literal(l) => Ok(Val(vec![self.literal(l)?])),
+            E::Constant(c) => self.const_expr(self.m.constants[c].init),
+            E::ZeroValue(ty) => self.zero_of(ty),
+            E::Compose { ref components, .. } => {
+                let mut out = Vec::new();
+                for &c in components {
+                    out.extend(self.const_expr(c)?.0);
+                }
+                Ok(Val(out))
+            }
+            E::Splat { size, value } => {
+                let v = self.const_expr(value)?;
+                Ok(Val(vec![v.0[0].clone(); size as usize]))
+            }
+            ref other => Err(JitError::unsupported(format!("constant expression {other:?}"))),
+        }
+    }
+
+    pub(super) fn eval(&mut self, fr: &mut Frame<'a>, h: Handle<naga::Expression>) -> Result<Val, JitError> {
+        if let Some(Cached::Val(v)) = &fr.cache[h.index()] {
+            return Ok(v.clone());
+        }
+        let expr = &fr.fun.expressions[h];
+        Ok(match *expr {
+            E::Literal(l) => Val(vec![self.literal(l)?]),
+            E::Constant(c) => self.const_expr(self.m.constants[c].init)?,
+            E::ZeroValue(ty) => self.zero_of(ty)?,
+            E::Compose { ref components, .. } => {
+                let mut out = Vec::new();
+                for &c in components {
+                    out.extend(self.eval(fr, c)?.0);
+                }
+                Val(out)
+            }
+            E::Splat { size, value } => {
+                let v = self.eval(fr, value)?;
+                Val(vec![v.0[0].clone(); size as usize])
+            }
+            E::Swizzle { size, vector, pattern } => {
+                let v = self.eval(fr, vector)?;
+                Val((0..size as usize).map(|i| v.0[pattern[i] as usize].clone()).collect())
+            }
+            E::AccessIndex { base, index } => {
+                if self.is_pointer(fr, base) {
+                    return Err(JitError::internal("pointer AccessIndex evaluated as a value"));
+                }
+                let ty = self.ty_of(fr, base);
+                let (off, child) = layout::flat_child(self.m, ty, index)?;
+                let n = layout::flat_len(self.m, &child)?;
+                let v = self.eval(fr, base)?;
+                Val(v.0[off..off + n].to_vec())
+            }
+            E::Access { base, index } => {
+                let ty = self.ty_of(fr, base);
+                let count = layout::child_count(ty)?;
+                let (_, child) = layout::flat_child(self.m, ty, 0)?;
+                let n = layout::flat_len(self.m, &child)?;
+                let v = self.eval(fr, base)?;
+                let i = self.eval(fr, index)?;
+                let idx = self.index_lanes(&i.0[0]);
+                // Select chain; clamps the index (notes §3.4 item 3).
+                let mut acc: Vec<Comp> = v.0[..n].to_vec();
+                for k in 1..count as usize {
+                    for q in 0..self.q {
+                        let c = self.i_const(k as i32);
+                        let ge = self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, idx[q], c);
+                        for (j, a) in acc.iter_mut().enumerate() {
+                            a.q[q] = self.blend(ge, v.0[k * n + j].q[q], a.q[q]);
+                        }
+                    }
+                }
+                Val(acc)
+            }
+            E::FunctionArgument(i) => match fr.args.get(i as usize) {
+                Some(Arg::Val(v)) => v.clone(),
+                _ => return Err(JitError::internal("value argument not bound")),
+            },
+            E::Load { pointer } => {
+                let p = self.eval_place(fr, pointer)?;
+                self.load_place(&p)?
+            }
+            E::CallResult(_) => return Err(JitError::internal("call result used before its call")),
+            E::Unary { op, expr } => {
+                let v = self.eval(fr, expr)?;
+                self.map1(&v, |g, k, x| match (op, k) {
+                    (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
+                    (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
+                    (UnaryOperator::LogicalNot | UnaryOperator::BitwiseNot, _) => g.b.ins().bnot(x),
+                })
+            }
+            E::Binary { op, left, right } => {
+                let lt = self.ty_of(fr, left);
+                let rt = self.ty_of(fr, right);
+                let a = self.eval(fr, left)?;
+                let b = self.eval(fr, right)?;
+                self.binary(op, lt, rt, &a, &b)?
+            }
+            E::Select { condition, accept, reject } => {
+                let c = self.eval(fr, condition)?;
+                let a = self.eval(fr, accept)?;
+                let r = self.eval(fr, reject)?;
+                let mut out = Vec::with_capacity(a.0.len());
+                for (i, (ac, rc)) in a.0.iter().zip(&r.0).enumerate() {
+                    let cc = &c.0[if c.0.len() == 1 { 0 } else { i }];
+                    let q = (0..self.q).map(|q| self.blend(cc.q[q], ac.q[q], rc.q[q])).collect();
+                    out.push(Comp { kind: ac.kind, q });
+                }
+                Val(out)
+            }
+            E::Relational { fun, argument } => {
+                use naga::RelationalFunction as R;
+                let v = self.eval(fr, argument)?;
+                match fun {
+                    R::All | R::Any => {
+                        let mut acc = v.0[0].q.clone();
+                        for c in &v.0[1..] {
+                            for q in 0..self.q {
+                                acc[q] = if fun == R::All {
+                                    self.b.ins().band(acc[q], c.q[q])
+                                } else {
+                                    self.b.ins().bor(acc[q], c.q[q])
+                                };
+                            }
+                        }
+                        Val(vec![Comp { kind: Kind::B, q: acc }])
+                    }
+                    R::IsNan => self.map1_kind(&v, Kind::B, |g, x| g.b.ins().fcmp(FloatCC::Unordered, x, x)),
+                    R::IsInf => self.map1_kind(&v, Kind::B, |g, x| {
+                        let a = g.b.ins().fabs(x);
+                        let inf = g.f_const(f32::INFINITY);
+                        g.b.ins().fcmp(FloatCC::Equal, a, inf)
+                    }),
+                }
+            }
+            E::Math { fun, arg, arg1, arg2, arg3 } => {
+                let ty = self.ty_of(fr, arg);
+                let mut args = vec![self.eval(fr, arg)?];
+                for a in [arg1, arg2, arg3].into_iter().flatten() {
+                    args.push(self.eval(fr, a)?);
+                }
+                self.math(fun, ty, &args)?
+            }
+            E::As { expr, target } => {
+                let v = self.eval(fr, expr)?;
+                let to = Kind::of(target)?;
+                self.convert(&v, to)
+            }
+            E::Derivative { axis, ctrl, expr } => {
+                use naga::{DerivativeAxis as Ax, DerivativeControl as Ct};
+                if self.stage != naga::ShaderStage::Fragment {
+                    return Err(JitError::unsupported("derivative outside a fragment shader"));
+                }
+                let v = self.eval(fr, expr)?;
+                let coarse = ctrl == Ct::Coarse;
+                self.map1(&v, |g, _, x| {
+                    let dx = |g: &mut Gen<'_, '_>, x| {
+                        let (a, b) = if coarse { ([1, 1, 1, 1], [0, 0, 0, 0]) } else { ([1, 1, 3, 3], [0, 0, 2, 2]) };
+                        let hi = g.shuffle_lanes(x, a);
+                        let lo = g.shuffle_lanes(x, b);
+                        g.b.ins().fsub(hi, lo)
+                    };
+                    let dy = |g: &mut Gen<'_, '_>, x| {
+                        let (a, b) = if coarse { ([2, 2, 2, 2], [0, 0, 0, 0]) } else { ([2, 3, 2, 3], [0, 1, 0, 1]) };
+                        let hi = g.shuffle_lanes(x, a);
+                        let lo = g.shuffle_lanes(x, b);
+                        g.b.ins().fsub(hi, lo)
+                    };
+                    match axis {
+                        Ax::X => dx(g, x),
+                        Ax::Y => dy(g, x),
+                        Ax::Width => {
+                            let a = dx(g, x);
+                            let b = dy(g, x);
+                            let a = g.b.ins().fabs(a);
+                            let b = g.b.ins().fabs(b);
+                            g.b.ins().fadd(a, b)
+                        }
+                    }
+                })
+            }
+            E::ImageSample { image, coordinate, array_index, offset, level, depth_ref, gather, .. } => {
+                if gather.is_some() || array_index.is_some() || offset.is_some() {
+                    return Err(JitError::unsupported("texture gather, array or offset lookup"));
+                }
+                let g = self.resolve_global(fr, image)?;
+                let coords = self.eval(fr, coordinate)?;
+                let dref = match depth_ref {
+                    Some(d) => Some(self.eval(fr, d)?),
+                    None => None,
+                };
+                let (mode, lod) = match level {
+                    naga::SampleLevel::Auto if self.stage == naga::ShaderStage::Fragment => (env::LOD_IMPLICIT, None),
+                    naga::SampleLevel::Auto | naga::SampleLevel::Zero => (env::LOD_EXPLICIT, None),
+                    naga::SampleLevel::Exact(e) => (env::LOD_EXPLICIT, Some(self.eval(fr, e)?)),
+                    // GLSL 1.10 §8.7: the bias form exists only in fragment shaders.
+                    naga::SampleLevel::Bias(e) if self.stage == naga::ShaderStage::Fragment => {
+                        (env::LOD_IMPLICIT, Some(self.eval(fr, e)?))
+                    }
+                    _ => return Err(JitError::unsupported("texture lookup with gradients or vertex bias")),
+                };
+                let scalar_result = matches!(self.ty_of(fr, h), TypeInner::Scalar(_));
+                self.sample(g, &coords, dref.as_ref(), mode, lod.as_ref(), scalar_result)?
+            }
+            ref other => return Err(JitError::unsupported(format!("expression {other:?}"))),
+        })
+    }
+
+    fn sample(
+        &mut self,
+        g: Handle<naga::GlobalVariable>,
+        coords: &Val,
+        dref: Option<&Val>,
+        mode: u32,
+        lod: Option<&Val>,
+        scalar_result: bool,
+    ) -> Result<Val, JitError> {
+        let gv = &self.m.global_variables[g];
+        let rb = gv.binding.as_ref().ok_or_else(|| JitError::unsupported("texture without binding"))?;
+        let Some(BindingTarget::Texture { unit_offset, kind }) = self.bindings.get(rb.binding) else {
+            return Err(JitError::unsupported(format!("texture binding {} has no texture target", rb.binding)));
+        };
+        self.arena_bytes = self.arena_bytes.max(unit_offset + 4);
+        let kind_no = env::SAMPLER_KINDS.iter().position(|&k| k == kind).unwrap_or(1) as i64;
+        let helper = self.b.ins().iconst(self.ptr, env::sample_helper as *const () as usize as i64);
+        let flags = MemFlagsData::trusted();
+        let zero = self.f_const(0.0);
+        let mut out: Vec<Comp> = (0..4).map(|_| Comp { kind: Kind::F, q: Vec::new() }).collect();
+        for q in 0..self.q {
+            let buf = self.b.ins().stack_addr(self.ptr, self.scratch, 0);
+            for c in 0..4 {
+                let mut v = coords.0.get(c).map_or(zero, |x| x.q[q]);
+                if c == 2
+                    && let Some(d) = dref
+                {
+                    // Shadow lookups carry the reference in r (`sample_quad`'s layout).
+                    v = d.0[0].q[q];
+                }
+                self.b.ins().store(flags, v, buf, (env::SB_COORDS + 4 * c as i32) * 4);
+            }
+            let l = lod.map_or(zero, |x| x.0[0].q[q]);
+            self.b.ins().store(flags, l, buf, env::SB_LOD * 4);
+            let uo = self.b.ins().iconst(I32, unit_offset as i64);
+            let kn = self.b.ins().iconst(I32, kind_no);
+            let md = self.b.ins().iconst(I32, mode as i64);
+            self.b.ins().call_indirect(self.sample_sig, helper, &[self.env, uo, kn, md, buf]);
+            for (c, o) in out.iter_mut().enumerate() {
+                let v = self.b.ins().load(F32X4, flags, buf, (env::SB_OUT + 4 * c as i32) * 4);
+                o.q.push(v);
+            }
+        }
+        if scalar_result {
+            out.truncate(1);
+        }
+        Ok(Val(out))
+    }
+
+    // ---- element-wise helpers ----------------------------------------------------------
+
+    pub(super) fn map1(&mut self, v: &Val, mut f: impl FnMut(&mut Self, Kind, Value) -> Value) -> Val {
+        Val(v
+            .0
+            .iter()
+            .map(|c| Comp { kind: c.kind, q: c.q.iter().map(|&x| f(self, c.kind, x)).collect() })
+            .collect())
+    }
+
+    pub(super) fn map1_kind(&mut self, v: &Val, kind: Kind, mut f: impl FnMut(&mut Self, Value) -> Value) -> Val {
+        Val(v.0.iter().map(|c| Comp { kind, q: c.q.iter().map(|&x| f(self, x)).collect() }).collect())
+    }
+
+    /// Element-wise over two values, broadcasting a one-component operand.
+    pub(super) fn map2(
+        &mut self,
+        a: &Val,
+        b: &Val,
+        kind: Option<Kind>,
+        mut f: impl FnMut(&mut Self, Kind, Value, Value) -> Value,
+    ) -> Val {
+        let n = a.0.len().max(b.0.len());
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let ac = &a.0[if a.0.len() == 1 { 0 } else { i }];
+            let bc = &b.0[if b.0.len() == 1 { 0 } else { i }];
+            let q = (0..self.q).map(|q| f(self, ac.kind, ac.q[q], bc.q[q])).collect();
+            out.push(Comp { kind: kind.unwrap_or(ac.kind), q });
+        }
+        Val(out)
+    }
+
+    fn convert(&mut self, v: &Val, to: Kind) -> Val {
+        self.map1_kind(v, to, |g, x| {
+            let from_f = g.b.func.dfg.value_type(x) == F32X4;
+            match (from_f, to) {
+                (true, Kind::F) => x,
+                (true, Kind::I) => g.b.ins().fcvt_to_sint_sat(I32X4, x),
+                (true, Kind::U) => g.b.ins().fcvt_to_uint_sat(I32X4, x),
+                (true, Kind::B) => {
+                    let z = g.f_const(0.0);
+                    g.b.ins().fcmp(FloatCC::NotEqual, x, z)
+                }
+                (false, _) => x,
+            }
+        })
+        .fix_from_int(self, v, to)
+    }
+}
+
+impl Val {
+    /// Second half of `convert` for integer and boolean sources (needs the source kinds).
+    fn fix_from_int(self, g: &mut Gen<'_, '_>, src: &Val, to: Kind) -> Val {
+        let mut out = self;
+        for (o, s) in out.0.iter_mut().zip(&src.0) {
+            if s.kind == Kind::F {
+                continue;
+            }
+            for x in o.q.iter_mut() {
+                *x = match (s.kind, to) {
+                    (Kind::B, Kind::F) => {
+                        let one = g.f_const(1.0);
+                        let z = g.f_const(0.0);
+                        g.blend(*x, one, z)
+                    }
+                    (Kind::B, Kind::I | Kind::U) => {
+                        let one = g.i_const(1);
+                        g.b.ins().band(*x, one)
+                    }
+                    (Kind::I, Kind::F) => g.b.ins().fcvt_from_sint(F32X4, *x),
+                    (Kind::U, Kind::F) => g.b.ins().fcvt_from_uint(F32X4, *x),
+                    (Kind::I | Kind::U, Kind::B) => {
+                        let z = g.i_const(0);
+                        g.b.ins().icmp(IntCC::NotEqual, *x, z)
+                    }
+                    _ => *x,
+                };
+            }
+        }
+        out
+    }
+}
+
+impl<'a> Gen<'a, '_> {
+    fn binary(&mut self, op: Bo, lt: &TypeInner, rt: &TypeInner, a: &Val, b: &Val) -> Result<Val, JitError> {
+        if op == Bo::Multiply {
+            match (lt, rt) {
+                (&TypeInner::Matrix { columns, rows, .. }, &TypeInner::Vector { .. }) => {
+                    return Ok(self.mat_vec(a, columns as usize, rows as usize, b));
+                }
+                (&TypeInner::Vector { .. }, &TypeInner::Matrix { columns, rows, .. }) => {
+                    return Ok(self.vec_mat(a, b, columns as usize, rows as usize));
+                }
+                (&TypeInner::Matrix { columns: k, rows: r, .. }, &TypeInner::Matrix { columns: c, .. }) => {
+                    let (k, r, c) = (k as usize, r as usize, c as usize);
+                    let mut out = Vec::new();
+                    for col in 0..c {
+                        let bcol = Val(b.0[col * k..(col + 1) * k].to_vec());
+                        out.extend(self.mat_vec(a, k, r, &bcol).0);
+                    }
+                    return Ok(Val(out));
+                }
+                _ => {}
+            }
+        }
+        let kind = a.0[0].kind;
+        let cmp = matches!(op, Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual);
+        let out_kind = if cmp { Some(Kind::B) } else { None };
+        if matches!(op, Bo::ShiftLeft | Bo::ShiftRight) {
+            return Err(JitError::unsupported("shift operators"));
+        }
+        Ok(self.map2(a, b, out_kind, |g, k, x, y| g.binary_lane(op, k, x, y)))
+        .map(|v| {
+            let _ = kind;
+            v
+        })
+    }
+
+    fn binary_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
+        let fcc = |op| match op {
+            Bo::Equal => FloatCC::Equal,
+            Bo::NotEqual => FloatCC::NotEqual,
+            Bo::Less => FloatCC::LessThan,
+            Bo::LessEqual => FloatCC::LessThanOrEqual,
+            Bo::Greater => FloatCC::GreaterThan,
+            _ => FloatCC::GreaterThanOrEqual,
+        };
+        let icc = |op, unsigned: bool| match (op, unsigned) {
+            (Bo::Equal, _) => IntCC::Equal,
+            (Bo::NotEqual, _) => IntCC::NotEqual,
+            (Bo::Less, false) => IntCC::SignedLessThan,
+            (Bo::LessEqual, false) => IntCC::SignedLessThanOrEqual,
+            (Bo::Greater, false) => IntCC::SignedGreaterThan,
+            (Bo::GreaterEqual, false) => IntCC::SignedGreaterThanOrEqual,
+            (Bo::Less, true) => IntCC::UnsignedLessThan,
+            (Bo::LessEqual, true) => IntCC::UnsignedLessThanOrEqual,
+            (Bo::Greater, true) => IntCC::UnsignedGreaterThan,
+            _ => IntCC::UnsignedGreaterThanOrEqual,
+        };
+        match (op, k) {
+            (Bo::Add, Kind::F) => self.b.ins().fadd(x, y),
+            (Bo::Add, _) => self.b.ins().iadd(x, y),
+            (Bo::Subtract, Kind::F) => self.b.ins().fsub(x, y),
+            (Bo::Subtract, _) => self.b.ins().isub(x, y),
+            (Bo::Multiply, Kind::F) => self.b.ins().fmul(x, y),
+            (Bo::Multiply, _) => self.b.ins().imul(x, y),
+            (Bo::Divide, Kind::F) => self.b.ins().fdiv(x, y),
+            (Bo::Divide, _) => self.int_div(k, x, y),
+            (Bo::Modulo, Kind::F) => {
+                // naga `%` on floats truncates (WGSL semantics); GLSL `mod` is lowered to floor.
+                let d = self.b.ins().fdiv(x, y);
+                let t = self.b.ins().trunc(d);
+                let p = self.b.ins().fmul(y, t);
+                self.b.ins().fsub(x, p)
+            }
+            (Bo::Modulo, _) => {
+                let d = self.int_div(k, x, y);
+                let p = self.b.ins().imul(d, y);
+                self.b.ins().isub(x, p)
+            }
+            (Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual, Kind::F) => {
+                self.b.ins().fcmp(fcc(op), x, y)
+            }
+            (Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual, _) => {
+                self.b.ins().icmp(icc(op, k == Kind::U), x, y)
+            }
+            (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
+            (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
+            (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
+            (Bo::ShiftLeft | Bo::ShiftRight, _) => x,
+        }
+    }
+
+    /// Integer division through f32: exact for |x| < 2^24, which covers GLSL 1.10's 16-bit
+    /// integer precision (GLSL 1.10 §4.1.3); Cranelift has no i32x4 division.
+    fn int_div(&mut self, k: Kind, x: Value, y: Value) -> Value {
+        let (fx, fy) = if k == Kind::U {
+            (self.b.ins().fcvt_from_uint(F32X4, x), self.b.ins().fcvt_from_uint(F32X4, y))
+        } else {
+            (self.b.ins().fcvt_from_sint(F32X4, x), self.b.ins().fcvt_from_sint(F32X4, y))
+        };
+        let d = self.b.ins().fdiv(fx, fy);
+        let t = self.b.ins().trunc(d);
+        if k == Kind::U {
+            self.b.ins().fcvt_to_uint_sat(I32X4, t)
+        } else {
+            self.b.ins().fcvt_to_sint_sat(I32X4, t)
+        }
+    }
+
+    /// `m * v` for a column-major `cols x rows` matrix: result[r] = Σc m[c][r] v[c].
+    fn mat_vec(&mut self, m: &Val, cols: usize, rows: usize, v: &Val) -> Val {
+        let mut out = Vec::with_capacity(rows);
+        for r in 0..rows {
+            let mut q = Vec::with_capacity(self.q);
+            for qi in 0..self.q {
+                let mut acc = self.b.ins().fmul(m.0[r].q[qi], v.0[0].q[qi]);
+                for c in 1..cols {
+                    let t = self.b.ins().fmul(m.0[c * rows + r].q[qi], v.0[c].q[qi]);
+                    acc = self.b.ins().fadd(acc, t);
+                }
+                q.push(acc);
+            }
+            out.push(Comp { kind: Kind::F, q });
+        }
+        Val(out)
+    }
+
+    /// `v * m`: result[c] = Σr v[r] m[c][r].
+    fn vec_mat(&mut self, v: &Val, m: &Val, cols: usize, rows: usize) -> Val {
+        let mut out = Vec::with_capacity(cols);
+        for c in 0..cols {
+            let col = Val(m.0[c * rows..(c + 1) * rows].to_vec());
+            out.push(self.dot(v, &col));
+        }
+        Val(out)
+    }
+
+    pub(super) fn dot(&mut self, a: &Val, b: &Val) -> Comp {
+        let mut q = Vec::with_capacity(self.q);
+        for qi in 0..self.q {
+            let mut acc = self.b.ins().fmul(a.0[0].q[qi], b.0[0].q[qi]);
+            for i in 1..a.0.len() {
+                let t = self.b.ins().fmul(a.0[i].q[qi], b.0[i].q[qi]);
+                acc = self.b.ins().fadd(acc, t);
+            }
+            q.push(acc);
+        }
+        Comp { kind: Kind::F, q }
+    }
+}

@@ -1,0 +1,830 @@
+//! naga IR → one Cranelift function per stage: the entry wrapper with every user function
+//! inlined, every value scalarised into per-quad lane vectors, divergent control flow under
+//! execution masks (notes §3.4).
+//!
+//! Values are lists of scalar components ([`Val`]); each component is `Q` vectors (one per quad:
+//! `f32x4` for floats, `i32x4` for ints and boolean masks). Locals and private globals live in
+//! cranelift-frontend `Variable`s, one per component per quad, so the SSA builder makes the phis
+//! and a masked store is one `bitselect`. Uniforms are read from memory at offsets known at
+//! compile time (plus clamped dynamic indices).
+
+mod expr;
+mod math;
+mod stmt;
+
+use std::collections::HashMap;
+
+use cranelift_codegen::ir::condcodes::IntCC;
+use cranelift_codegen::ir::types::{F32, F32X4, I8X16, I32, I32X4, I64};
+use cranelift_codegen::ir::{
+    AbiParam, Block, Endianness, InstBuilder, MemFlagsData, SigRef, Signature, StackSlot,
+    StackSlotData, StackSlotKind, Type, Value,
+};
+use cranelift_codegen::isa::CallConv;
+use cranelift_frontend::{FunctionBuilder, Variable};
+use naga::{Handle, Module, ShaderStage, TypeInner};
+use vitrail_kernel::{BindingMap, BindingTarget, IoKind, IoSlot, StageIo};
+
+use crate::JitError;
+use crate::env;
+use crate::layout::{self, Kind, Rule};
+
+/// Most inlined call sites in one kernel before giving up (piglit's inline-explosion tests).
+const INLINE_BUDGET: usize = 256;
+
+/// One scalar component for all quads of the batch.
+#[derive(Clone, Debug)]
+pub(crate) struct Comp {
+    pub(crate) kind: Kind,
+    pub(crate) q: Vec<Value>,
+}
+
+/// A flattened value (see `layout`).
+#[derive(Clone, Debug)]
+pub(crate) struct Val(pub(crate) Vec<Comp>);
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum MemBase {
+    Legacy,
+    Arena,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Root {
+    /// A variable set (local or private global).
+    Vars(usize),
+    /// Uniform memory.
+    Mem(MemBase, Rule),
+}
+
+/// A dynamic index: per-quad `i32x4` index, stride (components or bytes), element count.
+#[derive(Clone, Debug)]
+struct Dyn {
+    idx: Vec<Value>,
+    stride: u32,
+    count: u32,
+}
+
+/// A resolved pointer expression: base offset (components for variables, bytes for memory)
+/// plus clamped dynamic indices, and the pointee type.
+#[derive(Clone, Debug)]
+struct Place {
+    root: Root,
+    base: u32,
+    dyns: Vec<Dyn>,
+    ty: TypeInner,
+}
+
+#[derive(Clone, Debug)]
+enum Cached {
+    Val(Val),
+    Place(Place),
+}
+
+/// What a function argument is bound to in an inlined frame.
+#[derive(Clone, Debug)]
+enum Arg {
+    Val(Val),
+    Place(Place),
+    Global(Handle<naga::GlobalVariable>),
+}
+
+struct LoopCtx {
+    brk: Vec<Variable>,
+    cont: Vec<Variable>,
+}
+
+/// One inlined function instance.
+struct Frame<'a> {
+    fun: &'a naga::Function,
+    finfo: &'a naga::valid::FunctionInfo,
+    cache: Vec<Option<Cached>>,
+    locals: Vec<usize>,
+    args: Vec<Arg>,
+    ret_set: Option<usize>,
+    ret_mask: Option<Vec<Variable>>,
+    loops: Vec<LoopCtx>,
+    is_entry: bool,
+}
+
+/// What code generation learned about the stage's interface.
+#[derive(Clone, Debug)]
+pub(crate) struct StageDesc {
+    pub(crate) io: StageIo,
+    pub(crate) may_discard: bool,
+    pub(crate) writes_depth: bool,
+    /// Bytes of the uniform arena the code reads (checked against `KernelEnv::uniforms`).
+    pub(crate) arena_bytes: u32,
+}
+
+/// The kernel's signature: `(env, inputs, outputs, live) -> surviving lanes`.
+pub(crate) fn kernel_signature(ptr: Type, call_conv: CallConv) -> Signature {
+    let mut sig = Signature::new(call_conv);
+    sig.params.extend([AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(I32)]);
+    sig.returns.push(AbiParam::new(I32));
+    sig
+}
+
+pub(crate) struct Gen<'a, 'b> {
+    m: &'a Module,
+    info: &'a naga::valid::ModuleInfo,
+    bindings: &'a BindingMap,
+    stage: ShaderStage,
+    b: FunctionBuilder<'b>,
+    ptr: Type,
+    q: usize,
+    lanes: usize,
+    env: Value,
+    outputs: Value,
+    legacy_ptr: Value,
+    arena_ptr: Value,
+    budget: Value,
+    loop_count: Variable,
+    exec: Vec<Variable>,
+    dead: Vec<Variable>,
+    /// Known at compile time that every lane is active (stores need no mask).
+    full: bool,
+    vars: Vec<Vec<(Kind, Vec<Variable>)>>,
+    globals: HashMap<Handle<naga::GlobalVariable>, usize>,
+    abort_block: Block,
+    exit_block: Block,
+    scratch: StackSlot,
+    math_sig: SigRef,
+    sample_sig: SigRef,
+    inlined: usize,
+    desc: StageDesc,
+    arena_bytes: u32,
+}
+
+/// Translate the module's single entry point into the function `b` builds.
+pub(crate) fn translate(
+    m: &Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    stage: ShaderStage,
+    q: usize,
+    mut b: FunctionBuilder<'_>,
+    ptr: Type,
+    call_conv: CallConv,
+    frontend: cranelift_codegen::isa::TargetFrontendConfig,
+) -> Result<StageDesc, JitError> {
+    let (ep_index, ep) = m
+        .entry_points
+        .iter()
+        .enumerate()
+        .find(|(_, e)| e.stage == stage)
+        .ok_or_else(|| JitError::unsupported(format!("no {stage:?} entry point")))?;
+    let entry = b.create_block();
+    b.append_block_params_for_function_params(entry);
+    b.switch_to_block(entry);
+    let params = b.block_params(entry).to_vec();
+    let flags = MemFlagsData::trusted();
+    let legacy_ptr = b.ins().load(ptr, flags, params[0], env::OFF_LEGACY);
+    let arena_ptr = b.ins().load(ptr, flags, params[0], env::OFF_UNIFORMS);
+    let budget = b.ins().load(I64, flags, params[0], env::OFF_LOOP_BUDGET);
+    let loop_count = b.declare_var(I64);
+    let zero64 = b.ins().iconst(I64, 0);
+    b.def_var(loop_count, zero64);
+    let mut math = Signature::new(call_conv);
+    math.params.extend([AbiParam::new(I32), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(I32)]);
+    let math_sig = b.import_signature(math);
+    let mut sample = Signature::new(call_conv);
+    sample.params.extend([AbiParam::new(ptr), AbiParam::new(I32), AbiParam::new(I32), AbiParam::new(I32), AbiParam::new(ptr)]);
+    let sample_sig = b.import_signature(sample);
+    let scratch_bytes = (48 * q as u32).max(env::SB_FLOATS * 4);
+    let scratch = b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, scratch_bytes, 4));
+    let abort_block = b.create_block();
+    let exit_block = b.create_block();
+    let mut g = Gen {
+        m,
+        info,
+        bindings,
+        stage,
+        b,
+        ptr,
+        q,
+        lanes: 4 * q,
+        env: params[0],
+        outputs: params[2],
+        legacy_ptr,
+        arena_ptr,
+        budget,
+        loop_count,
+        exec: Vec::new(),
+        dead: Vec::new(),
+        full: true,
+        vars: Vec::new(),
+        globals: HashMap::new(),
+        abort_block,
+        exit_block,
+        scratch,
+        math_sig,
+        sample_sig,
+        inlined: 0,
+        desc: StageDesc {
+            io: StageIo::default(),
+            may_discard: info.get_entry_point(ep_index).may_kill,
+            writes_depth: false,
+            arena_bytes: 0,
+        },
+        arena_bytes: 0,
+    };
+    let ones = g.mask_const(true);
+    let zeros = g.mask_const(false);
+    for _ in 0..q {
+        let e = g.b.declare_var(I32X4);
+        g.b.def_var(e, ones);
+        g.exec.push(e);
+        let d = g.b.declare_var(I32X4);
+        g.b.def_var(d, zeros);
+        g.dead.push(d);
+    }
+    g.init_private_globals()?;
+    let args = g.load_inputs(&ep.function, params[1])?;
+    g.plan_outputs(&ep.function)?;
+    let mut fr = g.new_frame(&ep.function, info.get_entry_point(ep_index), args, true)?;
+    g.block(&mut fr, &ep.function.body)?;
+    // A wrapper always ends in `Return`; reaching here means it had none.
+    g.b.ins().jump(g.exit_block, &[]);
+
+    // Exit: surviving lanes = live & !dead.
+    g.b.switch_to_block(g.exit_block);
+    let mut bits = g.b.ins().iconst(I32, 0);
+    for q in 0..g.q {
+        let dead = g.b.use_var(g.dead[q]);
+        let alive = g.b.ins().bnot(dead);
+        let hb = g.b.ins().vhigh_bits(I32, alive);
+        let sh = g.b.ins().iconst(I32, 4 * q as i64);
+        let hb = g.b.ins().ishl(hb, sh);
+        bits = g.b.ins().bor(bits, hb);
+    }
+    let live = params[3];
+    let ret = g.b.ins().band(bits, live);
+    g.b.ins().return_(&[ret]);
+
+    g.b.switch_to_block(g.abort_block);
+    let code = g.b.ins().iconst(I32, env::ABORT_LOOP_BUDGET as i64);
+    g.b.ins().store(MemFlagsData::trusted(), code, g.env, env::OFF_ABORT);
+    let z = g.b.ins().iconst(I32, 0);
+    g.b.ins().return_(&[z]);
+
+    g.b.seal_all_blocks();
+    let mut desc = g.desc.clone();
+    desc.arena_bytes = g.arena_bytes;
+    g.b.finalize(frontend);
+    Ok(desc)
+}
+
+impl<'a> Gen<'a, '_> {
+    // ---- small value helpers -------------------------------------------------------------
+
+    fn vty(kind: Kind) -> Type {
+        if kind == Kind::F { F32X4 } else { I32X4 }
+    }
+
+    fn mask_const(&mut self, v: bool) -> Value {
+        let s = self.b.ins().iconst(I32, if v { -1 } else { 0 });
+        self.b.ins().splat(I32X4, s)
+    }
+
+    fn f_const(&mut self, x: f32) -> Value {
+        let s = self.b.ins().f32const(x);
+        self.b.ins().splat(F32X4, s)
+    }
+
+    fn i_const(&mut self, x: i32) -> Value {
+        let s = self.b.ins().iconst(I32, x as i64);
+        self.b.ins().splat(I32X4, s)
+    }
+
+    fn comp_const(&mut self, kind: Kind, bits: u32) -> Comp {
+        let v = match kind {
+            Kind::F => self.f_const(f32::from_bits(bits)),
+            Kind::B => self.mask_const(bits != 0),
+            Kind::I | Kind::U => self.i_const(bits as i32),
+        };
+        Comp { kind, q: vec![v; self.q] }
+    }
+
+    fn bitcast(&mut self, ty: Type, v: Value) -> Value {
+        if self.b.func.dfg.value_type(v) == ty {
+            return v;
+        }
+        let flags = MemFlagsData::new().with_endianness(Endianness::Little);
+        self.b.ins().bitcast(ty, flags, v)
+    }
+
+    /// `mask ? a : b` per lane; `mask` is an `i32x4` lane mask.
+    fn blend(&mut self, mask: Value, a: Value, b: Value) -> Value {
+        let ty = self.b.func.dfg.value_type(a);
+        let m = self.bitcast(ty, mask);
+        self.b.ins().bitselect(m, a, b)
+    }
+
+    fn any_lane(&mut self, masks: &[Value]) -> Value {
+        let mut acc = masks[0];
+        for &m in &masks[1..] {
+            acc = self.b.ins().bor(acc, m);
+        }
+        self.b.ins().vany_true(acc)
+    }
+
+    fn exec_vals(&mut self) -> Vec<Value> {
+        (0..self.q).map(|q| self.b.use_var(self.exec[q])).collect()
+    }
+
+    fn set_exec(&mut self, vals: &[Value]) {
+        for (q, &v) in vals.iter().enumerate() {
+            self.b.def_var(self.exec[q], v);
+        }
+    }
+
+    fn new_mask_vars(&mut self) -> Vec<Variable> {
+        let z = self.mask_const(false);
+        (0..self.q)
+            .map(|_| {
+                let v = self.b.declare_var(I32X4);
+                self.b.def_var(v, z);
+                v
+            })
+            .collect()
+    }
+
+    /// `vars |= exec; exec = 0` (break, continue, return, discard).
+    fn retire_exec(&mut self, vars: &[Variable]) {
+        let z = self.mask_const(false);
+        for q in 0..self.q {
+            let e = self.b.use_var(self.exec[q]);
+            let old = self.b.use_var(vars[q]);
+            let n = self.b.ins().bor(old, e);
+            self.b.def_var(vars[q], n);
+            self.b.def_var(self.exec[q], z);
+        }
+        self.full = false;
+    }
+
+    /// `exec = saved & !(dead | ret | brk | cont)` for the current frame's scopes.
+    fn restore_exec(&mut self, fr: &Frame<'_>, saved: &[Value], with_loop: bool) {
+        for (q, &s) in saved.iter().enumerate() {
+            let mut removed = self.b.use_var(self.dead[q]);
+            if let Some(r) = &fr.ret_mask {
+                let r = self.b.use_var(r[q]);
+                removed = self.b.ins().bor(removed, r);
+            }
+            if with_loop && let Some(l) = fr.loops.last() {
+                let br = self.b.use_var(l.brk[q]);
+                let co = self.b.use_var(l.cont[q]);
+                removed = self.b.ins().bor(removed, br);
+                removed = self.b.ins().bor(removed, co);
+            }
+            let e = self.b.ins().band_not(s, removed);
+            self.b.def_var(self.exec[q], e);
+        }
+    }
+
+    /// After an inlined call: lanes that returned are active again, discarded ones are not.
+    fn restore_exec_after_call(&mut self, saved: &[Value]) {
+        for (q, &s) in saved.iter().enumerate() {
+            let d = self.b.use_var(self.dead[q]);
+            let e = self.b.ins().band_not(s, d);
+            self.b.def_var(self.exec[q], e);
+        }
+    }
+
+    fn new_var_set(&mut self, kinds: &[Kind], init: Option<&Val>) -> Result<usize, JitError> {
+        let mut set = Vec::with_capacity(kinds.len());
+        for (i, &k) in kinds.iter().enumerate() {
+            let comp = match init {
+                Some(v) => v.0.get(i).cloned().ok_or_else(|| JitError::internal("initialiser shape"))?,
+                None => self.comp_const(k, 0),
+            };
+            let vars = comp
+                .q
+                .iter()
+                .map(|&val| {
+                    let var = self.b.declare_var(Self::vty(k));
+                    self.b.def_var(var, val);
+                    var
+                })
+                .collect();
+            set.push((k, vars));
+        }
+        self.vars.push(set);
+        Ok(self.vars.len() - 1)
+    }
+
+    fn init_private_globals(&mut self) -> Result<(), JitError> {
+        for (h, gv) in self.m.global_variables.iter() {
+            if gv.space != naga::AddressSpace::Private {
+                continue;
+            }
+            let kinds = layout::flat_kinds(self.m, &self.m.types[gv.ty].inner)?;
+            let init = match gv.init {
+                Some(e) => Some(self.const_expr(e)?),
+                None => None,
+            };
+            let set = self.new_var_set(&kinds, init.as_ref())?;
+            self.globals.insert(h, set);
+        }
+        Ok(())
+    }
+
+    fn new_frame(
+        &mut self,
+        fun: &'a naga::Function,
+        finfo: &'a naga::valid::FunctionInfo,
+        args: Vec<Arg>,
+        is_entry: bool,
+    ) -> Result<Frame<'a>, JitError> {
+        let mut fr = Frame {
+            fun,
+            finfo,
+            cache: vec![None; fun.expressions.len()],
+            locals: Vec::new(),
+            args,
+            ret_set: None,
+            ret_mask: None,
+            loops: Vec::new(),
+            is_entry,
+        };
+        for (_, lv) in fun.local_variables.iter() {
+            let kinds = layout::flat_kinds(self.m, &self.m.types[lv.ty].inner)?;
+            let init = match lv.init {
+                Some(e) => Some(self.eval(&mut fr, e)?),
+                None => None,
+            };
+            let set = self.new_var_set(&kinds, init.as_ref())?;
+            fr.locals.push(set);
+        }
+        if !is_entry {
+            if let Some(res) = &fun.result {
+                let kinds = layout::flat_kinds(self.m, &self.m.types[res.ty].inner)?;
+                fr.ret_set = Some(self.new_var_set(&kinds, None)?);
+            }
+            fr.ret_mask = Some(self.new_mask_vars());
+        }
+        Ok(fr)
+    }
+
+    // ---- stage interface -----------------------------------------------------------------
+
+    fn io_kind(&self, binding: &naga::Binding, input: bool) -> Result<IoKind, JitError> {
+        use naga::BuiltIn as B;
+        Ok(match *binding {
+            naga::Binding::Location { location, .. } => IoKind::Location(location),
+            naga::Binding::BuiltIn(bi) => match (bi, self.stage, input) {
+                (B::Position { .. }, ShaderStage::Vertex, false) => IoKind::Position,
+                (B::Position { .. }, ShaderStage::Fragment, true) => IoKind::FragCoord,
+                (B::PointSize, ShaderStage::Vertex, false) => IoKind::PointSize,
+                (B::FrontFacing, ShaderStage::Fragment, true) => IoKind::FrontFacing,
+                (B::PointCoord, ShaderStage::Fragment, true) => IoKind::PointCoord,
+                (B::FragDepth, ShaderStage::Fragment, false) => IoKind::FragDepth,
+                _ => return Err(JitError::unsupported(format!("built-in {bi:?}"))),
+            },
+        })
+    }
+
+    fn io_components(ty: &TypeInner) -> Result<u8, JitError> {
+        match *ty {
+            TypeInner::Scalar(_) => Ok(1),
+            TypeInner::Vector { size, .. } => Ok(size as u8),
+            ref other => Err(JitError::unsupported(format!("interface value of type {other:?}"))),
+        }
+    }
+
+    /// Entry arguments → input slots (entry order), loaded once in the entry block.
+    fn load_inputs(&mut self, ep: &naga::Function, inputs: Value) -> Result<Vec<Arg>, JitError> {
+        let mut args = Vec::new();
+        for a in &ep.arguments {
+            let binding = a
+                .binding
+                .as_ref()
+                .ok_or_else(|| JitError::unsupported("entry argument without binding (struct input)"))?;
+            let kind = self.io_kind(binding, true)?;
+            let ty = &self.m.types[a.ty].inner;
+            let components = Self::io_components(ty)?;
+            let slot = self.desc.io.inputs.len();
+            self.desc.io.inputs.push(IoSlot { kind, components });
+            let kinds = layout::flat_kinds(self.m, ty)?;
+            let mut comps = Vec::new();
+            for (c, &k) in kinds.iter().enumerate() {
+                let mut qs = Vec::new();
+                for q in 0..self.q {
+                    let idx = vitrail_kernel::soa_index(slot, c, 4 * q, self.lanes);
+                    let v = self.b.ins().load(F32X4, MemFlagsData::trusted(), inputs, (idx * 4) as i32);
+                    let v = match k {
+                        Kind::F => v,
+                        // gl_FrontFacing: 1.0 / 0.0 in component 0.
+                        Kind::B => {
+                            let z = self.f_const(0.0);
+                            self.b.ins().fcmp(cranelift_codegen::ir::condcodes::FloatCC::NotEqual, v, z)
+                        }
+                        Kind::I | Kind::U => self.b.ins().fcvt_to_sint_sat(I32X4, v),
+                    };
+                    qs.push(v);
+                }
+                comps.push(Comp { kind: k, q: qs });
+            }
+            args.push(Arg::Val(Val(comps)));
+        }
+        Ok(args)
+    }
+
+    fn plan_outputs(&mut self, ep: &naga::Function) -> Result<(), JitError> {
+        let Some(res) = &ep.result else { return Ok(()) };
+        let members: Vec<(naga::Binding, Handle<naga::Type>)> = match &self.m.types[res.ty].inner {
+            TypeInner::Struct { members, .. } => members
+                .iter()
+                .map(|mb| {
+                    mb.binding
+                        .clone()
+                        .map(|b| (b, mb.ty))
+                        .ok_or_else(|| JitError::unsupported("output member without binding"))
+                })
+                .collect::<Result<_, _>>()?,
+            _ => vec![(
+                res.binding.clone().ok_or_else(|| JitError::unsupported("output without binding"))?,
+                res.ty,
+            )],
+        };
+        for (binding, ty) in members {
+            let kind = self.io_kind(&binding, false)?;
+            if kind == IoKind::FragDepth {
+                self.desc.writes_depth = true;
+            }
+            let components = Self::io_components(&self.m.types[ty].inner)?;
+            self.desc.io.outputs.push(IoSlot { kind, components });
+        }
+        Ok(())
+    }
+
+    /// The entry wrapper's `Return`: write the result members to their output slots.
+    fn write_outputs(&mut self, val: &Val) -> Result<(), JitError> {
+        let mut c0 = 0;
+        for slot in 0..self.desc.io.outputs.len() {
+            let n = self.desc.io.outputs[slot].components as usize;
+            for c in 0..n {
+                let comp = val.0.get(c0 + c).cloned().ok_or_else(|| JitError::internal("output shape"))?;
+                for q in 0..self.q {
+                    let v = match comp.kind {
+                        Kind::F => comp.q[q],
+                        Kind::B => {
+                            let one = self.f_const(1.0);
+                            let z = self.f_const(0.0);
+                            self.blend(comp.q[q], one, z)
+                        }
+                        Kind::I | Kind::U => self.b.ins().fcvt_from_sint(F32X4, comp.q[q]),
+                    };
+                    let idx = vitrail_kernel::soa_index(slot, c, 4 * q, self.lanes);
+                    self.b.ins().store(MemFlagsData::trusted(), v, self.outputs, (idx * 4) as i32);
+                }
+            }
+            c0 += n;
+        }
+        Ok(())
+    }
+
+    // ---- places --------------------------------------------------------------------------
+
+    fn global_place(&mut self, h: Handle<naga::GlobalVariable>) -> Result<Place, JitError> {
+        let gv = &self.m.global_variables[h];
+        let ty = self.m.types[gv.ty].inner.clone();
+        match gv.space {
+            naga::AddressSpace::Private => {
+                let set = *self.globals.get(&h).ok_or_else(|| JitError::internal("private global"))?;
+                Ok(Place { root: Root::Vars(set), base: 0, dyns: Vec::new(), ty })
+            }
+            naga::AddressSpace::Uniform => {
+                let rb = gv.binding.as_ref().ok_or_else(|| JitError::unsupported("uniform without binding"))?;
+                match self.bindings.get(rb.binding) {
+                    Some(BindingTarget::Legacy) => {
+                        Ok(Place { root: Root::Mem(MemBase::Legacy, Rule::Ir), base: 0, dyns: Vec::new(), ty })
+                    }
+                    Some(BindingTarget::Arena { offset }) => {
+                        let (size, _) = layout::std140_size_align(self.m, &ty)?;
+                        self.arena_bytes = self.arena_bytes.max(offset + size);
+                        Ok(Place { root: Root::Mem(MemBase::Arena, Rule::Std140), base: offset, dyns: Vec::new(), ty })
+                    }
+                    other => Err(JitError::unsupported(format!(
+                        "uniform binding {} maps to {other:?}",
+                        rb.binding
+                    ))),
+                }
+            }
+            space => Err(JitError::unsupported(format!("global in address space {space:?}"))),
+        }
+    }
+
+    fn place_child(&mut self, p: Place, index: u32) -> Result<Place, JitError> {
+        let mut p = p;
+        match p.root {
+            Root::Vars(_) => {
+                let (off, child) = layout::flat_child(self.m, &p.ty, index)?;
+                p.base += off as u32;
+                p.ty = child;
+            }
+            Root::Mem(_, rule) => {
+                let (off, child) = layout::mem_child(self.m, &p.ty, index, rule)?;
+                p.base += off;
+                p.ty = child;
+            }
+        }
+        Ok(p)
+    }
+
+    fn place_dyn(&mut self, p: Place, idx: Vec<Value>) -> Result<Place, JitError> {
+        let mut p = p;
+        let count = layout::child_count(&p.ty)?;
+        let (stride, child) = match p.root {
+            Root::Vars(_) => {
+                let (_, child) = layout::flat_child(self.m, &p.ty, 0)?;
+                (layout::flat_len(self.m, &child)? as u32, child)
+            }
+            Root::Mem(_, rule) => {
+                let (_, child) = layout::flat_child(self.m, &p.ty, 0)?;
+                (layout::mem_stride(self.m, &p.ty, rule)?, child)
+            }
+        };
+        p.dyns.push(Dyn { idx, stride, count });
+        p.ty = child;
+        Ok(p)
+    }
+
+    /// Lanes where `clamp(idx, 0, count - 1) == k`.
+    fn index_is(&mut self, idx: Value, k: u32, count: u32) -> Value {
+        if count == 1 {
+            return self.mask_const(true);
+        }
+        if k == 0 {
+            let one = self.i_const(1);
+            self.b.ins().icmp(IntCC::SignedLessThan, idx, one)
+        } else if k == count - 1 {
+            let c = self.i_const(k as i32);
+            self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, idx, c)
+        } else {
+            let c = self.i_const(k as i32);
+            self.b.ins().icmp(IntCC::Equal, idx, c)
+        }
+    }
+
+    fn load_place(&mut self, p: &Place) -> Result<Val, JitError> {
+        match p.root {
+            Root::Vars(set) => {
+                let n = layout::flat_len(self.m, &p.ty)?;
+                Ok(self.load_vars(set, p.base as usize, n, &p.dyns))
+            }
+            Root::Mem(base, rule) => {
+                let comps = layout::mem_comps(self.m, &p.ty, rule)?;
+                let mut out = Vec::with_capacity(comps.len());
+                for (off, kind) in comps {
+                    out.push(self.load_mem(base, p.base + off, kind, &p.dyns));
+                }
+                Ok(Val(out))
+            }
+        }
+    }
+
+    fn load_vars(&mut self, set: usize, base: usize, n: usize, dyns: &[Dyn]) -> Val {
+        let Some((d, rest)) = dyns.split_first() else {
+            let comps = (base..base + n)
+                .map(|i| {
+                    let (kind, vars) = self.vars[set][i].clone();
+                    Comp { kind, q: vars.iter().map(|&v| self.b.use_var(v)).collect() }
+                })
+                .collect();
+            return Val(comps);
+        };
+        // Select chain: clamps the index by construction (GLSL leaves out-of-range undefined).
+        let mut acc = self.load_vars(set, base, n, rest);
+        for k in 1..d.count {
+            let vk = self.load_vars(set, base + (k * d.stride) as usize, n, rest);
+            for q in 0..self.q {
+                let c = self.i_const(k as i32);
+                let ge = self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, d.idx[q], c);
+                for (a, v) in acc.0.iter_mut().zip(&vk.0) {
+                    a.q[q] = self.blend(ge, v.q[q], a.q[q]);
+                }
+            }
+        }
+        acc
+    }
+
+    fn load_mem(&mut self, base: MemBase, off: u32, kind: Kind, dyns: &[Dyn]) -> Comp {
+        let ptr = if base == MemBase::Legacy { self.legacy_ptr } else { self.arena_ptr };
+        let sty = if kind == Kind::F { F32 } else { I32 };
+        let flags = MemFlagsData::trusted().with_readonly();
+        if dyns.is_empty() {
+            let s = self.b.ins().load(sty, flags, ptr, off as i32);
+            let v = self.b.ins().splat(Self::vty(kind), s);
+            let v = if kind == Kind::B {
+                // bool uniforms are stored as i32 0/1: make a lane mask.
+                let z = self.i_const(0);
+                self.b.ins().icmp(IntCC::NotEqual, v, z)
+            } else {
+                v
+            };
+            return Comp { kind, q: vec![v; self.q] };
+        }
+        let mut qs = Vec::with_capacity(self.q);
+        for q in 0..self.q {
+            let mut offv = self.i_const(off as i32);
+            for d in dyns {
+                let lo = self.i_const(0);
+                let hi = self.i_const(d.count as i32 - 1);
+                let i = self.b.ins().smax(d.idx[q], lo);
+                let i = self.b.ins().smin(i, hi);
+                let st = self.i_const(d.stride as i32);
+                let t = self.b.ins().imul(i, st);
+                offv = self.b.ins().iadd(offv, t);
+            }
+            let mut v = {
+                let z = self.b.ins().iconst(I32, 0);
+                let zs = self.b.ins().splat(I32X4, z);
+                self.bitcast(Self::vty(kind), zs)
+            };
+            for lane in 0..4u8 {
+                let o = self.b.ins().extractlane(offv, lane);
+                let o = self.b.ins().uextend(self.ptr, o);
+                let a = self.b.ins().iadd(ptr, o);
+                let s = self.b.ins().load(sty, flags, a, 0);
+                v = self.b.ins().insertlane(v, s, lane);
+            }
+            if kind == Kind::B {
+                let z = self.i_const(0);
+                v = self.b.ins().icmp(IntCC::NotEqual, v, z);
+            }
+            qs.push(v);
+        }
+        Comp { kind, q: qs }
+    }
+
+    fn store_place(&mut self, p: &Place, v: &Val) -> Result<(), JitError> {
+        let Root::Vars(set) = p.root else {
+            return Err(JitError::unsupported("store to uniform memory"));
+        };
+        self.store_vars(set, p.base as usize, v, &p.dyns, None);
+        Ok(())
+    }
+
+    fn store_vars(&mut self, set: usize, base: usize, v: &Val, dyns: &[Dyn], extra: Option<Vec<Value>>) {
+        if let Some((d, rest)) = dyns.split_first() {
+            for k in 0..d.count {
+                let mut m = Vec::with_capacity(self.q);
+                for q in 0..self.q {
+                    let is_k = self.index_is(d.idx[q], k, d.count);
+                    m.push(match &extra {
+                        Some(e) => self.b.ins().band(e[q], is_k),
+                        None => is_k,
+                    });
+                }
+                self.store_vars(set, base + (k * d.stride) as usize, v, rest, Some(m));
+            }
+            return;
+        }
+        let mask: Option<Vec<Value>> = match (self.full, extra) {
+            (true, None) => None,
+            (true, Some(e)) => Some(e),
+            (false, e) => {
+                let ex = self.exec_vals();
+                Some(match e {
+                    Some(e) => ex.iter().zip(&e).map(|(&a, &b)| self.b.ins().band(a, b)).collect(),
+                    None => ex,
+                })
+            }
+        };
+        for (i, comp) in v.0.iter().enumerate() {
+            let (kind, vars) = self.vars[set][base + i].clone();
+            for q in 0..self.q {
+                let val = self.convert_comp_lane(comp.kind, kind, comp.q[q]);
+                let new = match &mask {
+                    None => val,
+                    Some(m) => {
+                        let old = self.b.use_var(vars[q]);
+                        self.blend(m[q], val, old)
+                    }
+                };
+                self.b.def_var(vars[q], new);
+            }
+        }
+    }
+
+    /// Values of the same naga type always share a kind; this only bridges i32/u32 views.
+    fn convert_comp_lane(&mut self, from: Kind, to: Kind, v: Value) -> Value {
+        let ty = Self::vty(to);
+        if from == to || self.b.func.dfg.value_type(v) == ty {
+            v
+        } else {
+            self.bitcast(ty, v)
+        }
+    }
+
+    /// Byte-shuffle a lane vector by a 4-lane pattern (derivatives).
+    fn shuffle_lanes(&mut self, v: Value, pat: [u8; 4]) -> Value {
+        let ty = self.b.func.dfg.value_type(v);
+        let bytes: Vec<u8> = pat.iter().flat_map(|&l| (0..4).map(move |i| l * 4 + i)).collect();
+        let imm = self.b.func.dfg.immediates.push(bytes.as_slice().into());
+        let x = self.bitcast(I8X16, v);
+        let s = self.b.ins().shuffle(x, x, imm);
+        self.bitcast(ty, s)
+    }
+}

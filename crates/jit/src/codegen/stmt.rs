@@ -1,0 +1,228 @@
+//! Statements: masked structured control flow (notes §3.4 item 4) and call inlining.
+//!
+//! Every `if` and loop is divergent here (no uniformity analysis yet): each side runs under
+//! `exec & cond` and is skipped by a `vany_true` branch when no lane of any quad is active.
+//! `break`/`continue`/`return`/`discard` move lanes out of `exec` into a mask whose scope ends
+//! with the loop, the inlined function or the invocation.
+
+use cranelift_codegen::ir::{InstBuilder, Value};
+use cranelift_codegen::ir::condcodes::IntCC;
+use naga::{Block, Statement};
+
+use super::{Arg, Cached, Frame, Gen, INLINE_BUDGET, LoopCtx};
+use crate::JitError;
+
+impl<'a> Gen<'a, '_> {
+    pub(super) fn block(&mut self, fr: &mut Frame<'a>, blk: &'a Block) -> Result<(), JitError> {
+        for st in blk.iter() {
+            self.stmt(fr, st)?;
+        }
+        Ok(())
+    }
+
+    /// Whether running `blk` may take lanes out of `exec` beyond its own end.
+    fn may_remove_lanes(&self, blk: &Block) -> bool {
+        blk.iter().any(|st| match st {
+            Statement::Kill | Statement::Return { .. } | Statement::Break | Statement::Continue => true,
+            Statement::Block(b) => self.may_remove_lanes(b),
+            Statement::If { accept, reject, .. } => self.may_remove_lanes(accept) || self.may_remove_lanes(reject),
+            Statement::Loop { body, continuing, .. } => self.may_remove_lanes(body) || self.may_remove_lanes(continuing),
+            Statement::Call { function, .. } => self.info[*function].may_kill,
+            _ => false,
+        })
+    }
+
+    fn stmt(&mut self, fr: &mut Frame<'a>, st: &'a Statement) -> Result<(), JitError> {
+        match st {
+            Statement::Emit(range) => {
+                for h in range.clone() {
+                    let c = if self.is_pointer(fr, h) {
+                        Cached::Place(self.eval_place(fr, h)?)
+                    } else {
+                        Cached::Val(self.eval(fr, h)?)
+                    };
+                    fr.cache[h.index()] = Some(c);
+                }
+            }
+            Statement::Block(b) => self.block(fr, b)?,
+            Statement::If { condition, accept, reject } => {
+                let c = self.eval(fr, *condition)?;
+                let c = c.0[0].q.clone();
+                let saved = self.exec_vals();
+                let saved_full = self.full;
+                let removes = self.may_remove_lanes(accept) || self.may_remove_lanes(reject);
+                for (side, body) in [(true, accept), (false, reject)] {
+                    if body.is_empty() {
+                        continue;
+                    }
+                    let m: Vec<Value> = (0..self.q)
+                        .map(|q| if side { self.b.ins().band(saved[q], c[q]) } else { self.b.ins().band_not(saved[q], c[q]) })
+                        .collect();
+                    self.set_exec(&m);
+                    self.full = false;
+                    let any = self.any_lane(&m);
+                    let run = self.b.create_block();
+                    let after = self.b.create_block();
+                    self.b.ins().brif(any, run, &[], after, &[]);
+                    self.b.switch_to_block(run);
+                    self.block(fr, body)?;
+                    self.b.ins().jump(after, &[]);
+                    self.b.switch_to_block(after);
+                }
+                if removes {
+                    self.restore_exec(fr, &saved, true);
+                } else {
+                    self.set_exec(&saved);
+                }
+                self.full = saved_full && !removes;
+            }
+            Statement::Loop { body, continuing, break_if } => {
+                let saved = self.exec_vals();
+                let saved_full = self.full;
+                let brk = self.new_mask_vars();
+                let cont = self.new_mask_vars();
+                fr.loops.push(LoopCtx { brk: brk.clone(), cont: cont.clone() });
+                let header = self.b.create_block();
+                let checked = self.b.create_block();
+                let run = self.b.create_block();
+                let exit = self.b.create_block();
+                self.b.ins().jump(header, &[]);
+                self.b.switch_to_block(header);
+                // Iteration budget, counted per batch (lanes run in lockstep).
+                let n = self.b.use_var(self.loop_count);
+                let n = self.b.ins().iadd_imm_s(n, 1);
+                self.b.def_var(self.loop_count, n);
+                let over = self.b.ins().icmp(IntCC::UnsignedGreaterThan, n, self.budget);
+                self.b.ins().brif(over, self.abort_block, &[], checked, &[]);
+                self.b.switch_to_block(checked);
+                let z = self.mask_const(false);
+                for &c in &cont {
+                    self.b.def_var(c, z);
+                }
+                self.restore_exec(fr, &saved, true);
+                self.full = false;
+                let e = self.exec_vals();
+                let any = self.any_lane(&e);
+                self.b.ins().brif(any, run, &[], exit, &[]);
+                self.b.switch_to_block(run);
+                self.block(fr, body)?;
+                // `continue`d lanes run the continuing block (naga IR `Loop` semantics).
+                for &c in &cont {
+                    self.b.def_var(c, z);
+                }
+                self.restore_exec(fr, &saved, true);
+                self.block(fr, continuing)?;
+                if let Some(cond) = break_if {
+                    let c = self.eval(fr, *cond)?;
+                    for q in 0..self.q {
+                        let e = self.b.use_var(self.exec[q]);
+                        let m = self.b.ins().band(e, c.0[0].q[q]);
+                        let old = self.b.use_var(brk[q]);
+                        let nb = self.b.ins().bor(old, m);
+                        self.b.def_var(brk[q], nb);
+                    }
+                }
+                self.b.ins().jump(header, &[]);
+                self.b.switch_to_block(exit);
+                fr.loops.pop();
+                self.restore_exec(fr, &saved, true);
+                self.full = saved_full && !(self.may_remove_lanes_outside_loop(body));
+            }
+            Statement::Break => {
+                let l = fr.loops.last().ok_or_else(|| JitError::internal("break outside a loop"))?;
+                let v = l.brk.clone();
+                self.retire_exec(&v);
+            }
+            Statement::Continue => {
+                let l = fr.loops.last().ok_or_else(|| JitError::internal("continue outside a loop"))?;
+                let v = l.cont.clone();
+                self.retire_exec(&v);
+            }
+            Statement::Kill => {
+                let d = self.dead.clone();
+                self.retire_exec(&d);
+            }
+            Statement::Return { value } => {
+                if fr.is_entry {
+                    if let Some(v) = value {
+                        let val = self.eval(fr, *v)?;
+                        self.write_outputs(&val)?;
+                    }
+                    self.b.ins().jump(self.exit_block, &[]);
+                    // Anything after is unreachable; give it a block to land in.
+                    let dead = self.b.create_block();
+                    self.b.switch_to_block(dead);
+                } else {
+                    if let (Some(v), Some(set)) = (value, fr.ret_set) {
+                        let val = self.eval(fr, *v)?;
+                        self.store_vars(set, 0, &val, &[], None);
+                    }
+                    let rm = fr.ret_mask.clone().ok_or_else(|| JitError::internal("return mask"))?;
+                    self.retire_exec(&rm);
+                }
+            }
+            Statement::Store { pointer, value } => {
+                let p = self.eval_place(fr, *pointer)?;
+                let v = self.eval(fr, *value)?;
+                self.store_place(&p, &v)?;
+            }
+            Statement::Call { function, arguments, result } => {
+                self.inlined += 1;
+                if self.inlined > INLINE_BUDGET {
+                    return Err(JitError::unsupported(format!(
+                        "more than {INLINE_BUDGET} inlined calls (out-of-line functions are not implemented)"
+                    )));
+                }
+                let callee = &self.m.functions[*function];
+                let mut args = Vec::with_capacity(arguments.len());
+                for (i, &a) in arguments.iter().enumerate() {
+                    let ty = &self.m.types[callee.arguments[i].ty].inner;
+                    args.push(match ty {
+                        naga::TypeInner::Pointer { .. } | naga::TypeInner::ValuePointer { .. } => {
+                            Arg::Place(self.eval_place(fr, a)?)
+                        }
+                        naga::TypeInner::Image { .. } | naga::TypeInner::Sampler { .. } => {
+                            Arg::Global(self.resolve_global(fr, a)?)
+                        }
+                        _ => Arg::Val(self.eval(fr, a)?),
+                    });
+                }
+                let saved = self.exec_vals();
+                let saved_full = self.full;
+                let finfo = &self.info[*function];
+                let mut callee_fr = self.new_frame(callee, finfo, args, false)?;
+                self.block(&mut callee_fr, &callee.body)?;
+                let ret = match callee_fr.ret_set {
+                    Some(set) => {
+                        let n = self.vars[set].len();
+                        Some(self.load_vars(set, 0, n, &[]))
+                    }
+                    None => None,
+                };
+                // Lanes that returned are active again in the caller; discarded ones are not.
+                self.restore_exec_after_call(&saved);
+                self.full = saved_full && !finfo.may_kill;
+                if let (Some(r), Some(val)) = (result, ret) {
+                    fr.cache[r.index()] = Some(Cached::Val(val));
+                }
+            }
+            Statement::Switch { .. } => return Err(JitError::unsupported("switch statement")),
+            other => return Err(JitError::unsupported(format!("statement {other:?}"))),
+        }
+        Ok(())
+    }
+
+    fn may_remove_lanes_outside_loop(&self, blk: &Block) -> bool {
+        blk.iter().any(|st| match st {
+            Statement::Kill | Statement::Return { .. } => true,
+            Statement::Block(b) => self.may_remove_lanes_outside_loop(b),
+            Statement::If { accept, reject, .. } => {
+                self.may_remove_lanes_outside_loop(accept) || self.may_remove_lanes_outside_loop(reject)
+            }
+            Statement::Loop { body, .. } => self.may_remove_lanes_outside_loop(body),
+            Statement::Call { function, .. } => self.info[*function].may_kill,
+            _ => false,
+        })
+    }
+}
+

@@ -1,0 +1,256 @@
+//! vitrail-jit: the Cranelift back end. It sits beside `vitrail-interp` behind the kernel
+//! contract (`vitrail-kernel`): it takes a validated naga module from `vitrail-glsl` and returns
+//! `VertexKernel`/`FragmentKernel` objects that `vitrail-raster` calls on SoA lane batches.
+//!
+//! Shape of the generated code (notes `naga-cranelift.md` §3.4): one native function per stage;
+//! every user function inlined; every GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call;
+//! divergent control flow under execution masks; transcendental functions and texture sampling in
+//! Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
+//! freed when the last `Arc` to the kernel drops (program deleted or relinked).
+#![allow(unsafe_code, reason = "calling JIT-compiled code and helper callbacks; each block has a SAFETY line")]
+
+mod codegen;
+mod env;
+mod layout;
+
+use std::sync::Arc;
+
+use cranelift_codegen::settings::{self, Configurable};
+use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
+use cranelift_jit::{JITBuilder, JITModule};
+use cranelift_module::{Linkage, Module as _};
+use naga::ShaderStage;
+use vitrail_kernel::{BindingMap, FragmentKernel, KernelEnv, KernelError, StageIo, VertexKernel};
+
+use crate::env::{ABORT_HELPER_PANIC, ABORT_LOOP_BUDGET, ABORT_NONE, JitEnv};
+
+/// Batch shapes of the generated kernels.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct JitOptions {
+    /// Fragment quads per call: 1, 2 or 4 (more quads = more independent work per instruction
+    /// stream, and more register pressure).
+    pub quads: usize,
+    /// Vertex lanes per call, a multiple of 4 (at most 64).
+    pub lanes: usize,
+}
+
+impl Default for JitOptions {
+    fn default() -> Self {
+        JitOptions { quads: 2, lanes: 16 }
+    }
+}
+
+/// Why a stage could not be compiled. The GL layer falls back to the interpreter and shows the
+/// message as a warning.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum JitError {
+    /// A construct this back end does not compile yet (named in the message).
+    #[error("the JIT does not support {0}")]
+    Unsupported(String),
+    /// An inconsistency in the input module or in this crate.
+    #[error("internal JIT error: {0}")]
+    Internal(String),
+    /// Cranelift refused the generated function or the target.
+    #[error("Cranelift error: {0}")]
+    Codegen(String),
+    /// `JitOptions` out of range.
+    #[error("invalid JIT options: {0}")]
+    Options(String),
+}
+
+impl JitError {
+    pub(crate) fn unsupported(what: impl Into<String>) -> JitError {
+        JitError::Unsupported(what.into())
+    }
+    pub(crate) fn internal(what: impl Into<String>) -> JitError {
+        JitError::Internal(what.into())
+    }
+}
+
+type KernelFn = unsafe extern "C" fn(*mut JitEnv, *const f32, *mut f32, u32) -> u32;
+
+/// Finalised machine code and the module that owns it.
+struct Code {
+    module: Option<JITModule>,
+    f: KernelFn,
+}
+
+// SAFETY: after `finalize_definitions` the code is immutable; `Code` only calls it and frees the
+// module on drop, which needs `&mut self` and so no other thread can be using it.
+unsafe impl Send for Code {}
+// SAFETY: see above: shared use is calling read-only code with per-call state.
+unsafe impl Sync for Code {}
+
+impl Drop for Code {
+    fn drop(&mut self) {
+        if let Some(m) = self.module.take() {
+            // SAFETY: the only function pointer into this module is `self.f`, dropped with us.
+            unsafe { m.free_memory() };
+        }
+    }
+}
+
+struct Compiled {
+    code: Code,
+    desc: codegen::StageDesc,
+    clif: String,
+}
+
+fn compile(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    stage: ShaderStage,
+    q: usize,
+) -> Result<Compiled, JitError> {
+    let cg = |e: &dyn std::fmt::Display| JitError::Codegen(e.to_string());
+    let mut flags = settings::builder();
+    flags.set("opt_level", "speed").map_err(|e| cg(&e))?;
+    flags.set("is_pic", "false").map_err(|e| cg(&e))?;
+    let isa = cranelift_native::builder()
+        .map_err(|e| JitError::Codegen(e.to_string()))?
+        .finish(settings::Flags::new(flags))
+        .map_err(|e| cg(&e))?;
+    let ptr = isa.pointer_type();
+    let call_conv = isa.default_call_conv();
+    let frontend = isa.frontend_config();
+    let mut jm = JITModule::new(JITBuilder::with_isa(isa, cranelift_module::default_libcall_names()));
+    let mut ctx = jm.make_context();
+    ctx.func.signature = codegen::kernel_signature(ptr, call_conv);
+    let mut fctx = FunctionBuilderContext::new();
+    let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
+    let desc = codegen::translate(module, info, bindings, stage, q, b, ptr, call_conv, frontend)?;
+    let clif = ctx.func.display().to_string();
+    let id = jm.declare_function("kernel", Linkage::Local, &ctx.func.signature).map_err(|e| cg(&e))?;
+    jm.define_function(id, &mut ctx).map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+    jm.finalize_definitions().map_err(|e| cg(&e))?;
+    let p = jm.get_finalized_function(id);
+    // SAFETY: `p` is the finalised code of a function with signature `kernel_signature`, which
+    // matches `KernelFn` under the platform's default calling convention.
+    let f: KernelFn = unsafe { std::mem::transmute::<*const u8, KernelFn>(p) };
+    Ok(Compiled { code: Code { module: Some(jm), f }, desc, clif })
+}
+
+fn check_buffers(what: &str, have: usize, need: usize) -> Result<(), KernelError> {
+    if have < need {
+        return Err(KernelError::Internal(format!("{what} buffer has {have} floats, the kernel needs {need}")));
+    }
+    Ok(())
+}
+
+fn call(c: &Compiled, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], lanes: usize, live: u32) -> Result<u32, KernelError> {
+    check_buffers("input", inputs.len(), c.desc.io.inputs.len() * 4 * lanes)?;
+    check_buffers("output", outputs.len(), c.desc.io.outputs.len() * 4 * lanes)?;
+    if env.uniforms.len() < c.desc.arena_bytes as usize {
+        return Err(KernelError::Internal(format!(
+            "uniform arena is {} bytes, the program reads {}",
+            env.uniforms.len(),
+            c.desc.arena_bytes
+        )));
+    }
+    let mut je = JitEnv::new(env);
+    // SAFETY: buffers were checked to cover every slot the code touches; `je` outlives the call
+    // and points into `env`'s slices, which are borrowed for the duration; helpers never unwind.
+    let r = unsafe { (c.code.f)(&mut je, inputs.as_ptr(), outputs.as_mut_ptr(), live) };
+    match je.abort {
+        ABORT_NONE => Ok(r & live),
+        ABORT_LOOP_BUDGET => Err(KernelError::LoopBudget),
+        ABORT_HELPER_PANIC => Err(KernelError::Internal("texture sampling panicked".into())),
+        other => Err(KernelError::Internal(format!("unknown abort code {other}"))),
+    }
+}
+
+struct JitVertex {
+    c: Compiled,
+    lanes: usize,
+}
+
+impl VertexKernel for JitVertex {
+    fn io(&self) -> &StageIo {
+        &self.c.desc.io
+    }
+    fn lanes(&self) -> usize {
+        self.lanes
+    }
+    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], count: usize) -> Result<(), KernelError> {
+        if count > self.lanes {
+            return Err(KernelError::Internal(format!("{count} vertices for a {}-lane kernel", self.lanes)));
+        }
+        call(&self.c, env, inputs, outputs, self.lanes, u32::MAX).map(|_| ())
+    }
+}
+
+struct JitFragment {
+    c: Compiled,
+    quads: usize,
+}
+
+impl FragmentKernel for JitFragment {
+    fn io(&self) -> &StageIo {
+        &self.c.desc.io
+    }
+    fn quads(&self) -> usize {
+        self.quads
+    }
+    fn may_discard(&self) -> bool {
+        self.c.desc.may_discard
+    }
+    fn writes_depth(&self) -> bool {
+        self.c.desc.writes_depth
+    }
+    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], live: u32) -> Result<u32, KernelError> {
+        call(&self.c, env, inputs, outputs, 4 * self.quads, live)
+    }
+}
+
+fn check_quads(q: usize) -> Result<usize, JitError> {
+    if matches!(q, 1 | 2 | 4) { Ok(q) } else { Err(JitError::Options(format!("quads = {q}, expected 1, 2 or 4"))) }
+}
+
+fn check_lanes(l: usize) -> Result<usize, JitError> {
+    if l > 0 && l % 4 == 0 && l <= 64 {
+        Ok(l / 4)
+    } else {
+        Err(JitError::Options(format!("lanes = {l}, expected a multiple of 4 up to 64")))
+    }
+}
+
+/// Compile the module's vertex entry point.
+pub fn vertex_kernel(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+) -> Result<Arc<dyn VertexKernel>, JitError> {
+    let q = check_lanes(opts.lanes)?;
+    let c = compile(module, info, bindings, ShaderStage::Vertex, q)?;
+    Ok(Arc::new(JitVertex { c, lanes: opts.lanes }))
+}
+
+/// Compile the module's fragment entry point.
+pub fn fragment_kernel(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+) -> Result<Arc<dyn FragmentKernel>, JitError> {
+    let q = check_quads(opts.quads)?;
+    let c = compile(module, info, bindings, ShaderStage::Fragment, q)?;
+    Ok(Arc::new(JitFragment { c, quads: q }))
+}
+
+/// The CLIF text (before Cranelift's optimisation passes) of the module's first entry point,
+/// for `vitrail check --dump clif`.
+pub fn dump_clif(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+) -> Result<String, JitError> {
+    let ep = module.entry_points.first().ok_or_else(|| JitError::unsupported("a module without entry point"))?;
+    let q = match ep.stage {
+        ShaderStage::Vertex => check_lanes(opts.lanes)?,
+        _ => check_quads(opts.quads)?,
+    };
+    Ok(compile(module, info, bindings, ep.stage, q)?.clif)
+}
