@@ -189,8 +189,8 @@ mod tests {
         for v in &out {
             assert!(v[2] >= -v[3] - 1e-6, "{v:?}");
         }
-        // The edge a→behind is cut at t = 1/4 (d: 1 → -2): y = 0.125.
-        assert!(out.iter().any(|v| (v[1] - 0.125).abs() < 1e-6 && (v[2] + 1.0).abs() < 1e-6));
+        // The edge a→behind is cut at t = 1/3 (d: 1 → -2): y = 0.5 / 3.
+        assert!(out.iter().any(|v| (v[1] - 0.5 / 3.0).abs() < 1e-6 && (v[2] + 1.0).abs() < 1e-6));
     }
 
     #[test]

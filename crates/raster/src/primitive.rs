@@ -103,6 +103,10 @@ impl PrimBuilder<'_> {
         let clip_mask = codes[0] | codes[1] | codes[2];
         let pos = self.pos;
         if clip_mask == 0 {
+            // Inside every plane but w = 0 (the point (0, 0, 0, 0)): nothing to project.
+            if !v.iter().all(|v| v[pos][3] > 0.0) {
+                return;
+            }
             let w = v.map(|v| self.ctx.to_window(v[pos]));
             let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else { return };
             // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
