@@ -6,6 +6,7 @@
 //! C program would make — through [`GlTarget`], which `vitrail_gl::Context` implements — so the
 //! shaders see the same `gl_*` state. The CLI (`vitrail render`) is this crate's main user.
 
+pub mod earth;
 pub mod error;
 pub mod load;
 pub mod mesh;

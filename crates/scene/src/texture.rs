@@ -37,7 +37,8 @@ pub struct SpecError {
 ///   (i/CELL + j/CELL) is even (integer division), else colour 2; defaults white and black;
 /// * `gradient:W:H` — texel (i, j) = (i·255/(W−1), j·255/(H−1), 128) (integer division;
 ///   a side of 1 gives 0);
-/// * `solid:R,G,B` — 1×1.
+/// * `solid:R,G,B` — 1×1;
+/// * `earth_day:W:H`, `earth_night:W:H` — the generated maps of [`crate::earth`].
 ///
 /// Colour components are integers 0..=255; alpha is 255.
 pub fn procedural(spec: &str) -> Result<TextureImage, SpecError> {

@@ -115,3 +115,18 @@ fn transforms_parse_in_order() {
     let (line, _, msg) = err_at("[[object]]\nmesh = \"cube\"\ntransform = [{ spin = 3 }]\n");
     assert_eq!(line, 3, "{msg}");
 }
+
+#[test]
+fn every_course_scene_loads() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders/course");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let s = Scene::from_file(&p).unwrap_or_else(|e| panic!("{e}"));
+            assert!(s.vertex.is_some() && s.fragment.is_some() && !s.objects.is_empty(), "{}", p.display());
+            n += 1;
+        }
+    }
+    assert!(n >= 7, "{n} course scenes");
+}
