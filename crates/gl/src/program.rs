@@ -1,0 +1,582 @@
+//! Shader and program objects (GL 2.1 §2.15): sources, compilation and linking through
+//! `vitrail-glsl`, info logs in the front end's gnu form, attribute bindings, and the kernels
+//! built by the chosen [`Executor`]. A program lacking a stage is completed at draw time by a
+//! generated fixed-function stage ([`crate::fixed`]).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use vitrail_glsl::{Diagnostics, InterfaceTable, Options, Program, SourceUnit, Stage};
+use vitrail_kernel::ProgramKernels;
+
+use crate::consts as c;
+use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
+use crate::{Context, Executor, MAX_VERTEX_ATTRIBS};
+
+#[derive(Debug)]
+pub(crate) struct ShaderObj {
+    pub(crate) stage: Stage,
+    pub(crate) source: Option<String>,
+    pub(crate) compiled: bool,
+    pub(crate) log: String,
+    pub(crate) delete_pending: bool,
+}
+
+/// The result of a successful link: interface, kernels, uniform values.
+#[derive(Debug)]
+pub(crate) struct LinkedProgram {
+    pub(crate) interface: InterfaceTable,
+    /// Kernels when both stages come from the application.
+    pub(crate) kernels: Option<ProgramKernels>,
+    /// Source units of the application's stages (to complete a missing stage at draw time).
+    pub(crate) vertex_units: Vec<SourceUnit>,
+    pub(crate) fragment_units: Vec<SourceUnit>,
+    pub(crate) options: Options,
+    /// `location → (uniform index, array element)` (GL 2.1 §2.15.3).
+    pub(crate) locations: Vec<(usize, u32)>,
+    /// The uniform arena; written by `uniform*`.
+    pub(crate) arena: Vec<u8>,
+    /// Kernels of the fixed-function completions, by state key.
+    pub(crate) completions: HashMap<crate::fixed::StageKey, Arc<ProgramKernels>>,
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct ProgramObj {
+    pub(crate) shaders: Vec<u32>,
+    pub(crate) attrib_bindings: Vec<(String, u32)>,
+    pub(crate) linked: Option<LinkedProgram>,
+    pub(crate) link_status: bool,
+    pub(crate) validate_status: bool,
+    pub(crate) log: String,
+    pub(crate) delete_pending: bool,
+}
+
+#[derive(Debug)]
+pub(crate) enum Object {
+    Shader(ShaderObj),
+    Program(ProgramObj),
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct ProgramTable {
+    pub(crate) objects: HashMap<u32, Object>,
+    next_name: u32,
+    pub(crate) current: u32,
+    /// Compiler options for every compile and link (strict GLSL 1.10 off by default).
+    pub(crate) strict: bool,
+}
+
+impl ProgramTable {
+    fn new_name(&mut self) -> u32 {
+        self.next_name += 1;
+        while self.objects.contains_key(&self.next_name) {
+            self.next_name += 1;
+        }
+        self.next_name
+    }
+
+    pub(crate) fn program(&self, name: u32) -> Option<&ProgramObj> {
+        match self.objects.get(&name) {
+            Some(Object::Program(p)) => Some(p),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn program_mut(&mut self, name: u32) -> Option<&mut ProgramObj> {
+        match self.objects.get_mut(&name) {
+            Some(Object::Program(p)) => Some(p),
+            _ => None,
+        }
+    }
+}
+
+/// Builds both kernels of a linked front-end program with `executor`.
+pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<ProgramKernels, String> {
+    match executor {
+        Executor::Interp => {
+            let opts = vitrail_interp::InterpOptions::default();
+            let b = &p.interface.bindings;
+            let vertex = vitrail_interp::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &opts)
+                .map_err(|e| format!("vertex stage: {e}"))?;
+            let fragment = vitrail_interp::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &opts)
+                .map_err(|e| format!("fragment stage: {e}"))?;
+            Ok(ProgramKernels { vertex, fragment })
+        }
+    }
+}
+
+fn log_of(d: &Diagnostics) -> String {
+    d.to_string()
+}
+
+impl Context {
+    pub(crate) fn compile_options(&self) -> Options {
+        Options { strict: self.programs.strict, attrib_bindings: Vec::new() }
+    }
+
+    /// Strict GLSL 1.10 (reject what the spec rejects) for shaders compiled from now on;
+    /// lenient by default, like NVIDIA and Mesa's compatibility behaviour.
+    pub fn set_strict_glsl(&mut self, strict: bool) {
+        self.programs.strict = strict;
+    }
+
+    fn shader_mut(&mut self, call: &str, name: u32) -> GlResult<&mut ShaderObj> {
+        match self.programs.objects.get_mut(&name) {
+            Some(Object::Shader(s)) => Ok(s),
+            Some(Object::Program(_)) => Err(invalid_op(call, format!("{name} is a program, not a shader"))),
+            None => Err(invalid_value(call, format!("no shader named {name}"))),
+        }
+    }
+
+    pub(crate) fn program_obj(&mut self, call: &str, name: u32) -> GlResult<&mut ProgramObj> {
+        match self.programs.objects.get_mut(&name) {
+            Some(Object::Program(p)) => Ok(p),
+            Some(Object::Shader(_)) => Err(invalid_op(call, format!("{name} is a shader, not a program"))),
+            None => Err(invalid_value(call, format!("no program named {name}"))),
+        }
+    }
+
+    /// `glCreateShader`: `VERTEX_SHADER` or `FRAGMENT_SHADER`; 0 on error.
+    pub fn create_shader(&mut self, ty: u32) -> u32 {
+        let stage = match ty {
+            c::VERTEX_SHADER => Stage::Vertex,
+            c::FRAGMENT_SHADER => Stage::Fragment,
+            _ => {
+                self.err.record(invalid_enum("glCreateShader", "shader type", ty));
+                return 0;
+            }
+        };
+        let name = self.programs.new_name();
+        let obj = ShaderObj { stage, source: None, compiled: false, log: String::new(), delete_pending: false };
+        self.programs.objects.insert(name, Object::Shader(obj));
+        name
+    }
+
+    /// `glShaderSource`: the strings are concatenated (GL 2.1 §2.15.1). `lengths`, as in GL,
+    /// limits each string (`None`, or a negative entry, = the whole string).
+    pub fn shader_source(&mut self, shader: u32, strings: &[&str], lengths: Option<&[i32]>) {
+        let call = "glShaderSource";
+        let mut text = String::new();
+        for (i, s) in strings.iter().enumerate() {
+            let len = lengths.and_then(|l| l.get(i)).copied().unwrap_or(-1);
+            if len < 0 {
+                text.push_str(s);
+            } else {
+                // Cut at a character boundary at or below `len` bytes.
+                let mut n = (len as usize).min(s.len());
+                while !s.is_char_boundary(n) {
+                    n -= 1;
+                }
+                text.push_str(&s[..n]);
+            }
+        }
+        let r = self.shader_mut(call, shader).map(|s| s.source = Some(text));
+        self.check(r);
+    }
+
+    /// `glCompileShader`: status and info log (the front end's diagnostics, gnu form).
+    pub fn compile_shader(&mut self, shader: u32) {
+        let call = "glCompileShader";
+        let opts = self.compile_options();
+        let r = self.shader_mut(call, shader).map(|s| {
+            let unit = SourceUnit { name: format!("shader {shader}"), text: s.source.clone().unwrap_or_default() };
+            match vitrail_glsl::compile_unit(s.stage, &unit, &opts) {
+                Ok(warnings) => {
+                    s.compiled = true;
+                    s.log = log_of(&Diagnostics { items: warnings });
+                }
+                Err(d) => {
+                    s.compiled = false;
+                    s.log = log_of(&d);
+                }
+            }
+        });
+        self.check(r);
+    }
+
+    /// `glGetShaderiv`: SHADER_TYPE, DELETE_STATUS, COMPILE_STATUS, INFO_LOG_LENGTH,
+    /// SHADER_SOURCE_LENGTH. 0 (and an error) for a bad name or pname.
+    pub fn get_shader_iv(&mut self, shader: u32, pname: u32) -> i32 {
+        let call = "glGetShaderiv";
+        let r = self.shader_mut(call, shader).and_then(|s| {
+            let with_nul = |t: &str| if t.is_empty() { 0 } else { t.len() as i32 + 1 };
+            Ok(match pname {
+                c::SHADER_TYPE => match s.stage {
+                    Stage::Vertex => c::VERTEX_SHADER as i32,
+                    Stage::Fragment => c::FRAGMENT_SHADER as i32,
+                },
+                c::DELETE_STATUS => s.delete_pending as i32,
+                c::COMPILE_STATUS => s.compiled as i32,
+                c::INFO_LOG_LENGTH => with_nul(&s.log),
+                c::SHADER_SOURCE_LENGTH => s.source.as_deref().map_or(0, with_nul),
+                _ => return Err(invalid_enum(call, "pname", pname)),
+            })
+        });
+        self.check_value(r).unwrap_or(0)
+    }
+
+    /// `glGetShaderInfoLog`.
+    pub fn get_shader_info_log(&mut self, shader: u32) -> String {
+        let r = self.shader_mut("glGetShaderInfoLog", shader).map(|s| s.log.clone());
+        self.check_value(r).unwrap_or_default()
+    }
+
+    /// `glGetShaderSource`.
+    pub fn get_shader_source(&mut self, shader: u32) -> String {
+        let r = self.shader_mut("glGetShaderSource", shader).map(|s| s.source.clone().unwrap_or_default());
+        self.check_value(r).unwrap_or_default()
+    }
+
+    /// `glDeleteShader`: deferred while attached to a program. 0 is ignored.
+    pub fn delete_shader(&mut self, shader: u32) {
+        if shader == 0 {
+            return;
+        }
+        let attached = self.programs.objects.values().any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
+        let r = self.shader_mut("glDeleteShader", shader).map(|s| s.delete_pending = true);
+        if r.is_ok() && !attached {
+            self.programs.objects.remove(&shader);
+        }
+        self.check(r);
+    }
+
+    /// `glIsShader`.
+    pub fn is_shader(&self, name: u32) -> bool {
+        matches!(self.programs.objects.get(&name), Some(Object::Shader(_)))
+    }
+
+    /// `glCreateProgram`.
+    pub fn create_program(&mut self) -> u32 {
+        let name = self.programs.new_name();
+        self.programs.objects.insert(name, Object::Program(ProgramObj::default()));
+        name
+    }
+
+    /// `glIsProgram`.
+    pub fn is_program(&self, name: u32) -> bool {
+        self.programs.program(name).is_some()
+    }
+
+    /// `glAttachShader`: INVALID_OPERATION if already attached.
+    pub fn attach_shader(&mut self, program: u32, shader: u32) {
+        let call = "glAttachShader";
+        let r = self.shader_mut(call, shader).map(|_| ()).and_then(|_| {
+            let p = self.program_obj(call, program)?;
+            if p.shaders.contains(&shader) {
+                return Err(invalid_op(call, format!("shader {shader} is already attached")));
+            }
+            p.shaders.push(shader);
+            Ok(())
+        });
+        self.check(r);
+    }
+
+    /// `glDetachShader`: a shader marked for deletion goes once detached everywhere.
+    pub fn detach_shader(&mut self, program: u32, shader: u32) {
+        let call = "glDetachShader";
+        let r = self.shader_mut(call, shader).map(|s| s.delete_pending).and_then(|pending| {
+            let p = self.program_obj(call, program)?;
+            let Some(i) = p.shaders.iter().position(|&s| s == shader) else {
+                return Err(invalid_op(call, format!("shader {shader} is not attached to program {program}")));
+            };
+            p.shaders.remove(i);
+            Ok(pending)
+        });
+        if let Some(true) = self.check_value(r) {
+            self.collect_shader(shader);
+        }
+    }
+
+    fn collect_shader(&mut self, shader: u32) {
+        let attached = self.programs.objects.values().any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
+        if !attached {
+            self.programs.objects.remove(&shader);
+        }
+    }
+
+    /// `glGetAttachedShaders`.
+    pub fn get_attached_shaders(&mut self, program: u32) -> Vec<u32> {
+        let r = self.program_obj("glGetAttachedShaders", program).map(|p| p.shaders.clone());
+        self.check_value(r).unwrap_or_default()
+    }
+
+    /// `glBindAttribLocation`: applied at the next link. Names starting with `gl_` are
+    /// INVALID_OPERATION, an index ≥ MAX_VERTEX_ATTRIBS INVALID_VALUE.
+    pub fn bind_attrib_location(&mut self, program: u32, index: u32, name: &str) {
+        let call = "glBindAttribLocation";
+        if index as usize >= MAX_VERTEX_ATTRIBS {
+            return self.err.record(invalid_value(call, format!("index {index} ≥ {MAX_VERTEX_ATTRIBS}")));
+        }
+        if name.starts_with("gl_") {
+            return self.err.record(invalid_op(call, format!("`{name}` is a reserved name")));
+        }
+        let r = self.program_obj(call, program).map(|p| {
+            p.attrib_bindings.retain(|(n, _)| n != name);
+            p.attrib_bindings.push((name.to_string(), index));
+        });
+        self.check(r);
+    }
+
+    /// `glLinkProgram`. Stages with no attached shader are generated from the fixed-function
+    /// state at draw time. The info log holds the front end's diagnostics.
+    pub fn link_program(&mut self, program: u32) {
+        let call = "glLinkProgram";
+        let r = self.not_in_begin(call).and_then(|_| self.program_obj(call, program).map(|_| ()));
+        if let Err(e) = r {
+            return self.err.record(e);
+        }
+        let outcome = self.link_impl(program);
+        let is_current = self.programs.current == program;
+        let Some(p) = self.programs.program_mut(program) else { return };
+        match outcome {
+            Ok((linked, log)) => {
+                p.linked = Some(linked);
+                p.link_status = true;
+                p.log = log;
+            }
+            Err(log) => {
+                // GL 2.1 §2.15.2: a program in use keeps its executable after a failed relink.
+                if !is_current {
+                    p.linked = None;
+                }
+                p.link_status = false;
+                p.log = log;
+            }
+        }
+    }
+
+    fn link_impl(&mut self, program: u32) -> Result<(LinkedProgram, String), String> {
+        let p = self.programs.program(program).ok_or("no program")?;
+        let mut vs = Vec::new();
+        let mut fs = Vec::new();
+        for &s in &p.shaders {
+            let Some(Object::Shader(sh)) = self.programs.objects.get(&s) else { continue };
+            if !sh.compiled {
+                return Err(format!("error: shader {s} is not compiled successfully\n"));
+            }
+            let unit = SourceUnit { name: format!("shader {s}"), text: sh.source.clone().unwrap_or_default() };
+            match sh.stage {
+                Stage::Vertex => vs.push(unit),
+                Stage::Fragment => fs.push(unit),
+            }
+        }
+        if vs.is_empty() && fs.is_empty() {
+            return Err("error: no shaders attached\n".into());
+        }
+        let mut options = self.compile_options();
+        options.attrib_bindings = p.attrib_bindings.clone();
+        // The missing stage, if any, as the fixed-function state is now.
+        let (vs_full, fs_full) = self.complete_stages(&vs, &fs);
+        let linked = vitrail_glsl::link_program(&vs_full, &fs_full, &options).map_err(|d| log_of(&d))?;
+        let mut log = log_of(&Diagnostics { items: linked.warnings.clone() });
+        let kernels = build_kernels(self.executor, &linked);
+        let kernels = match kernels {
+            Ok(k) => Some(k),
+            Err(e) => {
+                return Err(format!("error: {e}\n"));
+            }
+        };
+        let mut completions = HashMap::new();
+        let complete = vs.is_empty() || fs.is_empty();
+        if complete {
+            let key = self.stage_key(vs.is_empty(), fs.is_empty());
+            if let Some(k) = kernels.clone() {
+                completions.insert(key, Arc::new(k));
+            }
+        }
+        let interface = linked.interface;
+        let arena = initial_arena(&interface);
+        let locations = uniform_locations(&interface);
+        if !log.is_empty() && !log.ends_with('\n') {
+            log.push('\n');
+        }
+        Ok((
+            LinkedProgram {
+                interface,
+                kernels: if complete { None } else { kernels },
+                vertex_units: vs,
+                fragment_units: fs,
+                options,
+                locations,
+                arena,
+                completions,
+            },
+            log,
+        ))
+    }
+
+    /// `glUseProgram`: 0 returns to the fixed-function pipeline. INVALID_OPERATION for a
+    /// program that is not linked.
+    pub fn use_program(&mut self, program: u32) {
+        let call = "glUseProgram";
+        let r = self.not_in_begin(call).and_then(|_| {
+            if program != 0 {
+                let p = self.program_obj(call, program)?;
+                if !p.link_status || p.linked.is_none() {
+                    return Err(invalid_op(call, format!("program {program} is not linked")));
+                }
+            }
+            let old = self.programs.current;
+            self.programs.current = program;
+            if old != program {
+                self.collect_program(old);
+            }
+            Ok(())
+        });
+        self.check(r);
+    }
+
+    fn collect_program(&mut self, program: u32) {
+        let pending = self.programs.program(program).is_some_and(|p| p.delete_pending);
+        if pending && self.programs.current != program {
+            if let Some(Object::Program(p)) = self.programs.objects.remove(&program) {
+                for s in p.shaders {
+                    let pending = matches!(self.programs.objects.get(&s), Some(Object::Shader(sh)) if sh.delete_pending);
+                    if pending {
+                        self.collect_shader(s);
+                    }
+                }
+            }
+        }
+    }
+
+    /// `glDeleteProgram`: deferred while in use. 0 is ignored.
+    pub fn delete_program(&mut self, program: u32) {
+        if program == 0 {
+            return;
+        }
+        let r = self.program_obj("glDeleteProgram", program).map(|p| p.delete_pending = true);
+        self.check(r);
+        self.collect_program(program);
+    }
+
+    /// `glValidateProgram`: valid when linked and every sampler of a different type uses a
+    /// different unit (GL 2.1 §2.15.4).
+    pub fn validate_program(&mut self, program: u32) {
+        let r = self.program_obj("glValidateProgram", program).map(|p| {
+            let ok = p.link_status && p.linked.as_ref().is_some_and(samplers_consistent);
+            p.validate_status = ok;
+            if !ok {
+                p.log.push_str("error: program is not linked, or two sampler types share a texture unit\n");
+            }
+        });
+        self.check(r);
+    }
+
+    /// `glGetProgramiv`: DELETE_STATUS, LINK_STATUS, VALIDATE_STATUS, INFO_LOG_LENGTH,
+    /// ATTACHED_SHADERS, ACTIVE_UNIFORMS, ACTIVE_UNIFORM_MAX_LENGTH, ACTIVE_ATTRIBUTES,
+    /// ACTIVE_ATTRIBUTE_MAX_LENGTH.
+    pub fn get_program_iv(&mut self, program: u32, pname: u32) -> i32 {
+        let call = "glGetProgramiv";
+        let r = self.program_obj(call, program).and_then(|p| {
+            let uniforms = p.linked.as_ref().map(active_uniform_names).unwrap_or_default();
+            let attribs = p.linked.as_ref().map(|l| l.interface.attributes.iter().map(|a| a.name.clone()).collect::<Vec<_>>()).unwrap_or_default();
+            let max_len = |v: &[String]| v.iter().map(|n| n.len() as i32 + 1).max().unwrap_or(0);
+            Ok(match pname {
+                c::DELETE_STATUS => p.delete_pending as i32,
+                c::LINK_STATUS => p.link_status as i32,
+                c::VALIDATE_STATUS => p.validate_status as i32,
+                c::INFO_LOG_LENGTH => if p.log.is_empty() { 0 } else { p.log.len() as i32 + 1 },
+                c::ATTACHED_SHADERS => p.shaders.len() as i32,
+                c::ACTIVE_UNIFORMS => uniforms.len() as i32,
+                c::ACTIVE_UNIFORM_MAX_LENGTH => max_len(&uniforms),
+                c::ACTIVE_ATTRIBUTES => attribs.len() as i32,
+                c::ACTIVE_ATTRIBUTE_MAX_LENGTH => max_len(&attribs),
+                _ => return Err(invalid_enum(call, "pname", pname)),
+            })
+        });
+        self.check_value(r).unwrap_or(0)
+    }
+
+    /// `glGetProgramInfoLog`.
+    pub fn get_program_info_log(&mut self, program: u32) -> String {
+        let r = self.program_obj("glGetProgramInfoLog", program).map(|p| p.log.clone());
+        self.check_value(r).unwrap_or_default()
+    }
+
+    /// `glGetAttribLocation`: -1 for an unknown name or a `gl_` built-in; INVALID_OPERATION if
+    /// the program is not linked.
+    pub fn get_attrib_location(&mut self, program: u32, name: &str) -> i32 {
+        let call = "glGetAttribLocation";
+        let r = self.program_obj(call, program).and_then(|p| {
+            let l = p.linked.as_ref().filter(|_| p.link_status).ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            Ok(l.interface
+                .attributes
+                .iter()
+                .find(|a| a.name == name && !a.builtin && !name.starts_with("gl_"))
+                .map_or(-1, |a| a.location as i32))
+        });
+        self.check_value(r).unwrap_or(-1)
+    }
+
+    /// `glGetActiveAttrib`: (size, type, name) of active attribute `index`, built-ins included.
+    pub fn get_active_attrib(&mut self, program: u32, index: u32) -> Option<(i32, u32, String)> {
+        let call = "glGetActiveAttrib";
+        let r = self.program_obj(call, program).and_then(|p| {
+            let l = p.linked.as_ref().ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            let a = l.interface.attributes.get(index as usize).ok_or_else(|| invalid_value(call, format!("index {index}")))?;
+            Ok((1, crate::uniform::gl_type_enum(a.ty), a.name.clone()))
+        });
+        self.check_value(r)
+    }
+}
+
+fn samplers_consistent(l: &LinkedProgram) -> bool {
+    let mut seen: HashMap<i32, vitrail_kernel::SamplerKind> = HashMap::new();
+    for u in &l.interface.uniforms {
+        if let vitrail_glsl::GlslType::Sampler(kind) = u.ty {
+            if !u.active {
+                continue;
+            }
+            let n = u.array_len.unwrap_or(1);
+            for e in 0..n {
+                let off = (u.offset + e * u.stride) as usize;
+                let Some(b) = l.arena.get(off..off + 4) else { continue };
+                let unit = i32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
+                if *seen.entry(unit).or_insert(kind) != kind {
+                    return false;
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Active uniform names as `glGetActiveUniform` reports them (arrays as `a[0]`).
+pub(crate) fn active_uniform_names(l: &LinkedProgram) -> Vec<String> {
+    l.interface
+        .uniforms
+        .iter()
+        .filter(|u| u.active)
+        .map(|u| if u.array_len.is_some() { format!("{}[0]", u.name) } else { u.name.clone() })
+        .collect()
+}
+
+fn initial_arena(i: &InterfaceTable) -> Vec<u8> {
+    let mut arena = vec![0u8; i.arena_size as usize];
+    for u in &i.uniforms {
+        if let Some(words) = &u.default_value {
+            for (k, w) in words.iter().enumerate() {
+                let at = u.offset as usize + 4 * k;
+                if let Some(dst) = arena.get_mut(at..at + 4) {
+                    dst.copy_from_slice(&w.to_ne_bytes());
+                }
+            }
+        }
+    }
+    arena
+}
+
+/// One location per element of every active uniform, in interface order.
+fn uniform_locations(i: &InterfaceTable) -> Vec<(usize, u32)> {
+    let mut out = Vec::new();
+    for (k, u) in i.uniforms.iter().enumerate() {
+        if !u.active {
+            continue;
+        }
+        for e in 0..u.array_len.unwrap_or(1) {
+            out.push((k, e));
+        }
+    }
+    out
+}

@@ -1,0 +1,821 @@
+//! Texture objects (GL 2.1 §3.8): names, bindings per unit, image specification with unpack
+//! alignment, sub-images, copies from the framebuffer, parameters and mipmap generation. At draw
+//! time each unit becomes a [`TextureUnit`] of shared immutable [`Texture`]s.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use vitrail_kernel::texture::{
+    BaseFormat, CompareFunc, DepthMode, Image, MagFilter, MinFilter, SamplerParams, TextureTarget, Wrap,
+    build_mipmaps, expand_texel,
+};
+use vitrail_kernel::{Texture, TextureUnit};
+
+use crate::consts as c;
+use crate::data::{GlData, ScalarType, to_bytes};
+use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
+use crate::{Context, MAX_TEXTURE_IMAGE_UNITS};
+
+/// `MAX_TEXTURE_SIZE` (and the 3D and cube limits).
+pub const MAX_TEXTURE_SIZE: i32 = 4096;
+const MAX_LEVELS: i32 = 13;
+
+#[derive(Clone, Debug)]
+pub(crate) struct TexObject {
+    target: TextureTarget,
+    format: BaseFormat,
+    faces: Vec<Vec<Option<Image>>>,
+    params: SamplerParams,
+    generate_mipmap: bool,
+    cache: Option<Arc<Texture>>,
+}
+
+impl TexObject {
+    fn new(target: TextureTarget) -> Self {
+        let nfaces = if target == TextureTarget::Cube { 6 } else { 1 };
+        TexObject {
+            target,
+            format: BaseFormat::Rgba,
+            faces: vec![Vec::new(); nfaces],
+            params: SamplerParams::default(),
+            generate_mipmap: false,
+            cache: None,
+        }
+    }
+
+    fn shared(&mut self) -> Arc<Texture> {
+        if let Some(t) = &self.cache {
+            return t.clone();
+        }
+        let t = Arc::new(Texture {
+            target: self.target,
+            format: self.format,
+            faces: self.faces.clone(),
+            params: self.params,
+        });
+        self.cache = Some(t.clone());
+        t
+    }
+
+    fn regenerate_mipmaps(&mut self) {
+        let base = self.params.base_level as usize;
+        for face in &mut self.faces {
+            let Some(Some(img)) = face.get(base) else { continue };
+            let levels = build_mipmaps(img);
+            face.truncate(base + 1);
+            face.extend(levels.into_iter().map(Some));
+        }
+        self.cache = None;
+    }
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct UnitBindings {
+    pub(crate) names: [u32; 4],
+}
+
+#[derive(Debug)]
+pub(crate) struct TextureState {
+    objects: HashMap<u32, TexObject>,
+    next_name: u32,
+    /// Texture object 0 of each target.
+    defaults: [TexObject; 4],
+    pub(crate) active_unit: usize,
+    pub(crate) units: [UnitBindings; MAX_TEXTURE_IMAGE_UNITS],
+    pub(crate) unpack_alignment: usize,
+    pub(crate) pack_alignment: usize,
+}
+
+impl Default for TextureState {
+    fn default() -> Self {
+        TextureState {
+            objects: HashMap::new(),
+            next_name: 0,
+            defaults: [TextureTarget::D1, TextureTarget::D2, TextureTarget::D3, TextureTarget::Cube].map(TexObject::new),
+            active_unit: 0,
+            units: [UnitBindings::default(); MAX_TEXTURE_IMAGE_UNITS],
+            unpack_alignment: 4,
+            pack_alignment: 4,
+        }
+    }
+}
+
+fn target_index(t: TextureTarget) -> usize {
+    match t {
+        TextureTarget::D1 => 0,
+        TextureTarget::D2 => 1,
+        TextureTarget::D3 => 2,
+        TextureTarget::Cube => 3,
+    }
+}
+
+pub(crate) fn bind_target(call: &str, target: u32) -> GlResult<TextureTarget> {
+    Ok(match target {
+        c::TEXTURE_1D => TextureTarget::D1,
+        c::TEXTURE_2D => TextureTarget::D2,
+        c::TEXTURE_3D => TextureTarget::D3,
+        c::TEXTURE_CUBE_MAP => TextureTarget::Cube,
+        _ => return Err(invalid_enum(call, "target", target)),
+    })
+}
+
+/// The base format of an `internalformat` argument (GL 2.1 tables 3.15–3.16; 1–4 are the
+/// GL 1.0 component counts).
+fn internal_base(v: i32) -> Option<BaseFormat> {
+    const ALPHA4: u32 = 0x803B;
+    const ALPHA16: u32 = 0x803E;
+    const LUMINANCE4: u32 = 0x803F;
+    const LUMINANCE16: u32 = 0x8042;
+    const LUMINANCE4_ALPHA4: u32 = 0x8043;
+    const LUMINANCE16_ALPHA16: u32 = 0x8048;
+    const INTENSITY4: u32 = 0x804A;
+    const INTENSITY16: u32 = 0x804D;
+    const R3_G3_B2: u32 = 0x2A10;
+    const RGB4: u32 = 0x804F;
+    const RGB16: u32 = 0x8054;
+    const RGBA2: u32 = 0x8055;
+    const RGBA16: u32 = 0x805B;
+    Some(match v as u32 {
+        1 | c::LUMINANCE | LUMINANCE4..=LUMINANCE16 => BaseFormat::Luminance,
+        2 | c::LUMINANCE_ALPHA | LUMINANCE4_ALPHA4..=LUMINANCE16_ALPHA16 => BaseFormat::LuminanceAlpha,
+        3 | c::RGB | R3_G3_B2 | RGB4..=RGB16 => BaseFormat::Rgb,
+        4 | c::RGBA | RGBA2..=RGBA16 => BaseFormat::Rgba,
+        c::ALPHA | ALPHA4..=ALPHA16 => BaseFormat::Alpha,
+        c::INTENSITY | INTENSITY4..=INTENSITY16 => BaseFormat::Intensity,
+        c::DEPTH_COMPONENT | c::DEPTH_COMPONENT16 | c::DEPTH_COMPONENT24 | c::DEPTH_COMPONENT32 => {
+            BaseFormat::DepthComponent
+        }
+        _ => return None,
+    })
+}
+
+/// Components of a client pixel `format` (GL 2.1 table 3.6) and how to place them in RGBA.
+fn pixel_format(call: &str, format: u32) -> GlResult<&'static [Chan]> {
+    use Chan::*;
+    Ok(match format {
+        c::RED => &[R],
+        c::GREEN => &[G],
+        c::BLUE => &[B],
+        c::ALPHA => &[A],
+        c::RGB => &[R, G, B],
+        c::BGR => &[B, G, R],
+        c::RGBA => &[R, G, B, A],
+        c::BGRA => &[B, G, R, A],
+        c::LUMINANCE => &[L],
+        c::LUMINANCE_ALPHA => &[L, A],
+        c::DEPTH_COMPONENT => &[R],
+        _ => return Err(invalid_enum(call, "format", format)),
+    })
+}
+
+#[derive(Clone, Copy)]
+enum Chan {
+    R,
+    G,
+    B,
+    A,
+    /// Luminance: replicated into R, G and B (GL 2.1 §3.6.4 "Conversion to RGB").
+    L,
+}
+
+/// Decoded client pixels.
+struct Pixels {
+    width: usize,
+    height: usize,
+    depth: usize,
+    rgba: Vec<[f32; 4]>,
+}
+
+impl Context {
+    /// Unpacks `data` (or zeros) into RGBA, following `UNPACK_ALIGNMENT` (GL 2.1 §3.6.4).
+    fn unpack(
+        &self,
+        call: &str,
+        (w, h, d): (i32, i32, i32),
+        format: u32,
+        ty: u32,
+        data: Option<&[u8]>,
+    ) -> GlResult<Pixels> {
+        let chans = pixel_format(call, format)?;
+        let st = ScalarType::from_gl(ty).filter(|t| *t != ScalarType::F64).ok_or_else(|| invalid_enum(call, "type", ty))?;
+        let (w, h, d) = (w as usize, h as usize, d as usize);
+        let n = chans.len();
+        let s = st.size();
+        let a = self.textures.unpack_alignment;
+        let row = if s >= a { n * w * s } else { (s * n * w).div_ceil(a) * a };
+        let count = w * h * d;
+        let mut rgba = Vec::with_capacity(count);
+        match data {
+            None => rgba.resize(count, [0.0, 0.0, 0.0, 1.0]),
+            Some(bytes) => {
+                let rows = h * d;
+                let need = if rows == 0 || w == 0 { 0 } else { row * (rows - 1) + n * w * s };
+                if bytes.len() < need {
+                    return Err(invalid_value(call, format!("{w}x{h}x{d} pixels need {need} bytes, data has {}", bytes.len())));
+                }
+                for r in 0..rows {
+                    for x in 0..w {
+                        let at = r * row + x * n * s;
+                        let mut px = [0.0, 0.0, 0.0, 1.0];
+                        for (k, ch) in chans.iter().enumerate() {
+                            let v = st.read(&bytes[at + k * s..], true);
+                            let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+                            match ch {
+                                Chan::R => px[0] = v,
+                                Chan::G => px[1] = v,
+                                Chan::B => px[2] = v,
+                                Chan::A => px[3] = v,
+                                Chan::L => (px[0], px[1], px[2]) = (v, v, v),
+                            }
+                        }
+                        rgba.push(px);
+                    }
+                }
+            }
+        }
+        Ok(Pixels { width: w, height: h, depth: d, rgba })
+    }
+
+    fn object_mut(&mut self, target: TextureTarget) -> &mut TexObject {
+        let t = &mut self.textures;
+        let name = t.units[t.active_unit].names[target_index(target)];
+        if name == 0 {
+            return &mut t.defaults[target_index(target)];
+        }
+        t.objects.entry(name).or_insert_with(|| TexObject::new(target))
+    }
+
+    /// `glGenTextures`.
+    pub fn gen_textures(&mut self, n: i32) -> Vec<u32> {
+        if n < 0 {
+            self.err.record(invalid_value("glGenTextures", format!("n = {n}")));
+            return Vec::new();
+        }
+        let t = &mut self.textures;
+        (0..n)
+            .map(|_| {
+                t.next_name += 1;
+                while t.objects.contains_key(&t.next_name) {
+                    t.next_name += 1;
+                }
+                // Reserved; the object gets its target at the first bind.
+                t.objects.insert(t.next_name, TexObject::new(TextureTarget::D2));
+                t.objects.get_mut(&t.next_name).map(|o| o.faces.clear());
+                t.next_name
+            })
+            .collect()
+    }
+
+    /// One name, as `glGenTextures(1, &t)`.
+    pub fn gen_texture(&mut self) -> u32 {
+        self.gen_textures(1).first().copied().unwrap_or(0)
+    }
+
+    /// `glIsTexture`.
+    pub fn is_texture(&self, name: u32) -> bool {
+        name != 0 && self.textures.objects.contains_key(&name)
+    }
+
+    /// `glBindTexture` on the active unit. A name first bound to another target is
+    /// INVALID_OPERATION (GL 2.1 §3.8.12).
+    pub fn bind_texture(&mut self, target: u32, texture: u32) {
+        let call = "glBindTexture";
+        let r = (|| {
+            self.not_in_begin(call)?;
+            let tt = bind_target(call, target)?;
+            if texture != 0 {
+                let o = self.textures.objects.entry(texture).or_insert_with(|| {
+                    let mut o = TexObject::new(tt);
+                    o.faces.clear();
+                    o
+                });
+                if o.faces.is_empty() {
+                    // First bind of a generated name: it takes this target.
+                    *o = TexObject::new(tt);
+                } else if o.target != tt {
+                    return Err(invalid_op(call, format!("texture {texture} was created with another target")));
+                }
+            }
+            let unit = self.textures.active_unit;
+            self.textures.units[unit].names[target_index(tt)] = texture;
+            Ok(())
+        })();
+        self.check(r);
+    }
+
+    /// `glDeleteTextures`: bindings of deleted names revert to texture 0.
+    pub fn delete_textures(&mut self, textures: &[u32]) {
+        for &t in textures {
+            if t == 0 || self.textures.objects.remove(&t).is_none() {
+                continue;
+            }
+            for u in &mut self.textures.units {
+                for n in &mut u.names {
+                    if *n == t {
+                        *n = 0;
+                    }
+                }
+            }
+        }
+    }
+
+    /// `glActiveTexture`: `TEXTURE0` … `TEXTURE15`.
+    pub fn active_texture(&mut self, texture: u32) {
+        match texture.checked_sub(c::TEXTURE0).map(|u| u as usize).filter(|&u| u < MAX_TEXTURE_IMAGE_UNITS) {
+            Some(u) => self.textures.active_unit = u,
+            None => self.err.record(invalid_enum("glActiveTexture", "texture", texture)),
+        }
+    }
+
+    /// `glPixelStorei`: `UNPACK_ALIGNMENT` and `PACK_ALIGNMENT` (1, 2, 4, 8).
+    pub fn pixel_store_i(&mut self, pname: u32, param: i32) {
+        let call = "glPixelStorei";
+        if !matches!(param, 1 | 2 | 4 | 8) && matches!(pname, c::UNPACK_ALIGNMENT | c::PACK_ALIGNMENT) {
+            return self.err.record(invalid_value(call, format!("alignment {param}")));
+        }
+        match pname {
+            c::UNPACK_ALIGNMENT => self.textures.unpack_alignment = param as usize,
+            c::PACK_ALIGNMENT => self.textures.pack_alignment = param as usize,
+            _ => self.err.record(invalid_enum(call, "pname", pname)),
+        }
+    }
+
+    fn image_target(call: &str, target: u32, dims: u8) -> GlResult<(TextureTarget, usize)> {
+        Ok(match (dims, target) {
+            (1, c::TEXTURE_1D) => (TextureTarget::D1, 0),
+            (2, c::TEXTURE_2D) => (TextureTarget::D2, 0),
+            (2, c::TEXTURE_CUBE_MAP_POSITIVE_X..=c::TEXTURE_CUBE_MAP_NEGATIVE_Z) => {
+                (TextureTarget::Cube, (target - c::TEXTURE_CUBE_MAP_POSITIVE_X) as usize)
+            }
+            (3, c::TEXTURE_3D) => (TextureTarget::D3, 0),
+            _ => return Err(invalid_enum(call, "target", target)),
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn tex_image(
+        &mut self,
+        call: &str,
+        dims: u8,
+        target: u32,
+        level: i32,
+        internal_format: i32,
+        size: (i32, i32, i32),
+        border: i32,
+        format: u32,
+        ty: u32,
+        data: Option<Vec<u8>>,
+    ) -> GlResult {
+        self.not_in_begin(call)?;
+        let (tt, face) = Self::image_target(call, target, dims)?;
+        let base = internal_base(internal_format)
+            .ok_or_else(|| invalid_value(call, format!("internal format 0x{internal_format:X}")))?;
+        let (w, h, d) = size;
+        if !(0..MAX_LEVELS).contains(&level) {
+            return Err(invalid_value(call, format!("level {level}")));
+        }
+        let max = MAX_TEXTURE_SIZE >> level;
+        if [w, h, d].iter().any(|&v| v < 0 || v > max.max(1)) {
+            return Err(invalid_value(call, format!("size {w}x{h}x{d} at level {level}")));
+        }
+        if border != 0 {
+            // Texture borders (GL 2.1 §3.8.1) are not implemented: refuse rather than misdraw.
+            return Err(invalid_value(call, format!("border {border} (only 0 is supported)")));
+        }
+        if tt == TextureTarget::Cube && w != h {
+            return Err(invalid_value(call, format!("cube face {w}x{h} is not square")));
+        }
+        let depth_fmt = format == c::DEPTH_COMPONENT;
+        if depth_fmt != (base == BaseFormat::DepthComponent) {
+            return Err(invalid_op(call, "DEPTH_COMPONENT format and internal format must go together"));
+        }
+        if base == BaseFormat::DepthComponent && !matches!(tt, TextureTarget::D1 | TextureTarget::D2) {
+            return Err(invalid_op(call, "depth textures are 1D or 2D only"));
+        }
+        let px = self.unpack(call, size, format, ty, data.as_deref())?;
+        let img = Image {
+            width: px.width as u32,
+            height: px.height as u32,
+            depth: px.depth as u32,
+            texels: px.rgba.into_iter().map(|t| expand_texel(base, t)).collect(),
+        };
+        let o = self.object_mut(tt);
+        if o.format != base && level != o.params.base_level as i32 {
+            // Mixed formats make the texture incomplete; keep the latest as GL's would.
+        }
+        o.format = base;
+        let faces = &mut o.faces[face];
+        if faces.len() <= level as usize {
+            faces.resize(level as usize + 1, None);
+        }
+        faces[level as usize] = Some(img);
+        o.cache = None;
+        if o.generate_mipmap && level as u32 == o.params.base_level {
+            o.regenerate_mipmaps();
+        }
+        Ok(())
+    }
+
+    /// `glTexImage1D`.
+    pub fn tex_image_1d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        internal_format: i32,
+        width: i32,
+        border: i32,
+        format: u32,
+        ty: u32,
+        data: Option<&[T]>,
+    ) {
+        let d = data.map(to_bytes);
+        let r = self.tex_image("glTexImage1D", 1, target, level, internal_format, (width, 1, 1), border, format, ty, d);
+        self.check(r);
+    }
+
+    /// `glTexImage2D` (also the six `TEXTURE_CUBE_MAP_*` faces). `data: None` allocates the
+    /// level with undefined (here: black) contents.
+    pub fn tex_image_2d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        internal_format: i32,
+        width: i32,
+        height: i32,
+        border: i32,
+        format: u32,
+        ty: u32,
+        data: Option<&[T]>,
+    ) {
+        let d = data.map(to_bytes);
+        let r =
+            self.tex_image("glTexImage2D", 2, target, level, internal_format, (width, height, 1), border, format, ty, d);
+        self.check(r);
+    }
+
+    /// `glTexImage3D`.
+    pub fn tex_image_3d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        internal_format: i32,
+        width: i32,
+        height: i32,
+        depth: i32,
+        border: i32,
+        format: u32,
+        ty: u32,
+        data: Option<&[T]>,
+    ) {
+        let d = data.map(to_bytes);
+        let r = self.tex_image(
+            "glTexImage3D",
+            3,
+            target,
+            level,
+            internal_format,
+            (width, height, depth),
+            border,
+            format,
+            ty,
+            d,
+        );
+        self.check(r);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn tex_sub_image(
+        &mut self,
+        call: &str,
+        dims: u8,
+        target: u32,
+        level: i32,
+        offset: (i32, i32, i32),
+        size: (i32, i32, i32),
+        format: u32,
+        ty: u32,
+        data: &[u8],
+    ) -> GlResult {
+        self.not_in_begin(call)?;
+        let (tt, face) = Self::image_target(call, target, dims)?;
+        if size.0 < 0 || size.1 < 0 || size.2 < 0 {
+            return Err(invalid_value(call, "negative size"));
+        }
+        let px = self.unpack(call, size, format, ty, Some(data))?;
+        let o = self.object_mut(tt);
+        let base = o.format;
+        let img = o
+            .faces
+            .get_mut(face)
+            .and_then(|f| f.get_mut(level.max(0) as usize))
+            .and_then(Option::as_mut)
+            .filter(|_| level >= 0)
+            .ok_or_else(|| invalid_op(call, format!("level {level} was never specified")))?;
+        let (x0, y0, z0) = offset;
+        let fits = |o: i32, s: i32, dim: u32| o >= 0 && (o as i64 + s as i64) <= dim as i64;
+        if !(fits(x0, size.0, img.width) && fits(y0, size.1, img.height) && fits(z0, size.2, img.depth)) {
+            return Err(invalid_value(call, "region outside the image"));
+        }
+        let (w, h) = (img.width as usize, img.height as usize);
+        let mut i = 0;
+        for z in 0..px.depth {
+            for y in 0..px.height {
+                for x in 0..px.width {
+                    let at = ((z0 as usize + z) * h + y0 as usize + y) * w + x0 as usize + x;
+                    img.texels[at] = expand_texel(base, px.rgba[i]);
+                    i += 1;
+                }
+            }
+        }
+        o.cache = None;
+        if o.generate_mipmap && level as u32 == o.params.base_level {
+            o.regenerate_mipmaps();
+        }
+        Ok(())
+    }
+
+    /// `glTexSubImage1D`.
+    pub fn tex_sub_image_1d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        xoffset: i32,
+        width: i32,
+        format: u32,
+        ty: u32,
+        data: &[T],
+    ) {
+        let r = self.tex_sub_image(
+            "glTexSubImage1D",
+            1,
+            target,
+            level,
+            (xoffset, 0, 0),
+            (width, 1, 1),
+            format,
+            ty,
+            &to_bytes(data),
+        );
+        self.check(r);
+    }
+
+    /// `glTexSubImage2D`.
+    pub fn tex_sub_image_2d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        xoffset: i32,
+        yoffset: i32,
+        width: i32,
+        height: i32,
+        format: u32,
+        ty: u32,
+        data: &[T],
+    ) {
+        let r = self.tex_sub_image(
+            "glTexSubImage2D",
+            2,
+            target,
+            level,
+            (xoffset, yoffset, 0),
+            (width, height, 1),
+            format,
+            ty,
+            &to_bytes(data),
+        );
+        self.check(r);
+    }
+
+    /// `glTexSubImage3D`.
+    pub fn tex_sub_image_3d<T: GlData>(
+        &mut self,
+        target: u32,
+        level: i32,
+        offset: (i32, i32, i32),
+        size: (i32, i32, i32),
+        format: u32,
+        ty: u32,
+        data: &[T],
+    ) {
+        let r = self.tex_sub_image("glTexSubImage3D", 3, target, level, offset, size, format, ty, &to_bytes(data));
+        self.check(r);
+    }
+
+    /// `glCopyTexImage2D`: the framebuffer rectangle (window coordinates, bottom-up) becomes the
+    /// level's image; pixels outside the framebuffer read 0.
+    pub fn copy_tex_image_2d(
+        &mut self,
+        target: u32,
+        level: i32,
+        internal_format: u32,
+        x: i32,
+        y: i32,
+        width: i32,
+        height: i32,
+        border: i32,
+    ) {
+        let call = "glCopyTexImage2D";
+        if width < 0 || height < 0 || width > MAX_TEXTURE_SIZE || height > MAX_TEXTURE_SIZE {
+            return self.err.record(invalid_value(call, format!("size {width}x{height}")));
+        }
+        if internal_base(internal_format as i32) == Some(BaseFormat::DepthComponent) {
+            return self.err.record(invalid_op(call, "copying depth is not supported"));
+        }
+        let bytes = self.fb.read_pixels(x, y, width as u32, height as u32);
+        let saved = self.textures.unpack_alignment;
+        self.textures.unpack_alignment = 1;
+        let r = self.tex_image(
+            call,
+            2,
+            target,
+            level,
+            internal_format as i32,
+            (width, height, 1),
+            border,
+            c::RGBA,
+            c::UNSIGNED_BYTE,
+            Some(bytes),
+        );
+        self.textures.unpack_alignment = saved;
+        self.check(r);
+    }
+
+    /// `glTexParameteri`.
+    pub fn tex_parameter_i(&mut self, target: u32, pname: u32, param: i32) {
+        let r = self.tex_parameter("glTexParameteri", target, pname, &[param as f32], Some(param as u32));
+        self.check(r);
+    }
+
+    /// `glTexParameterf`.
+    pub fn tex_parameter_f(&mut self, target: u32, pname: u32, param: f32) {
+        let r = self.tex_parameter("glTexParameterf", target, pname, &[param], Some(param as u32));
+        self.check(r);
+    }
+
+    /// `glTexParameterfv` (also `TEXTURE_BORDER_COLOR`).
+    pub fn tex_parameter_fv(&mut self, target: u32, pname: u32, params: &[f32]) {
+        let e = params.first().map(|&v| v as u32);
+        let r = self.tex_parameter("glTexParameterfv", target, pname, params, e);
+        self.check(r);
+    }
+
+    fn tex_parameter(&mut self, call: &str, target: u32, pname: u32, p: &[f32], e: Option<u32>) -> GlResult {
+        self.not_in_begin(call)?;
+        let tt = bind_target(call, target)?;
+        let first = *p.first().ok_or_else(|| invalid_value(call, "no value"))?;
+        let e = e.unwrap_or(0);
+        let wrap = |e: u32| -> GlResult<Wrap> {
+            Ok(match e {
+                c::REPEAT => Wrap::Repeat,
+                c::CLAMP => Wrap::Clamp,
+                c::CLAMP_TO_EDGE => Wrap::ClampToEdge,
+                c::CLAMP_TO_BORDER => Wrap::ClampToBorder,
+                c::MIRRORED_REPEAT => Wrap::MirroredRepeat,
+                _ => return Err(invalid_enum(call, "wrap mode", e)),
+            })
+        };
+        let o = self.object_mut(tt);
+        let prm = &mut o.params;
+        match pname {
+            c::TEXTURE_MIN_FILTER => {
+                prm.min_filter = match e {
+                    c::NEAREST => MinFilter::Nearest,
+                    c::LINEAR => MinFilter::Linear,
+                    c::NEAREST_MIPMAP_NEAREST => MinFilter::NearestMipmapNearest,
+                    c::LINEAR_MIPMAP_NEAREST => MinFilter::LinearMipmapNearest,
+                    c::NEAREST_MIPMAP_LINEAR => MinFilter::NearestMipmapLinear,
+                    c::LINEAR_MIPMAP_LINEAR => MinFilter::LinearMipmapLinear,
+                    _ => return Err(invalid_enum(call, "min filter", e)),
+                }
+            }
+            c::TEXTURE_MAG_FILTER => {
+                prm.mag_filter = match e {
+                    c::NEAREST => MagFilter::Nearest,
+                    c::LINEAR => MagFilter::Linear,
+                    _ => return Err(invalid_enum(call, "mag filter", e)),
+                }
+            }
+            c::TEXTURE_WRAP_S => prm.wrap_s = wrap(e)?,
+            c::TEXTURE_WRAP_T => prm.wrap_t = wrap(e)?,
+            c::TEXTURE_WRAP_R => prm.wrap_r = wrap(e)?,
+            c::TEXTURE_BORDER_COLOR => {
+                if p.len() < 4 {
+                    return Err(invalid_value(call, "border colour needs 4 values"));
+                }
+                prm.border_color = [p[0], p[1], p[2], p[3]].map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) });
+            }
+            c::TEXTURE_MIN_LOD => prm.min_lod = first,
+            c::TEXTURE_MAX_LOD => prm.max_lod = first,
+            c::TEXTURE_BASE_LEVEL | c::TEXTURE_MAX_LEVEL => {
+                if first < 0.0 || first.is_nan() {
+                    return Err(invalid_value(call, format!("level {first}")));
+                }
+                if pname == c::TEXTURE_BASE_LEVEL {
+                    prm.base_level = first as u32;
+                } else {
+                    prm.max_level = first as u32;
+                }
+            }
+            c::TEXTURE_LOD_BIAS => prm.lod_bias = first,
+            c::TEXTURE_COMPARE_MODE => {
+                prm.compare = match e {
+                    c::NONE => false,
+                    c::COMPARE_R_TO_TEXTURE => true,
+                    _ => return Err(invalid_enum(call, "compare mode", e)),
+                }
+            }
+            c::TEXTURE_COMPARE_FUNC => {
+                prm.compare_func = match e {
+                    c::NEVER => CompareFunc::Never,
+                    c::LESS => CompareFunc::Less,
+                    c::EQUAL => CompareFunc::Equal,
+                    c::LEQUAL => CompareFunc::Lequal,
+                    c::GREATER => CompareFunc::Greater,
+                    c::NOTEQUAL => CompareFunc::Notequal,
+                    c::GEQUAL => CompareFunc::Gequal,
+                    c::ALWAYS => CompareFunc::Always,
+                    _ => return Err(invalid_enum(call, "compare func", e)),
+                }
+            }
+            c::DEPTH_TEXTURE_MODE => {
+                prm.depth_mode = match e {
+                    c::LUMINANCE => DepthMode::Luminance,
+                    c::INTENSITY => DepthMode::Intensity,
+                    c::ALPHA => DepthMode::Alpha,
+                    _ => return Err(invalid_enum(call, "depth texture mode", e)),
+                }
+            }
+            c::GENERATE_MIPMAP => {
+                o.generate_mipmap = first != 0.0;
+                if o.generate_mipmap {
+                    o.regenerate_mipmaps();
+                }
+            }
+            _ => return Err(invalid_enum(call, "pname", pname)),
+        }
+        o.cache = None;
+        Ok(())
+    }
+
+    /// `glGenerateMipmap` (GL 3.0 / ARB_framebuffer_object): rebuilds the levels above the
+    /// base level from it. INVALID_OPERATION if the base level was never specified.
+    pub fn generate_mipmap(&mut self, target: u32) {
+        let call = "glGenerateMipmap";
+        let r = bind_target(call, target).and_then(|tt| {
+            let o = self.object_mut(tt);
+            let base = o.params.base_level as usize;
+            if o.faces.iter().any(|f| !matches!(f.get(base), Some(Some(_)))) {
+                return Err(invalid_op(call, "the base level is not specified"));
+            }
+            o.regenerate_mipmaps();
+            Ok(())
+        });
+        self.check(r);
+    }
+
+    /// Dimensions of a level (`glGetTexLevelParameteriv` WIDTH/HEIGHT/DEPTH), for tests.
+    pub fn get_tex_level_size(&mut self, target: u32, level: i32) -> Option<(u32, u32, u32)> {
+        let call = "glGetTexLevelParameteriv";
+        let dims = match target {
+            c::TEXTURE_1D => 1,
+            c::TEXTURE_3D => 3,
+            _ => 2,
+        };
+        match Self::image_target(call, target, dims) {
+            Ok((tt, face)) => {
+                let o = self.object_mut(tt);
+                let img = o.faces.get(face)?.get(level.max(0) as usize)?.as_ref()?;
+                Some((img.width, img.height, img.depth))
+            }
+            Err(e) => {
+                self.err.record(e);
+                None
+            }
+        }
+    }
+
+    /// The texture units as shaders see them (every image unit).
+    pub(crate) fn texture_units(&mut self) -> Vec<TextureUnit> {
+        let mut out = Vec::with_capacity(MAX_TEXTURE_IMAGE_UNITS);
+        for u in 0..MAX_TEXTURE_IMAGE_UNITS {
+            let names = self.textures.units[u].names;
+            let mut get = |i: usize| -> Option<Arc<Texture>> {
+                let t = &mut self.textures;
+                let o = if names[i] == 0 { Some(&mut t.defaults[i]) } else { t.objects.get_mut(&names[i]) }?;
+                if o.faces.iter().all(|f| f.iter().all(Option::is_none)) {
+                    return None;
+                }
+                Some(o.shared())
+            };
+            let unit = TextureUnit {
+                tex_1d: get(0),
+                tex_2d: get(1),
+                tex_3d: get(2),
+                tex_cube: get(3),
+                lod_bias: self.lighting.unit_lod_bias.get(u).copied().unwrap_or(0.0),
+            };
+            out.push(unit);
+        }
+        out
+    }
+}
