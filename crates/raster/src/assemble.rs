@@ -7,11 +7,18 @@ use crate::state::PrimitiveMode;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Assembled {
     Point(u32),
-    Line { v: [u32; 2], provoking: u32 },
+    Line {
+        v: [u32; 2],
+        provoking: u32,
+    },
     /// `edges` bit i set: edge (v[i], v[i+1 mod 3]) is a boundary edge of the original
     /// polygon (GL 2.1 §3.5.4 edge flags; interior edges of quads/polygons split into fans are
     /// not drawn in `PolygonMode::Line`).
-    Tri { v: [u32; 3], provoking: u32, edges: u8 },
+    Tri {
+        v: [u32; 3],
+        provoking: u32,
+        edges: u8,
+    },
 }
 
 /// The vertex numbers referenced by a draw, and how many there are.
@@ -37,7 +44,10 @@ impl Elements<'_> {
         match self.indices {
             None => (self.len > 0).then(|| (0, self.len - 1)),
             Some(ix) => {
-                let valid = ix[..self.len].iter().map(|&v| v as usize).filter(|&v| v < self.vertex_count);
+                let valid = ix[..self.len]
+                    .iter()
+                    .map(|&v| v as usize)
+                    .filter(|&v| v < self.vertex_count);
                 let (lo, hi) = valid.fold((usize::MAX, 0), |(lo, hi), v| (lo.min(v), hi.max(v)));
                 (lo != usize::MAX).then_some((lo, hi))
             }
@@ -47,18 +57,31 @@ impl Elements<'_> {
 
 /// Calls `emit` for every primitive of `mode` over `el`, in GL order.
 pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(Assembled)) {
+    if matches!(
+        mode,
+        PrimitiveMode::Points
+            | PrimitiveMode::Lines
+            | PrimitiveMode::LineStrip
+            | PrimitiveMode::LineLoop
+    ) {
+        return assemble_lines(mode, el, emit);
+    }
     let n = el.len;
     let g = |i: usize| el.get(i);
     let mut tri = |a: usize, b: usize, c: usize, p: usize, edges: u8| {
         if let (Some(a), Some(b), Some(c), Some(p)) = (g(a), g(b), g(c), g(p)) {
-            emit(Assembled::Tri { v: [a, b, c], provoking: p, edges });
+            emit(Assembled::Tri {
+                v: [a, b, c],
+                provoking: p,
+                edges,
+            });
         }
     };
     match mode {
-        PrimitiveMode::Points | PrimitiveMode::Lines | PrimitiveMode::LineStrip | PrimitiveMode::LineLoop => {
-            drop(tri);
-            assemble_lines(mode, el, emit);
-        }
+        PrimitiveMode::Points
+        | PrimitiveMode::Lines
+        | PrimitiveMode::LineStrip
+        | PrimitiveMode::LineLoop => {}
         PrimitiveMode::Triangles => {
             for k in 0..n / 3 {
                 tri(3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 2, 0b111);
@@ -117,7 +140,10 @@ fn assemble_lines(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(A
     let n = el.len;
     let mut line = |a: usize, b: usize, p: usize| {
         if let (Some(a), Some(b), Some(p)) = (el.get(a), el.get(b), el.get(p)) {
-            emit(Assembled::Line { v: [a, b], provoking: p });
+            emit(Assembled::Line {
+                v: [a, b],
+                provoking: p,
+            });
         }
     };
     match mode {
@@ -152,7 +178,15 @@ mod tests {
 
     fn run(mode: PrimitiveMode, n: usize) -> Vec<Assembled> {
         let mut out = Vec::new();
-        assemble(mode, &Elements { indices: None, len: n, vertex_count: n }, |p| out.push(p));
+        assemble(
+            mode,
+            &Elements {
+                indices: None,
+                len: n,
+                vertex_count: n,
+            },
+            |p| out.push(p),
+        );
         out
     }
 
@@ -162,17 +196,47 @@ mod tests {
         assert_eq!(
             run(PrimitiveMode::TriangleStrip, 5),
             vec![
-                Tri { v: [0, 1, 2], provoking: 2, edges: 7 },
-                Tri { v: [2, 1, 3], provoking: 3, edges: 7 },
-                Tri { v: [2, 3, 4], provoking: 4, edges: 7 },
+                Tri {
+                    v: [0, 1, 2],
+                    provoking: 2,
+                    edges: 7
+                },
+                Tri {
+                    v: [2, 1, 3],
+                    provoking: 3,
+                    edges: 7
+                },
+                Tri {
+                    v: [2, 3, 4],
+                    provoking: 4,
+                    edges: 7
+                },
             ]
         );
         assert_eq!(
             run(PrimitiveMode::QuadStrip, 4),
-            vec![Tri { v: [0, 1, 3], provoking: 3, edges: 3 }, Tri { v: [0, 3, 2], provoking: 3, edges: 6 }]
+            vec![
+                Tri {
+                    v: [0, 1, 3],
+                    provoking: 3,
+                    edges: 3
+                },
+                Tri {
+                    v: [0, 3, 2],
+                    provoking: 3,
+                    edges: 6
+                }
+            ]
         );
         assert_eq!(run(PrimitiveMode::Quads, 7).len(), 2);
-        assert_eq!(run(PrimitiveMode::Polygon, 5)[2], Tri { v: [0, 3, 4], provoking: 0, edges: 6 });
+        assert_eq!(
+            run(PrimitiveMode::Polygon, 5)[2],
+            Tri {
+                v: [0, 3, 4],
+                provoking: 0,
+                edges: 6
+            }
+        );
         assert_eq!(run(PrimitiveMode::Triangles, 2), vec![]);
     }
 
@@ -180,14 +244,24 @@ mod tests {
     fn line_loop_closes_with_first_vertex_provoking() {
         let l = run(PrimitiveMode::LineLoop, 3);
         assert_eq!(l.len(), 3);
-        assert_eq!(l[2], Assembled::Line { v: [2, 0], provoking: 0 });
+        assert_eq!(
+            l[2],
+            Assembled::Line {
+                v: [2, 0],
+                provoking: 0
+            }
+        );
     }
 
     #[test]
     fn out_of_range_indices_skip_the_primitive() {
         let ix = [0, 1, 2, 0, 9, 2];
         let mut out = Vec::new();
-        let el = Elements { indices: Some(&ix), len: 6, vertex_count: 3 };
+        let el = Elements {
+            indices: Some(&ix),
+            len: 6,
+            vertex_count: 3,
+        };
         assemble(PrimitiveMode::Triangles, &el, |p| out.push(p));
         assert_eq!(out.len(), 1);
         assert_eq!(el.range(), Some((0, 2)));

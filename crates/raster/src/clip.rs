@@ -71,7 +71,14 @@ impl Clipper {
                 point_planes.push(Plane { slot: cv, coef });
             }
         }
-        Clipper { planes, point_planes, n_out, pos, buf_a: Vec::new(), buf_b: Vec::new() }
+        Clipper {
+            planes,
+            point_planes,
+            n_out,
+            pos,
+            buf_a: Vec::new(),
+            buf_b: Vec::new(),
+        }
     }
 
     /// Whether every component of the vertex's position is finite (NaN/inf vertices drop their
@@ -86,8 +93,9 @@ impl Clipper {
     pub(crate) fn outcode(&self, v: &[[f32; 4]]) -> u32 {
         let mut code = 0;
         for (i, p) in self.planes.iter().enumerate() {
-            // `!(d >= 0)` also puts a NaN distance (from a NaN clip vertex) outside.
-            if !(dot(p.coef, v[p.slot]) >= 0.0) {
+            // A NaN distance (from a NaN clip vertex) is outside too.
+            let d = dot(p.coef, v[p.slot]);
+            if d.is_nan() || d < 0.0 {
                 code |= 1 << i;
             }
         }
@@ -96,7 +104,11 @@ impl Clipper {
 
     /// Whether a point survives clipping (exact view volume and user planes).
     pub(crate) fn point_inside(&self, v: &[[f32; 4]]) -> bool {
-        self.finite(v) && self.point_planes.iter().all(|p| dot(p.coef, v[p.slot]) >= 0.0)
+        self.finite(v)
+            && self
+                .point_planes
+                .iter()
+                .all(|p| dot(p.coef, v[p.slot]) >= 0.0)
     }
 
     /// Clip the polygon `verts` against the planes in `mask`; returns the clipped polygon's
@@ -127,7 +139,8 @@ impl Clipper {
                 if a_in != b_in {
                     // Always interpolate from the inside vertex to the outside one, so the
                     // two triangles sharing an edge get the very same new vertex.
-                    let (inside, outside, di, dout) = if a_in { (a, b, da, db) } else { (b, a, db, da) };
+                    let (inside, outside, di, dout) =
+                        if a_in { (a, b, da, db) } else { (b, a, db, da) };
                     let t = di / (di - dout);
                     for s in 0..n {
                         let mut out = [0.0; 4];
@@ -190,7 +203,10 @@ mod tests {
             assert!(v[2] >= -v[3] - 1e-6, "{v:?}");
         }
         // The edge a→behind is cut at t = 1/3 (d: 1 → -2): y = 0.5 / 3.
-        assert!(out.iter().any(|v| (v[1] - 0.5 / 3.0).abs() < 1e-6 && (v[2] + 1.0).abs() < 1e-6));
+        assert!(
+            out.iter()
+                .any(|v| (v[1] - 0.5 / 3.0).abs() < 1e-6 && (v[2] + 1.0).abs() < 1e-6)
+        );
     }
 
     #[test]

@@ -20,18 +20,30 @@ use crate::setup::{PixRect, SetupCtx};
 use crate::tile::{Band, RasterJob, Worker};
 use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 
-pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> Result<DrawStats, KernelError> {
+pub(crate) fn draw(
+    r: &Renderer,
+    fb: &mut Framebuffer,
+    call: &DrawCall<'_>,
+) -> Result<DrawStats, KernelError> {
     let mut stats = DrawStats::default();
     let st = call.state;
     let plan = IoPlan::new(call.kernels.vertex.io(), call.kernels.fragment.io(), st);
     // Without gl_Position nothing can be rasterized; an empty framebuffer has no pixels.
-    let Some(pos) = plan.vs_position else { return Ok(stats) };
+    let Some(pos) = plan.vs_position else {
+        return Ok(stats);
+    };
     if fb.width == 0 || fb.height == 0 || fb.color.len() != fb.width as usize * fb.height as usize {
         return Ok(stats);
     }
     let len = call.indices.map_or(call.vertex_count, <[u32]>::len);
-    let el = Elements { indices: call.indices, len, vertex_count: call.vertex_count };
-    let Some((lo, hi)) = el.range() else { return Ok(stats) };
+    let el = Elements {
+        indices: call.indices,
+        len,
+        vertex_count: call.vertex_count,
+    };
+    let Some((lo, hi)) = el.range() else {
+        return Ok(stats);
+    };
     let verts = vertex::shade(call, &plan, r.threads(), lo, hi - lo + 1)?;
     stats.vertices_shaded = verts.count as u64;
 
@@ -40,7 +52,13 @@ pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> R
         .map(|i| call.env.legacy.clip_plane[i]);
     let mut builder = PrimBuilder {
         ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
-        clipper: Clipper::new(verts.n_out, pos, plan.vs_clip_vertex, user_planes, (st.viewport.w, st.viewport.h)),
+        clipper: Clipper::new(
+            verts.n_out,
+            pos,
+            plan.vs_clip_vertex,
+            user_planes,
+            (st.viewport.w, st.viewport.h),
+        ),
         verts: &verts,
         pos,
         prims: Vec::new(),
@@ -88,7 +106,13 @@ pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> R
         .chunks_mut(band_px)
         .zip(fb.depth.chunks_mut(band_px))
         .enumerate()
-        .map(|(i, (color, depth))| Mutex::new(Some(Band { y0: i as i32 * ts, color, depth })))
+        .map(|(i, (color, depth))| {
+            Mutex::new(Some(Band {
+                y0: i as i32 * ts,
+                color,
+                depth,
+            }))
+        })
         .collect();
     let next = AtomicUsize::new(0);
     let failed = AtomicBool::new(false);
@@ -104,7 +128,12 @@ pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> R
             let ty = b as i32;
             let rows = (band.color.len() / fb_width(&job)) as i32;
             for tx in 0..tiles_x {
-                let tile = PixRect { x0: tx * ts, y0: ty * ts, x1: ((tx + 1) * ts).min(w), y1: ty * ts + rows };
+                let tile = PixRect {
+                    x0: tx * ts,
+                    y0: ty * ts,
+                    x1: ((tx + 1) * ts).min(w),
+                    y1: ty * ts + rows,
+                };
                 let bin = &bins[(ty * tiles_x + tx) as usize];
                 if let Err(e) = worker.tile(&mut band, tile, bin) {
                     failed.store(true, Ordering::Relaxed);
@@ -118,10 +147,14 @@ pub(crate) fn draw(r: &Renderer, fb: &mut Framebuffer, call: &DrawCall<'_>) -> R
         vec![run()]
     } else {
         std::thread::scope(|s| {
-            let handles: Vec<_> = (0..threads).map(|_| s.spawn(&run)).collect();
+            let handles: Vec<_> = (0..threads).map(|_| s.spawn(run)).collect();
             handles
                 .into_iter()
-                .map(|h| h.join().unwrap_or_else(|_| Err(KernelError::Internal("raster worker panicked".into()))))
+                .map(|h| {
+                    h.join().unwrap_or_else(|_| {
+                        Err(KernelError::Internal("raster worker panicked".into()))
+                    })
+                })
                 .collect()
         })
     };

@@ -3,7 +3,7 @@
 //! (§4.1.2) is applied earlier, as a clip of every primitive's pixel bounds. There is no
 //! stencil buffer, dithering or logic op.
 
-use crate::framebuffer::float_to_unorm8;
+use crate::framebuffer::{clamp01, float_to_unorm8};
 use crate::state::{Blend, BlendEquation, BlendFactor, CompareFunc, RasterState};
 
 /// The per-fragment state of a draw, with GL's clamps applied once.
@@ -17,11 +17,6 @@ pub(crate) struct FragOps {
     clamp: bool,
 }
 
-#[inline]
-fn clamp01(x: f32) -> f32 {
-    x.max(0.0).min(1.0)
-}
-
 impl FragOps {
     pub(crate) fn new(s: &RasterState) -> Self {
         FragOps {
@@ -31,7 +26,10 @@ impl FragOps {
             // With the depth test disabled the depth buffer is not updated (GL 2.1 §4.1.5).
             depth_write: s.depth_test && s.depth_write,
             // GL 2.1 §4.1.8: the constant colour is clamped to [0, 1] when specified.
-            blend: s.blend.map(|b| Blend { color: b.color.map(clamp01), ..b }),
+            blend: s.blend.map(|b| Blend {
+                color: b.color.map(clamp01),
+                ..b
+            }),
             mask: s.color_mask,
             clamp: s.clamp_color,
         }
@@ -52,8 +50,19 @@ impl FragOps {
     /// Run the fragment through the tests and write it. `depth_tested`: the depth test already
     /// passed before shading. Returns whether the colour or depth was written.
     #[inline]
-    pub(crate) fn apply(&self, color: [f32; 4], z: f32, px: &mut [u8; 4], depth: &mut f32, depth_tested: bool) -> bool {
-        let color = if self.clamp { color.map(clamp01) } else { color };
+    pub(crate) fn apply(
+        &self,
+        color: [f32; 4],
+        z: f32,
+        px: &mut [u8; 4],
+        depth: &mut f32,
+        depth_tested: bool,
+    ) -> bool {
+        let color = if self.clamp {
+            color.map(clamp01)
+        } else {
+            color
+        };
         if let Some((func, reference)) = self.alpha
             && !func.test(color[3], reference)
         {
@@ -136,7 +145,10 @@ mod tests {
     use super::*;
 
     fn ops(blend: Blend) -> FragOps {
-        FragOps::new(&RasterState { blend: Some(blend), ..RasterState::default() })
+        FragOps::new(&RasterState {
+            blend: Some(blend),
+            ..RasterState::default()
+        })
     }
 
     #[test]
@@ -155,7 +167,11 @@ mod tests {
         assert_eq!(px, [139, 150, 30, 64]);
 
         let mut px = [100, 200, 50, 10];
-        let minmax = Blend { eq_rgb: BlendEquation::Min, eq_alpha: BlendEquation::Max, ..Blend::default() };
+        let minmax = Blend {
+            eq_rgb: BlendEquation::Min,
+            eq_alpha: BlendEquation::Max,
+            ..Blend::default()
+        };
         ops(minmax).apply([0.2, 0.9, 0.5, 0.0], 0.5, &mut px, &mut 1.0, false);
         // min(0.2 → 51, 100), min(0.9, 200), min(0.5, 50); max(0, 10).
         assert_eq!(px, [51, 200, 50, 10]);

@@ -16,16 +16,29 @@ pub struct Framebuffer {
 /// product `c * 255` (GL 2.1 §2.14.9 allows any conversion within 1/2 ulp of the formula).
 #[inline]
 pub fn float_to_unorm8(c: f32) -> u8 {
-    // NaN clamps to 0 (f32::clamp keeps NaN, so max/min spell it out).
-    let c = c.max(0.0).min(1.0);
-    (c * 255.0).round_ties_even() as u8
+    (clamp01(c) * 255.0).round_ties_even() as u8
+}
+
+/// Clamp to [0, 1], NaN to 0 (GL's colour clamps must not let a NaN through).
+#[inline]
+#[allow(
+    clippy::manual_clamp,
+    reason = "f32::clamp keeps NaN; max/min turn it into 0"
+)]
+pub(crate) fn clamp01(x: f32) -> f32 {
+    x.max(0.0).min(1.0)
 }
 
 impl Framebuffer {
     /// A `width` x `height` framebuffer, colour (0, 0, 0, 0) and depth 1 (GL's clear defaults).
     pub fn new(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize;
-        Framebuffer { width, height, color: vec![[0; 4]; n], depth: vec![1.0; n] }
+        Framebuffer {
+            width,
+            height,
+            color: vec![[0; 4]; n],
+            depth: vec![1.0; n],
+        }
     }
 
     /// The pixel rectangle `r` clipped to the framebuffer as `(x0, y0, x1, y1)` half-open.

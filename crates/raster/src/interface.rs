@@ -19,7 +19,11 @@ pub(crate) enum InSource {
     /// An interpolated varying. `front`/`back` are VS output slots (`None`: the VS does not
     /// write it, read (0, 0, 0, 1)); `back` differs from `front` only for two-sided colours.
     /// `flat`: take the provoking vertex's value (GL 2.1 §2.14.7, colours only).
-    Varying { front: Option<usize>, back: Option<usize>, flat: bool },
+    Varying {
+        front: Option<usize>,
+        back: Option<usize>,
+        flat: bool,
+    },
     FragCoord,
     FrontFacing,
     PointCoord,
@@ -57,7 +61,9 @@ impl IoPlan {
                     // GL 2.1 §2.15.3: with VERTEX_PROGRAM_TWO_SIDE, back-facing polygons take
                     // gl_BackColor / gl_BackSecondaryColor.
                     let back = match loc {
-                        LOC_FRONT_COLOR if state.two_side => vs.output(IoKind::Location(LOC_BACK_COLOR)),
+                        LOC_FRONT_COLOR if state.two_side => {
+                            vs.output(IoKind::Location(LOC_BACK_COLOR))
+                        }
                         LOC_FRONT_SECONDARY if state.two_side => {
                             vs.output(IoKind::Location(LOC_BACK_SECONDARY))
                         }

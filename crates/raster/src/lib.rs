@@ -93,7 +93,10 @@ impl Renderer {
         } else {
             threads
         };
-        Renderer { threads, tile_size: DEFAULT_TILE_SIZE }
+        Renderer {
+            threads,
+            tile_size: DEFAULT_TILE_SIZE,
+        }
     }
 
     /// Use square tiles of `px` pixels, rounded up to an even number in 8..=1024 (quads must not
@@ -113,7 +116,11 @@ impl Renderer {
 
     /// Run one draw into `fb`. Errors come only from the kernels (e.g. a loop budget exceeded);
     /// the framebuffer may then hold part of the draw.
-    pub fn draw(&self, fb: &mut Framebuffer, call: &DrawCall<'_>) -> Result<DrawStats, KernelError> {
+    pub fn draw(
+        &self,
+        fb: &mut Framebuffer,
+        call: &DrawCall<'_>,
+    ) -> Result<DrawStats, KernelError> {
         draw::draw(self, fb, call)
     }
 }

@@ -29,15 +29,24 @@ impl PrimBuilder<'_> {
             }
             Assembled::Line { v, provoking } => {
                 let verts = self.verts;
-                if let (Some(a), Some(b), Some(p)) = (verts.get(v[0]), verts.get(v[1]), verts.get(provoking)) {
+                if let (Some(a), Some(b), Some(p)) =
+                    (verts.get(v[0]), verts.get(v[1]), verts.get(provoking))
+                {
                     self.line(a, b, p, true);
                 }
             }
-            Assembled::Tri { v, provoking, edges } => {
+            Assembled::Tri {
+                v,
+                provoking,
+                edges,
+            } => {
                 let verts = self.verts;
-                if let (Some(a), Some(b), Some(c), Some(p)) =
-                    (verts.get(v[0]), verts.get(v[1]), verts.get(v[2]), verts.get(provoking))
-                {
+                if let (Some(a), Some(b), Some(c), Some(p)) = (
+                    verts.get(v[0]),
+                    verts.get(v[1]),
+                    verts.get(v[2]),
+                    verts.get(provoking),
+                ) {
                     self.triangle([a, b, c], p, edges);
                 }
             }
@@ -56,7 +65,12 @@ impl PrimBuilder<'_> {
         let w = self.ctx.to_window(v[self.pos]);
         if let Some((p, bbox)) = self.ctx.point(w, size) {
             let attrs = self.ctx.push_attrs(&mut self.arena, [v, v, v], v, true);
-            self.prims.push(Prim { bbox, attrs, front: true, kind: PrimKind::Point(p) });
+            self.prims.push(Prim {
+                bbox,
+                attrs,
+                front: true,
+                kind: PrimKind::Point(p),
+            });
         }
     }
 
@@ -64,9 +78,14 @@ impl PrimBuilder<'_> {
         if !self.clipper.finite(a) || !self.clipper.finite(b) {
             return;
         }
-        let Some((t0, t1)) = self.clipper.clip_line(a, b) else { return };
+        let Some((t0, t1)) = self.clipper.clip_line(a, b) else {
+            return;
+        };
         let lerp = |t: f32| -> Vec<[f32; 4]> {
-            a.iter().zip(b).map(|(x, y)| std::array::from_fn(|c| x[c] + t * (y[c] - x[c]))).collect()
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| std::array::from_fn(|c| x[c] + t * (y[c] - x[c])))
+                .collect()
         };
         // Clipped endpoints are rare: allocate only then.
         let (ca, cb);
@@ -85,10 +104,20 @@ impl PrimBuilder<'_> {
         if !(a[self.pos][3] > 0.0 && b[self.pos][3] > 0.0) {
             return;
         }
-        let (wa, wb) = (self.ctx.to_window(a[self.pos]), self.ctx.to_window(b[self.pos]));
+        let (wa, wb) = (
+            self.ctx.to_window(a[self.pos]),
+            self.ctx.to_window(b[self.pos]),
+        );
         if let Some((l, bbox)) = self.ctx.line(wa, wb, self.ctx.state.line_width) {
-            let attrs = self.ctx.push_attrs(&mut self.arena, [a, b, a], provoking, front);
-            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Line(l) });
+            let attrs = self
+                .ctx
+                .push_attrs(&mut self.arena, [a, b, a], provoking, front);
+            self.prims.push(Prim {
+                bbox,
+                attrs,
+                front,
+                kind: PrimKind::Line(l),
+            });
         }
     }
 
@@ -108,7 +137,9 @@ impl PrimBuilder<'_> {
                 return;
             }
             let w = v.map(|v| self.ctx.to_window(v[pos]));
-            let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else { return };
+            let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else {
+                return;
+            };
             // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
             let front = self.ctx.is_front(if swapped { -1 } else { 1 });
             if self.ctx.culled(front) || self.non_fill(v, provoking, edges, front) {
@@ -116,7 +147,12 @@ impl PrimBuilder<'_> {
             }
             let vs = if swapped { [v[0], v[2], v[1]] } else { v };
             let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
-            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Tri(tri) });
+            self.prims.push(Prim {
+                bbox,
+                attrs,
+                front,
+                kind: PrimKind::Tri(tri),
+            });
             return;
         }
         // Clip, then fan the convex polygon from its first vertex.
@@ -126,11 +162,16 @@ impl PrimBuilder<'_> {
         if !(3..=MAX_POLY).contains(&m) {
             return;
         }
-        let mut win = [WinVertex { x: 0.0, y: 0.0, z: 0.0, inv_w: 0.0 }; MAX_POLY];
+        let mut win = [WinVertex {
+            x: 0.0,
+            y: 0.0,
+            z: 0.0,
+            inv_w: 0.0,
+        }; MAX_POLY];
         for k in 0..m {
             let p = poly[k * n + pos];
             // Clipping against near/far leaves w >= |z|; w == 0 is a degenerate sliver.
-            if !(p[3] > 0.0) {
+            if p[3].is_nan() || p[3] <= 0.0 {
                 return;
             }
             win[k] = self.ctx.to_window(p);
@@ -152,7 +193,11 @@ impl PrimBuilder<'_> {
         }
         if self.ctx.state.polygon_mode != (PolygonMode::Fill, PolygonMode::Fill) {
             // The original edges are clipped again as lines.
-            let mode = if front { self.ctx.state.polygon_mode.0 } else { self.ctx.state.polygon_mode.1 };
+            let mode = if front {
+                self.ctx.state.polygon_mode.0
+            } else {
+                self.ctx.state.polygon_mode.1
+            };
             if mode != PolygonMode::Fill {
                 self.non_fill(v, provoking, edges, front);
                 return;
@@ -160,23 +205,44 @@ impl PrimBuilder<'_> {
         }
         let poly = self.clipper.last_polygon();
         for k in 1..m - 1 {
-            let Some((tri, bbox, swapped)) = self.ctx.triangle([win[0], win[k], win[k + 1]]) else { continue };
+            let Some((tri, bbox, swapped)) = self.ctx.triangle([win[0], win[k], win[k + 1]]) else {
+                continue;
+            };
             // A fan triangle winding against its polygon is a rounding sliver: skip it.
             if swapped != (area2 < 0) {
                 continue;
             }
-            let (a, b, c) = (&poly[0..n], &poly[k * n..(k + 1) * n], &poly[(k + 1) * n..(k + 2) * n]);
+            let (a, b, c) = (
+                &poly[0..n],
+                &poly[k * n..(k + 1) * n],
+                &poly[(k + 1) * n..(k + 2) * n],
+            );
             let vs = if swapped { [a, c, b] } else { [a, b, c] };
             let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
-            self.prims.push(Prim { bbox, attrs, front, kind: PrimKind::Tri(tri) });
+            self.prims.push(Prim {
+                bbox,
+                attrs,
+                front,
+                kind: PrimKind::Tri(tri),
+            });
         }
     }
 
     /// `glPolygonMode(LINE | POINT)` for this face (GL 2.1 §3.5.4): draw the polygon's boundary
     /// edges (`edges` bit i: edge v[i] → v[i+1]) or the vertices starting them instead.
     /// Returns whether the triangle was handled so.
-    fn non_fill(&mut self, v: [&[[f32; 4]]; 3], provoking: &[[f32; 4]], edges: u8, front: bool) -> bool {
-        let mode = if front { self.ctx.state.polygon_mode.0 } else { self.ctx.state.polygon_mode.1 };
+    fn non_fill(
+        &mut self,
+        v: [&[[f32; 4]]; 3],
+        provoking: &[[f32; 4]],
+        edges: u8,
+        front: bool,
+    ) -> bool {
+        let mode = if front {
+            self.ctx.state.polygon_mode.0
+        } else {
+            self.ctx.state.polygon_mode.1
+        };
         match mode {
             PolygonMode::Fill => false,
             PolygonMode::Line => {

@@ -33,7 +33,12 @@ pub(crate) struct PixRect {
 
 impl PixRect {
     pub(crate) fn intersect(self, o: PixRect) -> PixRect {
-        PixRect { x0: self.x0.max(o.x0), y0: self.y0.max(o.y0), x1: self.x1.min(o.x1), y1: self.y1.min(o.y1) }
+        PixRect {
+            x0: self.x0.max(o.x0),
+            y0: self.y0.max(o.y0),
+            x1: self.x1.min(o.x1),
+            y1: self.y1.min(o.y1),
+        }
     }
     pub(crate) fn is_empty(self) -> bool {
         self.x0 >= self.x1 || self.y0 >= self.y1
@@ -135,7 +140,8 @@ pub(crate) struct WinVertex {
 impl WinVertex {
     #[inline]
     pub(crate) fn fixed(&self) -> (i64, i64) {
-        let f = |v: f32| ((v * ONE as f32).round_ties_even() as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT);
+        let f =
+            |v: f32| ((v * ONE as f32).round_ties_even() as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT);
         (f(self.x), f(self.y))
     }
 }
@@ -155,8 +161,16 @@ pub(crate) struct SetupCtx<'a> {
 impl<'a> SetupCtx<'a> {
     pub(crate) fn new(state: &'a RasterState, plan: &'a IoPlan, fb: (u32, u32)) -> Self {
         let vp = state.viewport;
-        let (n, f) = (state.depth_range.0.clamp(0.0, 1.0), state.depth_range.1.clamp(0.0, 1.0));
-        let fb_rect = PixRect { x0: 0, y0: 0, x1: fb.0 as i32, y1: fb.1 as i32 };
+        let (n, f) = (
+            state.depth_range.0.clamp(0.0, 1.0),
+            state.depth_range.1.clamp(0.0, 1.0),
+        );
+        let fb_rect = PixRect {
+            x0: 0,
+            y0: 0,
+            x1: fb.0 as i32,
+            y1: fb.1 as i32,
+        };
         let scissor = state.scissor.map_or(fb_rect, |s| PixRect {
             x0: s.x,
             y0: s.y,
@@ -177,7 +191,11 @@ impl<'a> SetupCtx<'a> {
             wide_clip,
             // GL 2.1 §2.11.1: x_w = (p_x / 2) x_d + o_x, z_w = ((f - n) / 2) z_d + (n + f) / 2.
             vp_scale: [vp.w as f32 * 0.5, vp.h as f32 * 0.5, (f - n) * 0.5],
-            vp_offset: [vp.x as f32 + vp.w as f32 * 0.5, vp.y as f32 + vp.h as f32 * 0.5, (n + f) * 0.5],
+            vp_offset: [
+                vp.x as f32 + vp.w as f32 * 0.5,
+                vp.y as f32 + vp.h as f32 * 0.5,
+                (n + f) * 0.5,
+            ],
         }
     }
 
@@ -220,13 +238,23 @@ impl<'a> SetupCtx<'a> {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
         let base = arena.len() as u32;
         for src in &self.plan.fs_inputs {
-            let InSource::Varying { front: f_slot, back: b_slot, flat } = *src else { continue };
+            let InSource::Varying {
+                front: f_slot,
+                back: b_slot,
+                flat,
+            } = *src
+            else {
+                continue;
+            };
             let slot = if front { f_slot } else { b_slot };
             let val = |v: &[[f32; 4]]| slot.map_or(MISSING, |s| v[s]);
-            let vals = if flat { [val(provoking); 3] } else { verts.map(val) };
-            for c in 0..4 {
-                let v0 = vals[0][c];
-                arena.extend_from_slice(&[v0, vals[1][c] - v0, vals[2][c] - v0]);
+            let vals = if flat {
+                [val(provoking); 3]
+            } else {
+                verts.map(val)
+            };
+            for ((&v0, &v1), &v2) in vals[0].iter().zip(&vals[1]).zip(&vals[2]) {
+                arena.extend_from_slice(&[v0, v1 - v0, v2 - v0]);
             }
         }
         base
@@ -239,7 +267,8 @@ impl<'a> SetupCtx<'a> {
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
         let mut f = w.map(|v| v.fixed());
         let mut w = w;
-        let mut area2 = (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+        let mut area2 =
+            (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
         if area2 == 0 {
             return None;
         }
@@ -258,22 +287,44 @@ impl<'a> SetupCtx<'a> {
             // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
             // counter-clockwise triangle with y up: those include their ties.
             let inclusive = dy < 0 || (dy == 0 && dx > 0);
-            Edge { a: ea * ONE, b: eb * ONE, c: c0 + HALF * (ea + eb), thresh: if inclusive { -1 } else { 0 } }
+            Edge {
+                a: ea * ONE,
+                b: eb * ONE,
+                c: c0 + HALF * (ea + eb),
+                thresh: if inclusive { -1 } else { 0 },
+            }
         };
         let edges = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
-        let (minx, maxx) = (f[0].0.min(f[1].0).min(f[2].0), f[0].0.max(f[1].0).max(f[2].0));
-        let (miny, maxy) = (f[0].1.min(f[1].1).min(f[2].1), f[0].1.max(f[1].1).max(f[2].1));
+        let (minx, maxx) = (
+            f[0].0.min(f[1].0).min(f[2].0),
+            f[0].0.max(f[1].0).max(f[2].0),
+        );
+        let (miny, maxy) = (
+            f[0].1.min(f[1].1).min(f[2].1),
+            f[0].1.max(f[1].1).max(f[2].1),
+        );
         // Pixel x is a candidate if its centre x * ONE + HALF lies in [minx, maxx].
         let lo = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
         let hi = |m: i64| ((m - HALF).div_euclid(ONE) + 1) as i32;
-        let bbox = PixRect { x0: lo(minx), y0: lo(miny), x1: hi(maxx), y1: hi(maxy) }.intersect(self.tri_clip);
+        let bbox = PixRect {
+            x0: lo(minx),
+            y0: lo(miny),
+            x1: hi(maxx),
+            y1: hi(maxy),
+        }
+        .intersect(self.tri_clip);
         if bbox.is_empty() {
             return None;
         }
         let mut z = [w[0].z, w[1].z - w[0].z, w[2].z - w[0].z];
         if let Some((factor, units)) = self.state.polygon_offset {
             // GL 2.1 §3.5.5: o = m * factor + r * units, m = max(|dz/dx|, |dz/dy|).
-            let p = |i: usize| ((f[i].0 - f[0].0) as f32 / ONE as f32, (f[i].1 - f[0].1) as f32 / ONE as f32);
+            let p = |i: usize| {
+                (
+                    (f[i].0 - f[0].0) as f32 / ONE as f32,
+                    (f[i].1 - f[0].1) as f32 / ONE as f32,
+                )
+            };
             let ((x1, y1), (x2, y2)) = (p(1), p(2));
             let det = x1 * y2 - x2 * y1;
             let dzdx = (z[1] * y2 - z[2] * y1) / det;
@@ -281,7 +332,12 @@ impl<'a> SetupCtx<'a> {
             let m = dzdx.abs().max(dzdy.abs());
             z[0] += m * factor + DEPTH_UNIT * units;
         }
-        let tri = TriSetup { edges, inv_area2: (1.0 / area2 as f64) as f32, z, inv_w: w.map(|v| v.inv_w) };
+        let tri = TriSetup {
+            edges,
+            inv_area2: (1.0 / area2 as f64) as f32,
+            z,
+            inv_w: w.map(|v| v.inv_w),
+        };
         Some((tri, bbox, swapped))
     }
 
@@ -289,10 +345,19 @@ impl<'a> SetupCtx<'a> {
     /// for an x-major line, each pixel column whose centre lies in the half-open span from the
     /// first endpoint to the second gets `width` pixels vertically centred on the line; a
     /// width of 1 gives the diamond-exit result for all but endpoint ties).
-    pub(crate) fn line(&self, a: WinVertex, b: WinVertex, width_px: f32) -> Option<(LineSetup, PixRect)> {
+    pub(crate) fn line(
+        &self,
+        a: WinVertex,
+        b: WinVertex,
+        width_px: f32,
+    ) -> Option<(LineSetup, PixRect)> {
         let (dx, dy) = (b.x - a.x, b.y - a.y);
         let x_major = dx.abs() >= dy.abs();
-        let (sa, sb) = if x_major { ([a.x, a.y], [b.x, b.y]) } else { ([a.y, a.x], [b.y, b.x]) };
+        let (sa, sb) = if x_major {
+            ([a.x, a.y], [b.x, b.y])
+        } else {
+            ([a.y, a.x], [b.y, b.x])
+        };
         let dm = sb[0] - sa[0];
         if dm == 0.0 || !dm.is_finite() {
             return None;
@@ -301,7 +366,10 @@ impl<'a> SetupCtx<'a> {
         let range = if dm > 0.0 {
             ((sa[0] - 0.5).ceil() as i32, (sb[0] - 0.5).ceil() as i32)
         } else {
-            ((sb[0] - 0.5).floor() as i32 + 1, (sa[0] - 0.5).floor() as i32 + 1)
+            (
+                (sb[0] - 0.5).floor() as i32 + 1,
+                (sa[0] - 0.5).floor() as i32 + 1,
+            )
         };
         if range.0 >= range.1 {
             return None;
@@ -321,24 +389,52 @@ impl<'a> SetupCtx<'a> {
         let m1 = setup.minor_start(range.1 - 1);
         let minor = (m0.min(m1), m0.max(m1) + width);
         let bbox = if x_major {
-            PixRect { x0: range.0, x1: range.1, y0: minor.0, y1: minor.1 }
+            PixRect {
+                x0: range.0,
+                x1: range.1,
+                y0: minor.0,
+                y1: minor.1,
+            }
         } else {
-            PixRect { x0: minor.0, x1: minor.1, y0: range.0, y1: range.1 }
+            PixRect {
+                x0: minor.0,
+                x1: minor.1,
+                y0: range.0,
+                y1: range.1,
+            }
         };
-        let bbox = bbox.intersect(if width > 1 { self.wide_clip } else { self.tri_clip });
+        let bbox = bbox.intersect(if width > 1 {
+            self.wide_clip
+        } else {
+            self.tri_clip
+        });
         (!bbox.is_empty()).then_some((setup, bbox))
     }
 
     /// Set up a point (GL 2.1 §3.3.1 non-antialiased points: a square of the rounded size,
     /// centred on the pixel-grid point nearest the vertex as the spec's formula gives).
     pub(crate) fn point(&self, v: WinVertex, size: f32) -> Option<(PointSetup, PixRect)> {
-        let s = if size.is_nan() { 1.0 } else { size.round().clamp(1.0, MAX_POINT_SIZE) };
+        let s = if size.is_nan() {
+            1.0
+        } else {
+            size.round().clamp(1.0, MAX_POINT_SIZE)
+        };
         let x0 = (v.x - s * 0.5 + 0.5).floor() as i32;
         let y0 = (v.y - s * 0.5 + 0.5).floor() as i32;
         let si = s as i32;
-        let bbox = PixRect { x0, y0, x1: x0.saturating_add(si), y1: y0.saturating_add(si) };
+        let bbox = PixRect {
+            x0,
+            y0,
+            x1: x0.saturating_add(si),
+            y1: y0.saturating_add(si),
+        };
         let bbox = bbox.intersect(self.wide_clip);
-        let setup = PointSetup { center: [v.x, v.y], size: s, z: v.z, inv_w: v.inv_w };
+        let setup = PointSetup {
+            center: [v.x, v.y],
+            size: s,
+            z: v.z,
+            inv_w: v.inv_w,
+        };
         (!bbox.is_empty()).then_some((setup, bbox))
     }
 }

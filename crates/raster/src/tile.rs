@@ -80,7 +80,12 @@ impl<'a> Worker<'a> {
 
     /// Rasterize the primitives of `bin` (indices into `job.prims`, in draw order) clipped to
     /// `tile`, which lies inside `band`.
-    pub(crate) fn tile(&mut self, band: &mut Band<'_>, tile: PixRect, bin: &[u32]) -> Result<(), KernelError> {
+    pub(crate) fn tile(
+        &mut self,
+        band: &mut Band<'_>,
+        tile: PixRect,
+        bin: &[u32],
+    ) -> Result<(), KernelError> {
         for &i in bin {
             let prim = &self.job.prims[i as usize];
             let r = prim.bbox.intersect(tile);
@@ -98,7 +103,11 @@ impl<'a> Worker<'a> {
                 PrimKind::Line(l) => {
                     // Visit only the quads along the line: per pair of major columns, the
                     // minor span both columns cover.
-                    let (maj, min) = if l.x_major { ((r.x0, r.x1), (r.y0, r.y1)) } else { ((r.y0, r.y1), (r.x0, r.x1)) };
+                    let (maj, min) = if l.x_major {
+                        ((r.x0, r.x1), (r.y0, r.y1))
+                    } else {
+                        ((r.y0, r.y1), (r.x0, r.x1))
+                    };
                     for qm in (maj.0 & !1..maj.1).step_by(2) {
                         let a = l.minor_start(qm.max(l.major_range.0));
                         let b = l.minor_start((qm + 1).min(l.major_range.1 - 1));
@@ -118,7 +127,14 @@ impl<'a> Worker<'a> {
 
     /// Coverage of the quad at (qx, qy) within `r`, then early-Z, then into the batch.
     #[inline]
-    fn quad(&mut self, band: &mut Band<'_>, prim: &Prim, r: PixRect, qx: i32, qy: i32) -> Result<(), KernelError> {
+    fn quad(
+        &mut self,
+        band: &mut Band<'_>,
+        prim: &Prim,
+        r: PixRect,
+        qx: i32,
+        qy: i32,
+    ) -> Result<(), KernelError> {
         let mut live = 0u32;
         for i in 0..4 {
             let (x, y) = (qx + (i & 1), qy + (i >> 1));
@@ -180,7 +196,9 @@ impl<'a> Worker<'a> {
                         }
                         // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
                         InSource::FragCoord => [x as f32 + 0.5, y as f32 + 0.5, w.z, w.inv_w],
-                        InSource::FrontFacing => [if prim.front { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
+                        InSource::FrontFacing => {
+                            [if prim.front { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0]
+                        }
                         InSource::PointCoord => [w.point[0], w.point[1], 0.0, 0.0],
                         InSource::Zero => [0.0; 4],
                     };
@@ -191,9 +209,14 @@ impl<'a> Worker<'a> {
             }
         }
         let fs = &*job.call.kernels.fragment;
-        let survivors = fs.run(&job.call.env, &self.fs_in, &mut self.fs_out, live_mask)? & live_mask;
+        let survivors =
+            fs.run(&job.call.env, &self.fs_in, &mut self.fs_out, live_mask)? & live_mask;
         self.shaded += live_mask.count_ones() as u64;
-        let depth_slot = if fs.writes_depth() { job.plan.fs_depth } else { None };
+        let depth_slot = if fs.writes_depth() {
+            job.plan.fs_depth
+        } else {
+            None
+        };
         for (q, quad) in self.batch.iter().enumerate() {
             for i in 0..4 {
                 let l = 4 * q + i;
@@ -208,7 +231,13 @@ impl<'a> Worker<'a> {
                 let z = depth_slot.map_or(self.z[l], |s| self.fs_out[soa_index(s, 0, l, lanes)]);
                 let (x, y) = (quad.x + (i & 1) as i32, quad.y + (i >> 1) as i32);
                 let idx = (y - band.y0) as usize * job.fb_width + x as usize;
-                if job.ops.apply(color, z, &mut band.color[idx], &mut band.depth[idx], job.early_z) {
+                if job.ops.apply(
+                    color,
+                    z,
+                    &mut band.color[idx],
+                    &mut band.depth[idx],
+                    job.early_z,
+                ) {
                     self.written += 1;
                 }
             }

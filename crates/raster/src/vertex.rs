@@ -5,6 +5,7 @@
 use vitrail_kernel::{KernelError, soa_index};
 
 use crate::DrawCall;
+use crate::framebuffer::clamp01;
 use crate::interface::IoPlan;
 
 /// Shaded vertices `first..first + count`: vertex `v`'s output slot `s` is
@@ -40,7 +41,12 @@ pub(crate) fn shade(
     let lanes = vs.lanes().max(1);
     let mut data = vec![[0.0f32; 4]; count * n_out];
     if count == 0 || n_out == 0 {
-        return Ok(ShadedVertices { first, count, n_out, data });
+        return Ok(ShadedVertices {
+            first,
+            count,
+            n_out,
+            data,
+        });
     }
     let batches = count.div_ceil(lanes);
     let threads = threads.min(count / MIN_VERTICES_PER_THREAD).max(1);
@@ -59,11 +65,17 @@ pub(crate) fn shade(
                 })
                 .collect();
             handles.into_iter().try_for_each(|h| {
-                h.join().unwrap_or_else(|_| Err(KernelError::Internal("vertex worker panicked".into())))
+                h.join()
+                    .unwrap_or_else(|_| Err(KernelError::Internal("vertex worker panicked".into())))
             })
         })?;
     }
-    Ok(ShadedVertices { first, count, n_out, data })
+    Ok(ShadedVertices {
+        first,
+        count,
+        n_out,
+        data,
+    })
 }
 
 /// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each).
@@ -87,7 +99,11 @@ fn shade_range(
             let v = start + done + l;
             for s in 0..n_in {
                 // A vertex past the end of the attribute array reads (0, 0, 0, 1).
-                let a = call.attribs.get(v * n_in + s).copied().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                let a = call
+                    .attribs
+                    .get(v * n_in + s)
+                    .copied()
+                    .unwrap_or([0.0, 0.0, 0.0, 1.0]);
                 for (c, &x) in a.iter().enumerate() {
                     soa_in[soa_index(s, c, l, lanes)] = x;
                 }
@@ -103,8 +119,7 @@ fn shade_range(
             }
             if call.state.clamp_color {
                 for &s in &plan.vs_colors {
-                    // NaN clamps to 0 like the unorm conversion does.
-                    dst[s] = dst[s].map(|x| x.max(0.0).min(1.0));
+                    dst[s] = dst[s].map(clamp01);
                 }
             }
         }

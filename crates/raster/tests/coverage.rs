@@ -8,10 +8,24 @@ use vitrail_raster::{Framebuffer, PrimitiveMode, Renderer};
 
 const HIT: [f32; 4] = [1.0 / 255.0, 0.0, 0.0, 0.0];
 
-fn count_hits(w: u32, h: u32, mode: PrimitiveMode, pos: &[[f32; 4]], indices: Option<&[u32]>) -> Framebuffer {
+fn count_hits(
+    w: u32,
+    h: u32,
+    mode: PrimitiveMode,
+    pos: &[[f32; 4]],
+    indices: Option<&[u32]>,
+) -> Framebuffer {
     let mut fb = Framebuffer::new(w, h);
     let st = additive(state(w, h));
-    draw(&Renderer::new(1), &mut fb, &const_program(HIT), &st, mode, pos, indices);
+    draw(
+        &Renderer::new(1),
+        &mut fb,
+        &const_program(HIT),
+        &st,
+        mode,
+        pos,
+        indices,
+    );
     fb
 }
 
@@ -83,7 +97,12 @@ fn tie_rule_left_and_bottom_edges_are_inside() {
         for y in 0..h {
             for x in 0..w {
                 let want = u8::from((2..=4).contains(&x) && (1..=3).contains(&y));
-                assert_eq!(fb.color_at(x, y).unwrap()[0], want, "pixel ({x}, {y}) of {q:?}\n{}", picture(&fb));
+                assert_eq!(
+                    fb.color_at(x, y).unwrap()[0],
+                    want,
+                    "pixel ({x}, {y}) of {q:?}\n{}",
+                    picture(&fb)
+                );
             }
         }
     }
@@ -96,12 +115,21 @@ fn tie_rule_on_a_single_triangle_vertex_and_diagonal() {
     // i.e. x + y = 6: it is a right/top edge, so those are outside. Covered: x >= 1, y >= 1,
     // x + y <= 5.
     let (w, h) = (8u32, 8u32);
-    let pos = [win(1.5, 1.5, w, h), win(5.5, 1.5, w, h), win(1.5, 5.5, w, h)];
+    let pos = [
+        win(1.5, 1.5, w, h),
+        win(5.5, 1.5, w, h),
+        win(1.5, 5.5, w, h),
+    ];
     let fb = count_hits(w, h, PrimitiveMode::Triangles, &pos, None);
     for y in 0..h {
         for x in 0..w {
             let want = u8::from(x >= 1 && y >= 1 && x + y <= 5);
-            assert_eq!(fb.color_at(x, y).unwrap()[0], want, "pixel ({x}, {y})\n{}", picture(&fb));
+            assert_eq!(
+                fb.color_at(x, y).unwrap()[0],
+                want,
+                "pixel ({x}, {y})\n{}",
+                picture(&fb)
+            );
         }
     }
 }
@@ -114,7 +142,11 @@ fn inside_f64(t: [(f64, f64); 3], px: f64, py: f64) -> Option<bool> {
     let s = s.map(|v| v * twice.signum());
     // Within a hair of an edge the answer depends on rounding: no opinion.
     let len = |a: (f64, f64), b: (f64, f64)| ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
-    let d = [s[0] / len(t[0], t[1]), s[1] / len(t[1], t[2]), s[2] / len(t[2], t[0])];
+    let d = [
+        s[0] / len(t[0], t[1]),
+        s[1] / len(t[1], t[2]),
+        s[2] / len(t[2], t[0]),
+    ];
     if d.iter().any(|v| v.abs() < 0.02) {
         return None;
     }
@@ -142,8 +174,10 @@ fn near_plane_clipping_keeps_exactly_the_part_in_front() {
         for x in 0..w {
             let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
             // Barycentric z at the pixel centre.
-            let d = (t2[1].0 - t2[0].0) * (t2[2].1 - t2[0].1) - (t2[2].0 - t2[0].0) * (t2[1].1 - t2[0].1);
-            let b2 = ((t2[1].0 - t2[0].0) * (py - t2[0].1) - (t2[1].1 - t2[0].1) * (px - t2[0].0)) / d;
+            let d = (t2[1].0 - t2[0].0) * (t2[2].1 - t2[0].1)
+                - (t2[2].0 - t2[0].0) * (t2[1].1 - t2[0].1);
+            let b2 =
+                ((t2[1].0 - t2[0].0) * (py - t2[0].1) - (t2[1].1 - t2[0].1) * (px - t2[0].0)) / d;
             let z = -3.0 * b2;
             let got = fb.color_at(x, y).unwrap()[0];
             assert!(got <= 1, "double hit at ({x}, {y})");
@@ -158,7 +192,10 @@ fn near_plane_clipping_keeps_exactly_the_part_in_front() {
             }
         }
     }
-    assert!(covered > 100 && clipped_away > 100, "{covered} {clipped_away}");
+    assert!(
+        covered > 100 && clipped_away > 100,
+        "{covered} {clipped_away}"
+    );
 }
 
 /// Homogeneous reference (no clipping): the pixel centre at NDC (X, Y) sees the point of the
@@ -168,9 +205,14 @@ fn covered_homogeneous(v: [[f64; 4]; 3], ndc: (f64, f64)) -> Option<bool> {
     let row = |i: usize| [v[i][0] - ndc.0 * v[i][3], v[i][1] - ndc.1 * v[i][3]];
     let (r0, r1, r2) = (row(0), row(1), row(2));
     // Solve b0 r0 + b1 r1 + b2 r2 = 0 (2 equations), b0 + b1 + b2 = 1, by Cramer's rule.
-    let m = [[r0[0], r1[0], r2[0]], [r0[1], r1[1], r2[1]], [1.0, 1.0, 1.0]];
+    let m = [
+        [r0[0], r1[0], r2[0]],
+        [r0[1], r1[1], r2[1]],
+        [1.0, 1.0, 1.0],
+    ];
     let det3 = |m: [[f64; 3]; 3]| {
-        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
             + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
     };
     let d = det3(m);
@@ -198,14 +240,34 @@ fn triangles_through_the_eye_plane_render_their_visible_part() {
     // -w <= z <= w; compare with the homogeneous reference pixel by pixel.
     let (w, h) = (32u32, 32u32);
     let cases = [
-        [[-0.8, -0.8, 0.0, 1.0], [0.8, -0.8, 0.0, 1.0], [0.0, 0.5, -2.0, -1.0]],
-        [[-1.5, -0.5, 0.5, 2.0], [0.7, -0.9, -0.2, 0.5], [0.3, 2.0, 4.0, 1.5]],
-        [[-3.0, -3.0, -5.0, 0.5], [3.0, -1.0, 0.0, 2.0], [0.0, 3.0, 1.0, 3.0]],
+        [
+            [-0.8, -0.8, 0.0, 1.0],
+            [0.8, -0.8, 0.0, 1.0],
+            [0.0, 0.5, -2.0, -1.0],
+        ],
+        [
+            [-1.5, -0.5, 0.5, 2.0],
+            [0.7, -0.9, -0.2, 0.5],
+            [0.3, 2.0, 4.0, 1.5],
+        ],
+        [
+            [-3.0, -3.0, -5.0, 0.5],
+            [3.0, -1.0, 0.0, 2.0],
+            [0.0, 3.0, 1.0, 3.0],
+        ],
     ];
     for tri in cases {
         let mut fb = Framebuffer::new(w, h);
         let st = additive(state(w, h));
-        draw(&Renderer::new(1), &mut fb, &const_program(HIT), &st, PrimitiveMode::Triangles, &tri, None);
+        draw(
+            &Renderer::new(1),
+            &mut fb,
+            &const_program(HIT),
+            &st,
+            PrimitiveMode::Triangles,
+            &tri,
+            None,
+        );
         let v = tri.map(|p| p.map(|c| c as f64));
         let mut n = [0, 0];
         for y in 0..h {
@@ -214,7 +276,12 @@ fn triangles_through_the_eye_plane_render_their_visible_part() {
                 let got = fb.color_at(x, y).unwrap()[0];
                 assert!(got <= 1);
                 if let Some(want) = covered_homogeneous(v, ndc) {
-                    assert_eq!(got == 1, want, "{tri:?}: pixel ({x}, {y})\n{}", picture(&fb));
+                    assert_eq!(
+                        got == 1,
+                        want,
+                        "{tri:?}: pixel ({x}, {y})\n{}",
+                        picture(&fb)
+                    );
                     n[usize::from(want)] += 1;
                 }
             }
@@ -248,7 +315,11 @@ fn degenerate_triangles_draw_nothing() {
 fn huge_triangles_cover_exactly() {
     let (w, h) = (32u32, 32u32);
     // Covers the whole viewport with coordinates 1e6 times outside: every pixel once.
-    let pos = [[-1e6, -1e6, 0.0, 1.0], [1e6, -1e6, 0.0, 1.0], [0.0, 1e6, 0.0, 1.0]];
+    let pos = [
+        [-1e6, -1e6, 0.0, 1.0],
+        [1e6, -1e6, 0.0, 1.0],
+        [0.0, 1e6, 0.0, 1.0],
+    ];
     let fb = count_hits(w, h, PrimitiveMode::Triangles, &pos, None);
     assert!(reds(&fb).iter().all(|&r| r == 1), "{}", picture(&fb));
 
@@ -257,7 +328,14 @@ fn huge_triangles_cover_exactly() {
     let a = (-1e6f64, -1e6f64 + 3.0);
     let b = (1e6f64, 1e6f64 + 3.0);
     let c = (-1e6f64, 1e6f64);
-    let to_clip = |p: (f64, f64)| [(p.0 / 16.0 - 1.0) as f32, (p.1 / 16.0 - 1.0) as f32, 0.0, 1.0];
+    let to_clip = |p: (f64, f64)| {
+        [
+            (p.0 / 16.0 - 1.0) as f32,
+            (p.1 / 16.0 - 1.0) as f32,
+            0.0,
+            1.0,
+        ]
+    };
     let pos = [to_clip(a), to_clip(b), to_clip(c)];
     let fb = count_hits(w, h, PrimitiveMode::Triangles, &pos, None);
     let (mut n_in, mut n_out) = (0, 0);
@@ -280,7 +358,11 @@ fn huge_triangles_cover_exactly() {
 #[test]
 fn nan_and_inf_vertices_drop_only_their_triangle() {
     let (w, h) = (16u32, 16u32);
-    let good = [win(0.0, 0.0, w, h), win(16.0, 0.0, w, h), win(0.0, 16.0, w, h)];
+    let good = [
+        win(0.0, 0.0, w, h),
+        win(16.0, 0.0, w, h),
+        win(0.0, 16.0, w, h),
+    ];
     let mut pos = vec![
         [f32::NAN, 0.0, 0.0, 1.0],
         win(16.0, 0.0, w, h),
@@ -301,7 +383,12 @@ fn nan_and_inf_vertices_drop_only_their_triangle() {
     // hypotenuse (top/right edge) excluded.
     for y in 0..h {
         for x in 0..w {
-            assert_eq!(fb.color_at(x, y).unwrap()[0], u8::from(x + y < 15), "({x}, {y})\n{}", picture(&fb));
+            assert_eq!(
+                fb.color_at(x, y).unwrap()[0],
+                u8::from(x + y < 15),
+                "({x}, {y})\n{}",
+                picture(&fb)
+            );
         }
     }
     // NaN points and lines are dropped too.
@@ -314,8 +401,18 @@ fn nan_and_inf_vertices_drop_only_their_triangle() {
 #[test]
 fn out_of_range_indices_skip_primitives() {
     let (w, h) = (8u32, 8u32);
-    let pos = [win(0.0, 0.0, w, h), win(8.0, 0.0, w, h), win(0.0, 8.0, w, h)];
-    let fb = count_hits(w, h, PrimitiveMode::Triangles, &pos, Some(&[0, 1, 7, 0, 1, 2, u32::MAX, 0, 1]));
+    let pos = [
+        win(0.0, 0.0, w, h),
+        win(8.0, 0.0, w, h),
+        win(0.0, 8.0, w, h),
+    ];
+    let fb = count_hits(
+        w,
+        h,
+        PrimitiveMode::Triangles,
+        &pos,
+        Some(&[0, 1, 7, 0, 1, 2, u32::MAX, 0, 1]),
+    );
     assert_eq!(reds(&fb).iter().filter(|&&r| r == 1).count(), 28);
 }
 
@@ -326,13 +423,30 @@ fn scissor_and_viewport_bound_triangles() {
     st.viewport = vitrail_raster::Rect::new(2, 3, 8, 8);
     st.scissor = Some(vitrail_raster::Rect::new(0, 0, 6, 100));
     // A huge triangle: clipped to the viewport (2..10, 3..11) and the scissor (x < 6).
-    let pos = [[-50.0, -50.0, 0.0, 1.0], [50.0, -50.0, 0.0, 1.0], [0.0, 50.0, 0.0, 1.0]];
+    let pos = [
+        [-50.0, -50.0, 0.0, 1.0],
+        [50.0, -50.0, 0.0, 1.0],
+        [0.0, 50.0, 0.0, 1.0],
+    ];
     let mut fb = Framebuffer::new(w, h);
-    draw(&Renderer::new(1), &mut fb, &const_program(HIT), &st, PrimitiveMode::Triangles, &pos, None);
+    draw(
+        &Renderer::new(1),
+        &mut fb,
+        &const_program(HIT),
+        &st,
+        PrimitiveMode::Triangles,
+        &pos,
+        None,
+    );
     for y in 0..h {
         for x in 0..w {
             let want = u8::from((2..6).contains(&x) && (3..11).contains(&y));
-            assert_eq!(fb.color_at(x, y).unwrap()[0], want, "({x}, {y})\n{}", picture(&fb));
+            assert_eq!(
+                fb.color_at(x, y).unwrap()[0],
+                want,
+                "({x}, {y})\n{}",
+                picture(&fb)
+            );
         }
     }
 }

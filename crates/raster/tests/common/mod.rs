@@ -1,17 +1,26 @@
 //! Mock kernels for the rasterizer tests: scalar Rust closures behind the kernel traits, so the
 //! tests exercise `vitrail-raster` alone.
-#![allow(dead_code, unreachable_pub, reason = "each test binary uses a different subset")]
+#![allow(
+    dead_code,
+    unreachable_pub,
+    reason = "each test binary uses a different subset"
+)]
 
 use std::sync::Arc;
 
 use vitrail_kernel::{
-    FragmentKernel, IoKind, IoSlot, KernelEnv, KernelError, LegacyState, ProgramKernels, StageIo, VertexKernel,
-    soa_index,
+    FragmentKernel, IoKind, IoSlot, KernelEnv, KernelError, LegacyState, ProgramKernels, StageIo,
+    VertexKernel, soa_index,
 };
-use vitrail_raster::{DrawCall, DrawStats, Framebuffer, PrimitiveMode, RasterState, Rect, Renderer};
+use vitrail_raster::{
+    DrawCall, DrawStats, Framebuffer, PrimitiveMode, RasterState, Rect, Renderer,
+};
 
 fn slot(kind: IoKind) -> IoSlot {
-    IoSlot { kind, components: 4 }
+    IoSlot {
+        kind,
+        components: 4,
+    }
 }
 
 /// A vertex kernel copying input slot i to output slot i (the outputs' kinds say what they are).
@@ -27,12 +36,19 @@ impl VertexKernel for PassVs {
     fn lanes(&self) -> usize {
         self.lanes
     }
-    fn run(&self, _: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], count: usize) -> Result<(), KernelError> {
+    fn run(
+        &self,
+        _: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        count: usize,
+    ) -> Result<(), KernelError> {
         assert!(count <= self.lanes);
         for s in 0..self.io.outputs.len() {
             for c in 0..4 {
                 for l in 0..count {
-                    outputs[soa_index(s, c, l, self.lanes)] = inputs[soa_index(s, c, l, self.lanes)];
+                    outputs[soa_index(s, c, l, self.lanes)] =
+                        inputs[soa_index(s, c, l, self.lanes)];
                 }
             }
         }
@@ -63,7 +79,13 @@ impl FragmentKernel for MockFs {
     fn writes_depth(&self) -> bool {
         self.io.output(IoKind::FragDepth).is_some()
     }
-    fn run(&self, _: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], live: u32) -> Result<u32, KernelError> {
+    fn run(
+        &self,
+        _: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        live: u32,
+    ) -> Result<u32, KernelError> {
         let lanes = 4 * self.quads;
         let n_in = self.io.inputs.len();
         let mut survivors = 0;
@@ -111,7 +133,9 @@ pub fn program_with(
 ) -> ProgramKernels {
     let vs = PassVs {
         io: StageIo {
-            inputs: (0..vs_out.len() as u32).map(|i| slot(IoKind::Location(i))).collect(),
+            inputs: (0..vs_out.len() as u32)
+                .map(|i| slot(IoKind::Location(i)))
+                .collect(),
             outputs: vs_out.iter().map(|&k| slot(k)).collect(),
         },
         lanes: vs_lanes,
@@ -121,17 +145,27 @@ pub fn program_with(
         outputs.push(slot(IoKind::FragDepth));
     }
     let fs = MockFs {
-        io: StageIo { inputs: fs_in.iter().map(|&k| slot(k)).collect(), outputs },
+        io: StageIo {
+            inputs: fs_in.iter().map(|&k| slot(k)).collect(),
+            outputs,
+        },
         quads: fs_quads,
         f: Box::new(f),
         may_discard,
     };
-    ProgramKernels { vertex: Arc::new(vs), fragment: Arc::new(fs) }
+    ProgramKernels {
+        vertex: Arc::new(vs),
+        fragment: Arc::new(fs),
+    }
 }
 
 /// The common case: VS (position, colour) → FS outputs its interpolated colour.
 pub fn color_program() -> ProgramKernels {
-    program(&[IoKind::Position, IoKind::Location(0)], &[IoKind::Location(0)], |i| Some(i[0]))
+    program(
+        &[IoKind::Position, IoKind::Location(0)],
+        &[IoKind::Location(0)],
+        |i| Some(i[0]),
+    )
 }
 
 /// Position only; the FS outputs a constant colour.
@@ -141,7 +175,10 @@ pub fn const_program(rgba: [f32; 4]) -> ProgramKernels {
 
 /// State with the viewport covering `w` x `h`.
 pub fn state(w: u32, h: u32) -> RasterState {
-    RasterState { viewport: Rect::new(0, 0, w, h), ..RasterState::default() }
+    RasterState {
+        viewport: Rect::new(0, 0, w, h),
+        ..RasterState::default()
+    }
 }
 
 /// Additive blending (ONE, ONE), to count how many times each pixel is hit.
@@ -167,7 +204,12 @@ pub fn legacy() -> &'static LegacyState {
 }
 
 pub fn env() -> KernelEnv<'static> {
-    KernelEnv { legacy: legacy(), uniforms: &[], units: &[], loop_budget: vitrail_kernel::DEFAULT_LOOP_BUDGET }
+    KernelEnv {
+        legacy: legacy(),
+        uniforms: &[],
+        units: &[],
+        loop_budget: vitrail_kernel::DEFAULT_LOOP_BUDGET,
+    }
 }
 
 /// Draw `attribs` (AoS, `slots` per vertex) with `mode`.
@@ -222,7 +264,10 @@ pub struct Lcg(pub u64);
 
 impl Lcg {
     pub fn next_f32(&mut self) -> f32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((self.0 >> 40) as f32) / (1u64 << 24) as f32
     }
     pub fn range(&mut self, lo: f32, hi: f32) -> f32 {
