@@ -1,29 +1,13 @@
-//! The transcendental functions the interpreter calls, in one place: today Rust's `f32` (libm,
-//! correctly rounded or within 1–2 ulp on this platform); switching to `vitrail_kernel::math`
-//! once it lands is an edit of this file only, so both executors share one set of helpers.
+//! The scalar math the interpreter calls, in one place: `vitrail_kernel::math` (shared with the
+//! JIT, so both executors agree bit for bit; ULP bounds stated there), and Rust's `f32` for the
+//! few functions the kernel does not provide (hyperbolics: GLSL 1.30+, reachable only through
+//! naga's GLSL 4.50 front end).
 
+pub(crate) use vitrail_kernel::math::{
+    acos, asin, atan, atan2, clamp, cos, degrees, exp, exp2, fract, inversesqrt, log, log2, mix,
+    pow, radians, sign, sin, smoothstep, sqrt, step, tan,
+};
 
-pub(crate) fn sin(x: f32) -> f32 {
-    x.sin()
-}
-pub(crate) fn cos(x: f32) -> f32 {
-    x.cos()
-}
-pub(crate) fn tan(x: f32) -> f32 {
-    x.tan()
-}
-pub(crate) fn asin(x: f32) -> f32 {
-    x.asin()
-}
-pub(crate) fn acos(x: f32) -> f32 {
-    x.acos()
-}
-pub(crate) fn atan(x: f32) -> f32 {
-    x.atan()
-}
-pub(crate) fn atan2(y: f32, x: f32) -> f32 {
-    y.atan2(x)
-}
 pub(crate) fn sinh(x: f32) -> f32 {
     x.sinh()
 }
@@ -41,22 +25,4 @@ pub(crate) fn acosh(x: f32) -> f32 {
 }
 pub(crate) fn atanh(x: f32) -> f32 {
     x.atanh()
-}
-pub(crate) fn exp(x: f32) -> f32 {
-    x.exp()
-}
-pub(crate) fn exp2(x: f32) -> f32 {
-    x.exp2()
-}
-pub(crate) fn log(x: f32) -> f32 {
-    x.ln()
-}
-pub(crate) fn log2(x: f32) -> f32 {
-    x.log2()
-}
-pub(crate) fn pow(x: f32, y: f32) -> f32 {
-    x.powf(y)
-}
-pub(crate) fn sqrt(x: f32) -> f32 {
-    x.sqrt()
 }

@@ -160,7 +160,7 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
             }
         }
         M::Clamp => match kind {
-            Kind::F => tri(regs, out, a, b()?, c()?, |x, lo, hi| min_f(max_f(x, lo), hi)),
+            Kind::F => tri(regs, out, a, b()?, c()?, fm::clamp),
             Kind::I => {
                 let (lo, hi) = (b()?, c()?);
                 for k in 0..out.size as usize {
@@ -176,7 +176,7 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
                 }
             }
         },
-        M::Saturate => un(regs, out, a, |x| min_f(max_f(x, 0.0), 1.0)),
+        M::Saturate => un(regs, out, a, |x| fm::clamp(x, 0.0, 1.0)),
         M::Cos => un(regs, out, a, fm::cos),
         M::Cosh => un(regs, out, a, fm::cosh),
         M::Sin => un(regs, out, a, fm::sin),
@@ -190,13 +190,12 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
         M::Asinh => un(regs, out, a, fm::asinh),
         M::Acosh => un(regs, out, a, fm::acosh),
         M::Atanh => un(regs, out, a, fm::atanh),
-        // GLSL 1.10 §8.1: radians = π/180 · degrees.
-        M::Radians => un(regs, out, a, |x| x * (std::f32::consts::PI / 180.0)),
-        M::Degrees => un(regs, out, a, |x| x * (180.0 / std::f32::consts::PI)),
+        M::Radians => un(regs, out, a, fm::radians),
+        M::Degrees => un(regs, out, a, fm::degrees),
         M::Ceil => un(regs, out, a, f32::ceil),
         M::Floor => un(regs, out, a, f32::floor),
         M::Round => un(regs, out, a, f32::round_ties_even),
-        M::Fract => un(regs, out, a, |x| x - x.floor()),
+        M::Fract => un(regs, out, a, fm::fract),
         M::Trunc => un(regs, out, a, f32::trunc),
         M::Ldexp => {
             let e = b()?;
@@ -214,27 +213,15 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
         M::Log2 => un(regs, out, a, fm::log2),
         M::Pow => bin(regs, out, a, b()?, fm::pow),
         M::Sqrt => un(regs, out, a, fm::sqrt),
-        M::InverseSqrt => un(regs, out, a, |x| 1.0 / fm::sqrt(x)),
+        M::InverseSqrt => un(regs, out, a, fm::inversesqrt),
         M::Sign => match kind {
-            Kind::F => un(regs, out, a, |x| {
-                if x > 0.0 {
-                    1.0
-                } else if x < 0.0 {
-                    -1.0
-                } else {
-                    x
-                }
-            }),
+            Kind::F => un(regs, out, a, fm::sign),
             _ => int_bin(regs, out, a, a, |x, _| (x as i32).signum() as u32),
         },
         M::Fma => tri(regs, out, a, b()?, c()?, f32::mul_add),
-        // GLSL 1.10 §8.3: mix = x·(1−a) + y·a.
-        M::Mix => tri(regs, out, a, b()?, c()?, |x, y, t| x * (1.0 - t) + y * t),
-        M::Step => bin(regs, out, a, b()?, |edge, x| if x < edge { 0.0 } else { 1.0 }),
-        M::SmoothStep => tri(regs, out, a, b()?, c()?, |e0, e1, x| {
-            let t = min_f(max_f((x - e0) / (e1 - e0), 0.0), 1.0);
-            t * t * (3.0 - 2.0 * t)
-        }),
+        M::Mix => tri(regs, out, a, b()?, c()?, fm::mix),
+        M::Step => bin(regs, out, a, b()?, fm::step),
+        M::SmoothStep => tri(regs, out, a, b()?, c()?, fm::smoothstep),
         M::Dot => {
             let bb = b()?;
             match kind {
