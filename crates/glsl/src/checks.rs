@@ -65,6 +65,7 @@ pub(crate) fn check(
                 out.push(d(Severity::Error, dc.ty.start, format!("varyings cannot have type `{}` (GLSL 1.10 §4.3.6)", dc.ty_name)));
             }
             if dc.storage == Storage::Attribute
+                && !dc.decls.is_empty()
                 && !matches!(dc.ty_name.as_str(), "float" | "vec2" | "vec3" | "vec4" | "mat2" | "mat3" | "mat4")
             {
                 out.push(d(Severity::Error, dc.ty.start, format!("attributes cannot have type `{}` (GLSL 1.10 §4.3.3)", dc.ty_name)));
@@ -124,23 +125,25 @@ fn int_in_float_context(toks: &[Tok], i: usize, scan: &StageScan) -> bool {
 }
 
 fn recursion(scan: &StageScan, out: &mut Vec<Diagnostic>, d: &dyn Fn(Severity, usize, String) -> Diagnostic) {
-    let mut graph: HashMap<&str, HashSet<&str>> = HashMap::new();
-    let names: HashSet<&str> = scan.funcs.iter().map(|f| f.name.as_str()).collect();
+    // Overloads are told apart by parameter count (a token scan has no types).
+    let mut graph: HashMap<(&str, usize), HashSet<(&str, usize)>> = HashMap::new();
+    let names: HashSet<(&str, usize)> = scan.funcs.iter().map(|f| (f.name.as_str(), f.arity)).collect();
     for f in scan.funcs.iter().filter(|f| f.defined) {
-        let e = graph.entry(f.name.as_str()).or_default();
-        for (c, _) in &f.calls {
-            if names.contains(c.as_str()) {
-                e.insert(c.as_str());
+        let e = graph.entry((f.name.as_str(), f.arity)).or_default();
+        for (c, n, _) in &f.calls {
+            if names.contains(&(c.as_str(), *n)) {
+                e.insert((c.as_str(), *n));
             }
         }
     }
     let mut reported = HashSet::new();
     for f in scan.funcs.iter().filter(|f| f.defined) {
         // Is f reachable from itself?
-        let mut stack: Vec<&str> = graph.get(f.name.as_str()).map(|s| s.iter().copied().collect()).unwrap_or_default();
+        let me = (f.name.as_str(), f.arity);
+        let mut stack: Vec<(&str, usize)> = graph.get(&me).map(|s| s.iter().copied().collect()).unwrap_or_default();
         let mut seen = HashSet::new();
         while let Some(n) = stack.pop() {
-            if n == f.name && reported.insert(f.name.clone()) {
+            if n == me && reported.insert(f.name.clone()) {
                 out.push(d(
                     Severity::Error,
                     f.tok,
@@ -149,7 +152,7 @@ fn recursion(scan: &StageScan, out: &mut Vec<Diagnostic>, d: &dyn Fn(Severity, u
                 break;
             }
             if seen.insert(n) {
-                if let Some(next) = graph.get(n) {
+                if let Some(next) = graph.get(&n) {
                     stack.extend(next.iter().copied());
                 }
             }

@@ -158,9 +158,10 @@ impl Front {
     }
 
     /// Lower, parse and validate with `map`. Errors include the front diagnostics.
-    fn back(&self, map: &lower::LinkMap) -> Result<(StageModule, Vec<Diagnostic>), Vec<Diagnostic>> {
+    fn back(&self, map: &lower::LinkMap, compile_only: bool) -> Result<(StageModule, Vec<Diagnostic>), Vec<Diagnostic>> {
         let mut diags = self.diags.clone();
-        let lowered = lower::lower(self.stage, &self.units, &self.toks, &self.items, &self.scan, map);
+        let lowered =
+            lower::lower(self.stage, &self.units, &self.toks, &self.items, &self.scan, map, compile_only);
         diags.extend(lowered.diags.iter().cloned());
         if diags.iter().any(|d| d.severity == Severity::Error) {
             return Err(diags);
@@ -188,7 +189,7 @@ fn sorted(mut d: Vec<Diagnostic>) -> Diagnostics {
 pub fn compile_unit(stage: Stage, unit: &SourceUnit, opts: &Options) -> Result<Vec<Diagnostic>, Diagnostics> {
     let front = Front::new(stage, std::slice::from_ref(unit), opts);
     let map = link::assign(&[&front.scan], opts);
-    match front.back(&map) {
+    match front.back(&map, true) {
         Ok((_, warnings)) => Ok(warnings),
         Err(d) => Err(sorted(d)),
     }
@@ -199,7 +200,7 @@ pub fn compile_unit(stage: Stage, unit: &SourceUnit, opts: &Options) -> Result<V
 pub fn compile_stage(stage: Stage, units: &[SourceUnit], opts: &Options) -> Result<(StageModule, Vec<Diagnostic>), Diagnostics> {
     let front = Front::new(stage, units, opts);
     let map = link::assign(&[&front.scan], opts);
-    front.back(&map).map_err(sorted)
+    front.back(&map, true).map_err(sorted)
 }
 
 /// glLinkProgram: lower, parse, validate and link all units of both stages.
@@ -214,8 +215,8 @@ pub fn link_program(vertex: &[SourceUnit], fragment: &[SourceUnit], opts: &Optio
         &link::StageRef { scan: &vs.scan, at: &vat },
         &link::StageRef { scan: &fs.scan, at: &fat },
     );
-    let v = vs.back(&map);
-    let f = fs.back(&map);
+    let v = vs.back(&map, false);
+    let f = fs.back(&map, false);
     let (v, f) = match (v, f) {
         (Ok((v, wv)), Ok((f, wf))) => {
             diags.extend(wv);

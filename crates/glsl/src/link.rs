@@ -88,7 +88,7 @@ pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
         }
         let defined: Vec<&str> = s.scan.funcs.iter().filter(|f| f.defined).map(|f| f.name.as_str()).collect();
         for f in s.scan.funcs.iter().filter(|f| f.defined) {
-            for (callee, tok) in &f.calls {
+            for (callee, _, tok) in &f.calls {
                 let declared_only =
                     s.scan.funcs.iter().any(|g| g.name == *callee && !g.defined) && !defined.contains(&callee.as_str());
                 if declared_only {

@@ -64,6 +64,15 @@ struct Lowerer<'a> {
     mat_io: Vec<MatIo>,
     anon: u32,
     emitted: HashSet<String>,
+    /// `glCompileShader` of one stage alone: stub what only linking can supply.
+    compile_only: bool,
+    /// The vertex stage never names `gl_Position`: a wrapper `main` writes it (naga requires
+    /// the output; GLSL 1.10 §7.1 leaves the result undefined).
+    position_missing: bool,
+    /// A division by a literal zero was rewritten (the prelude declares the zero globals).
+    zero_div: bool,
+    /// Sized redeclarations of unsized local arrays, already emitted at the unsized one.
+    skip_decl: HashSet<usize>,
 }
 
 /// Lower one stage (all its units' tokens, concatenated).
@@ -74,6 +83,7 @@ pub(crate) fn lower(
     items: &[Item],
     scan: &StageScan,
     map: &LinkMap,
+    compile_only: bool,
 ) -> Lowered {
     let mut l = Lowerer {
         stage,
@@ -87,18 +97,33 @@ pub(crate) fn lower(
         mat_io: Vec::new(),
         anon: 0,
         emitted: HashSet::new(),
+        compile_only,
+        position_missing: stage == Stage::Vertex && !scan.idents.contains_key("gl_Position"),
+        zero_div: false,
+        skip_decl: HashSet::new(),
     };
     for item in items {
         match item {
             Item::Decl(d) => l.decl(d),
             Item::Func(f) => l.func(f),
+            // A stray `;` at global scope (accepted by Mesa and GLSL 4.60).
+            Item::Other(r) if r.len() == 1 && toks[r.start].is(";") => {}
             Item::Other(r) => l.range(r.clone()),
         }
     }
-    l.wrapper_main();
+    let has_main = scan.funcs.iter().any(|f| f.name == "main" && f.defined);
+    if compile_only && !has_main && !toks.is_empty() {
+        // A unit without `main` compiles (another unit of the program may define it).
+        let at = toks.len() - 1;
+        let pos = if l.position_missing { "gl_Position = vec4(0.0); " } else { "" };
+        l.emit(format!("void main() {{ {pos}}}"), at);
+    } else {
+        l.wrapper_main();
+    }
     let mut needs = prelude::Needs::default();
     needs.idents = scan.idents.keys().cloned().collect();
     needs.user_declared = scan.declared.clone();
+    needs.divides_by_zero = l.zero_div;
     let pre = prelude::prelude(stage, &needs);
     l.print(pre)
 }
@@ -126,6 +151,15 @@ impl Lowerer<'_> {
     fn tok(&mut self, i: usize, end: usize) -> usize {
         let t = &self.toks[i];
         if !t.is_ident() {
+            // `x / 0.0` is undefined but legal GLSL (§5.9); naga's constant folding rejects it,
+            // so divide by a private global holding zero instead.
+            let zero = t.kind != crate::pp::TokKind::Punct && t.text.trim_end_matches(['.', '0']).is_empty();
+            if zero && i > 0 && self.toks[i - 1].is("/") {
+                let z = if t.kind == crate::pp::TokKind::Int { "__glx_zero_i" } else { "__glx_zero_f" };
+                self.emit(z, i);
+                self.zero_div = true;
+                return 1;
+            }
             self.emit(t.text.clone(), i);
             return 1;
         }
@@ -175,7 +209,10 @@ impl Lowerer<'_> {
         }
         if let Some(u) = self.scan.uniforms.iter().find(|u| u.name == n) {
             if let Some(b @ (GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4)) = u.ty {
+                // Parenthesised so that `for (; b; )` does not start with a type name (naga
+                // would parse a condition declaration).
                 let ctor = b.glsl_name();
+                self.emit("(", i);
                 self.emit(ctor, i);
                 self.emit("(", i);
                 self.emit(format!("{n}__b"), i);
@@ -185,6 +222,7 @@ impl Lowerer<'_> {
                     self.range(i + 1..close + 1);
                     used = close + 1 - i;
                 }
+                self.emit(")", i);
                 self.emit(")", i);
                 return used;
             }
@@ -200,6 +238,13 @@ impl Lowerer<'_> {
     }
 
     fn decl(&mut self, d: &Decl) {
+        if d.decls.is_empty() {
+            // `attribute struct S { … };` declares only the type (qualifier ignored).
+            if d.struct_body.is_some() {
+                self.struct_def(d);
+            }
+            return;
+        }
         match d.storage {
             Storage::Uniform => self.uniform(d),
             Storage::Varying => self.io(d, true),
@@ -386,7 +431,19 @@ impl Lowerer<'_> {
     fn func(&mut self, f: &Func) {
         let name = self.toks[f.name].text.clone();
         self.sampler_params.clear();
-        let wrap = name == "main" && !self.mat_io.is_empty();
+        // naga rejects a prototype repeated or following the definition ("Prototype already
+        // defined"); GLSL allows both (§6.1).
+        let sig: Vec<&str> = f.params.iter().map(|p| self.toks[p.ty].text.as_str()).collect();
+        let key = format!("f:{name}({})", sig.join(","));
+        let defined_somewhere = self.scan.funcs.iter().any(|g| g.name == name && g.defined);
+        if f.body.is_none() {
+            if !self.emitted.insert(key) {
+                return;
+            }
+        } else {
+            self.emitted.insert(key);
+        }
+        let wrap = name == "main" && (!self.mat_io.is_empty() || self.position_missing);
         self.range(f.ret.clone());
         self.emit(if wrap { "__glx_user_main".to_string() } else { name }, f.name);
         self.emit("(", f.lparen);
@@ -416,21 +473,40 @@ impl Lowerer<'_> {
                 self.tok(q, q + 1);
             }
             self.range(p.ty..p.range.end);
+            // naga drops unnamed parameters of a definition from its signature; name them.
+            if p.name.is_none() && p.range.end > p.ty && !(f.params.len() == 1 && self.toks[p.ty].is("void")) {
+                self.emit(format!("__glx_p{k}"), p.ty);
+            }
         }
         if f.params.is_empty() && f.rparen == f.lparen + 2 {
             self.emit("void", f.lparen + 1);
         }
         self.emit(")", f.rparen);
         match f.body.clone() {
+            None if self.compile_only && !defined_somewhere => {
+                // Declared, called maybe, defined in another unit: a stub lets naga validate
+                // this unit alone; linking checks the real definition exists.
+                let ret = self.ret_text(f);
+                let body = if ret == "void" { "{ }".to_string() } else { format!("{{ {ret} __glx_ret; return __glx_ret; }}") };
+                self.emit(body, f.range.end - 1);
+            }
             None => self.emit(";", f.range.end - 1),
             Some(b) => self.body(f, b),
         }
         self.sampler_params.clear();
     }
 
+    fn ret_text(&self, f: &Func) -> String {
+        f.ret
+            .clone()
+            .map(|i| self.toks[i].text.as_str())
+            .filter(|t| !matches!(*t, "highp" | "mediump" | "lowp" | "const"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
+
     fn body(&mut self, f: &Func, b: std::ops::Range<usize>) {
-        let ret: String =
-            f.ret.clone().map(|i| self.toks[i].text.as_str()).filter(|t| !matches!(*t, "highp" | "mediump" | "lowp")).collect::<Vec<_>>().join(" ");
+        let ret = self.ret_text(f);
         let wrap_return = FLOATISH.contains(&ret.as_str());
         let close = b.end - 1;
         let mut i = b.start;
@@ -457,6 +533,28 @@ impl Lowerer<'_> {
                     continue;
                 }
             }
+            // `T a[];` (an unsized local array, redeclared later with a size): naga has no
+            // unsized locals, and the sized redeclaration is the one that matters.
+            if stmt_start && self.skip_decl.contains(&i) {
+                i = stmt_end(self.toks, i, close) + 1;
+                continue;
+            }
+            if stmt_start && self.scan.is_type(&t.text) {
+                let w = self.toks.get(i + 1..i + 5);
+                if let Some([n, o, c, semi]) = w {
+                    if n.is_ident() && o.is("[") && c.is("]") && semi.is(";") {
+                        // Declare it with the size of its redeclaration in the same block.
+                        if let Some((at, size)) = self.sized_redeclaration(i, close) {
+                            self.range(i..i + 3);
+                            self.range(size);
+                            self.range(i + 3..i + 5);
+                            self.skip_decl.insert(at);
+                        }
+                        i += 5;
+                        continue;
+                    }
+                }
+            }
             if stmt_start && self.local_decl(i, close) {
                 i = stmt_end(self.toks, i, close) + 1;
                 continue;
@@ -469,6 +567,36 @@ impl Lowerer<'_> {
             self.emit(format!("{ret} __glx_ret; return __glx_ret;"), close);
         }
         self.emit("}", close);
+    }
+
+    /// For `T a[];` at `i`: the later `T a[N];` in the same block (its index, `N`'s tokens).
+    fn sized_redeclaration(&self, i: usize, close: usize) -> Option<(usize, std::ops::Range<usize>)> {
+        let (ty, name) = (&self.toks[i].text, &self.toks[i + 1].text);
+        let mut depth = 0i32;
+        let mut k = i + 5;
+        while k < close {
+            let t = &self.toks[k];
+            match t.text.as_str() {
+                "{" => depth += 1,
+                "}" => {
+                    depth -= 1;
+                    if depth < 0 {
+                        return None;
+                    }
+                }
+                _ => {}
+            }
+            if depth == 0 && t.text == *ty && self.toks.get(k + 1).is_some_and(|n| n.text == *name) {
+                if self.toks.get(k + 2).is_some_and(|b| b.is("[")) {
+                    let e = matching(self.toks, k + 2, "[", "]");
+                    if e > k + 3 && self.toks.get(e + 1).is_some_and(|t| t.is(";")) {
+                        return Some((k, k + 3..e));
+                    }
+                }
+            }
+            k += 1;
+        }
+        None
     }
 
     /// A local `T a, b[2];` at `i`: split it into one declaration per declarator.
@@ -510,12 +638,17 @@ impl Lowerer<'_> {
 
     /// The generated `main` around a renamed user main for matrix varyings/attributes.
     fn wrapper_main(&mut self) {
-        if self.mat_io.is_empty() {
+        if self.mat_io.is_empty() && !self.position_missing {
             return;
         }
-        let at = self.mat_io[0].tok;
+        let Some(at) = self.mat_io.first().map(|m| m.tok).or(self.toks.len().checked_sub(1)) else {
+            return;
+        };
         let mut pre = String::new();
         let mut post = String::new();
+        if self.position_missing {
+            post.push_str("gl_Position = vec4(0.0); ");
+        }
         for m in &self.mat_io {
             for e in 0..m.len.unwrap_or(1) {
                 let elem = match m.len {

@@ -8,7 +8,7 @@ pub(crate) const RESERVED_110: &[&str] = &[
     "default", "inline", "noinline", "volatile", "public", "static", "extern", "external",
     "interface", "long", "short", "double", "half", "fixed", "unsigned", "input", "output",
     "hvec2", "hvec3", "hvec4", "dvec2", "dvec3", "dvec4", "fvec2", "fvec3", "fvec4",
-    "sampler2DRect", "sampler3DRect", "sampler2DRectShadow", "sizeof", "cast", "namespace",
+    "sampler3DRect", "sizeof", "cast", "namespace",
     "using",
 ];
 

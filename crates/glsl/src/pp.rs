@@ -193,6 +193,7 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
     let v = if out.version == 120 { "120" } else { "110" };
     // Adding a define to a fresh preprocessor cannot fail.
     let _ = pp.add_define("__VERSION__", v);
+    let _ = pp.add_define("GL_ARB_texture_rectangle", "1");
     let mut errors = 0usize;
     let mut line = 1u32;
     let mut last_end = 0u32;
@@ -225,6 +226,10 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
             last_end = end;
         }
         let (kind, spelling) = match tok.value {
+            // `centroid` and `invariant` are GLSL 1.20 keywords, plain identifiers in 1.10.
+            TokenValue::Ident(s) if out.version == 110 && (s == "centroid" || s == "invariant") => {
+                (TokKind::Ident, format!("_r_{s}"))
+            }
             TokenValue::Ident(s) => (TokKind::Ident, s),
             TokenValue::Integer(i) => {
                 if i.value > u32::MAX as u64 {
@@ -361,6 +366,7 @@ fn check_extension(toks: &[pp_rs::token::Token], unit: &SourceUnit, at: u32, dia
             at,
             format!("`#extension all : {behavior}` is not allowed (GLSL 1.10 §3.3)"),
         )),
+        ("GL_ARB_texture_rectangle", _) => {}
         (_, "require") => diags.push(diag_at(
             Severity::Error,
             unit,

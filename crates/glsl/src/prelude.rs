@@ -103,6 +103,13 @@ const TEX_FUNCS: &[(&str, &str, &str, &str, &str)] = &[
     ("texture3D", "texture3D", "vec3", "p", "sampler3D"),
     ("texture3DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
     ("textureCube", "textureCube", "vec3", "p", "samplerCube"),
+    // GL_ARB_texture_rectangle (always exposed, as Mesa does): unnormalised coordinates,
+    // divided by the level-0 size here so the executor sees an ordinary 2D texture.
+    ("texture2DRect", "texture2D", "vec2", "p / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
+    ("texture2DRectProj", "texture2D", "vec3", "(p.xy / p.z) / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
+    ("texture2DRectProj", "texture2D", "vec4", "(p.xy / p.w) / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
+    ("shadow2DRect", "texture3D", "vec3", "vec3(p.xy / vec2(textureSize(sampler3D(t, s), 0).xy), p.z)", "sampler3D"),
+    ("shadow2DRectProj", "texture3D", "vec4", "vec3((p.xy / p.w) / vec2(textureSize(sampler3D(t, s), 0).xy), p.z / p.w)", "sampler3D"),
     // Shadow samplers are naga 3D textures with the depth reference in r (see the kernel's
     // `BindingTarget::Texture`); the executor compares and applies DEPTH_TEXTURE_MODE.
     ("shadow1D", "texture3D", "vec3", "vec3(p.x, 0.0, p.z)", "sampler3D"),
@@ -127,6 +134,8 @@ pub(crate) fn sampler_lowering(ty: &str) -> Option<(&'static str, vitrail_kernel
         "samplerCube" => ("textureCube", K::Cube),
         "sampler1DShadow" => ("texture3D", K::Shadow1D),
         "sampler2DShadow" => ("texture3D", K::Shadow2D),
+        "sampler2DRect" => ("texture2D", K::D2),
+        "sampler2DRectShadow" => ("texture3D", K::Shadow2D),
         _ => return None,
     })
 }
@@ -138,6 +147,8 @@ pub(crate) struct Needs {
     pub(crate) idents: BTreeSet<String>,
     /// Names the user declared themselves (they win over built-ins).
     pub(crate) user_declared: BTreeSet<String>,
+    /// Some `/` has a literal zero divisor (see the lowering).
+    pub(crate) divides_by_zero: bool,
 }
 
 impl Needs {
@@ -149,6 +160,9 @@ impl Needs {
 /// The prelude text (one line, no newline) for `stage`.
 pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
     let mut p = String::new();
+    if needs.divides_by_zero {
+        p.push_str("float __glx_zero_f = 0.0; int __glx_zero_i = 0; ");
+    }
     for (n, v) in constants() {
         let _ = write!(p, "const int {n} = {v}; ");
     }
@@ -208,6 +222,25 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
             for a in ["float", "vec2", "vec3", "vec4"] {
                 let _ = write!(p, "{t} {n}({a} x) {{ return {t}(0.0); }} ");
             }
+        }
+    }
+    // naga's geometric built-ins lack the genType = float overloads of GLSL 1.10 §8.4; a user
+    // overload next to naga's vector forms is accepted.
+    for (n, def) in [
+        ("normalize", "float normalize(float x) { return sign(x); }"),
+        ("dot", "float dot(float a, float b) { return a * b; }"),
+        ("reflect", "float reflect(float i, float n) { return i - 2.0 * n * i * n; }"),
+        ("faceforward", "float faceforward(float n, float i, float r) { return r * i < 0.0 ? n : -n; }"),
+        (
+            "refract",
+            "float refract(float i, float n, float eta) { float d = n * i; \
+             float k = 1.0 - eta * eta * (1.0 - d * d); \
+             return k < 0.0 ? 0.0 : eta * i - (eta * d + sqrt(k)) * n; }",
+        ),
+    ] {
+        if needs.uses(n) {
+            p.push_str(def);
+            p.push(' ');
         }
     }
     for &(name, tex, coord, expr, ctor) in TEX_FUNCS {

@@ -30,8 +30,10 @@ pub(crate) struct FuncDecl {
     pub(crate) name: String,
     pub(crate) tok: usize,
     pub(crate) defined: bool,
-    /// Names of user functions this one calls, with the call's token.
-    pub(crate) calls: Vec<(String, usize)>,
+    /// Number of parameters.
+    pub(crate) arity: usize,
+    /// User functions this one calls: name, argument count, the call's token.
+    pub(crate) calls: Vec<(String, usize, usize)>,
 }
 
 #[derive(Debug, Default)]
@@ -130,11 +132,12 @@ pub(crate) fn scan_stage(toks: &[Tok], items: &[Item]) -> StageScan {
                 if let Some(b) = &f.body {
                     for j in b.start..b.end.saturating_sub(1) {
                         if toks[j].is_ident() && toks[j + 1].is("(") && !s.is_type(&toks[j].text) {
-                            calls.push((toks[j].text.clone(), j));
+                            calls.push((toks[j].text.clone(), call_arity(toks, j + 1), j));
                         }
                     }
                 }
-                s.funcs.push(FuncDecl { name, tok: f.name, defined: f.body.is_some(), calls });
+                let arity = f.params.len();
+                s.funcs.push(FuncDecl { name, tok: f.name, defined: f.body.is_some(), arity, calls });
             }
             Item::Other(_) => {}
         }
@@ -188,4 +191,23 @@ fn scan_decl(toks: &[Tok], d: &Decl, s: &mut StageScan) {
             Storage::None | Storage::Const => {}
         }
     }
+}
+
+/// Number of arguments of the call whose `(` is at `open`.
+fn call_arity(toks: &[Tok], open: usize) -> usize {
+    let close = crate::items::matching(toks, open, "(", ")");
+    if close <= open + 1 {
+        return 0;
+    }
+    let mut depth = 0;
+    let mut n = 1;
+    for t in &toks[open + 1..close] {
+        match t.text.as_str() {
+            "(" | "[" => depth += 1,
+            ")" | "]" => depth -= 1,
+            "," if depth == 0 => n += 1,
+            _ => {}
+        }
+    }
+    n
 }
