@@ -27,12 +27,21 @@ pub(crate) fn draw(
 ) -> Result<DrawStats, KernelError> {
     let mut stats = DrawStats::default();
     let st = call.state;
+    let quads = call.kernels.fragment.quads();
+    if !(1..=8).contains(&quads) || call.kernels.vertex.lanes() == 0 {
+        // The batch contract: fragment live masks are u32 (at most 8 quads), batches non-empty.
+        return Err(KernelError::Internal(format!(
+            "kernel batch shape unsupported by the rasterizer: {} vertex lanes, {quads} fragment quads (1..=8)",
+            call.kernels.vertex.lanes()
+        )));
+    }
     let plan = IoPlan::new(call.kernels.vertex.io(), call.kernels.fragment.io(), st);
     // Without gl_Position nothing can be rasterized; an empty framebuffer has no pixels.
     let Some(pos) = plan.vs_position else {
         return Ok(stats);
     };
-    if fb.width == 0 || fb.height == 0 || fb.color.len() != fb.width as usize * fb.height as usize {
+    let n_px = fb.width as usize * fb.height as usize;
+    if n_px == 0 || fb.color.len() != n_px || fb.depth.len() != n_px {
         return Ok(stats);
     }
     let len = call.indices.map_or(call.vertex_count, <[u32]>::len);
@@ -98,6 +107,7 @@ pub(crate) fn draw(
         arena: &arena,
         early_z: ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth(),
         fb_width: fb.width as usize,
+        tile_size: r.tile_size(),
     };
     // Bands of one tile row each: disjoint slices of the framebuffer, handed out in order.
     let band_px = (ts * w) as usize;

@@ -16,7 +16,10 @@ pub struct Framebuffer {
 /// product `c * 255` (GL 2.1 §2.14.9 allows any conversion within 1/2 ulp of the formula).
 #[inline]
 pub fn float_to_unorm8(c: f32) -> u8 {
-    (clamp01(c) * 255.0).round_ties_even() as u8
+    // Adding 2^23 leaves no fraction bits: the FPU's default round-to-nearest-even rounds
+    // c * 255 (in [0, 255]) and the integer lands in the low mantissa bits. Same result as
+    // `round_ties_even`, without the libm call.
+    ((clamp01(c) * 255.0 + 8_388_608.0).to_bits() & 0xff) as u8
 }
 
 /// Clamp to [0, 1], NaN to 0 (GL's colour clamps must not let a NaN through).
@@ -145,6 +148,15 @@ mod tests {
         assert_eq!(float_to_unorm8(f32::NAN), 0);
         // float32(0.3) * 255 rounds to exactly 76.5 in f32 → 76 (even), not 77.
         assert_eq!(float_to_unorm8(0.3), 76);
+        // Agrees with round_ties_even on a dense sweep.
+        for k in 0..=1_000_000 {
+            let c = k as f32 / 1_000_000.0;
+            assert_eq!(
+                float_to_unorm8(c),
+                (c * 255.0).round_ties_even() as u8,
+                "{c}"
+            );
+        }
     }
 
     #[test]

@@ -62,14 +62,36 @@ impl Edge {
     }
 }
 
+/// A value linear in window coordinates, `r + dx (x - x_ref) + dy (y - y_ref)` around the
+/// primitive's reference pixel. Evaluated from absolute pixel offsets (never incrementally), so
+/// a pixel's value does not depend on the tile or batch it is shaded in.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Plane {
+    pub(crate) r: f32,
+    pub(crate) dx: f32,
+    pub(crate) dy: f32,
+}
+
+impl Plane {
+    #[inline(always)]
+    pub(crate) fn at(&self, fx: f32, fy: f32) -> f32 {
+        self.r + self.dx * fx + self.dy * fy
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct TriSetup {
     /// `edges[i]` is the edge opposite vertex i; `E_i / area2` is vertex i's barycentric.
     pub(crate) edges: [Edge; 3],
-    pub(crate) inv_area2: f32,
-    /// Window depth of vertex 0 and the differences to vertices 1 and 2 (offset applied).
-    pub(crate) z: [f32; 3],
-    pub(crate) inv_w: [f32; 3],
+    /// The pixel the planes are relative to (the bounding box's lower-left corner).
+    pub(crate) ref_px: (i32, i32),
+    /// Perspective weights (GL 2.1 §3.5.1 eq. 3.9): `q_i = b_i / w_i` for vertices 1 and 2,
+    /// and their sum over the three vertices `s` (which is also the interpolated 1/w).
+    pub(crate) q1: Plane,
+    pub(crate) q2: Plane,
+    pub(crate) s: Plane,
+    /// Window depth, linear in screen space, polygon offset included.
+    pub(crate) z: Plane,
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -316,27 +338,39 @@ impl<'a> SetupCtx<'a> {
         if bbox.is_empty() {
             return None;
         }
-        let mut z = [w[0].z, w[1].z - w[0].z, w[2].z - w[0].z];
+        // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
+        let ref_px = (bbox.x0, bbox.y0);
+        let inv_a = 1.0 / area2 as f64;
+        let bary: [[f64; 3]; 3] = edges.map(|e| {
+            [
+                e.at(ref_px.0, ref_px.1) as f64 * inv_a,
+                e.a as f64 * inv_a,
+                e.b as f64 * inv_a,
+            ]
+        });
+        let combine = |k: [f64; 3]| -> Plane {
+            let v = |c: usize| k[0] * bary[0][c] + k[1] * bary[1][c] + k[2] * bary[2][c];
+            Plane {
+                r: v(0) as f32,
+                dx: v(1) as f32,
+                dy: v(2) as f32,
+            }
+        };
+        let iw = w.map(|v| v.inv_w as f64);
+        let zs = w.map(|v| v.z as f64);
+        let mut z = combine(zs);
         if let Some((factor, units)) = self.state.polygon_offset {
             // GL 2.1 §3.5.5: o = m * factor + r * units, m = max(|dz/dx|, |dz/dy|).
-            let p = |i: usize| {
-                (
-                    (f[i].0 - f[0].0) as f32 / ONE as f32,
-                    (f[i].1 - f[0].1) as f32 / ONE as f32,
-                )
-            };
-            let ((x1, y1), (x2, y2)) = (p(1), p(2));
-            let det = x1 * y2 - x2 * y1;
-            let dzdx = (z[1] * y2 - z[2] * y1) / det;
-            let dzdy = (z[2] * x1 - z[1] * x2) / det;
-            let m = dzdx.abs().max(dzdy.abs());
-            z[0] += m * factor + DEPTH_UNIT * units;
+            let m = z.dx.abs().max(z.dy.abs());
+            z.r += m * factor + DEPTH_UNIT * units;
         }
         let tri = TriSetup {
             edges,
-            inv_area2: (1.0 / area2 as f64) as f32,
+            ref_px,
+            q1: combine([0.0, iw[1], 0.0]),
+            q2: combine([0.0, 0.0, iw[2]]),
+            s: combine(iw),
             z,
-            inv_w: w.map(|v| v.inv_w),
         };
         Some((tri, bbox, swapped))
     }

@@ -3,14 +3,16 @@
 //! survivors to the per-fragment operations.
 //!
 //! Quads are aligned to even window coordinates and tiles have an even size, so a quad never
-//! straddles two tiles and its helper lanes are the same whatever the tiling.
+//! straddles two tiles and its helper lanes are the same whatever the tiling. A batch may hold
+//! quads of several primitives, but never the same quad twice: a quad already in the batch
+//! flushes it first, so every pixel still sees its fragments in primitive order.
 
-use vitrail_kernel::{KernelError, soa_index};
+use vitrail_kernel::KernelError;
 
 use crate::DrawCall;
 use crate::fragment_ops::FragOps;
 use crate::interface::{InSource, IoPlan};
-use crate::setup::{PixRect, Prim, PrimKind};
+use crate::setup::{LineSetup, PixRect, Prim, PrimKind, TriSetup};
 
 /// What every worker shares for one draw.
 pub(crate) struct RasterJob<'a> {
@@ -22,6 +24,7 @@ pub(crate) struct RasterJob<'a> {
     /// Depth test before shading (the kernel cannot discard or write depth).
     pub(crate) early_z: bool,
     pub(crate) fb_width: usize,
+    pub(crate) tile_size: u32,
 }
 
 /// A band of framebuffer rows `[y0, y0 + rows)`, owned by one worker at a time.
@@ -31,11 +34,30 @@ pub(crate) struct Band<'a> {
     pub(crate) depth: &'a mut [f32],
 }
 
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct QuadRef {
     x: i32,
     y: i32,
     live: u32,
+    prim: u32,
+}
+
+/// Lane offsets inside a quad: lane i is pixel (x0 + (i & 1), y0 + (i >> 1)).
+const LANE_DX: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
+const LANE_DY: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
+/// Triangles are classified per block of this many pixels square before per-quad tests.
+const BLOCK: i32 = 8;
+
+/// Per-quad interpolation weights: perspective-correct `p1`, `p2` for varyings
+/// (`v = v0 + p1 (v1 - v0) + p2 (v2 - v0)`), window depth and 1/w (linear in screen space),
+/// and `gl_PointCoord`.
+#[derive(Clone, Copy, Default)]
+struct QuadWeights {
+    p1: [f32; 4],
+    p2: [f32; 4],
+    z: [f32; 4],
+    inv_w: [f32; 4],
+    point: [[f32; 4]; 2],
 }
 
 /// Per-thread scratch buffers, reused across tiles (the hot loop does not allocate).
@@ -46,26 +68,22 @@ pub(crate) struct Worker<'a> {
     fs_out: Vec<f32>,
     z: Vec<f32>,
     batch: Vec<QuadRef>,
+    /// `stamp[q] == generation`: quad q of the current tile is in the batch.
+    stamp: Vec<u32>,
+    generation: u32,
+    tile: PixRect,
+    stamp_stride: usize,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
-}
-
-/// Interpolation weights of one lane: perspective-correct `p1`, `p2` for varyings, window
-/// depth and `1/w` (linear in screen space), and `gl_PointCoord`.
-#[derive(Clone, Copy)]
-struct LaneWeights {
-    p1: f32,
-    p2: f32,
-    z: f32,
-    inv_w: f32,
-    point: [f32; 2],
 }
 
 impl<'a> Worker<'a> {
     pub(crate) fn new(job: &'a RasterJob<'a>) -> Self {
         let fs = &*job.call.kernels.fragment;
-        let quads = fs.quads().max(1);
+        // `draw` checked 1 <= quads <= 8 (the live mask is a u32).
+        let quads = fs.quads();
         let lanes = 4 * quads;
+        let stamp_stride = job.tile_size as usize / 2;
         Worker {
             job,
             lanes,
@@ -73,6 +91,15 @@ impl<'a> Worker<'a> {
             fs_out: vec![0.0; fs.io().outputs.len() * 4 * lanes],
             z: vec![0.0; lanes],
             batch: Vec::with_capacity(quads),
+            stamp: vec![0; stamp_stride * stamp_stride],
+            generation: 1,
+            tile: PixRect {
+                x0: 0,
+                y0: 0,
+                x1: 0,
+                y1: 0,
+            },
+            stamp_stride,
             shaded: 0,
             written: 0,
         }
@@ -86,72 +113,139 @@ impl<'a> Worker<'a> {
         tile: PixRect,
         bin: &[u32],
     ) -> Result<(), KernelError> {
+        self.tile = tile;
+        self.next_generation();
         for &i in bin {
             let prim = &self.job.prims[i as usize];
             let r = prim.bbox.intersect(tile);
             if r.is_empty() {
                 continue;
             }
-            match prim.kind {
-                PrimKind::Tri(_) | PrimKind::Point(_) => {
+            match &prim.kind {
+                PrimKind::Tri(t) => self.triangle(band, i, t, r)?,
+                PrimKind::Point(_) => {
                     for qy in (r.y0 & !1..r.y1).step_by(2) {
                         for qx in (r.x0 & !1..r.x1).step_by(2) {
-                            self.quad(band, prim, r, qx, qy)?;
+                            self.emit(band, i, qx, qy, rect_mask(r, qx, qy))?;
                         }
                     }
                 }
-                PrimKind::Line(l) => {
-                    // Visit only the quads along the line: per pair of major columns, the
-                    // minor span both columns cover.
-                    let (maj, min) = if l.x_major {
-                        ((r.x0, r.x1), (r.y0, r.y1))
-                    } else {
-                        ((r.y0, r.y1), (r.x0, r.x1))
-                    };
-                    for qm in (maj.0 & !1..maj.1).step_by(2) {
-                        let a = l.minor_start(qm.max(l.major_range.0));
-                        let b = l.minor_start((qm + 1).min(l.major_range.1 - 1));
-                        let lo = a.min(b).max(min.0);
-                        let hi = (a.max(b) + l.width).min(min.1);
-                        for qn in (lo & !1..hi).step_by(2) {
-                            let (qx, qy) = if l.x_major { (qm, qn) } else { (qn, qm) };
-                            self.quad(band, prim, r, qx, qy)?;
+                PrimKind::Line(l) => self.line(band, i, l, r)?,
+            }
+        }
+        self.flush(band)
+    }
+
+    fn triangle(
+        &mut self,
+        band: &mut Band<'_>,
+        prim: u32,
+        t: &TriSetup,
+        r: PixRect,
+    ) -> Result<(), KernelError> {
+        for by in (r.y0 & !(BLOCK - 1)..r.y1).step_by(BLOCK as usize) {
+            'block: for bx in (r.x0 & !(BLOCK - 1)..r.x1).step_by(BLOCK as usize) {
+                let c = PixRect {
+                    x0: bx.max(r.x0),
+                    y0: by.max(r.y0),
+                    x1: (bx + BLOCK).min(r.x1),
+                    y1: (by + BLOCK).min(r.y1),
+                };
+                // Edge functions are linear: their extremes over the block are at its corners.
+                let mut full = true;
+                for e in &t.edges {
+                    let v = [
+                        e.at(c.x0, c.y0),
+                        e.at(c.x1 - 1, c.y0),
+                        e.at(c.x0, c.y1 - 1),
+                        e.at(c.x1 - 1, c.y1 - 1),
+                    ];
+                    if v.iter().all(|&v| v <= e.thresh) {
+                        continue 'block;
+                    }
+                    full &= v.iter().all(|&v| v > e.thresh);
+                }
+                for qy in (c.y0 & !1..c.y1).step_by(2) {
+                    for qx in (c.x0 & !1..c.x1).step_by(2) {
+                        let mut live = rect_mask(c, qx, qy);
+                        if !full {
+                            live &= edge_mask(t, qx, qy);
                         }
+                        self.emit(band, prim, qx, qy, live)?;
                     }
                 }
             }
-            self.flush(band, prim)?;
         }
         Ok(())
     }
 
-    /// Coverage of the quad at (qx, qy) within `r`, then early-Z, then into the batch.
-    #[inline]
-    fn quad(
+    fn line(
         &mut self,
         band: &mut Band<'_>,
-        prim: &Prim,
+        prim: u32,
+        l: &LineSetup,
         r: PixRect,
-        qx: i32,
-        qy: i32,
     ) -> Result<(), KernelError> {
-        let mut live = 0u32;
-        for i in 0..4 {
-            let (x, y) = (qx + (i & 1), qy + (i >> 1));
-            if x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1 && covers(prim, x, y) {
-                live |= 1 << i;
+        // Visit only the quads along the line: per pair of major columns, the minor span
+        // both columns cover.
+        let (maj, min) = if l.x_major {
+            ((r.x0, r.x1), (r.y0, r.y1))
+        } else {
+            ((r.y0, r.y1), (r.x0, r.x1))
+        };
+        for qm in (maj.0 & !1..maj.1).step_by(2) {
+            let a = l.minor_start(qm.max(l.major_range.0));
+            let b = l.minor_start((qm + 1).min(l.major_range.1 - 1));
+            let lo = a.min(b).max(min.0);
+            let hi = (a.max(b) + l.width).min(min.1);
+            for qn in (lo & !1..hi).step_by(2) {
+                let (qx, qy) = if l.x_major { (qm, qn) } else { (qn, qm) };
+                let mut live = rect_mask(r, qx, qy);
+                for i in 0..4 {
+                    if !line_covers(l, qx + (i & 1), qy + (i >> 1)) {
+                        live &= !(1 << i);
+                    }
+                }
+                self.emit(band, prim, qx, qy, live)?;
             }
         }
+        Ok(())
+    }
+
+    fn next_generation(&mut self) {
+        self.generation = self.generation.wrapping_add(1);
+        if self.generation == 0 {
+            self.stamp.fill(0);
+            self.generation = 1;
+        }
+    }
+
+    /// A covered quad: early-Z, then into the batch (flushing first if it is already there).
+    #[inline]
+    fn emit(
+        &mut self,
+        band: &mut Band<'_>,
+        prim: u32,
+        qx: i32,
+        qy: i32,
+        mut live: u32,
+    ) -> Result<(), KernelError> {
         if live == 0 {
             return Ok(());
         }
-        if self.early_z_enabled() {
-            for i in 0..4 {
+        let q = ((qy - self.tile.y0) / 2) as usize * self.stamp_stride
+            + ((qx - self.tile.x0) / 2) as usize;
+        if self.stamp[q] == self.generation {
+            self.flush(band)?;
+        }
+        let job = self.job;
+        if job.early_z {
+            let z = quad_weights(&job.prims[prim as usize], qx, qy, true).z;
+            for (i, &z) in z.iter().enumerate() {
                 if live & (1 << i) != 0 {
-                    let (x, y) = (qx + (i & 1), qy + (i >> 1));
-                    let z = weights(prim, x, y).z;
-                    let idx = (y - band.y0) as usize * self.job.fb_width + x as usize;
-                    if !self.job.ops.depth_pass(z, band.depth[idx]) {
+                    let idx = (qy + (i as i32 >> 1) - band.y0) as usize * job.fb_width
+                        + (qx + (i as i32 & 1)) as usize;
+                    if !job.ops.depth_pass(z, band.depth[idx]) {
                         live &= !(1 << i);
                     }
                 }
@@ -160,19 +254,21 @@ impl<'a> Worker<'a> {
                 return Ok(());
             }
         }
-        self.batch.push(QuadRef { x: qx, y: qy, live });
+        self.stamp[q] = self.generation;
+        self.batch.push(QuadRef {
+            x: qx,
+            y: qy,
+            live,
+            prim,
+        });
         if self.batch.len() * 4 == self.lanes {
-            self.flush(band, prim)?;
+            self.flush(band)?;
         }
         Ok(())
     }
 
-    fn early_z_enabled(&self) -> bool {
-        self.job.early_z
-    }
-
-    /// Interpolate, shade and write the batched quads of `prim`.
-    fn flush(&mut self, band: &mut Band<'_>, prim: &Prim) -> Result<(), KernelError> {
+    /// Interpolate, shade and write the batched quads.
+    fn flush(&mut self, band: &mut Band<'_>) -> Result<(), KernelError> {
         if self.batch.is_empty() {
             return Ok(());
         }
@@ -181,29 +277,47 @@ impl<'a> Worker<'a> {
         let mut live_mask = 0u32;
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
-            for i in 0..4 {
-                let (x, y) = (quad.x + (i & 1) as i32, quad.y + (i >> 1) as i32);
-                let l = 4 * q + i;
-                let w = weights(prim, x, y);
-                self.z[l] = w.z;
-                for (j, src) in job.plan.fs_inputs.iter().enumerate() {
-                    let v = match *src {
-                        InSource::Varying { .. } => {
-                            let base = prim.attrs as usize + job.plan.varying_index[j] * 12;
-                            let t = &job.arena[base..base + 12];
-                            let c = |k: usize| t[3 * k] + w.p1 * t[3 * k + 1] + w.p2 * t[3 * k + 2];
-                            [c(0), c(1), c(2), c(3)]
+            let prim = &job.prims[quad.prim as usize];
+            let w = quad_weights(prim, quad.x, quad.y, false);
+            self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
+            let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
+            for (j, src) in job.plan.fs_inputs.iter().enumerate() {
+                let dst = |c: usize| (j * 4 + c) * lanes + 4 * q;
+                let mut put =
+                    |c: usize, v: [f32; 4]| self.fs_in[dst(c)..dst(c) + 4].copy_from_slice(&v);
+                match *src {
+                    InSource::Varying { .. } => {
+                        let base = prim.attrs as usize + job.plan.varying_index[j] * 12;
+                        let t: &[f32; 12] =
+                            job.arena[base..base + 12].try_into().expect("12 floats");
+                        for c in 0..4 {
+                            let (v0, d1, d2) = (t[3 * c], t[3 * c + 1], t[3 * c + 2]);
+                            put(c, std::array::from_fn(|i| v0 + w.p1[i] * d1 + w.p2[i] * d2));
                         }
-                        // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
-                        InSource::FragCoord => [x as f32 + 0.5, y as f32 + 0.5, w.z, w.inv_w],
-                        InSource::FrontFacing => {
-                            [if prim.front { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0]
+                    }
+                    // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
+                    InSource::FragCoord => {
+                        put(0, LANE_DX.map(|d| fx + d));
+                        put(1, LANE_DY.map(|d| fy + d));
+                        put(2, w.z);
+                        put(3, w.inv_w);
+                    }
+                    InSource::FrontFacing => {
+                        put(0, [if prim.front { 1.0 } else { 0.0 }; 4]);
+                        for c in 1..4 {
+                            put(c, [0.0; 4]);
                         }
-                        InSource::PointCoord => [w.point[0], w.point[1], 0.0, 0.0],
-                        InSource::Zero => [0.0; 4],
-                    };
-                    for (c, &x) in v.iter().enumerate() {
-                        self.fs_in[soa_index(j, c, l, lanes)] = x;
+                    }
+                    InSource::PointCoord => {
+                        put(0, w.point[0]);
+                        put(1, w.point[1]);
+                        put(2, [0.0; 4]);
+                        put(3, [0.0; 4]);
+                    }
+                    InSource::Zero => {
+                        for c in 0..4 {
+                            put(c, [0.0; 4]);
+                        }
                     }
                 }
             }
@@ -217,6 +331,7 @@ impl<'a> Worker<'a> {
         } else {
             None
         };
+        let out = &self.fs_out;
         for (q, quad) in self.batch.iter().enumerate() {
             for i in 0..4 {
                 let l = 4 * q + i;
@@ -224,11 +339,11 @@ impl<'a> Worker<'a> {
                     continue;
                 }
                 let color = match job.plan.fs_color {
-                    Some(s) => std::array::from_fn(|c| self.fs_out[soa_index(s, c, l, lanes)]),
+                    Some(s) => std::array::from_fn(|c| out[(s * 4 + c) * lanes + l]),
                     // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
                     None => [0.0, 0.0, 0.0, 1.0],
                 };
-                let z = depth_slot.map_or(self.z[l], |s| self.fs_out[soa_index(s, 0, l, lanes)]);
+                let z = depth_slot.map_or(self.z[l], |s| out[s * 4 * lanes + l]);
                 let (x, y) = (quad.x + (i & 1) as i32, quad.y + (i >> 1) as i32);
                 let idx = (y - band.y0) as usize * job.fb_width + x as usize;
                 if job.ops.apply(
@@ -243,68 +358,99 @@ impl<'a> Worker<'a> {
             }
         }
         self.batch.clear();
+        self.next_generation();
         Ok(())
     }
 }
 
-/// Whether pixel (x, y) is covered (GL 2.1 §3.3–§3.5 with the fill rules of `setup`).
+/// Lanes of the quad at (qx, qy) inside `r`.
 #[inline]
-fn covers(prim: &Prim, x: i32, y: i32) -> bool {
-    match &prim.kind {
-        PrimKind::Tri(t) => t.edges.iter().all(|e| e.at(x, y) > e.thresh),
-        PrimKind::Point(_) => true,
-        PrimKind::Line(l) => {
-            let (m, n) = if l.x_major { (x, y) } else { (y, x) };
-            if m < l.major_range.0 || m >= l.major_range.1 {
-                return false;
-            }
-            let n0 = l.minor_start(m);
-            n >= n0 && n < n0 + l.width
-        }
+fn rect_mask(r: PixRect, qx: i32, qy: i32) -> u32 {
+    let mut m = 0b1111;
+    if qx < r.x0 {
+        m &= 0b1010;
     }
+    if qx + 1 >= r.x1 {
+        m &= 0b0101;
+    }
+    if qy < r.y0 {
+        m &= 0b1100;
+    }
+    if qy + 1 >= r.y1 {
+        m &= 0b0011;
+    }
+    m
 }
 
+/// Lanes of the quad at (qx, qy) inside all three edges (the fill rule of `setup`).
 #[inline]
-fn weights(prim: &Prim, x: i32, y: i32) -> LaneWeights {
+fn edge_mask(t: &TriSetup, qx: i32, qy: i32) -> u32 {
+    let mut m = 0b1111;
+    for e in &t.edges {
+        let v0 = e.at(qx, qy);
+        let v = [v0, v0 + e.a, v0 + e.b, v0 + e.a + e.b];
+        for (i, &v) in v.iter().enumerate() {
+            if v <= e.thresh {
+                m &= !(1 << i);
+            }
+        }
+    }
+    m
+}
+
+/// GL 2.1 §3.4.2: column `m` of the major axis covers `width` pixels from `minor_start(m)`.
+#[inline]
+fn line_covers(l: &LineSetup, x: i32, y: i32) -> bool {
+    let (m, n) = if l.x_major { (x, y) } else { (y, x) };
+    if m < l.major_range.0 || m >= l.major_range.1 {
+        return false;
+    }
+    let n0 = l.minor_start(m);
+    n >= n0 && n < n0 + l.width
+}
+
+/// Interpolation weights of the quad at (qx, qy); `z_only` skips everything but depth.
+#[inline]
+fn quad_weights(prim: &Prim, qx: i32, qy: i32, z_only: bool) -> QuadWeights {
+    let mut w = QuadWeights::default();
     match &prim.kind {
         PrimKind::Tri(t) => {
-            // Screen-space barycentrics from the exact edge functions, then perspective
-            // correction by 1/w (GL 2.1 §3.5.1 eq. 3.9).
-            let b = t.edges.map(|e| e.at(x, y) as f32 * t.inv_area2);
-            let q = [b[0] * t.inv_w[0], b[1] * t.inv_w[1], b[2] * t.inv_w[2]];
-            let s = q[0] + q[1] + q[2];
-            let inv_s = 1.0 / s;
-            LaneWeights {
-                p1: q[1] * inv_s,
-                p2: q[2] * inv_s,
-                z: t.z[0] + b[1] * t.z[1] + b[2] * t.z[2],
-                inv_w: s,
-                point: [0.0; 2],
+            let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
+            for i in 0..4 {
+                let (x, y) = (fx + LANE_DX[i], fy + LANE_DY[i]);
+                w.z[i] = t.z.at(x, y);
+                if z_only {
+                    continue;
+                }
+                let s = t.s.at(x, y);
+                let inv_s = 1.0 / s;
+                w.p1[i] = t.q1.at(x, y) * inv_s;
+                w.p2[i] = t.q2.at(x, y) * inv_s;
+                w.inv_w[i] = s;
             }
         }
         PrimKind::Line(l) => {
-            let tt = l.t(if l.x_major { x } else { y });
-            let (qa, qb) = ((1.0 - tt) * l.inv_w[0], tt * l.inv_w[1]);
-            let s = qa + qb;
-            LaneWeights {
-                p1: qb / s,
-                p2: 0.0,
-                z: l.z[0] + tt * (l.z[1] - l.z[0]),
-                inv_w: s,
-                point: [0.0; 2],
+            for i in 0..4 {
+                let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
+                let t = l.t(if l.x_major { x } else { y });
+                let (qa, qb) = ((1.0 - t) * l.inv_w[0], t * l.inv_w[1]);
+                let s = qa + qb;
+                w.p1[i] = qb / s;
+                w.z[i] = l.z[0] + t * (l.z[1] - l.z[0]);
+                w.inv_w[i] = s;
             }
         }
-        PrimKind::Point(p) => LaneWeights {
-            p1: 0.0,
-            p2: 0.0,
-            z: p.z,
-            inv_w: p.inv_w,
-            // GL 2.1 §3.3.1 (point sprites): s = 1/2 + (x_f + 1/2 - x_w) / size,
-            // t = 1/2 - (y_f + 1/2 - y_w) / size (origin at the upper left).
-            point: [
-                0.5 + (x as f32 + 0.5 - p.center[0]) / p.size,
-                0.5 - (y as f32 + 0.5 - p.center[1]) / p.size,
-            ],
-        },
+        PrimKind::Point(p) => {
+            for i in 0..4 {
+                let (x, y) = (qx as f32 + LANE_DX[i], qy as f32 + LANE_DY[i]);
+                w.z[i] = p.z;
+                w.inv_w[i] = p.inv_w;
+                // GL 2.1 §3.3.1 (point sprites): s = 1/2 + (x_f + 1/2 - x_w) / size,
+                // t = 1/2 - (y_f + 1/2 - y_w) / size (origin at the upper left).
+                w.point[0][i] = 0.5 + (x + 0.5 - p.center[0]) / p.size;
+                w.point[1][i] = 0.5 - (y + 0.5 - p.center[1]) / p.size;
+            }
+        }
     }
+    w
 }

@@ -38,7 +38,7 @@ pub(crate) fn shade(
 ) -> Result<ShadedVertices, KernelError> {
     let vs = &*call.kernels.vertex;
     let n_out = vs.io().outputs.len();
-    let lanes = vs.lanes().max(1);
+    let lanes = vs.lanes();
     let mut data = vec![[0.0f32; 4]; count * n_out];
     if count == 0 || n_out == 0 {
         return Ok(ShadedVertices {
@@ -88,7 +88,7 @@ fn shade_range(
     let vs = &*call.kernels.vertex;
     let n_in = vs.io().inputs.len();
     let n_out = vs.io().outputs.len();
-    let lanes = vs.lanes().max(1);
+    let lanes = vs.lanes();
     let mut soa_in = vec![0.0f32; n_in * 4 * lanes];
     let mut soa_out = vec![0.0f32; n_out * 4 * lanes];
     let vertices = out.len() / n_out;
