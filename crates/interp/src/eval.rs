@@ -32,7 +32,12 @@ fn map4(a: L, op: impl Fn(u32) -> u32) -> L {
 }
 #[inline]
 fn zip4(a: L, b: L, op: impl Fn(u32, u32) -> u32) -> L {
-    [op(a[0], b[0]), op(a[1], b[1]), op(a[2], b[2]), op(a[3], b[3])]
+    [
+        op(a[0], b[0]),
+        op(a[1], b[1]),
+        op(a[2], b[2]),
+        op(a[3], b[3]),
+    ]
 }
 
 fn clamp_index(kind: Kind, v: u32, n: u32) -> u32 {
@@ -58,7 +63,11 @@ fn bin_lanes(op: B, kind: Kind, a: L, b: L) -> Result<L, KernelError> {
             B::LessEqual => zip4(a, b, |x, y| bo(f(x) <= f(y))),
             B::Greater => zip4(a, b, |x, y| bo(f(x) > f(y))),
             B::GreaterEqual => zip4(a, b, |x, y| bo(f(x) >= f(y))),
-            other => return Err(KernelError::Unsupported(format!("float operator {other:?}"))),
+            other => {
+                return Err(KernelError::Unsupported(format!(
+                    "float operator {other:?}"
+                )));
+            }
         },
         Kind::I => {
             let i = |x: u32| x as i32;
@@ -109,7 +118,11 @@ fn bin_lanes(op: B, kind: Kind, a: L, b: L) -> Result<L, KernelError> {
             B::ExclusiveOr => zip4(a, b, |x, y| bo((x != 0) != (y != 0))),
             other => return Err(KernelError::Unsupported(format!("bool operator {other:?}"))),
         },
-        Kind::Other => return Err(KernelError::Unsupported(format!("operator {op:?} on aggregates"))),
+        Kind::Other => {
+            return Err(KernelError::Unsupported(format!(
+                "operator {op:?} on aggregates"
+            )));
+        }
     })
 }
 
@@ -130,7 +143,11 @@ fn convert(from: Kind, to: Kind, x: u32) -> u32 {
 }
 
 impl Exec<'_> {
-    pub(crate) fn eval(&mut self, fid: usize, h: Handle<naga::Expression>) -> Result<(), KernelError> {
+    pub(crate) fn eval(
+        &mut self,
+        fid: usize,
+        h: Handle<naga::Expression>,
+    ) -> Result<(), KernelError> {
         let p = self.p;
         let plan = &p.fns[fid];
         let func = p.function(fid);
@@ -159,7 +176,11 @@ impl Exec<'_> {
                 let v = self.regs[ep(value).reg as usize];
                 self.regs[o..o + out.size as usize].fill(v);
             }
-            E::Swizzle { size, vector, pattern } => {
+            E::Swizzle {
+                size,
+                vector,
+                pattern,
+            } => {
                 let vp = ep(vector);
                 let mut tmp = [[0u32; 4]; 4];
                 for (k, t) in tmp.iter_mut().enumerate().take(size as usize) {
@@ -193,11 +214,8 @@ impl Exec<'_> {
                 } else {
                     let b = ep(base).reg as usize;
                     for k in 0..out.size as usize {
-                        let mut v = [0u32; 4];
-                        for l in 0..4 {
-                            v[l] = self.regs[b + idx[l] as usize + k][l];
-                        }
-                        self.regs[o + k] = v;
+                        self.regs[o + k] =
+                            [0, 1, 2, 3].map(|l| self.regs[b + idx[l] as usize + k][l]);
                     }
                 }
             }
@@ -219,7 +237,11 @@ impl Exec<'_> {
                 }
             }
             E::Binary { op, left, right } => self.binary(op, ep(left), ep(right), out)?,
-            E::Select { condition, accept, reject } => {
+            E::Select {
+                condition,
+                accept,
+                reject,
+            } => {
                 let (c, a, r) = (ep(condition), ep(accept), ep(reject));
                 for k in 0..out.size as usize {
                     let cv = self.regs[at(c, k)];
@@ -240,7 +262,11 @@ impl Exec<'_> {
                             let v = self.regs[a.reg as usize + k];
                             for l in 0..4 {
                                 let t = v[l] != 0;
-                                acc[l] = if all { acc[l] & t as u32 } else { acc[l] | t as u32 };
+                                acc[l] = if all {
+                                    acc[l] & t as u32
+                                } else {
+                                    acc[l] | t as u32
+                                };
                             }
                         }
                         self.regs[o] = acc;
@@ -250,7 +276,11 @@ impl Exec<'_> {
                             let v = self.regs[a.reg as usize + k];
                             self.regs[o + k] = map4(v, |x| {
                                 let x = f(x);
-                                (if fun == R::IsNan { x.is_nan() } else { x.is_infinite() }) as u32
+                                (if fun == R::IsNan {
+                                    x.is_nan()
+                                } else {
+                                    x.is_infinite()
+                                }) as u32
                             });
                         }
                     }
@@ -281,16 +311,30 @@ impl Exec<'_> {
                         _ if vs => [0.0; 4],
                         naga::DerivativeAxis::X => dx,
                         naga::DerivativeAxis::Y => dy,
-                        naga::DerivativeAxis::Width => [0, 1, 2, 3].map(|l| dx[l].abs() + dy[l].abs()),
+                        naga::DerivativeAxis::Width => {
+                            [0, 1, 2, 3].map(|l| dx[l].abs() + dy[l].abs())
+                        }
                     };
                     self.regs[o + k] = r.map(fb);
                 }
             }
-            E::Math { fun, arg, arg1, arg2, arg3 } => {
+            E::Math {
+                fun,
+                arg,
+                arg1,
+                arg2,
+                arg3,
+            } => {
                 let args = [Some(arg), arg1, arg2, arg3].map(|a| a.map(ep));
                 crate::math::eval(self.regs, fun, out, args)?;
             }
-            E::ImageSample { image, coordinate, ref level, depth_ref, .. } => {
+            E::ImageSample {
+                image,
+                coordinate,
+                ref level,
+                depth_ref,
+                ..
+            } => {
                 let lv = match *level {
                     naga::SampleLevel::Auto => crate::sample::Level::Auto,
                     naga::SampleLevel::Zero => crate::sample::Level::Zero,
@@ -334,7 +378,11 @@ impl Exec<'_> {
                 let up = self.p.uniforms[g as usize]
                     .as_ref()
                     .ok_or_else(|| KernelError::Internal("uniform without a layout".into()))?;
-                let bytes = if up.legacy { self.env.legacy.as_bytes() } else { self.env.uniforms };
+                let bytes = if up.legacy {
+                    self.env.legacy.as_bytes()
+                } else {
+                    self.env.uniforms
+                };
                 for k in 0..size {
                     let mut v = [0u32; 4];
                     for (l, x) in v.iter_mut().enumerate() {
@@ -352,16 +400,36 @@ impl Exec<'_> {
         Ok(())
     }
 
-    fn binary(&mut self, op: B, lp: ExprPlan, rp: ExprPlan, out: ExprPlan) -> Result<(), KernelError> {
+    fn binary(
+        &mut self,
+        op: B,
+        lp: ExprPlan,
+        rp: ExprPlan,
+        out: ExprPlan,
+    ) -> Result<(), KernelError> {
         let (ls, rs) = (lp.shape, rp.shape);
         let is_scalar = |s: Shape| s.rows == 1 && s.cols == 1;
-        if op == B::Multiply && (ls.is_matrix() || rs.is_matrix()) && !is_scalar(ls) && !is_scalar(rs) {
+        if op == B::Multiply
+            && (ls.is_matrix() || rs.is_matrix())
+            && !is_scalar(ls)
+            && !is_scalar(rs)
+        {
             // Linear-algebra product (GLSL 1.10 §5.11): left as (cols, rows), a left vector
             // is a row (n, 1), a right vector a column (1, n).
-            let (lc, lr) = if ls.is_matrix() { (ls.cols as usize, ls.rows as usize) } else { (ls.rows as usize, 1) };
-            let (rc, rr) = if rs.is_matrix() { (rs.cols as usize, rs.rows as usize) } else { (1, rs.rows as usize) };
+            let (lc, lr) = if ls.is_matrix() {
+                (ls.cols as usize, ls.rows as usize)
+            } else {
+                (ls.rows as usize, 1)
+            };
+            let (rc, rr) = if rs.is_matrix() {
+                (rs.cols as usize, rs.rows as usize)
+            } else {
+                (1, rs.rows as usize)
+            };
             if lc != rr {
-                return Err(KernelError::Internal("matrix product of mismatched sizes".into()));
+                return Err(KernelError::Internal(
+                    "matrix product of mismatched sizes".into(),
+                ));
             }
             let mut tmp = [[0u32; 4]; 16];
             for j in 0..rc {
@@ -381,7 +449,11 @@ impl Exec<'_> {
             self.regs[out.reg as usize..out.reg as usize + n].copy_from_slice(&tmp[..n]);
             return Ok(());
         }
-        let kind = if ls.kind == Kind::Other { rs.kind } else { ls.kind };
+        let kind = if ls.kind == Kind::Other {
+            rs.kind
+        } else {
+            ls.kind
+        };
         for k in 0..out.size as usize {
             let a = self.regs[at(lp, k)];
             let b = self.regs[at(rp, k)];

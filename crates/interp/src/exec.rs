@@ -93,10 +93,15 @@ impl<'a> Exec<'a> {
         let p = self.p;
         let plan = &p.fns[fid];
         if self.depth >= MAX_CALL_DEPTH {
-            return Err(KernelError::Unsupported(format!("call depth over {MAX_CALL_DEPTH}")));
+            return Err(KernelError::Unsupported(format!(
+                "call depth over {MAX_CALL_DEPTH}"
+            )));
         }
         if self.active[fid] {
-            return Err(KernelError::Unsupported(format!("recursive call of `{}`", plan.name)));
+            return Err(KernelError::Unsupported(format!(
+                "recursive call of `{}`",
+                plan.name
+            )));
         }
         for lp in &plan.locals {
             for k in 0..lp.size as usize {
@@ -159,7 +164,12 @@ impl<'a> Exec<'a> {
         Ok(())
     }
 
-    pub(crate) fn block(&mut self, fid: usize, block: &'a Block, mut mask: u8) -> Result<u8, KernelError> {
+    pub(crate) fn block(
+        &mut self,
+        fid: usize,
+        block: &'a Block,
+        mut mask: u8,
+    ) -> Result<u8, KernelError> {
         let p = self.p;
         let plan = &p.fns[fid];
         for stmt in block.iter() {
@@ -173,7 +183,11 @@ impl<'a> Exec<'a> {
                     }
                 }
                 S::Block(ref b) => mask = self.block(fid, b, mask)?,
-                S::If { condition, ref accept, ref reject } => {
+                S::If {
+                    condition,
+                    ref accept,
+                    ref reject,
+                } => {
                     let c = self.lanes_true(plan.exprs[condition.index()].reg);
                     let (t, f) = (mask & c, mask & !c);
                     let mut out = 0;
@@ -185,9 +199,13 @@ impl<'a> Exec<'a> {
                     }
                     mask = out;
                 }
-                S::Switch { selector, ref cases } => {
+                S::Switch {
+                    selector,
+                    ref cases,
+                } => {
                     let sel = self.regs[plan.exprs[selector.index()].reg as usize];
-                    let matches = |v: u32| (0..4).fold(0u8, |m, l| m | (((sel[l] == v) as u8) << l));
+                    let matches =
+                        |v: u32| (0..4).fold(0u8, |m, l| m | (((sel[l] == v) as u8) << l));
                     let mut any = 0u8;
                     for c in cases {
                         match c.value {
@@ -196,7 +214,11 @@ impl<'a> Exec<'a> {
                             naga::SwitchValue::Default => {}
                         }
                     }
-                    self.targets.push(Target { brk: 0, cont: 0, switch: true });
+                    self.targets.push(Target {
+                        brk: 0,
+                        cont: 0,
+                        switch: true,
+                    });
                     let mut carry = 0u8;
                     let mut done = mask & !any;
                     let has_default = cases.iter().any(|c| c.value == naga::SwitchValue::Default);
@@ -210,7 +232,11 @@ impl<'a> Exec<'a> {
                             naga::SwitchValue::Default => !any,
                         };
                         let enter = (mask & m) | carry;
-                        let out = if enter != 0 { self.block(fid, &c.body, enter)? } else { 0 };
+                        let out = if enter != 0 {
+                            self.block(fid, &c.body, enter)?
+                        } else {
+                            0
+                        };
                         if c.fall_through {
                             carry = out;
                         } else {
@@ -218,26 +244,46 @@ impl<'a> Exec<'a> {
                             carry = 0;
                         }
                     }
-                    let t = self.targets.pop().unwrap_or(Target { brk: 0, cont: 0, switch: true });
+                    let t = self.targets.pop().unwrap_or(Target {
+                        brk: 0,
+                        cont: 0,
+                        switch: true,
+                    });
                     // `continue` inside a switch belongs to the enclosing loop.
-                    if t.cont != 0 {
-                        if let Some(outer) = self.targets.iter_mut().rev().find(|t| !t.switch) {
-                            outer.cont |= t.cont;
-                        }
+                    if t.cont != 0
+                        && let Some(outer) = self.targets.iter_mut().rev().find(|t| !t.switch)
+                    {
+                        outer.cont |= t.cont;
                     }
                     mask = done | carry | t.brk;
                 }
-                S::Loop { ref body, ref continuing, break_if } => {
+                S::Loop {
+                    ref body,
+                    ref continuing,
+                    break_if,
+                } => {
                     let mut live = mask;
                     let mut exited = 0u8;
                     while live != 0 {
                         self.tick()?;
-                        self.targets.push(Target { brk: 0, cont: 0, switch: false });
+                        self.targets.push(Target {
+                            brk: 0,
+                            cont: 0,
+                            switch: false,
+                        });
                         let after = self.block(fid, body, live)?;
-                        let t = self.targets.pop().unwrap_or(Target { brk: 0, cont: 0, switch: false });
+                        let t = self.targets.pop().unwrap_or(Target {
+                            brk: 0,
+                            cont: 0,
+                            switch: false,
+                        });
                         exited |= t.brk;
                         let cont = after | t.cont;
-                        live = if cont != 0 { self.block(fid, continuing, cont)? } else { 0 };
+                        live = if cont != 0 {
+                            self.block(fid, continuing, cont)?
+                        } else {
+                            0
+                        };
                         if let Some(b) = break_if {
                             let c = self.lanes_true(plan.exprs[b.index()].reg) & live;
                             exited |= c;
@@ -276,16 +322,23 @@ impl<'a> Exec<'a> {
                     let v = plan.exprs[value.index()];
                     self.store(place, v.reg, v.size, mask)?;
                 }
-                S::Call { function, ref arguments, result } => {
+                S::Call {
+                    function,
+                    ref arguments,
+                    result,
+                } => {
                     let cid = function.index();
                     let callee = &p.fns[cid];
                     for (i, a) in arguments.iter().enumerate() {
                         let ap = plan.exprs[a.index()];
-                        let Some(list) = callee.arg_exprs.get(i) else { continue };
+                        let Some(list) = callee.arg_exprs.get(i) else {
+                            continue;
+                        };
                         for &e in list {
                             let dst = callee.exprs[e as usize];
                             if ap.ptr {
-                                self.ptrs[callee.ptr_base + e as usize] = self.ptrs[plan.ptr_base + a.index()];
+                                self.ptrs[callee.ptr_base + e as usize] =
+                                    self.ptrs[plan.ptr_base + a.index()];
                             } else {
                                 let n = ap.size.min(dst.size) as usize;
                                 let (s, d) = (ap.reg as usize, dst.reg as usize);

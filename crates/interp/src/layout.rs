@@ -31,7 +31,11 @@ pub(crate) struct Shape {
 }
 
 impl Shape {
-    pub(crate) const OTHER: Shape = Shape { kind: Kind::Other, rows: 1, cols: 1 };
+    pub(crate) const OTHER: Shape = Shape {
+        kind: Kind::Other,
+        rows: 1,
+        cols: 1,
+    };
 
     pub(crate) fn is_matrix(self) -> bool {
         self.cols > 1
@@ -56,13 +60,25 @@ pub(crate) fn kind_of(scalar: naga::Scalar) -> Result<Kind, InterpError> {
 
 pub(crate) fn shape_of(inner: &TypeInner) -> Result<Shape, InterpError> {
     Ok(match *inner {
-        TypeInner::Scalar(s) => Shape { kind: kind_of(s)?, rows: 1, cols: 1 },
-        TypeInner::Vector { size, scalar } => {
-            Shape { kind: kind_of(scalar)?, rows: size as u8, cols: 1 }
-        }
-        TypeInner::Matrix { columns, rows, scalar } => {
-            Shape { kind: kind_of(scalar)?, rows: rows as u8, cols: columns as u8 }
-        }
+        TypeInner::Scalar(s) => Shape {
+            kind: kind_of(s)?,
+            rows: 1,
+            cols: 1,
+        },
+        TypeInner::Vector { size, scalar } => Shape {
+            kind: kind_of(scalar)?,
+            rows: size as u8,
+            cols: 1,
+        },
+        TypeInner::Matrix {
+            columns,
+            rows,
+            scalar,
+        } => Shape {
+            kind: kind_of(scalar)?,
+            rows: rows as u8,
+            cols: columns as u8,
+        },
         _ => Shape::OTHER,
     })
 }
@@ -75,7 +91,10 @@ pub(crate) fn array_len(size: ArraySize) -> Result<usize, InterpError> {
 }
 
 /// Number of flat scalars of a type (pointers take none: they live in the place table).
-pub(crate) fn flat_inner(types: &UniqueArena<Type>, inner: &TypeInner) -> Result<usize, InterpError> {
+pub(crate) fn flat_inner(
+    types: &UniqueArena<Type>,
+    inner: &TypeInner,
+) -> Result<usize, InterpError> {
     Ok(match *inner {
         TypeInner::Scalar(_) => 1,
         TypeInner::Vector { size, .. } => size as usize,
@@ -119,7 +138,9 @@ pub(crate) fn part(
             for m in members.iter().take(i) {
                 off += flat(types, m.ty)?;
             }
-            let m = members.get(i).ok_or_else(|| InterpError::new("struct member out of range"))?;
+            let m = members
+                .get(i)
+                .ok_or_else(|| InterpError::new("struct member out of range"))?;
             (off, flat(types, m.ty)?)
         }
         ref other => return Err(InterpError::new(format!("indexing into {other:?}"))),
@@ -127,7 +148,10 @@ pub(crate) fn part(
 }
 
 /// `(element flat size, element count)` of an indexable type (dynamic `Access`).
-pub(crate) fn elements(types: &UniqueArena<Type>, inner: &TypeInner) -> Result<(usize, usize), InterpError> {
+pub(crate) fn elements(
+    types: &UniqueArena<Type>,
+    inner: &TypeInner,
+) -> Result<(usize, usize), InterpError> {
     Ok(match *inner {
         TypeInner::Vector { size, .. } => (1, size as usize),
         TypeInner::Matrix { columns, rows, .. } => (rows as usize, columns as usize),
@@ -194,7 +218,11 @@ pub(crate) fn uniform_offsets(
                 out.extend((0..rows as u32).map(|r| base + 16 * c + 4 * r));
             }
         }
-        TypeInner::Array { base: elem, size, stride } => {
+        TypeInner::Array {
+            base: elem,
+            size,
+            stride,
+        } => {
             let stride = match rule {
                 UniformRule::Ir => stride,
                 UniformRule::Std140 => round_up(std140(types, &types[elem].inner)?.0, 16),

@@ -6,6 +6,11 @@
 //! so derivatives read the neighbouring lanes of the quad. Kernel build ([`plan`]) resolves
 //! every value, pointer, uniform offset and interface slot once; a run only moves scalars.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "loops over the 4 lanes index several arrays in step"
+)]
+
 mod eval;
 mod exec;
 mod fmath;
@@ -33,7 +38,9 @@ pub struct InterpError {
 
 impl InterpError {
     pub(crate) fn new(message: impl Into<String>) -> InterpError {
-        InterpError { message: message.into() }
+        InterpError {
+            message: message.into(),
+        }
     }
 }
 
@@ -56,7 +63,10 @@ pub struct InterpOptions {
 
 impl Default for InterpOptions {
     fn default() -> Self {
-        InterpOptions { lanes: 16, quads: 1 }
+        InterpOptions {
+            lanes: 16,
+            quads: 1,
+        }
     }
 }
 
@@ -71,7 +81,11 @@ pub fn vertex_kernel(
         return Err(InterpError::new("a vertex batch of 0 lanes"));
     }
     let prog = plan::build(module, info, bindings, ShaderStage::Vertex)?;
-    Ok(Arc::new(Kernel { prog, width: opts.lanes, pool: Mutex::new(Vec::new()) }))
+    Ok(Arc::new(Kernel {
+        prog,
+        width: opts.lanes,
+        pool: Mutex::new(Vec::new()),
+    }))
 }
 
 /// Build the fragment kernel of `module` (its `Fragment` entry point).
@@ -88,7 +102,11 @@ pub fn fragment_kernel(
         )));
     }
     let prog = plan::build(module, info, bindings, ShaderStage::Fragment)?;
-    Ok(Arc::new(Kernel { prog, width: opts.quads * 4, pool: Mutex::new(Vec::new()) }))
+    Ok(Arc::new(Kernel {
+        prog,
+        width: opts.quads * 4,
+        pool: Mutex::new(Vec::new()),
+    }))
 }
 
 struct Kernel {
@@ -128,7 +146,10 @@ impl Kernel {
 
     fn check_buffers(&self, inputs: &[f32], outputs: &[f32]) -> Result<(), KernelError> {
         let io = &self.prog.io;
-        let (ni, no) = (io.inputs.len() * 4 * self.width, io.outputs.len() * 4 * self.width);
+        let (ni, no) = (
+            io.inputs.len() * 4 * self.width,
+            io.outputs.len() * 4 * self.width,
+        );
         if inputs.len() < ni || outputs.len() < no {
             return Err(KernelError::Internal(format!(
                 "batch buffers too small: {} inputs / {} outputs for {ni} / {no}",
@@ -192,9 +213,18 @@ impl VertexKernel for Kernel {
     fn lanes(&self) -> usize {
         self.width
     }
-    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], count: usize) -> Result<(), KernelError> {
+    fn run(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        count: usize,
+    ) -> Result<(), KernelError> {
         if count > self.width {
-            return Err(KernelError::Internal(format!("{count} vertices for a batch of {}", self.width)));
+            return Err(KernelError::Internal(format!(
+                "{count} vertices for a batch of {}",
+                self.width
+            )));
         }
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
@@ -227,7 +257,13 @@ impl FragmentKernel for Kernel {
     fn writes_depth(&self) -> bool {
         self.prog.writes_depth
     }
-    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], live: u32) -> Result<u32, KernelError> {
+    fn run(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        live: u32,
+    ) -> Result<u32, KernelError> {
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
         let mut ex = Exec::new(&self.prog, *env, &mut s);

@@ -8,11 +8,11 @@
 use naga::MathFunction as M;
 use vitrail_kernel::KernelError;
 
+use crate::InterpError;
 use crate::eval::{at, f, fb};
 use crate::fmath as fm;
 use crate::layout::Kind;
 use crate::plan::{ExprPlan, L};
-use crate::InterpError;
 
 /// Build-time check: the functions [`eval`] implements.
 pub(crate) fn check(fun: M) -> Result<(), InterpError> {
@@ -44,7 +44,14 @@ fn bin(regs: &mut [L], out: ExprPlan, a: ExprPlan, b: ExprPlan, op: impl Fn(f32,
     }
 }
 
-fn tri(regs: &mut [L], out: ExprPlan, a: ExprPlan, b: ExprPlan, c: ExprPlan, op: impl Fn(f32, f32, f32) -> f32) {
+fn tri(
+    regs: &mut [L],
+    out: ExprPlan,
+    a: ExprPlan,
+    b: ExprPlan,
+    c: ExprPlan,
+    op: impl Fn(f32, f32, f32) -> f32,
+) {
     for k in 0..out.size as usize {
         let (x, y, z) = (regs[at(a, k)], regs[at(b, k)], regs[at(c, k)]);
         regs[out.reg as usize + k] = [0, 1, 2, 3].map(|l| fb(op(f(x[l]), f(y[l]), f(z[l]))));
@@ -130,13 +137,22 @@ fn inverse(m: &[f32], n: usize, out: &mut [f32]) {
                 }
             }
             let s = if (r + c) % 2 == 0 { 1.0 } else { -1.0 };
-            let cof = if n == 1 { 1.0 } else { det(&minor[..(n - 1) * (n - 1)], n - 1) };
+            let cof = if n == 1 {
+                1.0
+            } else {
+                det(&minor[..(n - 1) * (n - 1)], n - 1)
+            };
             out[c * n + r] = s * cof / d;
         }
     }
 }
 
-pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan>; 4]) -> Result<(), KernelError> {
+pub(crate) fn eval(
+    regs: &mut [L],
+    fun: M,
+    out: ExprPlan,
+    args: [Option<ExprPlan>; 4],
+) -> Result<(), KernelError> {
     let missing = || KernelError::Internal(format!("{fun:?}: missing argument"));
     let a = args[0].ok_or_else(missing)?;
     let b = || args[1].ok_or_else(missing);
@@ -156,7 +172,13 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
                     let (x, y) = (x as i32, y as i32);
                     (if max { x.max(y) } else { x.min(y) }) as u32
                 }),
-                _ => int_bin(regs, out, a, b()?, |x, y| if max { x.max(y) } else { x.min(y) }),
+                _ => int_bin(
+                    regs,
+                    out,
+                    a,
+                    b()?,
+                    |x, y| if max { x.max(y) } else { x.min(y) },
+                ),
             }
         }
         M::Clamp => match kind {
@@ -165,7 +187,8 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
                 let (lo, hi) = (b()?, c()?);
                 for k in 0..out.size as usize {
                     let (x, l0, h0) = (regs[at(a, k)], regs[at(lo, k)], regs[at(hi, k)]);
-                    regs[o + k] = [0, 1, 2, 3].map(|l| (x[l] as i32).max(l0[l] as i32).min(h0[l] as i32) as u32);
+                    regs[o + k] = [0, 1, 2, 3]
+                        .map(|l| (x[l] as i32).max(l0[l] as i32).min(h0[l] as i32) as u32);
                 }
             }
             _ => {
@@ -274,7 +297,8 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
             let (nn, i, nref) = (vec(regs, a), vec(regs, b()?), vec(regs, c()?));
             let d = dot_lanes(&nref, &i, a.size as usize);
             for k in 0..a.size as usize {
-                regs[o + k] = [0, 1, 2, 3].map(|l| fb(if d[l] < 0.0 { nn[k][l] } else { -nn[k][l] }));
+                regs[o + k] =
+                    [0, 1, 2, 3].map(|l| fb(if d[l] < 0.0 { nn[k][l] } else { -nn[k][l] }));
             }
         }
         // reflect(I, N) = I − 2·dot(N, I)·N.
@@ -325,7 +349,9 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
         M::Determinant | M::Inverse => {
             let n = a.shape.cols as usize;
             if n != a.shape.rows as usize || !(1..=4).contains(&n) {
-                return Err(KernelError::Internal(format!("{fun:?} of a non-square matrix")));
+                return Err(KernelError::Internal(format!(
+                    "{fun:?} of a non-square matrix"
+                )));
             }
             let mut res = [[0u32; 4]; 16];
             for l in 0..4 {
@@ -350,7 +376,11 @@ pub(crate) fn eval(regs: &mut [L], fun: M, out: ExprPlan, args: [Option<ExprPlan
         M::ReverseBits => int_bin(regs, out, a, a, |x, _| x.reverse_bits()),
         M::CountTrailingZeros => int_bin(regs, out, a, a, |x, _| x.trailing_zeros()),
         M::CountLeadingZeros => int_bin(regs, out, a, a, |x, _| x.leading_zeros()),
-        other => return Err(KernelError::Unsupported(format!("built-in function {other:?}"))),
+        other => {
+            return Err(KernelError::Unsupported(format!(
+                "built-in function {other:?}"
+            )));
+        }
     }
     Ok(())
 }

@@ -10,8 +10,8 @@ use naga::{
 };
 use vitrail_kernel::{BindingMap, BindingTarget, IoKind, IoSlot, SamplerKind, StageIo};
 
-use crate::layout::{self, Kind, Shape, UniformRule};
 use crate::InterpError;
+use crate::layout::{self, Kind, Shape, UniformRule};
 
 /// One flat scalar for the 4 lanes of a group (bit patterns: f32, i32, u32, bool as 0/1).
 pub(crate) type L = [u32; 4];
@@ -33,7 +33,10 @@ pub(crate) struct Place {
 }
 
 impl Place {
-    pub(crate) const NULL: Place = Place { root: Root::Mem, off: [0; 4] };
+    pub(crate) const NULL: Place = Place {
+        root: Root::Mem,
+        off: [0; 4],
+    };
 }
 
 /// Where an expression's value lives and the facts its evaluation needs.
@@ -122,10 +125,14 @@ impl Program {
 pub(crate) fn pointee(module: &Module, inner: &TypeInner) -> Option<TypeInner> {
     match *inner {
         TypeInner::Pointer { base, .. } => Some(module.types[base].inner.clone()),
-        TypeInner::ValuePointer { size: Some(size), scalar, .. } => {
-            Some(TypeInner::Vector { size, scalar })
-        }
-        TypeInner::ValuePointer { size: None, scalar, .. } => Some(TypeInner::Scalar(scalar)),
+        TypeInner::ValuePointer {
+            size: Some(size),
+            scalar,
+            ..
+        } => Some(TypeInner::Vector { size, scalar }),
+        TypeInner::ValuePointer {
+            size: None, scalar, ..
+        } => Some(TypeInner::Scalar(scalar)),
         _ => None,
     }
 }
@@ -148,7 +155,7 @@ pub(crate) fn build(
     // that inlines or recurses must not trust that blindly).
     let mut reach = vec![false; nfn];
     let mut state = vec![0u8; nfn + 1];
-    visit_calls(module, nfn, &ep.function, &mut reach, &mut state)?;
+    visit_calls(module, &ep.function, &mut reach, &mut state)?;
 
     // Globals: privates get memory, uniforms an offset table, textures their unit offset.
     let mut mem_size = 0usize;
@@ -177,14 +184,32 @@ pub(crate) fn build(
                     (AddressSpace::Uniform, Some(BindingTarget::Legacy)) => {
                         let mut offsets = Vec::new();
                         let inner = &module.types[g.ty].inner;
-                        layout::uniform_offsets(&module.types, inner, UniformRule::Ir, 0, &mut offsets)?;
-                        uplan = Some(UniformPlan { legacy: true, offsets });
+                        layout::uniform_offsets(
+                            &module.types,
+                            inner,
+                            UniformRule::Ir,
+                            0,
+                            &mut offsets,
+                        )?;
+                        uplan = Some(UniformPlan {
+                            legacy: true,
+                            offsets,
+                        });
                     }
                     (AddressSpace::Uniform, Some(BindingTarget::Arena { offset })) => {
                         let mut offsets = Vec::new();
                         let inner = &module.types[g.ty].inner;
-                        layout::uniform_offsets(&module.types, inner, UniformRule::Std140, offset, &mut offsets)?;
-                        uplan = Some(UniformPlan { legacy: false, offsets });
+                        layout::uniform_offsets(
+                            &module.types,
+                            inner,
+                            UniformRule::Std140,
+                            offset,
+                            &mut offsets,
+                        )?;
+                        uplan = Some(UniformPlan {
+                            legacy: false,
+                            offsets,
+                        });
                     }
                     (AddressSpace::Handle, Some(BindingTarget::Texture { unit_offset, kind })) => {
                         tex = Some((unit_offset, kind));
@@ -202,7 +227,9 @@ pub(crate) fn build(
             }
             other => {
                 if !info.get_entry_point(entry_index)[h].is_empty() {
-                    return Err(InterpError::new(format!("global in address space {other:?}")));
+                    return Err(InterpError::new(format!(
+                        "global in address space {other:?}"
+                    )));
                 }
             }
         }
@@ -213,7 +240,13 @@ pub(crate) fn build(
     let mut regs_init: Vec<L> = Vec::new();
     let mut ptrs_init: Vec<Place> = Vec::new();
     let mut fns = Vec::with_capacity(nfn + 1);
-    let mut ctx = PlanCtx { module, global_mem: &global_mem, regs: &mut regs_init, ptrs: &mut ptrs_init, mem_size: &mut mem_size };
+    let mut ctx = PlanCtx {
+        module,
+        global_mem: &global_mem,
+        regs: &mut regs_init,
+        ptrs: &mut ptrs_init,
+        mem_size: &mut mem_size,
+    };
     for (h, f) in module.functions.iter() {
         if reach[h.index()] {
             fns.push(ctx.plan_fn(f, &info[h])?);
@@ -233,7 +266,10 @@ pub(crate) fn build(
     let (io, inputs, outputs) = plan_io(module, &ep.function, stage)?;
     let writes_depth = io.output(IoKind::FragDepth).is_some();
     let may_discard = info.get_entry_point(entry_index).may_kill
-        || module.functions.iter().any(|(h, f)| reach[h.index()] && has_kill(&f.body))
+        || module
+            .functions
+            .iter()
+            .any(|(h, f)| reach[h.index()] && has_kill(&f.body))
         || has_kill(&ep.function.body);
 
     Ok(Program {
@@ -265,7 +301,9 @@ fn has_kill(block: &naga::Block) -> bool {
         S::Block(b) => has_kill(b),
         S::If { accept, reject, .. } => has_kill(accept) || has_kill(reject),
         S::Switch { cases, .. } => cases.iter().any(|c| has_kill(&c.body)),
-        S::Loop { body, continuing, .. } => has_kill(body) || has_kill(continuing),
+        S::Loop {
+            body, continuing, ..
+        } => has_kill(body) || has_kill(continuing),
         _ => false,
     })
 }
@@ -273,7 +311,6 @@ fn has_kill(block: &naga::Block) -> bool {
 /// Depth-first walk of the call graph from `f`; `state`: 0 unvisited, 1 on stack, 2 done.
 fn visit_calls(
     module: &Module,
-    nfn: usize,
     f: &Function,
     reach: &mut [bool],
     state: &mut [u8],
@@ -284,13 +321,17 @@ fn visit_calls(
         let i = c.index();
         let name = module.functions[c].name.as_deref().unwrap_or("?");
         match state[i] {
-            1 => return Err(InterpError::new(format!("recursive call of function `{name}`"))),
+            1 => {
+                return Err(InterpError::new(format!(
+                    "recursive call of function `{name}`"
+                )));
+            }
             2 => continue,
             _ => {}
         }
         state[i] = 1;
         reach[i] = true;
-        visit_calls(module, nfn, &module.functions[c], reach, state)?;
+        visit_calls(module, &module.functions[c], reach, state)?;
         state[i] = 2;
     }
     Ok(())
@@ -311,7 +352,9 @@ fn collect_calls(block: &naga::Block, out: &mut Vec<Handle<Function>>) -> Result
                     collect_calls(&c.body, out)?;
                 }
             }
-            S::Loop { body, continuing, .. } => {
+            S::Loop {
+                body, continuing, ..
+            } => {
                 collect_calls(body, out)?;
                 collect_calls(continuing, out)?;
             }
@@ -319,8 +362,10 @@ fn collect_calls(block: &naga::Block, out: &mut Vec<Handle<Function>>) -> Result
             // Barriers order memory between invocations; a lockstep interpreter has nothing to do.
             S::ControlBarrier(_) | S::MemoryBarrier(_) => {}
             other => {
-                return Err(InterpError::new(format!("statement {:?}", std::mem::discriminant(other))
-                    .replace("Discriminant", "statement kind")));
+                return Err(InterpError::new(
+                    format!("statement {:?}", std::mem::discriminant(other))
+                        .replace("Discriminant", "statement kind"),
+                ));
             }
         }
     }
@@ -336,11 +381,16 @@ struct PlanCtx<'a> {
 }
 
 impl PlanCtx<'_> {
-    fn plan_fn(&mut self, f: &Function, fi: &naga::valid::FunctionInfo) -> Result<FnPlan, InterpError> {
+    fn plan_fn(
+        &mut self,
+        f: &Function,
+        fi: &naga::valid::FunctionInfo,
+    ) -> Result<FnPlan, InterpError> {
         let module = self.module;
         let types = &module.types;
         let name = f.name.clone().unwrap_or_else(|| "main".into());
-        let ctx_err = |e: InterpError| InterpError::new(format!("in function `{name}`: {}", e.message));
+        let ctx_err =
+            |e: InterpError| InterpError::new(format!("in function `{name}`: {}", e.message));
 
         let mut locals = Vec::new();
         for (_, lv) in f.local_variables.iter() {
@@ -350,7 +400,11 @@ impl PlanCtx<'_> {
                 // Local initialisers are constant expressions of the function's arena.
                 const_eval_local(module, f, h, &mut init).map_err(ctx_err)?;
             }
-            locals.push(LocalPlan { mem: *self.mem_size as u32, size, init });
+            locals.push(LocalPlan {
+                mem: *self.mem_size as u32,
+                size,
+                init,
+            });
             *self.mem_size += size as usize;
         }
 
@@ -359,13 +413,24 @@ impl PlanCtx<'_> {
         let mut arg_exprs = vec![Vec::new(); f.arguments.len()];
         for (h, e) in f.expressions.iter() {
             let inner = fi[h].ty.inner_with(types);
-            let ptr = matches!(inner, TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. });
+            let ptr = matches!(
+                inner,
+                TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. }
+            );
             let size = layout::flat_inner(types, inner).map_err(ctx_err)? as u32;
             let shape = layout::shape_of(inner).map_err(ctx_err)?;
             let reg = self.regs.len() as u32;
-            self.regs.extend(std::iter::repeat_n([0u32; 4], size as usize));
+            self.regs
+                .extend(std::iter::repeat_n([0u32; 4], size as usize));
             self.ptrs.push(Place::NULL);
-            let mut p = ExprPlan { reg, size, shape, ptr, a: 0, b: 0 };
+            let mut p = ExprPlan {
+                reg,
+                size,
+                shape,
+                ptr,
+                a: 0,
+                b: 0,
+            };
             let base_inner = |b: Handle<naga::Expression>| -> Result<TypeInner, InterpError> {
                 let bi = fi[b].ty.inner_with(types);
                 Ok(pointee(module, bi).unwrap_or_else(|| bi.clone()))
@@ -376,7 +441,8 @@ impl PlanCtx<'_> {
                 }
                 E::Constant(c) => {
                     let mut v = Vec::new();
-                    layout::const_eval(module, module.constants[c].init, &mut v).map_err(ctx_err)?;
+                    layout::const_eval(module, module.constants[c].init, &mut v)
+                        .map_err(ctx_err)?;
                     self.fill(reg, &v);
                 }
                 E::ZeroValue(_) => {}
@@ -386,13 +452,24 @@ impl PlanCtx<'_> {
                     match gv.space {
                         AddressSpace::Handle => self.regs[reg as usize] = [g.index() as u32; 4],
                         AddressSpace::Uniform => {
-                            *slot = Place { root: Root::Uniform(g.index() as u32), off: [0; 4] };
+                            *slot = Place {
+                                root: Root::Uniform(g.index() as u32),
+                                off: [0; 4],
+                            };
                         }
-                        _ => *slot = Place { root: Root::Mem, off: [self.global_mem[g.index()]; 4] },
+                        _ => {
+                            *slot = Place {
+                                root: Root::Mem,
+                                off: [self.global_mem[g.index()]; 4],
+                            }
+                        }
                     }
                 }
                 E::LocalVariable(l) => {
-                    self.ptrs[ptr_base + h.index()] = Place { root: Root::Mem, off: [locals[l.index()].mem; 4] };
+                    self.ptrs[ptr_base + h.index()] = Place {
+                        root: Root::Mem,
+                        off: [locals[l.index()].mem; 4],
+                    };
                 }
                 E::FunctionArgument(i) => {
                     let list = arg_exprs
@@ -412,12 +489,19 @@ impl PlanCtx<'_> {
                     p.a = es as u32;
                     p.b = n as u32;
                 }
-                E::ImageSample { ref level, offset, gather, .. } => {
+                E::ImageSample {
+                    ref level,
+                    offset,
+                    gather,
+                    ..
+                } => {
                     if offset.is_some() || gather.is_some() {
                         return Err(ctx_err(InterpError::new("texture offsets and gathers")));
                     }
                     if let naga::SampleLevel::Gradient { .. } = level {
-                        return Err(ctx_err(InterpError::new("texture lookups with explicit gradients")));
+                        return Err(ctx_err(InterpError::new(
+                            "texture lookups with explicit gradients",
+                        )));
                     }
                 }
                 E::Compose { .. }
@@ -451,7 +535,14 @@ impl PlanCtx<'_> {
             }
             None => None,
         };
-        Ok(FnPlan { name, exprs, ptr_base, locals, result, arg_exprs })
+        Ok(FnPlan {
+            name,
+            exprs,
+            ptr_base,
+            locals,
+            result,
+            arg_exprs,
+        })
     }
 
     fn fill(&mut self, reg: u32, v: &[u32]) {
@@ -504,18 +595,26 @@ fn io_kind(binding: &Binding, stage: ShaderStage, input: bool) -> Result<IoKind,
             (BuiltIn::FragDepth, ShaderStage::Fragment, false) => IoKind::FragDepth,
             (other, _, _) => {
                 let dir = if input { "input" } else { "output" };
-                return Err(InterpError::new(format!("built-in {other:?} as a {stage:?} {dir}")));
+                return Err(InterpError::new(format!(
+                    "built-in {other:?} as a {stage:?} {dir}"
+                )));
             }
         },
     })
 }
 
-fn io_shape(module: &Module, ty: Handle<naga::Type>, what: &str) -> Result<(usize, Kind), InterpError> {
+fn io_shape(
+    module: &Module,
+    ty: Handle<naga::Type>,
+    what: &str,
+) -> Result<(usize, Kind), InterpError> {
     let inner = &module.types[ty].inner;
     let shape = layout::shape_of(inner)?;
     let comps = layout::flat_inner(&module.types, inner)?;
     if shape.kind == Kind::Other || shape.is_matrix() || comps == 0 || comps > 4 {
-        return Err(InterpError::new(format!("{what} of type {inner:?} (the interface carries scalars and vectors)")));
+        return Err(InterpError::new(format!(
+            "{what} of type {inner:?} (the interface carries scalars and vectors)"
+        )));
     }
     Ok((comps, shape.kind))
 }
@@ -531,40 +630,61 @@ fn plan_io(
     let mut outputs = Vec::new();
     for (i, arg) in f.arguments.iter().enumerate() {
         let name = arg.name.as_deref().unwrap_or("?");
-        let binding = arg
-            .binding
-            .as_ref()
-            .ok_or_else(|| InterpError::new(format!("entry point argument `{name}` without a binding")))?;
+        let binding = arg.binding.as_ref().ok_or_else(|| {
+            InterpError::new(format!("entry point argument `{name}` without a binding"))
+        })?;
         let kind = io_kind(binding, stage, true)?;
         let (comps, k) = io_shape(module, arg.ty, &format!("input `{name}`"))?;
-        io.inputs.push(IoSlot { kind, components: comps as u8 });
-        inputs.push(InPlan { arg: i, comps, kind: k });
+        io.inputs.push(IoSlot {
+            kind,
+            components: comps as u8,
+        });
+        inputs.push(InPlan {
+            arg: i,
+            comps,
+            kind: k,
+        });
     }
     if let Some(r) = &f.result {
         match (&r.binding, &module.types[r.ty].inner) {
             (Some(b), _) => {
                 let kind = io_kind(b, stage, false)?;
                 let (comps, k) = io_shape(module, r.ty, "entry point result")?;
-                io.outputs.push(IoSlot { kind, components: comps as u8 });
-                outputs.push(OutPlan { flat: 0, comps, kind: k });
+                io.outputs.push(IoSlot {
+                    kind,
+                    components: comps as u8,
+                });
+                outputs.push(OutPlan {
+                    flat: 0,
+                    comps,
+                    kind: k,
+                });
             }
             (None, TypeInner::Struct { members, .. }) => {
                 let mut flat = 0;
                 for m in members {
                     let name = m.name.as_deref().unwrap_or("?");
-                    let b = m
-                        .binding
-                        .as_ref()
-                        .ok_or_else(|| InterpError::new(format!("output member `{name}` without a binding")))?;
+                    let b = m.binding.as_ref().ok_or_else(|| {
+                        InterpError::new(format!("output member `{name}` without a binding"))
+                    })?;
                     let kind = io_kind(b, stage, false)?;
                     let (comps, k) = io_shape(module, m.ty, &format!("output `{name}`"))?;
-                    io.outputs.push(IoSlot { kind, components: comps as u8 });
-                    outputs.push(OutPlan { flat, comps, kind: k });
+                    io.outputs.push(IoSlot {
+                        kind,
+                        components: comps as u8,
+                    });
+                    outputs.push(OutPlan {
+                        flat,
+                        comps,
+                        kind: k,
+                    });
                     flat += comps;
                 }
             }
             (None, other) => {
-                return Err(InterpError::new(format!("entry point result of type {other:?} without a binding")));
+                return Err(InterpError::new(format!(
+                    "entry point result of type {other:?} without a binding"
+                )));
             }
         }
     }

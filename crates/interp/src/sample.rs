@@ -43,7 +43,11 @@ pub(crate) fn sample(
     let mut res = [[0.0, 0.0, 0.0, 1.0f32]; 4];
     if let Some((u, kind)) = unit(ex, img) {
         let c = |k: usize| -> [f32; 4] {
-            if k < coord.size as usize { ex.regs[coord.reg as usize + k].map(f) } else { [0.0; 4] }
+            if k < coord.size as usize {
+                ex.regs[coord.reg as usize + k].map(f)
+            } else {
+                [0.0; 4]
+            }
         };
         let (c0, c1, c2) = (c(0), c(1), c(2));
         let r = depth_ref.map(|d| ex.regs[d.reg as usize].map(f));
@@ -73,8 +77,11 @@ pub(crate) fn sample(
         sample_quad(u, kind, &coords, lod, &mut res);
     }
     let o = out.reg as usize;
-    for k in 0..(out.size as usize).min(4) {
-        ex.regs[o + k] = [0, 1, 2, 3].map(|l| fb(res[l][k]));
+    for (k, r) in ex.regs[o..o + (out.size as usize).min(4)]
+        .iter_mut()
+        .enumerate()
+    {
+        *r = [0, 1, 2, 3].map(|l| fb(res[l][k]));
     }
 }
 
@@ -91,18 +98,22 @@ pub(crate) fn query(
     match query {
         naga::ImageQuery::Size { .. } => {
             let lvl = level.map_or([0; 4], |e| ex.regs[e.reg as usize]);
-            for l in 0..4 {
-                let img = tex.as_ref().and_then(|t| t.faces.first()).and_then(|f| {
-                    f.get(lvl[l] as usize).and_then(|i| i.as_ref())
-                });
+            for (l, &lv) in lvl.iter().enumerate() {
+                let img = tex
+                    .as_ref()
+                    .and_then(|t| t.faces.first())
+                    .and_then(|f| f.get(lv as usize).and_then(|i| i.as_ref()));
                 let dims = img.map_or([0, 0, 0], |i| [i.width, i.height, i.depth]);
-                for k in 0..(out.size as usize).min(3) {
-                    ex.regs[o + k][l] = dims[k];
+                for (k, &d) in dims.iter().enumerate().take((out.size as usize).min(3)) {
+                    ex.regs[o + k][l] = d;
                 }
             }
         }
         naga::ImageQuery::NumLevels => {
-            let n = tex.as_ref().and_then(|t| t.faces.first()).map_or(0, |f| f.len() as u32);
+            let n = tex
+                .as_ref()
+                .and_then(|t| t.faces.first())
+                .map_or(0, |f| f.len() as u32);
             ex.regs[o] = [n; 4];
         }
         other => return Err(KernelError::Unsupported(format!("image query {other:?}"))),

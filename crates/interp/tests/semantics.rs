@@ -2,6 +2,11 @@
 //! discard, functions with out/inout, structs, arrays, matrices, clamped indexing, loop budget.
 //! Expected values are computed here in Rust from the GLSL semantics, lane by lane.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 mod common;
 
 use common::*;
@@ -45,16 +50,30 @@ void main() {
 }";
     let k = fs(src, &arena(&[]));
     let (x0, y0) = (10.0f32, 20.0f32);
-    let (out, _) = run_fs(&*k, &Env::default(), &[(IoKind::FragCoord, quad_coords(x0, y0))], 0xF).unwrap();
+    let (out, _) = run_fs(
+        &*k,
+        &Env::default(),
+        &[(IoKind::FragCoord, quad_coords(x0, y0))],
+        0xF,
+    )
+    .unwrap();
     for l in 0..4 {
         let x = x0 + 0.5 + (l & 1) as f32;
         let y = y0 + 0.5 + (l >> 1) as f32;
         let _ = x;
-        assert_eq!(out.get(IoKind::Location(0))[l], [1.0, 1.0, 0.0, 0.0], "lane {l}");
+        assert_eq!(
+            out.get(IoKind::Location(0))[l],
+            [1.0, 1.0, 0.0, 0.0],
+            "lane {l}"
+        );
         // d(xy)/dx over the pair = y of the lane's row; d(xy)/dy = x of the lane's column.
         let xcol = x0 + 0.5 + (l & 1) as f32;
         let d_xx = (x0 + 1.5) * (x0 + 1.5) - (x0 + 0.5) * (x0 + 0.5);
-        assert_eq!(out.get(IoKind::Location(1))[l], [y, xcol, d_xx, y.abs() + xcol.abs()], "lane {l}");
+        assert_eq!(
+            out.get(IoKind::Location(1))[l],
+            [y, xcol, d_xx, y.abs() + xcol.abs()],
+            "lane {l}"
+        );
     }
 }
 
@@ -62,7 +81,12 @@ void main() {
 fn derivative_inside_divergent_branch_sees_inactive_lanes() {
     // Lanes 0 and 3 take the branch; their neighbours still computed `t` (helper semantics).
     let body = "void main() { float t = v.x * v.x; o = vec4(0.0); if (v.y > 0.5) { o = vec4(dFdx(t), dFdy(t), 0.0, 0.0); } }";
-    let v = [[1.0, 1.0, 0.0, 0.0], [2.0, 0.0, 0.0, 0.0], [3.0, 0.0, 0.0, 0.0], [5.0, 1.0, 0.0, 0.0]];
+    let v = [
+        [1.0, 1.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0, 0.0],
+        [3.0, 0.0, 0.0, 0.0],
+        [5.0, 1.0, 0.0, 0.0],
+    ];
     let (o, _) = quad(body, v);
     assert_eq!(o[0], [4.0 - 1.0, 9.0 - 1.0, 0.0, 0.0]);
     assert_eq!(o[1], [0.0; 4]);
@@ -74,7 +98,15 @@ fn derivative_inside_divergent_branch_sees_inactive_lanes() {
 fn divergent_if_else() {
     let body = "void main() { if (v.x > 0.5) { o = vec4(1.0, v.x, 0.0, 0.0); } else if (v.x > -0.5) { o = vec4(2.0); } else { o = vec4(3.0); } }";
     let (o, _) = quad(body, lanes_x([1.0, 0.0, -1.0, 2.0]));
-    assert_eq!(o, [[1.0, 1.0, 0.0, 0.0], [2.0; 4], [3.0; 4], [1.0, 2.0, 0.0, 0.0]]);
+    assert_eq!(
+        o,
+        [
+            [1.0, 1.0, 0.0, 0.0],
+            [2.0; 4],
+            [3.0; 4],
+            [1.0, 2.0, 0.0, 0.0]
+        ]
+    );
 }
 
 #[test]
@@ -92,7 +124,12 @@ fn loops_with_break_and_continue() {
         do { d++; } while (d < int(v.w));
         o = vec4(s, float(n), w, float(d));
     }";
-    let v = [[2.0, 5.0, 0.0, 0.0], [-1.0, 9.0, 3.0, 4.0], [0.0, 0.0, 1.0, 1.0], [7.0, 3.0, 6.0, 2.0]];
+    let v = [
+        [2.0, 5.0, 0.0, 0.0],
+        [-1.0, 9.0, 3.0, 4.0],
+        [0.0, 0.0, 1.0, 1.0],
+        [7.0, 3.0, 6.0, 2.0],
+    ];
     let (o, _) = quad(body, v);
     for (l, vl) in v.iter().enumerate() {
         let (skip, stop) = (vl[0] as i32, vl[1] as i32);
@@ -130,7 +167,12 @@ fn nested_loops_and_early_returns() {
         }
         o.z = acc;
     }";
-    let v = [[3.0, 0.0, 2.0, 0.0], [1.5, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [-1.0, 0.0, 1.0, 0.0]];
+    let v = [
+        [3.0, 0.0, 2.0, 0.0],
+        [1.5, 1.0, 0.0, 0.0],
+        [0.0, 0.0, -1.0, 0.0],
+        [-1.0, 0.0, 1.0, 0.0],
+    ];
     let (o, _) = quad(body, v);
     let f = |x: f32| -> f32 {
         if x > 2.0 {
@@ -173,7 +215,13 @@ fn discard_removes_lanes_and_keeps_others() {
     let k = fs(&format!("{HEAD}{body}"), &arena(&[]));
     assert!(k.may_discard());
     assert!(!k.writes_depth());
-    let (out, survive) = run_fs(&*k, &Env::default(), &[(IoKind::Location(16), lanes_x([0.0, 2.0, 1.0, 3.0]).to_vec())], 0b1011).unwrap();
+    let (out, survive) = run_fs(
+        &*k,
+        &Env::default(),
+        &[(IoKind::Location(16), lanes_x([0.0, 2.0, 1.0, 3.0]).to_vec())],
+        0b1011,
+    )
+    .unwrap();
     // Lane 1 discarded in main, lane 3 in helper, lane 2 not live.
     assert_eq!(survive, 0b0001);
     assert_eq!(out.get(IoKind::Location(0))[0], [0.0; 4]);
@@ -185,7 +233,10 @@ fn switch_with_fallthrough_and_default() {
         switch (s) { case 0: r += 1.0; case 1: r += 10.0; break; case 2: r = 5.0; break; default: r = -1.0; }
         o = vec4(r); }";
     let (o, _) = quad(body, lanes_x([0.0, 1.0, 2.0, 9.0]));
-    assert_eq!([o[0][0], o[1][0], o[2][0], o[3][0]], [11.0, 10.0, 5.0, -1.0]);
+    assert_eq!(
+        [o[0][0], o[1][0], o[2][0], o[3][0]],
+        [11.0, 10.0, 5.0, -1.0]
+    );
 }
 
 #[test]
@@ -217,7 +268,13 @@ fn out_of_range_dynamic_indices_are_clamped() {
     for kk in 0..3 {
         env.put_f32(16 * kk, &[0.0, 100.0 * kk as f32 + 1.0, 0.0, 0.0]);
     }
-    let (o, _) = quad_env(body, lanes_x([-3.0, 7.0, 1.0, 3.0]), &env, &arena(&[(1, 0)])).unwrap();
+    let (o, _) = quad_env(
+        body,
+        lanes_x([-3.0, 7.0, 1.0, 3.0]),
+        &env,
+        &arena(&[(1, 0)]),
+    )
+    .unwrap();
     // Lane 0: i=-3 → 0; lane 1: i=7 → 3; lane 2: i=1; lane 3: i=3.
     assert_eq!(o[0], [1.0, 9.0 + 400.0, 1.0, -1.0 + 40.0]);
     assert_eq!(o[1], [4.0, 1.0 + 900.0, 201.0, 10.0 - 1.0]);
@@ -228,11 +285,17 @@ fn out_of_range_dynamic_indices_are_clamped() {
 #[test]
 fn infinite_loop_stops_with_loop_budget() {
     let body = "void main() { float x = 0.0; while (true) { if (v.x > 100.0) break; x += 1.0; } o = vec4(x); }";
-    let env = Env { loop_budget: 10_000, ..Env::default() };
+    let env = Env {
+        loop_budget: 10_000,
+        ..Env::default()
+    };
     let t = std::time::Instant::now();
     let r = quad_env(body, lanes_x([0.0; 4]), &env, &arena(&[]));
     assert_eq!(r.unwrap_err(), KernelError::LoopBudget);
-    assert!(t.elapsed().as_secs_f64() < 2.0, "budget should stop the loop quickly");
+    assert!(
+        t.elapsed().as_secs_f64() < 2.0,
+        "budget should stop the loop quickly"
+    );
     // The same shader with a lane that leaves: others still hit the budget.
     let r = quad_env(body, lanes_x([200.0, 0.0, 200.0, 200.0]), &env, &arena(&[]));
     assert_eq!(r.unwrap_err(), KernelError::LoopBudget);
@@ -282,15 +345,30 @@ fn matrix_products_and_functions() {
         r = vec4(determinant(m), (mi * m)[0][0], transpose(A)[1][2], outerProduct(v.xy, v.zw)[1][0]);
     }";
     let (a, b): ([[f32; 4]; 4], [[f32; 4]; 4]) = (
-        [[1.0, 2.0, 0.0, 1.0], [0.0, 1.0, 3.0, 0.0], [2.0, 0.0, 1.0, 1.0], [0.0, 1.0, 0.0, 2.0]],
-        [[0.5, 0.0, 1.0, 0.0], [1.0, 2.0, 0.0, 1.0], [0.0, 1.0, 1.0, 3.0], [2.0, 0.0, 0.0, 1.0]],
+        [
+            [1.0, 2.0, 0.0, 1.0],
+            [0.0, 1.0, 3.0, 0.0],
+            [2.0, 0.0, 1.0, 1.0],
+            [0.0, 1.0, 0.0, 2.0],
+        ],
+        [
+            [0.5, 0.0, 1.0, 0.0],
+            [1.0, 2.0, 0.0, 1.0],
+            [0.0, 1.0, 1.0, 3.0],
+            [2.0, 0.0, 0.0, 1.0],
+        ],
     );
     let mut env = Env::default();
     for c in 0..4 {
         env.put_f32(16 * c, &a[c]);
         env.put_f32(64 + 16 * c, &b[c]);
     }
-    let v = [[1.0, 2.0, 3.0, 4.0], [2.0, 0.0, 1.0, 3.0], [-1.0, 1.0, 1.0, 1.0], [0.5, 0.25, 2.0, 4.0]];
+    let v = [
+        [1.0, 2.0, 3.0, 4.0],
+        [2.0, 0.0, 1.0, 3.0],
+        [-1.0, 1.0, 1.0, 1.0],
+        [0.5, 0.25, 2.0, 4.0],
+    ];
     let k = fs(&format!("{HEAD}{body}"), &arena(&[(1, 0), (2, 64)]));
     let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), v.to_vec())], 0xF).unwrap();
     let c = mat_mul(&a, &b);
@@ -325,7 +403,11 @@ fn arrays_of_structs_and_constants() {
     let k = [0.25f32, 0.5, 0.75];
     for l in 0..4 {
         let j = l.min(2);
-        assert_eq!(o[l], [j as f32, k[j], (j * j) as f32, k[j] * 4.0], "lane {l}");
+        assert_eq!(
+            o[l],
+            [j as f32, k[j], (j * j) as f32, k[j] * 4.0],
+            "lane {l}"
+        );
     }
 }
 
@@ -337,7 +419,15 @@ fn int_and_bool_conversions_and_operators() {
         bool t = a > b;
         o = vec4(float(q), float(a % 3 == 0), float(t), float(int(-v.x)));
     }";
-    let (o, _) = quad(body, [[7.0, 2.0, 0.0, 0.0], [-7.0, 2.0, 0.0, 0.0], [3.9, 0.0, 0.0, 0.0], [-2.5, -3.0, 0.0, 0.0]]);
+    let (o, _) = quad(
+        body,
+        [
+            [7.0, 2.0, 0.0, 0.0],
+            [-7.0, 2.0, 0.0, 0.0],
+            [3.9, 0.0, 0.0, 0.0],
+            [-2.5, -3.0, 0.0, 0.0],
+        ],
+    );
     assert_eq!(o[0], [3.0, 0.0, 1.0, -7.0]);
     assert_eq!(o[1], [-3.0, 0.0, 0.0, 7.0]);
     assert_eq!(o[2], [123.0, 1.0, 1.0, -3.0]);
@@ -351,8 +441,22 @@ layout(location=0) out vec4 o;
 void main() { o = gl_FrontFacing ? vec4(1.0) : vec4(0.0); gl_FragDepth = gl_FragCoord.x * 0.01; }";
     let k = fs(src, &arena(&[]));
     assert!(k.writes_depth());
-    let ff = vec![[1.0, 0.0, 0.0, 0.0], [0.0; 4], [1.0, 0.0, 0.0, 0.0], [0.0; 4]];
-    let (out, s) = run_fs(&*k, &Env::default(), &[(IoKind::FrontFacing, ff), (IoKind::FragCoord, quad_coords(0.0, 0.0))], 0xF).unwrap();
+    let ff = vec![
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0; 4],
+        [1.0, 0.0, 0.0, 0.0],
+        [0.0; 4],
+    ];
+    let (out, s) = run_fs(
+        &*k,
+        &Env::default(),
+        &[
+            (IoKind::FrontFacing, ff),
+            (IoKind::FragCoord, quad_coords(0.0, 0.0)),
+        ],
+        0xF,
+    )
+    .unwrap();
     assert_eq!(s, 0xF);
     let o = out.get(IoKind::Location(0));
     assert_eq!([o[0][0], o[1][0], o[2][0], o[3][0]], [1.0, 0.0, 1.0, 0.0]);

@@ -3,30 +3,52 @@
 //! depth images), LOD is implicit with bias in fragment shaders and explicit otherwise.
 //! Expected texels are picked by hand from the small textures built here.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 mod common;
 
 use std::sync::Arc;
 
 use common::*;
-use vitrail_kernel::texture::{BaseFormat, CompareFunc, Image, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget};
+use vitrail_kernel::texture::{
+    BaseFormat, CompareFunc, Image, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget,
+};
 use vitrail_kernel::{BindingMap, BindingTarget, IoKind, SamplerKind, TextureUnit};
 
 fn tex_bindings(kind: SamplerKind) -> BindingMap {
     BindingMap {
         entries: vec![
             (0, BindingTarget::Legacy),
-            (1, BindingTarget::Texture { unit_offset: 0, kind }),
+            (
+                1,
+                BindingTarget::Texture {
+                    unit_offset: 0,
+                    kind,
+                },
+            ),
             (2, BindingTarget::Sampler),
         ],
     }
 }
 
 fn image(w: u32, h: u32, texels: Vec<[f32; 4]>) -> Option<Image> {
-    Some(Image { width: w, height: h, depth: 1, texels })
+    Some(Image {
+        width: w,
+        height: h,
+        depth: 1,
+        texels,
+    })
 }
 
 fn nearest() -> SamplerParams {
-    SamplerParams { min_filter: MinFilter::Nearest, mag_filter: MagFilter::Nearest, ..SamplerParams::default() }
+    SamplerParams {
+        min_filter: MinFilter::Nearest,
+        mag_filter: MagFilter::Nearest,
+        ..SamplerParams::default()
+    }
 }
 
 const RED: [f32; 4] = [1.0, 0.0, 0.0, 1.0];
@@ -38,21 +60,43 @@ fn mip_unit() -> TextureUnit {
     let tex = Texture {
         target: TextureTarget::D2,
         format: BaseFormat::Rgba,
-        faces: vec![vec![image(4, 4, vec![RED; 16]), image(2, 2, vec![GREEN; 4]), image(1, 1, vec![BLUE])]],
-        params: SamplerParams { min_filter: MinFilter::NearestMipmapNearest, ..nearest() },
+        faces: vec![vec![
+            image(4, 4, vec![RED; 16]),
+            image(2, 2, vec![GREEN; 4]),
+            image(1, 1, vec![BLUE]),
+        ]],
+        params: SamplerParams {
+            min_filter: MinFilter::NearestMipmapNearest,
+            ..nearest()
+        },
     };
-    TextureUnit { tex_2d: Some(Arc::new(tex)), ..TextureUnit::default() }
+    TextureUnit {
+        tex_2d: Some(Arc::new(tex)),
+        ..TextureUnit::default()
+    }
 }
 
 fn env_with(unit_no: i32, units: Vec<TextureUnit>) -> Env {
-    let mut env = Env { units, ..Env::default() };
+    let mut env = Env {
+        units,
+        ..Env::default()
+    };
     env.put_i32(0, unit_no);
     env
 }
 
 /// Fragment quad whose `uv` varies by `step` per pixel.
 fn uv_quad(step: f32) -> Vec<[f32; 4]> {
-    (0..4).map(|i| [0.1 + step * (i & 1) as f32, 0.1 + step * (i >> 1) as f32, 0.0, 0.0]).collect()
+    (0..4)
+        .map(|i| {
+            [
+                0.1 + step * (i & 1) as f32,
+                0.1 + step * (i >> 1) as f32,
+                0.0,
+                0.0,
+            ]
+        })
+        .collect()
 }
 
 #[test]
@@ -89,7 +133,12 @@ layout(location=0) out vec4 o;
 void main() { o = textureLod(sampler2D(t__t, t__s), uv, uv.x * 10.0); }";
     let k = fs(fsrc, &tex_bindings(SamplerKind::D2));
     let env = env_with(0, vec![mip_unit()]);
-    let uv: Vec<[f32; 4]> = vec![[0.0, 0.5, 0.0, 0.0], [0.1, 0.5, 0.0, 0.0], [0.2, 0.5, 0.0, 0.0], [0.09, 0.5, 0.0, 0.0]];
+    let uv: Vec<[f32; 4]> = vec![
+        [0.0, 0.5, 0.0, 0.0],
+        [0.1, 0.5, 0.0, 0.0],
+        [0.2, 0.5, 0.0, 0.0],
+        [0.09, 0.5, 0.0, 0.0],
+    ];
     let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), uv)], 0xF).unwrap();
     let o = out.get(IoKind::Location(0));
     // Per-lane LOD 0, 1, 2 and 0.9 (nearest mip: level round(0.9) = 1 per GL 2.1 §3.8.8).
@@ -114,9 +163,22 @@ layout(location=0) out vec4 o;
 void main() { o = texture(sampler2D(t__t, t__s), vec2(uv.x, 0.5)); }";
     let k = fs(src, &tex_bindings(SamplerKind::D1));
     let texels = vec![RED, GREEN, BLUE, [1.0; 4]];
-    let tex = Texture { target: TextureTarget::D1, format: BaseFormat::Rgba, faces: vec![vec![image(4, 1, texels.clone())]], params: nearest() };
-    let env = env_with(0, vec![TextureUnit { tex_1d: Some(Arc::new(tex)), ..TextureUnit::default() }]);
-    let uv: Vec<[f32; 4]> = (0..4).map(|i| [0.125 + 0.25 * i as f32, 0.9, 0.0, 0.0]).collect();
+    let tex = Texture {
+        target: TextureTarget::D1,
+        format: BaseFormat::Rgba,
+        faces: vec![vec![image(4, 1, texels.clone())]],
+        params: nearest(),
+    };
+    let env = env_with(
+        0,
+        vec![TextureUnit {
+            tex_1d: Some(Arc::new(tex)),
+            ..TextureUnit::default()
+        }],
+    );
+    let uv: Vec<[f32; 4]> = (0..4)
+        .map(|i| [0.125 + 0.25 * i as f32, 0.9, 0.0, 0.0])
+        .collect();
     let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), uv)], 0xF).unwrap();
     for l in 0..4 {
         assert_eq!(out.get(IoKind::Location(0))[l], texels[l], "lane {l}");
@@ -128,10 +190,21 @@ fn depth_unit() -> TextureUnit {
     let tex = Texture {
         target: TextureTarget::D2,
         format: BaseFormat::DepthComponent,
-        faces: vec![vec![image(2, 1, vec![[0.25, 0.0, 0.0, 1.0], [0.75, 0.0, 0.0, 1.0]])]],
-        params: SamplerParams { compare: true, compare_func: CompareFunc::Lequal, ..nearest() },
+        faces: vec![vec![image(
+            2,
+            1,
+            vec![[0.25, 0.0, 0.0, 1.0], [0.75, 0.0, 0.0, 1.0]],
+        )]],
+        params: SamplerParams {
+            compare: true,
+            compare_func: CompareFunc::Lequal,
+            ..nearest()
+        },
     };
-    TextureUnit { tex_2d: Some(Arc::new(tex)), ..TextureUnit::default() }
+    TextureUnit {
+        tex_2d: Some(Arc::new(tex)),
+        ..TextureUnit::default()
+    }
 }
 
 #[test]
@@ -144,11 +217,24 @@ layout(location=0) out vec4 o;
 void main() { o = textureLod(sampler3D(t__t, t__s), p, 0.0); }";
     let k = fs(src, &tex_bindings(SamplerKind::Shadow2D));
     let env = env_with(0, vec![depth_unit()]);
-    let p = vec![[0.25, 0.5, 0.2, 0.0], [0.25, 0.5, 0.5, 0.0], [0.75, 0.5, 0.5, 0.0], [0.75, 0.5, 0.9, 0.0]];
+    let p = vec![
+        [0.25, 0.5, 0.2, 0.0],
+        [0.25, 0.5, 0.5, 0.0],
+        [0.75, 0.5, 0.5, 0.0],
+        [0.75, 0.5, 0.9, 0.0],
+    ];
     let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), p)], 0xF).unwrap();
     let o = out.get(IoKind::Location(0));
     // DEPTH_TEXTURE_MODE LUMINANCE: (r, r, r, 1).
-    assert_eq!([o[0], o[1], o[2], o[3]], [[1.0; 4], [0.0, 0.0, 0.0, 1.0], [1.0; 4], [0.0, 0.0, 0.0, 1.0]]);
+    assert_eq!(
+        [o[0], o[1], o[2], o[3]],
+        [
+            [1.0; 4],
+            [0.0, 0.0, 0.0, 1.0],
+            [1.0; 4],
+            [0.0, 0.0, 0.0, 1.0]
+        ]
+    );
 }
 
 #[test]
@@ -160,7 +246,12 @@ layout(location=0) out vec4 o;
 void main() { float r = texture(sampler2DShadow(t__t, t__s), p); o = vec4(r, r, r, 1.0); }";
     let k = fs(src, &tex_bindings(SamplerKind::Shadow2D));
     let env = env_with(0, vec![depth_unit()]);
-    let p = vec![[0.25, 0.5, 0.2, 0.0], [0.25, 0.5, 0.5, 0.0], [0.75, 0.5, 0.5, 0.0], [0.75, 0.5, 0.9, 0.0]];
+    let p = vec![
+        [0.25, 0.5, 0.2, 0.0],
+        [0.25, 0.5, 0.5, 0.0],
+        [0.75, 0.5, 0.5, 0.0],
+        [0.75, 0.5, 0.9, 0.0],
+    ];
     let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), p)], 0xF).unwrap();
     let o = out.get(IoKind::Location(0));
     assert_eq!([o[0][0], o[1][0], o[2][0], o[3][0]], [1.0, 0.0, 1.0, 0.0]);
@@ -177,6 +268,10 @@ void main() { o = texture(sampler2D(t__t, t__s), uv); }";
     for unit in [-1, 1, 1000] {
         let env = env_with(unit, vec![mip_unit()]);
         let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), uv_quad(0.25))], 0xF).unwrap();
-        assert_eq!(out.get(IoKind::Location(0))[0], [0.0, 0.0, 0.0, 1.0], "unit {unit}");
+        assert_eq!(
+            out.get(IoKind::Location(0))[0],
+            [0.0, 0.0, 0.0, 1.0],
+            "unit {unit}"
+        );
     }
 }

@@ -1,7 +1,13 @@
 //! Test harness: GLSL 4.50 (the dialect the front end lowers to) → naga → kernels, and a way
 //! to feed lanes by interface kind rather than by slot number.
-#![allow(dead_code, reason = "each test file uses a different part of the harness")]
-#![allow(unreachable_pub, reason = "a test-support module shared by several test crates")]
+#![allow(
+    dead_code,
+    reason = "each test file uses a different part of the harness"
+)]
+#![allow(
+    unreachable_pub,
+    reason = "a test-support module shared by several test crates"
+)]
 
 use std::sync::Arc;
 
@@ -26,7 +32,9 @@ pub fn module(src: &str, stage: ShaderStage) -> (naga::Module, naga::valid::Modu
 
 /// Binding map with the given arena uniforms (`binding → offset`).
 pub fn arena(entries: &[(u32, u32)]) -> BindingMap {
-    let mut map = BindingMap { entries: vec![(0, BindingTarget::Legacy)] };
+    let mut map = BindingMap {
+        entries: vec![(0, BindingTarget::Legacy)],
+    };
     for &(b, offset) in entries {
         map.entries.push((b, BindingTarget::Arena { offset }));
     }
@@ -40,7 +48,8 @@ pub fn vs(src: &str, bindings: &BindingMap) -> Arc<dyn VertexKernel> {
 
 pub fn fs(src: &str, bindings: &BindingMap) -> Arc<dyn FragmentKernel> {
     let (m, info) = module(src, ShaderStage::Fragment);
-    fragment_kernel(&m, &info, bindings, &InterpOptions::default()).unwrap_or_else(|e| panic!("{e}"))
+    fragment_kernel(&m, &info, bindings, &InterpOptions::default())
+        .unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Uniform data and textures a test run reads.
@@ -91,7 +100,11 @@ pub struct Outputs {
 
 impl Outputs {
     pub fn get(&self, kind: IoKind) -> &[[f32; 4]] {
-        let i = self.kinds.iter().position(|k| *k == kind).unwrap_or_else(|| panic!("no output {kind:?}"));
+        let i = self
+            .kinds
+            .iter()
+            .position(|k| *k == kind)
+            .unwrap_or_else(|| panic!("no output {kind:?}"));
         &self.values[i]
     }
 }
@@ -99,7 +112,9 @@ impl Outputs {
 fn scatter(kinds: &[IoKind], inputs: &[(IoKind, Vec<[f32; 4]>)], lanes: usize) -> Vec<f32> {
     let mut buf = vec![0f32; kinds.len() * 4 * lanes];
     for (kind, vals) in inputs {
-        let Some(slot) = kinds.iter().position(|k| k == kind) else { continue };
+        let Some(slot) = kinds.iter().position(|k| k == kind) else {
+            continue;
+        };
         for (l, v) in vals.iter().enumerate().take(lanes) {
             for c in 0..4 {
                 buf[soa_index(slot, c, l, lanes)] = v[c];
@@ -111,9 +126,16 @@ fn scatter(kinds: &[IoKind], inputs: &[(IoKind, Vec<[f32; 4]>)], lanes: usize) -
 
 fn gather(kinds: &[IoKind], buf: &[f32], lanes: usize) -> Outputs {
     let values = (0..kinds.len())
-        .map(|s| (0..lanes).map(|l| [0, 1, 2, 3].map(|c| buf[soa_index(s, c, l, lanes)])).collect())
+        .map(|s| {
+            (0..lanes)
+                .map(|l| [0, 1, 2, 3].map(|c| buf[soa_index(s, c, l, lanes)]))
+                .collect()
+        })
         .collect();
-    Outputs { kinds: kinds.to_vec(), values }
+    Outputs {
+        kinds: kinds.to_vec(),
+        values,
+    }
 }
 
 /// Run `count` vertices; `inputs` give per-lane values by kind.
@@ -150,12 +172,24 @@ pub fn run_fs(
 
 /// FragCoord-like values of the quad at window (x0, y0): lane i is (x0 + (i&1), y0 + (i>>1)).
 pub fn quad_coords(x0: f32, y0: f32) -> Vec<[f32; 4]> {
-    (0..4).map(|i| [x0 + (i & 1) as f32 + 0.5, y0 + (i >> 1) as f32 + 0.5, 0.5, 1.0]).collect()
+    (0..4)
+        .map(|i| {
+            [
+                x0 + (i & 1) as f32 + 0.5,
+                y0 + (i >> 1) as f32 + 0.5,
+                0.5,
+                1.0,
+            ]
+        })
+        .collect()
 }
 
 pub fn assert_close(got: f32, want: f64, tol: f64, what: &str) {
     let err = (got as f64 - want).abs();
-    assert!(err <= tol, "{what}: got {got}, want {want} (error {err:e} > tolerance {tol:e})");
+    assert!(
+        err <= tol,
+        "{what}: got {got}, want {want} (error {err:e} > tolerance {tol:e})"
+    );
 }
 
 /// Deterministic inputs in [lo, hi] (a small LCG, so tests need no RNG crate).
@@ -163,7 +197,10 @@ pub struct Lcg(pub u64);
 
 impl Lcg {
     pub fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let u = (self.0 >> 11) as f64 / (1u64 << 53) as f64;
         lo + (hi - lo) * u
     }
