@@ -4,9 +4,8 @@
 //! Every value the kernel handles is a list of scalar components in naga declaration order
 //! (vector lanes, matrix columns then rows, array elements, struct members). In registers each
 //! component is one `f32x4`/`i32x4` per quad; in uniform memory it has a byte offset given by
-//! the layout rule of its block: the legacy block trusts naga's std140 member offsets and array
-//! strides (the front end computed them, GLSL 4.50 §7.6.2.2), the user arena follows
-//! `vitrail_kernel::ARENA_LAYOUT`, computed here from the type.
+//! std140 (GLSL 4.50 §7.6.2.2) computed here from the type, for the user arena
+//! (`vitrail_kernel::ARENA_LAYOUT`) and for the legacy block alike (see [`Rule`]).
 
 use naga::{ArraySize, Module, ScalarKind, TypeInner};
 
@@ -34,12 +33,14 @@ impl Kind {
     }
 }
 
-/// Which layout rule a uniform place follows.
+/// Which layout rule a uniform place follows. Both the legacy block and the user arena use
+/// std140 computed from the type: naga 31's GLSL front end aligns a struct member of a std140
+/// block to its largest member (4 for `gl_DepthRangeParameters`) instead of 16 (GLSL 4.50
+/// §7.6.2.2 rule 9), so its IR offsets for `gl_DepthRange` onwards are 16 bytes short of
+/// `LegacyState`'s `offset_of!` values. Computing std140 ourselves matches the Rust struct
+/// (pinned by a test against `legacy_member_offsets`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Rule {
-    /// The legacy state block: IR struct offsets and array strides.
-    Ir,
-    /// The user-uniform arena: std140 computed from the type.
     Std140,
 }
 
@@ -180,8 +181,7 @@ pub(crate) fn mem_stride(module: &Module, ty: &TypeInner, rule: Rule) -> Result<
         TypeInner::Vector { .. } => 4,
         // std140: a column is a vec4-aligned vector, GLSL 4.50 §7.6.2.2 rule 5.
         TypeInner::Matrix { .. } => 16,
-        TypeInner::Array { base, stride, .. } => match rule {
-            Rule::Ir => stride,
+        TypeInner::Array { base, .. } => match rule {
             Rule::Std140 => round_up(std140_size_align(module, &module.types[base].inner)?.0, 16),
         },
         _ => 0,
@@ -193,7 +193,6 @@ fn member_offset(module: &Module, ty: &TypeInner, index: u32, rule: Rule) -> Res
         return Err(JitError::internal("member offset of a non-struct"));
     };
     match rule {
-        Rule::Ir => Ok(members[index as usize].offset),
         Rule::Std140 => {
             let mut off = 0;
             for (i, m) in members.iter().enumerate() {
@@ -248,4 +247,59 @@ fn push_mem(
         ref other => return Err(JitError::unsupported(format!("uniform of type {other:?}"))),
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn legacy_block_offsets_match_the_rust_struct() {
+        let src = format!(
+            "#version 450\n{}\nvoid main() {{ gl_Position = vec4(gl_NormalScale); }}",
+            vitrail_kernel::state::LEGACY_STATE_GLSL
+        );
+        let module = naga::front::glsl::Frontend::default()
+            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), &src)
+            .expect("prelude parses");
+        let block = module
+            .global_variables
+            .iter()
+            .find(|(_, g)| g.space == naga::AddressSpace::Uniform)
+            .map(|(_, g)| module.types[g.ty].inner.clone())
+            .expect("legacy block");
+        let want = vitrail_kernel::state::legacy_member_offsets();
+        for (i, (name, off)) in want.iter().enumerate() {
+            let (got, _) = mem_child(&module, &block, i as u32, Rule::Std140).unwrap();
+            assert_eq!(got as usize, *off, "{name}");
+        }
+        let (size, _) = std140_size_align(&module, &block).unwrap();
+        assert_eq!(size as usize, vitrail_kernel::LegacyState::SIZE);
+    }
+
+    #[test]
+    fn arena_rule_examples() {
+        // ARENA_LAYOUT: vec3 12 aligned 16; mat3 three 16-byte columns; float[3] stride 16.
+        let src = "#version 450
+struct S { float a; vec3 b; vec2 c; mat3 m; float f[3]; };
+layout(binding = 1) uniform S s;
+void main() { gl_Position = vec4(s.a); }";
+        let module = naga::front::glsl::Frontend::default()
+            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), src)
+            .expect("parses");
+        let s = module
+            .global_variables
+            .iter()
+            .find(|(_, g)| g.space == naga::AddressSpace::Uniform)
+            .map(|(_, g)| module.types[g.ty].inner.clone())
+            .unwrap();
+        let offs: Vec<u32> = (0..5).map(|i| mem_child(&module, &s, i, Rule::Std140).unwrap().0).collect();
+        assert_eq!(offs, [0, 16, 32, 48, 96]);
+        assert_eq!(std140_size_align(&module, &s).unwrap(), (144, 16));
+        let comps = mem_comps(&module, &s, Rule::Std140).unwrap();
+        let m_col0: Vec<u32> = comps[6..9].iter().map(|c| c.0).collect();
+        assert_eq!(m_col0, [48, 52, 56]);
+        assert_eq!(comps[9].0, 64);
+        assert_eq!((comps[15].0, comps[16].0), (96, 112));
+    }
 }

@@ -598,7 +598,7 @@ impl<'a> Gen<'a, '_> {
                 let rb = gv.binding.as_ref().ok_or_else(|| JitError::unsupported("uniform without binding"))?;
                 match self.bindings.get(rb.binding) {
                     Some(BindingTarget::Legacy) => {
-                        Ok(Place { root: Root::Mem(MemBase::Legacy, Rule::Ir), base: 0, dyns: Vec::new(), ty })
+                        Ok(Place { root: Root::Mem(MemBase::Legacy, Rule::Std140), base: 0, dyns: Vec::new(), ty })
                     }
                     Some(BindingTarget::Arena { offset }) => {
                         let (size, _) = layout::std140_size_align(self.m, &ty)?;

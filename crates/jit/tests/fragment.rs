@@ -1,0 +1,396 @@
+//! Fragment kernels against values computed here in Rust, under 1, 2 and 4 quads per call.
+
+mod common;
+
+use common::*;
+use vitrail_kernel::{BindingMap, BindingTarget, IoKind, KernelError};
+
+const QUADS: [usize; 3] = [1, 2, 4];
+
+/// Input value of varying location `loc`, component `c`, lane `l` in these tests.
+fn varying(loc: u32, c: usize, l: usize) -> f32 {
+    let mut r = Rng(1 + loc as u64 * 977 + c as u64 * 131 + l as u64 * 7);
+    r.next_f32(-2.0, 2.0)
+}
+
+fn fill(kind: IoKind, c: usize, l: usize) -> f32 {
+    match kind {
+        IoKind::Location(loc) => varying(loc, c, l),
+        IoKind::FragCoord => [(l % 2) as f32 + 0.5, (l % 4 / 2) as f32 + 0.5, 0.5, 1.0][c],
+        IoKind::FrontFacing => (l % 3 == 0) as u8 as f32,
+        _ => 0.0,
+    }
+}
+
+#[test]
+fn straight_line_arithmetic_and_swizzles() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 1) in vec2 b;
+layout(location = 0) out vec4 o;
+void main() {
+    vec3 t = a.zyx * 2.0 - vec3(b, 1.0);
+    o = vec4(dot(t, vec3(1.0, 2.0, 3.0)), max(a.x, b.y), min(a.w, 0.25), clamp(t.y, -0.5, 0.5));
+    o.w += abs(a.y) / (1.0 + a.z * a.z);
+}";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        assert_eq!(io.inputs.len(), 2);
+        assert_eq!(io.outputs[0].kind, IoKind::Location(0));
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; io.outputs.len() * 4 * lanes];
+        let env = Env::new(Vec::new());
+        let live = (1u32 << lanes) - 1;
+        assert_eq!(k.run(&env.kernel_env(), &inp, &mut out, live).unwrap(), live);
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            let b: Vec<f32> = (0..2).map(|c| varying(1, c, l)).collect();
+            let t = [a[2] * 2.0 - b[0], a[1] * 2.0 - b[1], a[0] * 2.0 - 1.0];
+            let want = [
+                t[0] + 2.0 * t[1] + 3.0 * t[2],
+                a[0].max(b[1]),
+                a[3].min(0.25),
+                t[1].clamp(-0.5, 0.5) + a[1].abs() / (1.0 + a[2] * a[2]),
+            ];
+            for c in 0..4 {
+                let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
+                assert!(close(got, want[c], 1e-5), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+            }
+        }
+    }
+}
+
+#[test]
+fn arena_uniforms_matrices_and_dynamic_index() {
+    // std140: m at 0 (64 bytes), v at 64, arr[3] at 80 with stride 16.
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+layout(binding = 1) uniform mat4 m;
+layout(binding = 2) uniform vec4 v;
+layout(binding = 3) uniform float arr[3];
+void main() {
+    int i = int(a.x * 2.0 + 2.0);
+    o = m * a + v * arr[i];
+}";
+    let bindings = BindingMap {
+        entries: vec![
+            (1, BindingTarget::Arena { offset: 0 }),
+            (2, BindingTarget::Arena { offset: 64 }),
+            (3, BindingTarget::Arena { offset: 80 }),
+        ],
+    };
+    let mut vals = Vec::new();
+    let mut m = [[0f32; 4]; 4];
+    for (c, col) in m.iter_mut().enumerate() {
+        for (r, x) in col.iter_mut().enumerate() {
+            *x = (c * 4 + r) as f32 * 0.1 - 0.7;
+            vals.push((c * 16 + r * 4, *x));
+        }
+    }
+    let v = [1.0f32, -2.0, 0.5, 3.0];
+    for (i, x) in v.iter().enumerate() {
+        vals.push((64 + 4 * i, *x));
+    }
+    let arr = [10.0f32, 20.0, 30.0];
+    for (i, x) in arr.iter().enumerate() {
+        vals.push((80 + 16 * i, *x));
+    }
+    let env = Env::new(arena(128, &vals));
+    for q in QUADS {
+        let k = fs(src, &bindings, q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            // GLSL: out-of-range index undefined; the JIT clamps.
+            let i = ((a[0] * 2.0 + 2.0) as i32).clamp(0, 2) as usize;
+            for r in 0..4 {
+                let mv: f32 = (0..4).map(|c| m[c][r] * a[c]).sum();
+                let want = mv + v[r] * arr[i];
+                let got = output(&io, &out, IoKind::Location(0), r, l, lanes);
+                assert!(close(got, want, 1e-5), "q={q} lane {l} row {r}: {got} vs {want}");
+            }
+        }
+    }
+}
+
+#[test]
+fn divergent_if_and_discard() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() {
+    if (a.x > 0.0) {
+        o = vec4(1.0, a.y, 0.0, 1.0);
+    } else {
+        if (a.y < -0.5) discard;
+        o = vec4(0.5);
+    }
+    o.z = a.z;
+}";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        assert!(k.may_discard());
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let live = ((1u64 << lanes) - 1) as u32 & 0xFFFF_FFFE; // lane 0 uncovered
+        let env = Env::new(Vec::new());
+        let alive = k.run(&env.kernel_env(), &inp, &mut out, live).unwrap();
+        let mut want_alive = 0u32;
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            let killed = a[0] <= 0.0 && a[1] < -0.5;
+            if !killed && live & (1 << l) != 0 {
+                want_alive |= 1 << l;
+            }
+            if killed {
+                continue;
+            }
+            let want = if a[0] > 0.0 { [1.0, a[1], a[2], 1.0] } else { [0.5, 0.5, a[2], 0.5] };
+            for c in 0..4 {
+                let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
+                assert_eq!(got, want[c], "q={q} lane {l} comp {c}");
+            }
+        }
+        assert_eq!(alive, want_alive, "q={q}");
+    }
+}
+
+#[test]
+fn loops_with_break_continue_and_varying_trip_count() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() {
+    int n = int(a.x * 4.0 + 8.0);
+    int stop = int(a.y * 3.0 + 6.0);
+    float s = 0.0;
+    for (int i = 0; i < n; i++) {
+        if (i == stop) break;
+        if (i % 2 == 0) continue;
+        s += float(i);
+    }
+    int j = 0;
+    while (j < 3) { j++; s += 0.25; }
+    o = vec4(s, float(n), float(stop), 0.0);
+}";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            let n = (a[0] * 4.0 + 8.0) as i32;
+            let stop = (a[1] * 3.0 + 6.0) as i32;
+            let mut s = 0.0f32;
+            for i in 0..n {
+                if i == stop {
+                    break;
+                }
+                if i % 2 == 0 {
+                    continue;
+                }
+                s += i as f32;
+            }
+            s += 0.75;
+            assert_eq!(output(&io, &out, IoKind::Location(0), 0, l, lanes), s, "q={q} lane {l}");
+            assert_eq!(output(&io, &out, IoKind::Location(0), 1, l, lanes), n as f32);
+        }
+    }
+}
+
+#[test]
+fn inlined_calls_with_early_return_and_inout() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+float f(float x) {
+    if (x < 0.0) return -x * 10.0;
+    return x + 1.0;
+}
+void g(inout vec2 p, float k) { p = p * k; p.x += 1.0; }
+void main() {
+    vec2 p = a.xy;
+    g(p, 3.0);
+    o = vec4(f(a.z), f(a.w), p);
+}";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        let f = |x: f32| if x < 0.0 { -x * 10.0 } else { x + 1.0 };
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            let want = [f(a[2]), f(a[3]), a[0] * 3.0 + 1.0, a[1] * 3.0];
+            for c in 0..4 {
+                let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
+                assert!(close(got, want[c], 1e-6), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+            }
+        }
+    }
+}
+
+#[test]
+fn transcendental_helpers_and_composed_builtins() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+layout(location = 1) out vec4 o2;
+void main() {
+    o = vec4(sin(a.x) * cos(a.y), pow(abs(a.z), 1.5), exp(a.w * 0.5), log(abs(a.x) + 1.0));
+    vec3 n = normalize(a.xyz);
+    o2 = vec4(n.x, fract(a.y * 3.0), smoothstep(-1.0, 1.0, a.z), mix(a.x, a.w, 0.25));
+}";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 8 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        for l in 0..lanes {
+            let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
+            let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+            let t = ((a[2] + 1.0) / 2.0).clamp(0.0, 1.0);
+            let y3 = a[1] * 3.0;
+            let want = [
+                a[0].sin() * a[1].cos(),
+                a[2].abs().powf(1.5),
+                (a[3] * 0.5).exp(),
+                (a[0].abs() + 1.0).ln(),
+                a[0] / len,
+                y3 - y3.floor(),
+                t * t * (3.0 - 2.0 * t),
+                a[0] * 0.75 + a[3] * 0.25,
+            ];
+            for (i, w) in want.iter().enumerate() {
+                let kind = IoKind::Location((i / 4) as u32);
+                let got = output(&io, &out, kind, i % 4, l, lanes);
+                assert!(close(got, *w, 1e-5), "q={q} lane {l} value {i}: {got} vs {w}");
+            }
+        }
+    }
+}
+
+#[test]
+fn derivatives_pair_quad_lanes() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { o = vec4(dFdx(a.x), dFdy(a.x), fwidth(a.y), gl_FragCoord.x + (gl_FrontFacing ? 10.0 : 0.0)); }";
+    for q in QUADS {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        assert!(io.input(IoKind::FragCoord).is_some() && io.input(IoKind::FrontFacing).is_some());
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        for l in 0..lanes {
+            let base = l & !3;
+            let v = |i: usize, c: usize| varying(0, c, base + i);
+            let (x, yv) = (l & 1, (l >> 1) & 1);
+            let dx = v(yv * 2 + 1, 0) - v(yv * 2, 0);
+            let dy = v(2 + x, 0) - v(x, 0);
+            let wy = (v(yv * 2 + 1, 1) - v(yv * 2, 1)).abs() + (v(2 + x, 1) - v(x, 1)).abs();
+            let ff = if l % 3 == 0 { 10.0 } else { 0.0 };
+            let want = [dx, dy, wy, (l % 2) as f32 + 0.5 + ff];
+            for c in 0..4 {
+                let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
+                assert!(close(got, want[c], 1e-6), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+            }
+        }
+    }
+}
+
+#[test]
+fn endless_loop_stops_with_loop_budget() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { float x = 1.0; while (a.x < 100.0) { x += 1.0; } o = vec4(x); }";
+    let k = fs(src, &BindingMap::default(), 2);
+    let io = k.io().clone();
+    let inp = inputs(&io, 8, fill);
+    let mut out = vec![0.0; 32];
+    let mut env = Env::new(Vec::new());
+    env.budget = 1000;
+    assert_eq!(k.run(&env.kernel_env(), &inp, &mut out, 0xFF), Err(KernelError::LoopBudget));
+}
+
+#[test]
+fn texture_lookup_goes_through_the_kernel_sampler() {
+    // No unit bound: GL 2.1 §3.8.10 says an incomplete texture samples (0, 0, 0, 1).
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+layout(binding = 1) uniform texture2D t;
+layout(binding = 2) uniform sampler s;
+void main() { o = texture(sampler2D(t, s), a.xy) + vec4(a.z); }";
+    let bindings = BindingMap {
+        entries: vec![
+            (1, BindingTarget::Texture { unit_offset: 0, kind: vitrail_kernel::SamplerKind::D2 }),
+            (2, BindingTarget::Sampler),
+        ],
+    };
+    for q in QUADS {
+        let k = fs(src, &bindings, q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(vec![0; 16]);
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        for l in 0..lanes {
+            let z = varying(0, 2, l);
+            let want = [z, z, z, 1.0 + z];
+            for c in 0..4 {
+                assert_eq!(output(&io, &out, IoKind::Location(0), c, l, lanes), want[c]);
+            }
+        }
+    }
+}
+
+#[test]
+fn unsupported_construct_is_a_named_error() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { int i = int(a.x); switch (i) { case 0: o = vec4(1.0); break; default: o = vec4(0.0); } }";
+    let (m, i) = parse(src, naga::ShaderStage::Fragment);
+    let err = vitrail_jit::fragment_kernel(&m, &i, &BindingMap::default(), &Default::default())
+        .err()
+        .expect("switch must not compile yet");
+    assert!(err.to_string().contains("switch"), "{err}");
+}
+
+#[test]
+fn bad_options_are_rejected() {
+    let src = "#version 450
+layout(location = 0) out vec4 o;
+void main() { o = vec4(1.0); }";
+    let (m, i) = parse(src, naga::ShaderStage::Fragment);
+    let opts = vitrail_jit::JitOptions { quads: 3, lanes: 16 };
+    assert!(matches!(
+        vitrail_jit::fragment_kernel(&m, &i, &BindingMap::default(), &opts),
+        Err(vitrail_jit::JitError::Options(_))
+    ));
+}
