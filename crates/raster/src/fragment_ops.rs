@@ -15,6 +15,16 @@ pub(crate) struct FragOps {
     blend: Option<Blend>,
     mask: [bool; 4],
     clamp: bool,
+    /// No alpha test, no blending, all channels written, colours clamped: the quad path.
+    plain: bool,
+}
+
+/// Lanes of a quad after the fragment kernel, channel-major (`color[c][lane]`).
+pub(crate) struct QuadOut {
+    pub(crate) color: [[f32; 4]; 4],
+    pub(crate) z: [f32; 4],
+    /// Surviving lanes (bits 0..4).
+    pub(crate) mask: u32,
 }
 
 impl FragOps {
@@ -32,6 +42,10 @@ impl FragOps {
             }),
             mask: s.color_mask,
             clamp: s.clamp_color,
+            plain: s.alpha_test.is_none()
+                && s.blend.is_none()
+                && s.color_mask == [true; 4]
+                && s.clamp_color,
         }
     }
 
@@ -45,6 +59,62 @@ impl FragOps {
     #[inline]
     pub(crate) fn depth_pass(&self, z: f32, stored: f32) -> bool {
         self.depth.is_none_or(|f| f.test(clamp01(z), stored))
+    }
+
+    /// The fragments of one quad: lane i is pixel `row0[i]` (i < 2) or `row1[i - 2]`.
+    /// Returns how many were written. `depth_tested` as for [`apply`](Self::apply).
+    #[inline]
+    pub(crate) fn apply_quad(
+        &self,
+        q: &QuadOut,
+        color: [&mut [[u8; 4]]; 2],
+        depth: [&mut [f32]; 2],
+        depth_tested: bool,
+    ) -> u64 {
+        let [c0, c1] = color;
+        let [d0, d1] = depth;
+        let mut written = 0;
+        if !self.plain {
+            for i in 0..4 {
+                if q.mask & (1 << i) != 0 {
+                    let (px, d) = if i < 2 {
+                        (&mut c0[i], &mut d0[i])
+                    } else {
+                        (&mut c1[i - 2], &mut d1[i - 2])
+                    };
+                    let rgba = [q.color[0][i], q.color[1][i], q.color[2][i], q.color[3][i]];
+                    written += u64::from(self.apply(rgba, q.z[i], px, d, depth_tested));
+                }
+            }
+            return written;
+        }
+        // The common case, converted four lanes at a time.
+        let mut u = [[0u8; 4]; 4];
+        for (uc, qc) in u.iter_mut().zip(&q.color) {
+            for (ui, &qi) in uc.iter_mut().zip(qc) {
+                *ui = float_to_unorm8(qi);
+            }
+        }
+        for i in 0..4 {
+            if q.mask & (1 << i) == 0 {
+                continue;
+            }
+            let (px, d) = if i < 2 {
+                (&mut c0[i], &mut d0[i])
+            } else {
+                (&mut c1[i - 2], &mut d1[i - 2])
+            };
+            let z = clamp01(q.z[i]);
+            if !depth_tested && !self.depth_pass(z, *d) {
+                continue;
+            }
+            if self.depth_write {
+                *d = z;
+            }
+            *px = [u[0][i], u[1][i], u[2][i], u[3][i]];
+            written += 1;
+        }
+        written
     }
 
     /// Run the fragment through the tests and write it. `depth_tested`: the depth test already

@@ -10,7 +10,7 @@
 use vitrail_kernel::KernelError;
 
 use crate::DrawCall;
-use crate::fragment_ops::FragOps;
+use crate::fragment_ops::{FragOps, QuadOut};
 use crate::interface::{InSource, IoPlan};
 use crate::setup::{LineSetup, PixRect, Prim, PrimKind, TriSetup};
 
@@ -240,7 +240,7 @@ impl<'a> Worker<'a> {
         }
         let job = self.job;
         if job.early_z {
-            let z = quad_weights(&job.prims[prim as usize], qx, qy, true).z;
+            let z = quad_depth(&job.prims[prim as usize], qx, qy);
             for (i, &z) in z.iter().enumerate() {
                 if live & (1 << i) != 0 {
                     let idx = (qy + (i as i32 >> 1) - band.y0) as usize * job.fb_width
@@ -278,7 +278,7 @@ impl<'a> Worker<'a> {
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
             let prim = &job.prims[quad.prim as usize];
-            let w = quad_weights(prim, quad.x, quad.y, false);
+            let w = quad_weights(prim, quad.x, quad.y);
             self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
             for (j, src) in job.plan.fs_inputs.iter().enumerate() {
@@ -332,30 +332,44 @@ impl<'a> Worker<'a> {
             None
         };
         let out = &self.fs_out;
+        let w = job.fb_width;
         for (q, quad) in self.batch.iter().enumerate() {
-            for i in 0..4 {
-                let l = 4 * q + i;
-                if survivors & (1 << l) == 0 {
-                    continue;
-                }
-                let color = match job.plan.fs_color {
-                    Some(s) => std::array::from_fn(|c| out[(s * 4 + c) * lanes + l]),
-                    // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
-                    None => [0.0, 0.0, 0.0, 1.0],
-                };
-                let z = depth_slot.map_or(self.z[l], |s| out[s * 4 * lanes + l]);
-                let (x, y) = (quad.x + (i & 1) as i32, quad.y + (i >> 1) as i32);
-                let idx = (y - band.y0) as usize * job.fb_width + x as usize;
-                if job.ops.apply(
-                    color,
-                    z,
-                    &mut band.color[idx],
-                    &mut band.depth[idx],
-                    job.early_z,
-                ) {
-                    self.written += 1;
-                }
+            let mask = (survivors >> (4 * q)) & 0xf;
+            if mask == 0 {
+                continue;
             }
+            let lane4 = |s: usize, c: usize| -> [f32; 4] {
+                let at = (s * 4 + c) * lanes + 4 * q;
+                out[at..at + 4].try_into().expect("4 lanes")
+            };
+            let color = match job.plan.fs_color {
+                Some(s) => std::array::from_fn(|c| lane4(s, c)),
+                // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
+                None => [[0.0; 4], [0.0; 4], [0.0; 4], [1.0; 4]],
+            };
+            let z = match depth_slot {
+                Some(s) => lane4(s, 0),
+                None => self.z[4 * q..4 * q + 4].try_into().expect("4 lanes"),
+            };
+            // The quad's two rows; lanes past the framebuffer edge are never live, so the
+            // rows are cut to what exists.
+            let x = quad.x as usize;
+            let row0 = (quad.y - band.y0) as usize * w;
+            let n = 2.min(w - x);
+            let (lo_c, hi_c) = band.color.split_at_mut(row0 + w);
+            let (lo_d, hi_d) = band.depth.split_at_mut(row0 + w);
+            let (r1c, r1d): (&mut [[u8; 4]], &mut [f32]) = if mask & 0b1100 != 0 {
+                (&mut hi_c[x..x + n], &mut hi_d[x..x + n])
+            } else {
+                (&mut [], &mut [])
+            };
+            let qo = QuadOut { color, z, mask };
+            self.written += job.ops.apply_quad(
+                &qo,
+                [&mut lo_c[row0 + x..row0 + x + n], r1c],
+                [&mut lo_d[row0 + x..row0 + x + n], r1d],
+                job.early_z,
+            );
         }
         self.batch.clear();
         self.next_generation();
@@ -409,9 +423,25 @@ fn line_covers(l: &LineSetup, x: i32, y: i32) -> bool {
     n >= n0 && n < n0 + l.width
 }
 
-/// Interpolation weights of the quad at (qx, qy); `z_only` skips everything but depth.
+/// Window depth of the quad's lanes (for early-Z), the same values `quad_weights` gives.
 #[inline]
-fn quad_weights(prim: &Prim, qx: i32, qy: i32, z_only: bool) -> QuadWeights {
+fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> [f32; 4] {
+    match &prim.kind {
+        PrimKind::Tri(t) => {
+            let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
+            let mut z = [0.0; 4];
+            for i in 0..4 {
+                z[i] = t.z.at(fx + LANE_DX[i], fy + LANE_DY[i]);
+            }
+            z
+        }
+        _ => quad_weights(prim, qx, qy).z,
+    }
+}
+
+/// Interpolation weights of the quad at (qx, qy).
+#[inline]
+fn quad_weights(prim: &Prim, qx: i32, qy: i32) -> QuadWeights {
     let mut w = QuadWeights::default();
     match &prim.kind {
         PrimKind::Tri(t) => {
@@ -419,9 +449,6 @@ fn quad_weights(prim: &Prim, qx: i32, qy: i32, z_only: bool) -> QuadWeights {
             for i in 0..4 {
                 let (x, y) = (fx + LANE_DX[i], fy + LANE_DY[i]);
                 w.z[i] = t.z.at(x, y);
-                if z_only {
-                    continue;
-                }
                 let s = t.s.at(x, y);
                 let inv_s = 1.0 / s;
                 w.p1[i] = t.q1.at(x, y) * inv_s;
