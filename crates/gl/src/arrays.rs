@@ -15,7 +15,7 @@ use crate::data::{ArraySource, ScalarType};
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
 use crate::{
     Context, LOC_COLOR, LOC_FOG_COORD, LOC_NORMAL, LOC_SECONDARY_COLOR, LOC_TEX_COORD0, LOC_VERTEX,
-    MAX_TEXTURE_COORDS, MAX_VERTEX_ATTRIBS,
+    N_TEX_COORDS, N_VERTEX_ATTRIBS,
 };
 
 #[derive(Clone, Debug, PartialEq)]
@@ -54,7 +54,11 @@ impl VertexArray {
         self.size as usize * self.ty.size()
     }
     fn step(&self) -> usize {
-        if self.stride == 0 { self.elem_bytes() } else { self.stride }
+        if self.stride == 0 {
+            self.elem_bytes()
+        } else {
+            self.stride
+        }
     }
 }
 
@@ -65,29 +69,43 @@ pub(crate) struct ArrayState {
     pub(crate) color: VertexArray,
     pub(crate) secondary: VertexArray,
     pub(crate) fog: VertexArray,
-    pub(crate) tex_coord: [VertexArray; MAX_TEXTURE_COORDS],
+    pub(crate) tex_coord: [VertexArray; N_TEX_COORDS],
     pub(crate) generic: Vec<VertexArray>,
     pub(crate) client_active: usize,
     /// Current value per location (GL 2.1 §2.7): colour (1,1,1,1), normal (0,0,1),
     /// texture coordinates (0,0,0,1), generic attributes (0,0,0,1).
-    pub(crate) current: [Vec4; MAX_VERTEX_ATTRIBS],
+    pub(crate) current: [Vec4; N_VERTEX_ATTRIBS],
 }
 
 impl Default for ArrayState {
     fn default() -> Self {
-        let mut current = [Vec4::W; MAX_VERTEX_ATTRIBS];
+        let mut current = [Vec4::W; N_VERTEX_ATTRIBS];
         current[LOC_NORMAL] = Vec4::new(0.0, 0.0, 1.0, 1.0);
         current[LOC_COLOR] = Vec4::ONE;
         current[LOC_SECONDARY_COLOR] = Vec4::new(0.0, 0.0, 0.0, 1.0);
         current[LOC_FOG_COORD] = Vec4::new(0.0, 0.0, 0.0, 1.0);
         ArrayState {
             vertex: VertexArray::default(),
-            normal: VertexArray { size: 3, normalized: true, ..Default::default() },
-            color: VertexArray { normalized: true, ..Default::default() },
-            secondary: VertexArray { size: 3, normalized: true, ..Default::default() },
-            fog: VertexArray { size: 1, ..Default::default() },
+            normal: VertexArray {
+                size: 3,
+                normalized: true,
+                ..Default::default()
+            },
+            color: VertexArray {
+                normalized: true,
+                ..Default::default()
+            },
+            secondary: VertexArray {
+                size: 3,
+                normalized: true,
+                ..Default::default()
+            },
+            fog: VertexArray {
+                size: 1,
+                ..Default::default()
+            },
             tex_coord: Default::default(),
-            generic: vec![VertexArray::default(); MAX_VERTEX_ATTRIBS],
+            generic: vec![VertexArray::default(); N_VERTEX_ATTRIBS],
             client_active: 0,
             current,
         }
@@ -96,10 +114,16 @@ impl Default for ArrayState {
 
 impl ArrayState {
     pub(crate) fn forget_buffer(&mut self, name: u32) {
-        let all = [&mut self.vertex, &mut self.normal, &mut self.color, &mut self.secondary, &mut self.fog]
-            .into_iter()
-            .chain(self.tex_coord.iter_mut())
-            .chain(self.generic.iter_mut());
+        let all = [
+            &mut self.vertex,
+            &mut self.normal,
+            &mut self.color,
+            &mut self.secondary,
+            &mut self.fog,
+        ]
+        .into_iter()
+        .chain(self.tex_coord.iter_mut())
+        .chain(self.generic.iter_mut());
         for a in all {
             if matches!(a.data, ArrayData::Buffer { name: n, .. } if n == name) {
                 a.data = ArrayData::None;
@@ -118,7 +142,7 @@ impl ArrayState {
             LOC_COLOR => &self.color,
             LOC_SECONDARY_COLOR => &self.secondary,
             LOC_FOG_COORD => &self.fog,
-            l if (LOC_TEX_COORD0..LOC_TEX_COORD0 + MAX_TEXTURE_COORDS).contains(&l) => {
+            l if (LOC_TEX_COORD0..LOC_TEX_COORD0 + N_TEX_COORDS).contains(&l) => {
                 &self.tex_coord[l - LOC_TEX_COORD0]
             }
             _ => return None,
@@ -128,7 +152,7 @@ impl ArrayState {
 }
 
 /// One immediate-mode vertex: the value of every location when `vertex*` was called.
-pub(crate) type ImmVertex = [Vec4; MAX_VERTEX_ATTRIBS];
+pub(crate) type ImmVertex = [Vec4; N_VERTEX_ATTRIBS];
 
 #[derive(Clone, Debug)]
 pub(crate) struct Immediate {
@@ -184,16 +208,26 @@ impl Context {
             ArrayData::Client(b) => (b.clone(), 0),
             ArrayData::Buffer { name, offset } => {
                 let data = self.buffers.bytes(*name).ok_or_else(|| {
-                    invalid_op(call, format!("array of location {loc} reads deleted buffer {name}"))
+                    invalid_op(
+                        call,
+                        format!("array of location {loc} reads deleted buffer {name}"),
+                    )
                 })?;
                 (Arc::from(data.as_slice()), *offset)
             }
             ArrayData::None => {
-                return Err(invalid_op(call, format!("array of location {loc} is enabled but has no data")));
+                return Err(invalid_op(
+                    call,
+                    format!("array of location {loc} is enabled but has no data"),
+                ));
             }
         };
         let eb = a.elem_bytes();
-        let len = if bytes.len() < base + eb { 0 } else { (bytes.len() - base - eb) / a.step() + 1 };
+        let len = if bytes.len() < base + eb {
+            0
+        } else {
+            (bytes.len() - base - eb) / a.step() + 1
+        };
         Ok(AttribFetch::Array(BoundArray {
             bytes,
             base,
@@ -229,11 +263,16 @@ impl Context {
             return Err(invalid_value(call, format!("negative stride {stride}")));
         }
         let data = match src {
-            ArraySource::Offset(o) if o < 0 => return Err(invalid_value(call, format!("negative offset {o}"))),
+            ArraySource::Offset(o) if o < 0 => {
+                return Err(invalid_value(call, format!("negative offset {o}")));
+            }
             ArraySource::Offset(o) => match self.buffers.array_binding {
                 0 if o == 0 => ArrayData::None,
                 0 => return Err(invalid_op(call, "an offset needs a bound ARRAY_BUFFER")),
-                name => ArrayData::Buffer { name, offset: o as usize },
+                name => ArrayData::Buffer {
+                    name,
+                    offset: o as usize,
+                },
             },
             ArraySource::Client(b) => ArrayData::Client(b),
         };
@@ -261,7 +300,13 @@ impl Context {
 
     /// `glVertexPointer` (size 2–4; SHORT, INT, FLOAT, DOUBLE). `pointer`: a byte offset
     /// into the bound `ARRAY_BUFFER`, or a client slice (copied now).
-    pub fn vertex_pointer(&mut self, size: i32, ty: u32, stride: i32, pointer: impl Into<ArraySource>) {
+    pub fn vertex_pointer(
+        &mut self,
+        size: i32,
+        ty: u32,
+        stride: i32,
+        pointer: impl Into<ArraySource>,
+    ) {
         let r = self.set_pointer(
             "glVertexPointer",
             PointerTarget::Vertex,
@@ -293,7 +338,13 @@ impl Context {
     }
 
     /// `glColorPointer` (size 3 or 4; integer types are normalized: `UNSIGNED_BYTE` 255 = 1.0).
-    pub fn color_pointer(&mut self, size: i32, ty: u32, stride: i32, pointer: impl Into<ArraySource>) {
+    pub fn color_pointer(
+        &mut self,
+        size: i32,
+        ty: u32,
+        stride: i32,
+        pointer: impl Into<ArraySource>,
+    ) {
         let r = self.set_pointer(
             "glColorPointer",
             PointerTarget::Color,
@@ -309,7 +360,13 @@ impl Context {
     }
 
     /// `glSecondaryColorPointer` (size 3).
-    pub fn secondary_color_pointer(&mut self, size: i32, ty: u32, stride: i32, pointer: impl Into<ArraySource>) {
+    pub fn secondary_color_pointer(
+        &mut self,
+        size: i32,
+        ty: u32,
+        stride: i32,
+        pointer: impl Into<ArraySource>,
+    ) {
         let r = self.set_pointer(
             "glSecondaryColorPointer",
             PointerTarget::Secondary,
@@ -341,7 +398,13 @@ impl Context {
     }
 
     /// `glTexCoordPointer` for the client-active unit (size 1–4).
-    pub fn tex_coord_pointer(&mut self, size: i32, ty: u32, stride: i32, pointer: impl Into<ArraySource>) {
+    pub fn tex_coord_pointer(
+        &mut self,
+        size: i32,
+        ty: u32,
+        stride: i32,
+        pointer: impl Into<ArraySource>,
+    ) {
         let r = self.set_pointer(
             "glTexCoordPointer",
             PointerTarget::TexCoord,
@@ -367,8 +430,11 @@ impl Context {
         pointer: impl Into<ArraySource>,
     ) {
         let call = "glVertexAttribPointer";
-        if index as usize >= MAX_VERTEX_ATTRIBS {
-            return self.err.record(invalid_value(call, format!("index {index} ≥ {MAX_VERTEX_ATTRIBS}")));
+        if index as usize >= N_VERTEX_ATTRIBS {
+            return self.err.record(invalid_value(
+                call,
+                format!("index {index} ≥ {N_VERTEX_ATTRIBS}"),
+            ));
         }
         let r = self.set_pointer(
             call,
@@ -416,16 +482,25 @@ impl Context {
     /// `glClientActiveTexture`: selects the unit of `tex_coord_pointer` and
     /// `TEXTURE_COORD_ARRAY`.
     pub fn client_active_texture(&mut self, texture: u32) {
-        match texture.checked_sub(c::TEXTURE0).map(|u| u as usize).filter(|&u| u < MAX_TEXTURE_COORDS) {
+        match texture
+            .checked_sub(c::TEXTURE0)
+            .map(|u| u as usize)
+            .filter(|&u| u < N_TEX_COORDS)
+        {
             Some(u) => self.arrays.client_active = u,
-            None => self.err.record(invalid_enum("glClientActiveTexture", "texture", texture)),
+            None => self
+                .err
+                .record(invalid_enum("glClientActiveTexture", "texture", texture)),
         }
     }
 
     fn generic_array(&mut self, call: &str, index: u32, on: bool) {
         match self.arrays.generic.get_mut(index as usize) {
             Some(a) => a.enabled = on,
-            None => self.err.record(invalid_value(call, format!("index {index} ≥ {MAX_VERTEX_ATTRIBS}"))),
+            None => self.err.record(invalid_value(
+                call,
+                format!("index {index} ≥ {N_VERTEX_ATTRIBS}"),
+            )),
         }
     }
 
@@ -451,10 +526,9 @@ impl Context {
     fn emit_vertex(&mut self, pos: Vec4) {
         let mut snapshot = self.arrays.current;
         snapshot[LOC_VERTEX] = pos;
-        match &mut self.imm {
-            Some(imm) => imm.vertices.push(snapshot),
-            // GL 2.1 §2.6.3: a vertex outside begin/end has undefined effect; we ignore it.
-            None => {}
+        // GL 2.1 §2.6.3: a vertex outside begin/end has undefined effect; we ignore it.
+        if let Some(imm) = &mut self.imm {
+            imm.vertices.push(snapshot);
         }
     }
 
@@ -474,7 +548,9 @@ impl Context {
     pub fn vertex_3fv(&mut self, v: &[f32]) {
         match v {
             [x, y, z, ..] => self.vertex_3f(*x, *y, *z),
-            _ => self.err.record(invalid_value("glVertex3fv", "needs 3 values")),
+            _ => self
+                .err
+                .record(invalid_value("glVertex3fv", "needs 3 values")),
         }
     }
     /// `glColor3f`.
@@ -491,14 +567,21 @@ impl Context {
     }
     /// `glColor4ub`.
     pub fn color_4ub(&mut self, r: u8, g: u8, b: u8, a: u8) {
-        self.color_4f(r as f32 / 255.0, g as f32 / 255.0, b as f32 / 255.0, a as f32 / 255.0);
+        self.color_4f(
+            r as f32 / 255.0,
+            g as f32 / 255.0,
+            b as f32 / 255.0,
+            a as f32 / 255.0,
+        );
     }
     /// `glColor3fv` / `glColor4fv` (3 or 4 values).
     pub fn color_fv(&mut self, v: &[f32]) {
         match v {
             [r, g, b, a, ..] => self.color_4f(*r, *g, *b, *a),
             [r, g, b] => self.color_3f(*r, *g, *b),
-            _ => self.err.record(invalid_value("glColor3fv", "needs 3 or 4 values")),
+            _ => self
+                .err
+                .record(invalid_value("glColor3fv", "needs 3 or 4 values")),
         }
     }
     /// `glSecondaryColor3f`.
@@ -513,7 +596,9 @@ impl Context {
     pub fn normal_3fv(&mut self, v: &[f32]) {
         match v {
             [x, y, z, ..] => self.normal_3f(*x, *y, *z),
-            _ => self.err.record(invalid_value("glNormal3fv", "needs 3 values")),
+            _ => self
+                .err
+                .record(invalid_value("glNormal3fv", "needs 3 values")),
         }
     }
     /// `glFogCoordf`.
@@ -538,7 +623,11 @@ impl Context {
     }
 
     fn multi_tex(&mut self, call: &str, target: u32, v: Vec4) {
-        match target.checked_sub(c::TEXTURE0).map(|u| u as usize).filter(|&u| u < MAX_TEXTURE_COORDS) {
+        match target
+            .checked_sub(c::TEXTURE0)
+            .map(|u| u as usize)
+            .filter(|&u| u < N_TEX_COORDS)
+        {
             Some(u) => self.set_current(LOC_TEX_COORD0 + u, v),
             None => self.err.record(invalid_enum(call, "texture", target)),
         }
@@ -561,8 +650,11 @@ impl Context {
     }
 
     fn generic_current(&mut self, call: &str, index: u32, v: Vec4) {
-        if index as usize >= MAX_VERTEX_ATTRIBS {
-            return self.err.record(invalid_value(call, format!("index {index} ≥ {MAX_VERTEX_ATTRIBS}")));
+        if index as usize >= N_VERTEX_ATTRIBS {
+            return self.err.record(invalid_value(
+                call,
+                format!("index {index} ≥ {N_VERTEX_ATTRIBS}"),
+            ));
         }
         // Generic attribute 0 is gl_Vertex: setting it emits a vertex (GL 2.1 §2.7).
         self.set_current(index as usize, v);
@@ -587,7 +679,9 @@ impl Context {
     pub fn vertex_attrib_4fv(&mut self, index: u32, v: &[f32]) {
         match v {
             [x, y, z, w, ..] => self.vertex_attrib_4f(index, *x, *y, *z, *w),
-            _ => self.err.record(invalid_value("glVertexAttrib4fv", "needs 4 values")),
+            _ => self
+                .err
+                .record(invalid_value("glVertexAttrib4fv", "needs 4 values")),
         }
     }
 
@@ -596,7 +690,10 @@ impl Context {
         match self.arrays.current.get(index as usize) {
             Some(v) => Some(v.to_array()),
             None => {
-                self.err.record(invalid_value("glGetVertexAttribfv", format!("index {index}")));
+                self.err.record(invalid_value(
+                    "glGetVertexAttribfv",
+                    format!("index {index}"),
+                ));
                 None
             }
         }
@@ -608,9 +705,14 @@ impl Context {
             return self.err.record(invalid_enum("glBegin", "mode", mode));
         }
         if self.imm.is_some() {
-            return self.err.record(invalid_op("glBegin", "already between glBegin and glEnd"));
+            return self
+                .err
+                .record(invalid_op("glBegin", "already between glBegin and glEnd"));
         }
-        self.imm = Some(Immediate { mode, vertices: Vec::new() });
+        self.imm = Some(Immediate {
+            mode,
+            vertices: Vec::new(),
+        });
     }
 
     /// `glEnd`: draws the vertices given since `begin` with the current state.

@@ -3,10 +3,10 @@
 use std::collections::HashMap;
 use std::sync::Arc;
 
+use crate::Context;
 use crate::consts as c;
 use crate::data::{GlData, to_bytes};
 use crate::error::{GlError, GlResult, fail, invalid_enum, invalid_value};
-use crate::Context;
 
 #[derive(Clone, Debug, Default)]
 pub(crate) struct BufferObject {
@@ -36,7 +36,8 @@ impl Context {
     /// `glGenBuffers`: `n` unused names (reserved, the objects exist once bound).
     pub fn gen_buffers(&mut self, n: i32) -> Vec<u32> {
         if n < 0 {
-            self.err.record(invalid_value("glGenBuffers", format!("n = {n}")));
+            self.err
+                .record(invalid_value("glGenBuffers", format!("n = {n}")));
             return Vec::new();
         }
         let t = &mut self.buffers;
@@ -102,14 +103,24 @@ impl Context {
     fn bound_buffer(&mut self, call: &str, target: u32) -> GlResult<&mut BufferObject> {
         let name = *self.binding_mut(call, target)?;
         if name == 0 {
-            return Err(fail(GlError::InvalidOperation, call, "no buffer bound to the target"));
+            return Err(fail(
+                GlError::InvalidOperation,
+                call,
+                "no buffer bound to the target",
+            ));
         }
         Ok(self.buffers.objects.entry(name).or_default())
     }
 
     /// `glBufferData`: `size` bytes, copied from `data` (`None` leaves them zero). `data` shorter
     /// than `size` is INVALID_VALUE (GL would read past the end).
-    pub fn buffer_data<T: GlData>(&mut self, target: u32, size: isize, data: Option<&[T]>, usage: u32) {
+    pub fn buffer_data<T: GlData>(
+        &mut self,
+        target: u32,
+        size: isize,
+        data: Option<&[T]>,
+        usage: u32,
+    ) {
         let call = "glBufferData";
         let r = (|| {
             let mut bytes = match data {
@@ -121,7 +132,10 @@ impl Context {
             }
             let size = size as usize;
             if data.is_some() && bytes.len() < size {
-                return Err(invalid_value(call, format!("size {size} but data has {} bytes", bytes.len())));
+                return Err(invalid_value(
+                    call,
+                    format!("size {size} but data has {} bytes", bytes.len()),
+                ));
             }
             if size > MAX_BUFFER_BYTES {
                 return Err(fail(GlError::OutOfMemory, call, format!("{size} bytes")));
@@ -154,18 +168,30 @@ impl Context {
     }
 
     /// `glBufferSubData`: INVALID_VALUE if `[offset, offset + size)` leaves the buffer.
-    pub fn buffer_sub_data<T: GlData>(&mut self, target: u32, offset: isize, size: isize, data: &[T]) {
+    pub fn buffer_sub_data<T: GlData>(
+        &mut self,
+        target: u32,
+        offset: isize,
+        size: isize,
+        data: &[T],
+    ) {
         let call = "glBufferSubData";
         let bytes = to_bytes(data);
         let r = (|| {
             self.not_in_begin(call)?;
             if offset < 0 || size < 0 || bytes.len() < size as usize {
-                return Err(invalid_value(call, format!("offset {offset}, size {size}, data {} bytes", bytes.len())));
+                return Err(invalid_value(
+                    call,
+                    format!("offset {offset}, size {size}, data {} bytes", bytes.len()),
+                ));
             }
             let b = self.bound_buffer(call, target)?;
             let (o, s) = (offset as usize, size as usize);
             if o.checked_add(s).is_none_or(|end| end > b.data.len()) {
-                return Err(invalid_value(call, format!("range {o}+{s} past the buffer's {} bytes", b.data.len())));
+                return Err(invalid_value(
+                    call,
+                    format!("range {o}+{s} past the buffer's {} bytes", b.data.len()),
+                ));
             }
             Arc::make_mut(&mut b.data)[o..o + s].copy_from_slice(&bytes[..s]);
             Ok(())

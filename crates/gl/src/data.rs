@@ -62,11 +62,19 @@ impl ScalarType {
 }
 
 fn norm_u(c: f64, max: f64, normalized: bool) -> f32 {
-    if normalized { (c / max) as f32 } else { c as f32 }
+    if normalized {
+        (c / max) as f32
+    } else {
+        c as f32
+    }
 }
 
 fn norm_s(c: f64, max: f64, normalized: bool) -> f32 {
-    if normalized { ((2.0 * c + 1.0) / max) as f32 } else { c as f32 }
+    if normalized {
+        ((2.0 * c + 1.0) / max) as f32
+    } else {
+        c as f32
+    }
 }
 
 /// Element types an application may hand to `buffer_data`, `tex_image_*`, client arrays.

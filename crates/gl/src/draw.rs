@@ -12,7 +12,7 @@ use crate::arrays::{AttribFetch, Immediate};
 use crate::consts as c;
 use crate::data::{ArraySource, ScalarType};
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
-use crate::{Context, LOC_VERTEX, MAX_VERTEX_ATTRIBS};
+use crate::{Context, LOC_VERTEX, N_VERTEX_ATTRIBS};
 
 fn primitive(call: &str, mode: u32) -> GlResult<PrimitiveMode> {
     Ok(match mode {
@@ -67,7 +67,11 @@ impl Context {
             line_width: f.line_width,
             flat_shading: self.lighting.flat,
             // GL 2.1 §2.14.1 (fixed function) and §2.15.3 (VERTEX_PROGRAM_TWO_SIDE).
-            two_side: if user_vertex { caps.program_two_side } else { caps.lighting && self.lighting.two_side },
+            two_side: if user_vertex {
+                caps.program_two_side
+            } else {
+                caps.lighting && self.lighting.two_side
+            },
             clip_planes: clip,
             clamp_color: true,
         }
@@ -80,7 +84,7 @@ impl Context {
             .inputs
             .iter()
             .map(|s| match s.kind {
-                IoKind::Location(l) if (l as usize) < MAX_VERTEX_ATTRIBS => Some(l as usize),
+                IoKind::Location(l) if (l as usize) < N_VERTEX_ATTRIBS => Some(l as usize),
                 _ => None,
             })
             .collect()
@@ -92,7 +96,14 @@ impl Context {
         self.arrays.array_for(LOC_VERTEX).is_some()
     }
 
-    fn run(&mut self, res: &Resolved, mode: PrimitiveMode, attribs: &[[f32; 4]], n: usize, idx: Option<&[u32]>) {
+    fn run(
+        &mut self,
+        res: &Resolved,
+        mode: PrimitiveMode,
+        attribs: &[[f32; 4]],
+        n: usize,
+        idx: Option<&[u32]>,
+    ) {
         let legacy = self.legacy_state();
         let units = self.texture_units();
         let state = self.raster_state(res.user_vertex);
@@ -102,7 +113,12 @@ impl Context {
             vertex_count: n,
             indices: idx,
             kernels: &res.kernels,
-            env: KernelEnv { legacy: &legacy, uniforms: &res.arena, units: &units, loop_budget: DEFAULT_LOOP_BUDGET },
+            env: KernelEnv {
+                legacy: &legacy,
+                uniforms: &res.arena,
+                units: &units,
+                loop_budget: DEFAULT_LOOP_BUDGET,
+            },
             state: &state,
         };
         match self.renderer.draw(&mut self.fb, &call) {
@@ -113,7 +129,13 @@ impl Context {
 
     /// Fetches vertices `first..first + n` of the enabled arrays into the AoS layout of
     /// `DrawCall::attribs`. INVALID_OPERATION if an enabled array is too short.
-    fn fetch(&self, call: &str, k: &ProgramKernels, first: usize, n: usize) -> GlResult<Vec<[f32; 4]>> {
+    fn fetch(
+        &self,
+        call: &str,
+        k: &ProgramKernels,
+        first: usize,
+        n: usize,
+    ) -> GlResult<Vec<[f32; 4]>> {
         let locs = Self::input_locations(k);
         let mut sources = Vec::with_capacity(locs.len());
         for l in &locs {
@@ -122,14 +144,21 @@ impl Context {
                 None => AttribFetch::Constant([0.0, 0.0, 0.0, 1.0]),
             });
         }
-        let end = first.checked_add(n).ok_or_else(|| invalid_value(call, "vertex range overflows"))?;
+        let end = first
+            .checked_add(n)
+            .ok_or_else(|| invalid_value(call, "vertex range overflows"))?;
         for (s, l) in sources.iter().zip(&locs) {
             if let AttribFetch::Array(a) = s
                 && a.len < end
             {
                 return Err(invalid_op(
                     call,
-                    format!("vertex {} is past the end of the array of location {} ({} vertices)", end - 1, l.unwrap_or(0), a.len),
+                    format!(
+                        "vertex {} is past the end of the array of location {} ({} vertices)",
+                        end - 1,
+                        l.unwrap_or(0),
+                        a.len
+                    ),
                 ));
             }
         }
@@ -171,7 +200,13 @@ impl Context {
     /// `glDrawElements`: `indices` is a byte offset into the bound `ELEMENT_ARRAY_BUFFER` or a
     /// client slice; `ty` is UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT. An index past the
     /// end of an enabled array is INVALID_OPERATION (nothing is drawn).
-    pub fn draw_elements(&mut self, mode: u32, count: i32, ty: u32, indices: impl Into<ArraySource>) {
+    pub fn draw_elements(
+        &mut self,
+        mode: u32,
+        count: i32,
+        ty: u32,
+        indices: impl Into<ArraySource>,
+    ) {
         let r = self.draw_elements_impl("glDrawElements", mode, count, ty, indices.into(), None);
         self.check(r);
     }
@@ -187,11 +222,24 @@ impl Context {
         ty: u32,
         indices: impl Into<ArraySource>,
     ) {
-        let r = self.draw_elements_impl("glDrawRangeElements", mode, count, ty, indices.into(), Some((start, end)));
+        let r = self.draw_elements_impl(
+            "glDrawRangeElements",
+            mode,
+            count,
+            ty,
+            indices.into(),
+            Some((start, end)),
+        );
         self.check(r);
     }
 
-    fn read_indices(&self, call: &str, count: usize, ty: u32, src: ArraySource) -> GlResult<Vec<u32>> {
+    fn read_indices(
+        &self,
+        call: &str,
+        count: usize,
+        ty: u32,
+        src: ArraySource,
+    ) -> GlResult<Vec<u32>> {
         let st = match ty {
             c::UNSIGNED_BYTE => ScalarType::U8,
             c::UNSIGNED_SHORT => ScalarType::U16,
@@ -201,11 +249,16 @@ impl Context {
         let size = st.size();
         let (bytes, base): (Arc<[u8]>, usize) = match src {
             ArraySource::Client(b) => (b, 0),
-            ArraySource::Offset(o) if o < 0 => return Err(invalid_value(call, format!("negative offset {o}"))),
+            ArraySource::Offset(o) if o < 0 => {
+                return Err(invalid_value(call, format!("negative offset {o}")));
+            }
             ArraySource::Offset(o) => {
                 let name = self.buffers.element_binding;
                 if name == 0 {
-                    return Err(invalid_op(call, "an offset needs a bound ELEMENT_ARRAY_BUFFER"));
+                    return Err(invalid_op(
+                        call,
+                        "an offset needs a bound ELEMENT_ARRAY_BUFFER",
+                    ));
                 }
                 let data = self.buffers.bytes(name).unwrap_or_default();
                 (Arc::from(data.as_slice()), o as usize)
@@ -213,7 +266,13 @@ impl Context {
         };
         let need = count.checked_mul(size).and_then(|n| n.checked_add(base));
         if need.is_none_or(|n| n > bytes.len()) {
-            return Err(invalid_op(call, format!("{count} indices at byte {base} run past the {} bytes of index data", bytes.len())));
+            return Err(invalid_op(
+                call,
+                format!(
+                    "{count} indices at byte {base} run past the {} bytes of index data",
+                    bytes.len()
+                ),
+            ));
         }
         Ok((0..count)
             .map(|i| {
@@ -250,7 +309,9 @@ impl Context {
         if indices.is_empty() || !self.has_vertex_array() {
             return Ok(());
         }
-        let (lo, hi) = indices.iter().fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
+        let (lo, hi) = indices
+            .iter()
+            .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
         let res = self.resolve_program(call)?;
         let n = (hi - lo) as usize + 1;
         let attribs = self.fetch(call, &res.kernels, lo as usize, n)?;

@@ -39,19 +39,31 @@ pub(crate) struct Fail {
 pub(crate) type GlResult<T = ()> = Result<T, Fail>;
 
 pub(crate) fn invalid_enum(call: &str, what: &str, value: u32) -> Fail {
-    Fail { error: GlError::InvalidEnum, message: format!("{call}: invalid {what} 0x{value:04X}") }
+    Fail {
+        error: GlError::InvalidEnum,
+        message: format!("{call}: invalid {what} 0x{value:04X}"),
+    }
 }
 
 pub(crate) fn invalid_value(call: &str, msg: impl std::fmt::Display) -> Fail {
-    Fail { error: GlError::InvalidValue, message: format!("{call}: {msg}") }
+    Fail {
+        error: GlError::InvalidValue,
+        message: format!("{call}: {msg}"),
+    }
 }
 
 pub(crate) fn invalid_op(call: &str, msg: impl std::fmt::Display) -> Fail {
-    Fail { error: GlError::InvalidOperation, message: format!("{call}: {msg}") }
+    Fail {
+        error: GlError::InvalidOperation,
+        message: format!("{call}: {msg}"),
+    }
 }
 
 pub(crate) fn fail(error: GlError, call: &str, msg: impl std::fmt::Display) -> Fail {
-    Fail { error, message: format!("{call}: {msg}") }
+    Fail {
+        error,
+        message: format!("{call}: {msg}"),
+    }
 }
 
 /// The sticky error flag.

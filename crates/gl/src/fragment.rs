@@ -2,11 +2,13 @@
 //! scissor, clear values, depth/alpha/blend state, culling, point and line sizes, and the
 //! framebuffer operations `clear` and `read_pixels`.
 
-use vitrail_raster::{Blend, BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, Rect};
+use vitrail_raster::{
+    Blend, BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, Rect,
+};
 
+use crate::Context;
 use crate::consts as c;
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
-use crate::Context;
 
 #[derive(Clone, Debug)]
 pub(crate) struct FragState {
@@ -109,7 +111,10 @@ impl Context {
     /// `glViewport`: INVALID_VALUE for a negative size; sizes are clamped to 16384.
     pub fn viewport(&mut self, x: i32, y: i32, width: i32, height: i32) {
         if width < 0 || height < 0 {
-            return self.err.record(invalid_value("glViewport", format!("size {width}x{height}")));
+            return self.err.record(invalid_value(
+                "glViewport",
+                format!("size {width}x{height}"),
+            ));
         }
         self.frag.viewport = Rect::new(x, y, width.min(16384) as u32, height.min(16384) as u32);
     }
@@ -122,7 +127,9 @@ impl Context {
     /// `glScissor`.
     pub fn scissor(&mut self, x: i32, y: i32, width: i32, height: i32) {
         if width < 0 || height < 0 {
-            return self.err.record(invalid_value("glScissor", format!("size {width}x{height}")));
+            return self
+                .err
+                .record(invalid_value("glScissor", format!("size {width}x{height}")));
         }
         self.frag.scissor = Rect::new(x, y, width as u32, height as u32);
     }
@@ -140,16 +147,20 @@ impl Context {
     /// `glClear`: COLOR_BUFFER_BIT and DEPTH_BUFFER_BIT (STENCIL and ACCUM are accepted and
     /// ignored: there are no such buffers). Honours the scissor and the colour and depth masks.
     pub fn clear(&mut self, mask: u32) {
-        let known = c::COLOR_BUFFER_BIT | c::DEPTH_BUFFER_BIT | c::STENCIL_BUFFER_BIT | c::ACCUM_BUFFER_BIT;
+        let known =
+            c::COLOR_BUFFER_BIT | c::DEPTH_BUFFER_BIT | c::STENCIL_BUFFER_BIT | c::ACCUM_BUFFER_BIT;
         if mask & !known != 0 {
-            return self.err.record(invalid_value("glClear", format!("unknown bits 0x{mask:X}")));
+            return self
+                .err
+                .record(invalid_value("glClear", format!("unknown bits 0x{mask:X}")));
         }
         if let Err(e) = self.not_in_begin("glClear") {
             return self.err.record(e);
         }
         let scissor = self.caps.scissor_test.then_some(self.frag.scissor);
         if mask & c::COLOR_BUFFER_BIT != 0 {
-            self.fb.clear_color(self.frag.clear_color, self.frag.color_mask, scissor);
+            self.fb
+                .clear_color(self.frag.clear_color, self.frag.color_mask, scissor);
         }
         if mask & c::DEPTH_BUFFER_BIT != 0 && self.frag.depth_mask {
             self.fb.clear_depth(self.frag.clear_depth, scissor);
@@ -180,7 +191,13 @@ impl Context {
     }
 
     /// `glBlendFuncSeparate`.
-    pub fn blend_func_separate(&mut self, src_rgb: u32, dst_rgb: u32, src_alpha: u32, dst_alpha: u32) {
+    pub fn blend_func_separate(
+        &mut self,
+        src_rgb: u32,
+        dst_rgb: u32,
+        src_alpha: u32,
+        dst_alpha: u32,
+    ) {
         let call = "glBlendFuncSeparate";
         let r = (|| {
             Ok::<_, crate::error::Fail>((
@@ -207,7 +224,10 @@ impl Context {
     /// `glBlendEquationSeparate`.
     pub fn blend_equation_separate(&mut self, mode_rgb: u32, mode_alpha: u32) {
         let call = "glBlendEquationSeparate";
-        match (blend_equation(call, mode_rgb), blend_equation(call, mode_alpha)) {
+        match (
+            blend_equation(call, mode_rgb),
+            blend_equation(call, mode_alpha),
+        ) {
             (Ok(a), Ok(b)) => (self.frag.blend.eq_rgb, self.frag.blend.eq_alpha) = (a, b),
             (Err(e), _) | (_, Err(e)) => self.err.record(e),
         }
@@ -253,7 +273,9 @@ impl Context {
     /// `glPointSize`: INVALID_VALUE for size ≤ 0.
     pub fn point_size(&mut self, size: f32) {
         if size.is_nan() || size <= 0.0 {
-            return self.err.record(invalid_value("glPointSize", format!("size {size}")));
+            return self
+                .err
+                .record(invalid_value("glPointSize", format!("size {size}")));
         }
         self.frag.point_size = size;
     }
@@ -261,14 +283,24 @@ impl Context {
     /// `glLineWidth`: INVALID_VALUE for width ≤ 0.
     pub fn line_width(&mut self, width: f32) {
         if width.is_nan() || width <= 0.0 {
-            return self.err.record(invalid_value("glLineWidth", format!("width {width}")));
+            return self
+                .err
+                .record(invalid_value("glLineWidth", format!("width {width}")));
         }
         self.frag.line_width = width;
     }
 
     /// `glReadPixels` with `RGBA`/`UNSIGNED_BYTE`: rows bottom-up as GL returns them, 4 bytes
     /// per pixel; pixels outside the framebuffer read 0.
-    pub fn read_pixels(&mut self, x: i32, y: i32, width: i32, height: i32, format: u32, ty: u32) -> Vec<u8> {
+    pub fn read_pixels(
+        &mut self,
+        x: i32,
+        y: i32,
+        width: i32,
+        height: i32,
+        format: u32,
+        ty: u32,
+    ) -> Vec<u8> {
         let r = self.read_check("glReadPixels", width, height, format, ty, c::UNSIGNED_BYTE);
         match r {
             Ok(()) => self.fb.read_pixels(x, y, width as u32, height as u32),
@@ -280,11 +312,22 @@ impl Context {
     }
 
     /// `glReadPixels` with `RGBA`/`FLOAT`: each channel c / 255.
-    pub fn read_pixels_f32(&mut self, x: i32, y: i32, width: i32, height: i32, format: u32, ty: u32) -> Vec<f32> {
+    pub fn read_pixels_f32(
+        &mut self,
+        x: i32,
+        y: i32,
+        width: i32,
+        height: i32,
+        format: u32,
+        ty: u32,
+    ) -> Vec<f32> {
         match self.read_check("glReadPixels", width, height, format, ty, c::FLOAT) {
-            Ok(()) => {
-                self.fb.read_pixels(x, y, width as u32, height as u32).iter().map(|&b| b as f32 / 255.0).collect()
-            }
+            Ok(()) => self
+                .fb
+                .read_pixels(x, y, width as u32, height as u32)
+                .iter()
+                .map(|&b| b as f32 / 255.0)
+                .collect(),
             Err(e) => {
                 self.err.record(e);
                 Vec::new()
@@ -292,7 +335,15 @@ impl Context {
         }
     }
 
-    fn read_check(&self, call: &str, w: i32, h: i32, format: u32, ty: u32, want_ty: u32) -> GlResult {
+    fn read_check(
+        &self,
+        call: &str,
+        w: i32,
+        h: i32,
+        format: u32,
+        ty: u32,
+        want_ty: u32,
+    ) -> GlResult {
         self.not_in_begin(call)?;
         if w < 0 || h < 0 {
             return Err(invalid_value(call, format!("size {w}x{h}")));
@@ -303,14 +354,22 @@ impl Context {
         if format != c::RGBA {
             return Err(match format {
                 c::RGB | c::ALPHA | c::LUMINANCE | c::LUMINANCE_ALPHA | c::DEPTH_COMPONENT => {
-                    invalid_op(call, format!("format 0x{format:04X} is not supported by this entry point (use RGBA)"))
+                    invalid_op(
+                        call,
+                        format!(
+                            "format 0x{format:04X} is not supported by this entry point (use RGBA)"
+                        ),
+                    )
                 }
                 _ => invalid_enum(call, "format", format),
             });
         }
         if ty != want_ty {
             return Err(if matches!(ty, c::UNSIGNED_BYTE | c::FLOAT) {
-                invalid_op(call, "wrong entry point for this type (read_pixels: UNSIGNED_BYTE, read_pixels_f32: FLOAT)")
+                invalid_op(
+                    call,
+                    "wrong entry point for this type (read_pixels: UNSIGNED_BYTE, read_pixels_f32: FLOAT)",
+                )
             } else {
                 invalid_enum(call, "type", ty)
             });

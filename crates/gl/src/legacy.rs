@@ -6,8 +6,8 @@ use vitrail_kernel::state::{self, LegacyState};
 
 use crate::Context;
 use crate::lighting::{ColorMaterialMode, MaterialState};
-use crate::{MAX_CLIP_PLANES, MAX_LIGHTS, MAX_TEXTURE_COORDS, MAX_TEXTURE_UNITS};
 use crate::{LOC_COLOR, consts as c};
+use crate::{N_CLIP_PLANES, N_LIGHTS, N_TEX_COORDS, N_TEX_UNITS};
 
 fn m4(m: Mat4) -> state::Mat4 {
     m.to_cols_array_2d()
@@ -34,7 +34,11 @@ pub(crate) fn normal_scale(mv: Mat4) -> f32 {
     let inv = mv.inverse();
     let row = Vec3::new(inv.x_axis.z, inv.y_axis.z, inv.z_axis.z);
     let len = row.length();
-    if len > 0.0 && len.is_finite() { 1.0 / len } else { 1.0 }
+    if len > 0.0 && len.is_finite() {
+        1.0 / len
+    } else {
+        1.0
+    }
 }
 
 /// The half vector Mesa publishes as `gl_LightSource[i].halfVector`
@@ -98,7 +102,14 @@ impl Context {
         let mv = self.matrices.modelview.top();
         let p = self.matrices.projection.top();
         let mvp = p * mv;
-        let fam = |m: Mat4| (m4(m), m4(m.inverse()), m4(m.transpose()), m4(m.inverse().transpose()));
+        let fam = |m: Mat4| {
+            (
+                m4(m),
+                m4(m.inverse()),
+                m4(m.transpose()),
+                m4(m.inverse().transpose()),
+            )
+        };
         (
             s.model_view_matrix,
             s.model_view_matrix_inverse,
@@ -117,7 +128,7 @@ impl Context {
             s.model_view_projection_matrix_transpose,
             s.model_view_projection_matrix_inverse_transpose,
         ) = fam(mvp);
-        for i in 0..MAX_TEXTURE_COORDS {
+        for i in 0..N_TEX_COORDS {
             let t = self.matrices.texture[i].top();
             (
                 s.texture_matrix[i],
@@ -129,8 +140,13 @@ impl Context {
         s.normal_matrix = normal_matrix(mv);
         s.normal_scale = normal_scale(mv);
         let (near, far) = self.frag.depth_range;
-        s.depth_range = state::DepthRange { near, far, diff: far - near, _pad: 0.0 };
-        for i in 0..MAX_CLIP_PLANES {
+        s.depth_range = state::DepthRange {
+            near,
+            far,
+            diff: far - near,
+            _pad: 0.0,
+        };
+        for i in 0..N_CLIP_PLANES {
             s.clip_plane[i] = v4(self.lighting.clip_planes[i]);
         }
         s.point.size = self.frag.point_size;
@@ -139,7 +155,7 @@ impl Context {
         let (front, back) = self.effective_materials();
         s.front_material = material(&front);
         s.back_material = material(&back);
-        for i in 0..MAX_LIGHTS {
+        for i in 0..N_LIGHTS {
             let li = &l.lights[i];
             s.light_source[i] = state::LightSource {
                 ambient: v4(li.ambient),
@@ -160,7 +176,10 @@ impl Context {
                 quadratic_attenuation: li.attenuation[2],
                 _pad: [0.0; 3],
             };
-            for (dst, m) in [(&mut s.front_light_product[i], &front), (&mut s.back_light_product[i], &back)] {
+            for (dst, m) in [
+                (&mut s.front_light_product[i], &front),
+                (&mut s.back_light_product[i], &back),
+            ] {
                 *dst = state::LightProducts {
                     ambient: product(li.ambient, m.ambient),
                     diffuse: product(li.diffuse, m.diffuse),
@@ -176,10 +195,10 @@ impl Context {
         };
         s.front_light_model_product.scene_color = scene(&front);
         s.back_light_model_product.scene_color = scene(&back);
-        for i in 0..MAX_TEXTURE_UNITS {
+        for i in 0..N_TEX_UNITS {
             s.texture_env_color[i] = v4(l.env_color[i]);
         }
-        for i in 0..MAX_TEXTURE_COORDS {
+        for i in 0..N_TEX_COORDS {
             let g = &l.texgen[i];
             s.eye_plane_s[i] = v4(g[0].eye_plane);
             s.eye_plane_t[i] = v4(g[1].eye_plane);

@@ -32,12 +32,15 @@ pub use consts::*;
 pub use data::{ArraySource, GlData};
 pub use error::GlError;
 pub use matrix::MAX_STACK_DEPTH;
-pub use texture::MAX_TEXTURE_SIZE;
+pub use texture::TEXTURE_SIZE_LIMIT;
 pub use vitrail_raster::Framebuffer;
 
-use std::collections::HashMap;
 use error::{ErrorState, GlResult, invalid_enum, invalid_op};
-use vitrail_kernel::state::{MAX_CLIP_PLANES, MAX_LIGHTS, MAX_TEXTURE_COORDS, MAX_TEXTURE_IMAGE_UNITS, MAX_TEXTURE_UNITS};
+use std::collections::HashMap;
+use vitrail_kernel::state::{
+    MAX_CLIP_PLANES as N_CLIP_PLANES, MAX_LIGHTS as N_LIGHTS, MAX_TEXTURE_COORDS as N_TEX_COORDS,
+    MAX_TEXTURE_IMAGE_UNITS as N_TEX_IMAGE_UNITS, MAX_TEXTURE_UNITS as N_TEX_UNITS,
+};
 
 /// Fixed attribute locations of the front end (notes §2.3).
 pub(crate) const LOC_VERTEX: usize = 0;
@@ -46,9 +49,9 @@ pub(crate) const LOC_COLOR: usize = 3;
 pub(crate) const LOC_SECONDARY_COLOR: usize = 4;
 pub(crate) const LOC_FOG_COORD: usize = 5;
 pub(crate) const LOC_TEX_COORD0: usize = 8;
-/// Generic attribute indices (`MAX_VERTEX_ATTRIBS`): 0..15 alias the built-in attributes,
+/// Generic attribute indices (`N_VERTEX_ATTRIBS`): 0..15 alias the built-in attributes,
 /// user attributes are placed from 16 by the front end.
-pub const MAX_VERTEX_ATTRIBS: usize = 32;
+pub const N_VERTEX_ATTRIBS: usize = 32;
 
 /// Which executor runs compiled programs. Only the interpreter exists for now; the JIT will
 /// be a second variant behind the same kernel traits.
@@ -67,21 +70,21 @@ pub(crate) struct Caps {
     pub(crate) scissor_test: bool,
     pub(crate) alpha_test: bool,
     pub(crate) lighting: bool,
-    pub(crate) lights: [bool; MAX_LIGHTS],
+    pub(crate) lights: [bool; N_LIGHTS],
     pub(crate) color_material: bool,
     pub(crate) normalize: bool,
     pub(crate) rescale_normal: bool,
     pub(crate) fog: bool,
-    pub(crate) clip_planes: [bool; MAX_CLIP_PLANES],
+    pub(crate) clip_planes: [bool; N_CLIP_PLANES],
     pub(crate) polygon_offset_fill: bool,
     pub(crate) program_point_size: bool,
     pub(crate) program_two_side: bool,
     /// Accepted, no effect (no antialiasing, dithering or multisampling is implemented).
     pub(crate) no_op: HashMap<u32, bool>,
     /// `[unit][1D, 2D, 3D, cube]`, for fixed-function texturing.
-    pub(crate) texture: [[bool; 4]; MAX_TEXTURE_UNITS],
+    pub(crate) texture: [[bool; 4]; N_TEX_UNITS],
     /// `[unit][s, t, r, q]` texture coordinate generation.
-    pub(crate) texgen: [[bool; 4]; MAX_TEXTURE_COORDS],
+    pub(crate) texgen: [[bool; 4]; N_TEX_COORDS],
 }
 
 /// An OpenGL 2.1 context with its own framebuffer (RGBA8 + depth, row 0 at the bottom).
@@ -107,7 +110,10 @@ pub struct Context {
 
 impl std::fmt::Debug for Context {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Context").field("width", &self.fb.width).field("height", &self.fb.height).finish()
+        f.debug_struct("Context")
+            .field("width", &self.fb.width)
+            .field("height", &self.fb.height)
+            .finish()
     }
 }
 
@@ -197,7 +203,11 @@ impl Context {
 
     /// GL 2.1 §2.6.3: only vertex-attribute calls are allowed between `begin` and `end`.
     pub(crate) fn not_in_begin(&self, call: &str) -> GlResult {
-        if self.imm.is_some() { Err(invalid_op(call, "not allowed between glBegin and glEnd")) } else { Ok(()) }
+        if self.imm.is_some() {
+            Err(invalid_op(call, "not allowed between glBegin and glEnd"))
+        } else {
+            Ok(())
+        }
     }
 
     fn cap_flag(&mut self, call: &str, cap: u32) -> GlResult<&mut bool> {
@@ -215,13 +225,18 @@ impl Context {
             c::NORMALIZE => &mut caps.normalize,
             c::RESCALE_NORMAL => &mut caps.rescale_normal,
             c::FOG => &mut caps.fog,
-            c::CLIP_PLANE0..=c::CLIP_PLANE5 => &mut caps.clip_planes[(cap - c::CLIP_PLANE0) as usize],
+            c::CLIP_PLANE0..=c::CLIP_PLANE5 => {
+                &mut caps.clip_planes[(cap - c::CLIP_PLANE0) as usize]
+            }
             c::POLYGON_OFFSET_FILL => &mut caps.polygon_offset_fill,
             c::VERTEX_PROGRAM_POINT_SIZE => &mut caps.program_point_size,
             c::VERTEX_PROGRAM_TWO_SIDE => &mut caps.program_two_side,
             c::TEXTURE_1D | c::TEXTURE_2D | c::TEXTURE_3D | c::TEXTURE_CUBE_MAP => {
-                if unit >= MAX_TEXTURE_UNITS {
-                    return Err(invalid_op(call, format!("unit {unit} has no fixed-function texturing")));
+                if unit >= N_TEX_UNITS {
+                    return Err(invalid_op(
+                        call,
+                        format!("unit {unit} has no fixed-function texturing"),
+                    ));
                 }
                 let i = match cap {
                     c::TEXTURE_1D => 0,
@@ -232,8 +247,11 @@ impl Context {
                 &mut caps.texture[unit][i]
             }
             c::TEXTURE_GEN_S..=c::TEXTURE_GEN_Q => {
-                if unit >= MAX_TEXTURE_COORDS {
-                    return Err(invalid_op(call, format!("unit {unit} has no texture coordinates")));
+                if unit >= N_TEX_COORDS {
+                    return Err(invalid_op(
+                        call,
+                        format!("unit {unit} has no texture coordinates"),
+                    ));
                 }
                 &mut caps.texgen[unit][(cap - c::TEXTURE_GEN_S) as usize]
             }
@@ -255,13 +273,17 @@ impl Context {
     /// `glEnable`. POINT_SMOOTH, LINE_SMOOTH, POLYGON_SMOOTH, DITHER, MULTISAMPLE,
     /// POINT_SPRITE, POLYGON_OFFSET_LINE/POINT and STENCIL_TEST are accepted and have no effect.
     pub fn enable(&mut self, cap: u32) {
-        let r = self.not_in_begin("glEnable").and_then(|_| self.cap_flag("glEnable", cap).map(|f| *f = true));
+        let r = self
+            .not_in_begin("glEnable")
+            .and_then(|_| self.cap_flag("glEnable", cap).map(|f| *f = true));
         self.check(r);
     }
 
     /// `glDisable`.
     pub fn disable(&mut self, cap: u32) {
-        let r = self.not_in_begin("glDisable").and_then(|_| self.cap_flag("glDisable", cap).map(|f| *f = false));
+        let r = self
+            .not_in_begin("glDisable")
+            .and_then(|_| self.cap_flag("glDisable", cap).map(|f| *f = false));
         self.check(r);
     }
 
@@ -296,14 +318,16 @@ impl Context {
         let f = &self.frag;
         let rect = |r: vitrail_raster::Rect| vec![r.x, r.y, r.w as i32, r.h as i32];
         let unit = self.textures.active_unit;
-        let v = match pname {
+        match pname {
             c::VIEWPORT => rect(f.viewport),
             c::SCISSOR_BOX => rect(f.scissor),
             c::ARRAY_BUFFER_BINDING => vec![self.buffers.array_binding as i32],
             c::ELEMENT_ARRAY_BUFFER_BINDING => vec![self.buffers.element_binding as i32],
             c::CURRENT_PROGRAM => vec![self.programs.current as i32],
             c::ACTIVE_TEXTURE => vec![(c::TEXTURE0 + unit as u32) as i32],
-            c::CLIENT_ACTIVE_TEXTURE => vec![(c::TEXTURE0 + self.arrays.client_active as u32) as i32],
+            c::CLIENT_ACTIVE_TEXTURE => {
+                vec![(c::TEXTURE0 + self.arrays.client_active as u32) as i32]
+            }
             c::TEXTURE_BINDING_1D => vec![self.textures.units[unit].names[0] as i32],
             c::TEXTURE_BINDING_2D => vec![self.textures.units[unit].names[1] as i32],
             c::TEXTURE_BINDING_3D => vec![self.textures.units[unit].names[2] as i32],
@@ -316,26 +340,32 @@ impl Context {
             c::MODELVIEW_STACK_DEPTH | c::PROJECTION_STACK_DEPTH | c::TEXTURE_STACK_DEPTH => {
                 vec![self.get_stack_depth(pname).unwrap_or(0) as i32]
             }
-            c::MAX_MODELVIEW_STACK_DEPTH | c::MAX_PROJECTION_STACK_DEPTH | c::MAX_TEXTURE_STACK_DEPTH => {
+            c::MAX_MODELVIEW_STACK_DEPTH
+            | c::MAX_PROJECTION_STACK_DEPTH
+            | c::MAX_TEXTURE_STACK_DEPTH => {
                 vec![MAX_STACK_DEPTH as i32]
             }
-            c::MAX_LIGHTS => vec![MAX_LIGHTS as i32],
-            c::MAX_CLIP_PLANES => vec![MAX_CLIP_PLANES as i32],
-            c::MAX_TEXTURE_UNITS => vec![MAX_TEXTURE_UNITS as i32],
-            c::MAX_TEXTURE_COORDS => vec![MAX_TEXTURE_COORDS as i32],
-            c::MAX_TEXTURE_IMAGE_UNITS | c::MAX_COMBINED_TEXTURE_IMAGE_UNITS | c::MAX_VERTEX_TEXTURE_IMAGE_UNITS => {
-                vec![MAX_TEXTURE_IMAGE_UNITS as i32]
+            c::MAX_LIGHTS => vec![N_LIGHTS as i32],
+            c::MAX_CLIP_PLANES => vec![N_CLIP_PLANES as i32],
+            c::MAX_TEXTURE_UNITS => vec![N_TEX_UNITS as i32],
+            c::MAX_TEXTURE_COORDS => vec![N_TEX_COORDS as i32],
+            c::MAX_TEXTURE_IMAGE_UNITS
+            | c::MAX_COMBINED_TEXTURE_IMAGE_UNITS
+            | c::MAX_VERTEX_TEXTURE_IMAGE_UNITS => {
+                vec![N_TEX_IMAGE_UNITS as i32]
             }
-            c::MAX_TEXTURE_SIZE | c::MAX_3D_TEXTURE_SIZE | c::MAX_CUBE_MAP_TEXTURE_SIZE => vec![MAX_TEXTURE_SIZE],
-            c::MAX_VERTEX_ATTRIBS => vec![MAX_VERTEX_ATTRIBS as i32],
+            c::MAX_TEXTURE_SIZE | c::MAX_3D_TEXTURE_SIZE | c::MAX_CUBE_MAP_TEXTURE_SIZE => {
+                vec![TEXTURE_SIZE_LIMIT]
+            }
+            c::MAX_VERTEX_ATTRIBS => vec![N_VERTEX_ATTRIBS as i32],
             c::UNPACK_ALIGNMENT => vec![self.textures.unpack_alignment as i32],
             c::PACK_ALIGNMENT => vec![self.textures.pack_alignment as i32],
             _ => {
-                self.err.record(invalid_enum("glGetIntegerv", "pname", pname));
+                self.err
+                    .record(invalid_enum("glGetIntegerv", "pname", pname));
                 Vec::new()
             }
-        };
-        v
+        }
     }
 
     /// `glGetString`.

@@ -7,7 +7,7 @@ use glam::{Mat3, Vec3, Vec4};
 
 use crate::consts as c;
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
-use crate::{Context, MAX_CLIP_PLANES, MAX_LIGHTS, MAX_TEXTURE_COORDS, MAX_TEXTURE_UNITS};
+use crate::{Context, N_CLIP_PLANES, N_LIGHTS, N_TEX_COORDS, N_TEX_UNITS};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Light {
@@ -105,7 +105,7 @@ pub(crate) struct TexGenCoord {
 
 #[derive(Clone, Debug)]
 pub(crate) struct LightingState {
-    pub(crate) lights: [Light; MAX_LIGHTS],
+    pub(crate) lights: [Light; N_LIGHTS],
     pub(crate) front: MaterialState,
     pub(crate) back: MaterialState,
     pub(crate) model_ambient: Vec4,
@@ -122,23 +122,27 @@ pub(crate) struct LightingState {
     pub(crate) fog_color: Vec4,
     /// `FOG_COORD_SRC` = `FOG_COORD` (else `FRAGMENT_DEPTH`).
     pub(crate) fog_coord_src: bool,
-    pub(crate) env_mode: [TexEnvMode; MAX_TEXTURE_UNITS],
-    pub(crate) env_color: [Vec4; MAX_TEXTURE_UNITS],
-    pub(crate) unit_lod_bias: [f32; MAX_TEXTURE_UNITS],
+    pub(crate) env_mode: [TexEnvMode; N_TEX_UNITS],
+    pub(crate) env_color: [Vec4; N_TEX_UNITS],
+    pub(crate) unit_lod_bias: [f32; N_TEX_UNITS],
     /// `[unit][s, t, r, q]`.
-    pub(crate) texgen: [[TexGenCoord; 4]; MAX_TEXTURE_COORDS],
+    pub(crate) texgen: [[TexGenCoord; 4]; N_TEX_COORDS],
     /// Eye space.
-    pub(crate) clip_planes: [Vec4; MAX_CLIP_PLANES],
+    pub(crate) clip_planes: [Vec4; N_CLIP_PLANES],
 }
 
 impl Default for LightingState {
     fn default() -> Self {
-        let gen = |k: usize| {
+        let texgen_of = |k: usize| {
             let mut p = Vec4::ZERO;
             if k < 2 {
                 p[k] = 1.0;
             }
-            TexGenCoord { mode: TexGenMode::EyeLinear, object_plane: p, eye_plane: p }
+            TexGenCoord {
+                mode: TexGenMode::EyeLinear,
+                object_plane: p,
+                eye_plane: p,
+            }
         };
         LightingState {
             lights: std::array::from_fn(Light::initial),
@@ -157,18 +161,21 @@ impl Default for LightingState {
             fog_end: 1.0,
             fog_color: Vec4::ZERO,
             fog_coord_src: false,
-            env_mode: [TexEnvMode::Modulate; MAX_TEXTURE_UNITS],
-            env_color: [Vec4::ZERO; MAX_TEXTURE_UNITS],
-            unit_lod_bias: [0.0; MAX_TEXTURE_UNITS],
-            texgen: [std::array::from_fn(gen); MAX_TEXTURE_COORDS],
-            clip_planes: [Vec4::ZERO; MAX_CLIP_PLANES],
+            env_mode: [TexEnvMode::Modulate; N_TEX_UNITS],
+            env_color: [Vec4::ZERO; N_TEX_UNITS],
+            unit_lod_bias: [0.0; N_TEX_UNITS],
+            texgen: [std::array::from_fn(texgen_of); N_TEX_COORDS],
+            clip_planes: [Vec4::ZERO; N_CLIP_PLANES],
         }
     }
 }
 
 fn vec4_arg(call: &str, v: &[f32], n: usize) -> GlResult<Vec4> {
     if v.len() < n {
-        return Err(invalid_value(call, format!("needs {n} values, got {}", v.len())));
+        return Err(invalid_value(
+            call,
+            format!("needs {n} values, got {}", v.len()),
+        ));
     }
     let mut out = Vec4::new(0.0, 0.0, 0.0, 1.0);
     for (i, x) in v.iter().take(n).enumerate() {
@@ -181,7 +188,7 @@ fn light_index(call: &str, light: u32) -> GlResult<usize> {
     light
         .checked_sub(c::LIGHT0)
         .map(|i| i as usize)
-        .filter(|&i| i < MAX_LIGHTS)
+        .filter(|&i| i < N_LIGHTS)
         .ok_or_else(|| invalid_enum(call, "light", light))
 }
 
@@ -222,14 +229,20 @@ impl Context {
             c::SPOT_EXPONENT => {
                 let v = vec4_arg(call, p, 1)?.x;
                 if !(0.0..=128.0).contains(&v) {
-                    return Err(invalid_value(call, format!("spot exponent {v} outside [0, 128]")));
+                    return Err(invalid_value(
+                        call,
+                        format!("spot exponent {v} outside [0, 128]"),
+                    ));
                 }
                 l.spot_exponent = v;
             }
             c::SPOT_CUTOFF => {
                 let v = vec4_arg(call, p, 1)?.x;
                 if !((0.0..=90.0).contains(&v) || v == 180.0) {
-                    return Err(invalid_value(call, format!("spot cutoff {v} not in [0, 90] or 180")));
+                    return Err(invalid_value(
+                        call,
+                        format!("spot cutoff {v} not in [0, 90] or 180"),
+                    ));
                 }
                 l.spot_cutoff = v;
             }
@@ -277,7 +290,10 @@ impl Context {
             c::SHININESS => {
                 let v = vec4_arg(call, p, 1)?.x;
                 if !(0.0..=128.0).contains(&v) {
-                    return Err(invalid_value(call, format!("shininess {v} outside [0, 128]")));
+                    return Err(invalid_value(
+                        call,
+                        format!("shininess {v} outside [0, 128]"),
+                    ));
                 }
                 Vec4::splat(v)
             }
@@ -377,7 +393,8 @@ impl Context {
     /// `glFogfv`.
     pub fn fog_fv(&mut self, pname: u32, params: &[f32]) {
         let r = if pname == c::FOG_COLOR {
-            vec4_arg("glFogfv", params, 4).map(|v| self.lighting.fog_color = v.clamp(Vec4::ZERO, Vec4::ONE))
+            vec4_arg("glFogfv", params, 4)
+                .map(|v| self.lighting.fog_color = v.clamp(Vec4::ZERO, Vec4::ONE))
         } else {
             match params.first() {
                 Some(&v) => self.fog_scalar("glFogfv", pname, v),
@@ -432,7 +449,13 @@ impl Context {
     /// `glTexEnvi`: (`TEXTURE_ENV`, `TEXTURE_ENV_MODE`, mode) or
     /// (`TEXTURE_FILTER_CONTROL`, `TEXTURE_LOD_BIAS`, bias) for the active unit.
     pub fn tex_env_i(&mut self, target: u32, pname: u32, param: i32) {
-        let r = self.tex_env_impl("glTexEnvi", target, pname, &[param as f32], Some(param as u32));
+        let r = self.tex_env_impl(
+            "glTexEnvi",
+            target,
+            pname,
+            &[param as f32],
+            Some(param as u32),
+        );
         self.check(r);
     }
 
@@ -458,8 +481,11 @@ impl Context {
         as_enum: Option<u32>,
     ) -> GlResult {
         let unit = self.textures.active_unit;
-        if unit >= MAX_TEXTURE_UNITS {
-            return Err(invalid_op(call, format!("unit {unit} has no texture environment")));
+        if unit >= N_TEX_UNITS {
+            return Err(invalid_op(
+                call,
+                format!("unit {unit} has no texture environment"),
+            ));
         }
         match (target, pname) {
             (c::TEXTURE_ENV, c::TEXTURE_ENV_MODE) => {
@@ -502,8 +528,11 @@ impl Context {
 
     fn tex_gen_impl(&mut self, call: &str, coord: u32, pname: u32, p: &[f32]) -> GlResult {
         let unit = self.textures.active_unit;
-        if unit >= MAX_TEXTURE_COORDS {
-            return Err(invalid_op(call, format!("unit {unit} has no texture coordinates")));
+        if unit >= N_TEX_COORDS {
+            return Err(invalid_op(
+                call,
+                format!("unit {unit} has no texture coordinates"),
+            ));
         }
         let k = match coord {
             c::S => 0,
@@ -516,7 +545,10 @@ impl Context {
         let g = &mut self.lighting.texgen[unit][k];
         match pname {
             c::TEXTURE_GEN_MODE => {
-                let e = p.first().map(|&v| v as u32).ok_or_else(|| invalid_value(call, "no value"))?;
+                let e = p
+                    .first()
+                    .map(|&v| v as u32)
+                    .ok_or_else(|| invalid_value(call, "no value"))?;
                 let mode = match e {
                     c::OBJECT_LINEAR => TexGenMode::ObjectLinear,
                     c::EYE_LINEAR => TexGenMode::EyeLinear,
@@ -539,7 +571,10 @@ impl Context {
     /// call (GL 2.1 §2.12).
     pub fn clip_plane(&mut self, plane: u32, equation: &[f64]) {
         let call = "glClipPlane";
-        let Some(i) = plane.checked_sub(c::CLIP_PLANE0).map(|i| i as usize).filter(|&i| i < MAX_CLIP_PLANES)
+        let Some(i) = plane
+            .checked_sub(c::CLIP_PLANE0)
+            .map(|i| i as usize)
+            .filter(|&i| i < N_CLIP_PLANES)
         else {
             return self.err.record(invalid_enum(call, "plane", plane));
         };
@@ -549,17 +584,27 @@ impl Context {
         if let Err(e) = self.not_in_begin(call) {
             return self.err.record(e);
         }
-        let p = Vec4::new(equation[0] as f32, equation[1] as f32, equation[2] as f32, equation[3] as f32);
+        let p = Vec4::new(
+            equation[0] as f32,
+            equation[1] as f32,
+            equation[2] as f32,
+            equation[3] as f32,
+        );
         let inv = self.matrices.modelview.top().inverse();
         self.lighting.clip_planes[i] = inv.transpose() * p;
     }
 
     /// `glGetClipPlane`: the eye-space plane.
     pub fn get_clip_plane(&mut self, plane: u32) -> Option<[f64; 4]> {
-        match plane.checked_sub(c::CLIP_PLANE0).map(|i| i as usize).filter(|&i| i < MAX_CLIP_PLANES) {
+        match plane
+            .checked_sub(c::CLIP_PLANE0)
+            .map(|i| i as usize)
+            .filter(|&i| i < N_CLIP_PLANES)
+        {
             Some(i) => Some(self.lighting.clip_planes[i].to_array().map(|v| v as f64)),
             None => {
-                self.err.record(invalid_enum("glGetClipPlane", "plane", plane));
+                self.err
+                    .record(invalid_enum("glGetClipPlane", "plane", plane));
                 None
             }
         }
@@ -587,7 +632,8 @@ impl Context {
             c::LINEAR_ATTENUATION => vec![l.attenuation[1]],
             c::QUADRATIC_ATTENUATION => vec![l.attenuation[2]],
             _ => {
-                self.err.record(invalid_enum("glGetLightfv", "pname", pname));
+                self.err
+                    .record(invalid_enum("glGetLightfv", "pname", pname));
                 return None;
             }
         })

@@ -4,7 +4,7 @@ use glam::{Mat4, Vec3, Vec4};
 
 use crate::consts as c;
 use crate::error::{GlError, GlResult, fail, invalid_enum, invalid_op, invalid_value};
-use crate::{Context, MAX_TEXTURE_COORDS};
+use crate::{Context, N_TEX_COORDS};
 
 /// Stack depth of every stack (GL 2.1 minimums: 32 modelview, 2 projection, 2 texture).
 pub const MAX_STACK_DEPTH: usize = 32;
@@ -25,7 +25,9 @@ pub(crate) struct MatrixStack {
 
 impl Default for MatrixStack {
     fn default() -> Self {
-        MatrixStack { stack: vec![Mat4::IDENTITY] }
+        MatrixStack {
+            stack: vec![Mat4::IDENTITY],
+        }
     }
 }
 
@@ -50,7 +52,7 @@ pub(crate) struct MatrixState {
     pub(crate) mode: MatrixMode,
     pub(crate) modelview: MatrixStack,
     pub(crate) projection: MatrixStack,
-    pub(crate) texture: [MatrixStack; MAX_TEXTURE_COORDS],
+    pub(crate) texture: [MatrixStack; N_TEX_COORDS],
 }
 
 impl Default for MatrixState {
@@ -89,7 +91,12 @@ pub(crate) fn frustum(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) -> Mat4 {
     let m = [
         [2.0 * n / (r - l), 0.0, 0.0, 0.0],
         [0.0, 2.0 * n / (t - b), 0.0, 0.0],
-        [(r + l) / (r - l), (t + b) / (t - b), -(f + n) / (f - n), -1.0],
+        [
+            (r + l) / (r - l),
+            (t + b) / (t - b),
+            -(f + n) / (f - n),
+            -1.0,
+        ],
         [0.0, 0.0, -2.0 * f * n / (f - n), 0.0],
     ];
     mat_from_f64(m)
@@ -101,7 +108,12 @@ pub(crate) fn ortho(l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) -> Mat4 {
         [2.0 / (r - l), 0.0, 0.0, 0.0],
         [0.0, 2.0 / (t - b), 0.0, 0.0],
         [0.0, 0.0, -2.0 / (f - n), 0.0],
-        [-(r + l) / (r - l), -(t + b) / (t - b), -(f + n) / (f - n), 1.0],
+        [
+            -(r + l) / (r - l),
+            -(t + b) / (t - b),
+            -(f + n) / (f - n),
+            1.0,
+        ],
     ];
     mat_from_f64(m)
 }
@@ -149,7 +161,11 @@ impl Context {
     pub fn push_matrix(&mut self) {
         let r = self.current_stack("glPushMatrix").and_then(|s| {
             if s.stack.len() >= MAX_STACK_DEPTH {
-                return Err(fail(GlError::StackOverflow, "glPushMatrix", "matrix stack is full"));
+                return Err(fail(
+                    GlError::StackOverflow,
+                    "glPushMatrix",
+                    "matrix stack is full",
+                ));
             }
             let top = s.top();
             s.stack.push(top);
@@ -162,7 +178,11 @@ impl Context {
     pub fn pop_matrix(&mut self) {
         let r = self.current_stack("glPopMatrix").and_then(|s| {
             if s.stack.len() <= 1 {
-                return Err(fail(GlError::StackUnderflow, "glPopMatrix", "matrix stack has depth 1"));
+                return Err(fail(
+                    GlError::StackUnderflow,
+                    "glPopMatrix",
+                    "matrix stack has depth 1",
+                ));
             }
             s.stack.pop();
             Ok(())
@@ -201,7 +221,9 @@ impl Context {
 
     /// `glTranslatef`.
     pub fn translate_f(&mut self, x: f32, y: f32, z: f32) {
-        self.with_top("glTranslatef", |t| *t *= Mat4::from_translation(Vec3::new(x, y, z)));
+        self.with_top("glTranslatef", |t| {
+            *t *= Mat4::from_translation(Vec3::new(x, y, z))
+        });
     }
 
     /// `glRotatef` (angle in degrees).
@@ -217,7 +239,9 @@ impl Context {
     /// `glFrustum`: INVALID_VALUE if n ≤ 0, f ≤ 0, l = r, b = t or n = f.
     pub fn frustum(&mut self, l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) {
         if n <= 0.0 || f <= 0.0 || l == r || b == t || n == f {
-            return self.err.record(invalid_value("glFrustum", "degenerate frustum"));
+            return self
+                .err
+                .record(invalid_value("glFrustum", "degenerate frustum"));
         }
         self.with_top("glFrustum", |m| *m *= frustum(l, r, b, t, n, f));
     }
@@ -225,7 +249,9 @@ impl Context {
     /// `glOrtho`: INVALID_VALUE if l = r, b = t or n = f.
     pub fn ortho(&mut self, l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) {
         if l == r || b == t || n == f {
-            return self.err.record(invalid_value("glOrtho", "degenerate volume"));
+            return self
+                .err
+                .record(invalid_value("glOrtho", "degenerate volume"));
         }
         self.with_top("glOrtho", |m| *m *= ortho(l, r, b, t, n, f));
     }
@@ -283,13 +309,14 @@ impl Context {
     /// for `TEXTURE_MATRIX`, of the active texture unit. `None` (and INVALID_ENUM) for another
     /// `pname`.
     pub fn get_matrix(&mut self, pname: u32) -> Option<[f32; 16]> {
-        let unit = self.textures.active_unit.min(MAX_TEXTURE_COORDS - 1);
+        let unit = self.textures.active_unit.min(N_TEX_COORDS - 1);
         let m = match pname {
             c::MODELVIEW_MATRIX => self.matrices.modelview.top(),
             c::PROJECTION_MATRIX => self.matrices.projection.top(),
             c::TEXTURE_MATRIX => self.matrices.texture[unit].top(),
             _ => {
-                self.err.record(invalid_enum("glGetFloatv", "matrix pname", pname));
+                self.err
+                    .record(invalid_enum("glGetFloatv", "matrix pname", pname));
                 return None;
             }
         };
@@ -298,13 +325,14 @@ impl Context {
 
     /// Current depth of a stack (`MODELVIEW_STACK_DEPTH` …).
     pub fn get_stack_depth(&mut self, pname: u32) -> Option<usize> {
-        let unit = self.textures.active_unit.min(MAX_TEXTURE_COORDS - 1);
+        let unit = self.textures.active_unit.min(N_TEX_COORDS - 1);
         Some(match pname {
             c::MODELVIEW_STACK_DEPTH => self.matrices.modelview.depth(),
             c::PROJECTION_STACK_DEPTH => self.matrices.projection.depth(),
             c::TEXTURE_STACK_DEPTH => self.matrices.texture[unit].depth(),
             _ => {
-                self.err.record(invalid_enum("glGetIntegerv", "stack pname", pname));
+                self.err
+                    .record(invalid_enum("glGetIntegerv", "stack pname", pname));
                 return None;
             }
         })
@@ -313,7 +341,10 @@ impl Context {
 
 fn mat_arg(call: &str, m: &[f32]) -> GlResult<Mat4> {
     if m.len() < 16 {
-        return Err(invalid_value(call, format!("needs 16 floats, got {}", m.len())));
+        return Err(invalid_value(
+            call,
+            format!("needs 16 floats, got {}", m.len()),
+        ));
     }
     Ok(Mat4::from_cols_slice(&m[..16]))
 }

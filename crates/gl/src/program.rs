@@ -11,7 +11,7 @@ use vitrail_kernel::ProgramKernels;
 
 use crate::consts as c;
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
-use crate::{Context, Executor, MAX_VERTEX_ATTRIBS};
+use crate::{Context, Executor, N_VERTEX_ATTRIBS};
 
 #[derive(Debug)]
 pub(crate) struct ShaderObj {
@@ -37,7 +37,7 @@ pub(crate) struct LinkedProgram {
     /// The uniform arena; written by `uniform*`.
     pub(crate) arena: Vec<u8>,
     /// Kernels of the fixed-function completions, by state key.
-    pub(crate) completions: HashMap<crate::fixed::StageKey, Arc<ProgramKernels>>,
+    pub(crate) completions: HashMap<crate::fixed::StageKey, Arc<crate::fixed::Built>>,
 }
 
 #[derive(Debug, Default)]
@@ -54,7 +54,7 @@ pub(crate) struct ProgramObj {
 #[derive(Debug)]
 pub(crate) enum Object {
     Shader(ShaderObj),
-    Program(ProgramObj),
+    Program(Box<ProgramObj>),
 }
 
 #[derive(Debug, Default)]
@@ -98,8 +98,9 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<ProgramKe
             let b = &p.interface.bindings;
             let vertex = vitrail_interp::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &opts)
                 .map_err(|e| format!("vertex stage: {e}"))?;
-            let fragment = vitrail_interp::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &opts)
-                .map_err(|e| format!("fragment stage: {e}"))?;
+            let fragment =
+                vitrail_interp::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &opts)
+                    .map_err(|e| format!("fragment stage: {e}"))?;
             Ok(ProgramKernels { vertex, fragment })
         }
     }
@@ -111,7 +112,10 @@ fn log_of(d: &Diagnostics) -> String {
 
 impl Context {
     pub(crate) fn compile_options(&self) -> Options {
-        Options { strict: self.programs.strict, attrib_bindings: Vec::new() }
+        Options {
+            strict: self.programs.strict,
+            attrib_bindings: Vec::new(),
+        }
     }
 
     /// Strict GLSL 1.10 (reject what the spec rejects) for shaders compiled from now on;
@@ -123,7 +127,10 @@ impl Context {
     fn shader_mut(&mut self, call: &str, name: u32) -> GlResult<&mut ShaderObj> {
         match self.programs.objects.get_mut(&name) {
             Some(Object::Shader(s)) => Ok(s),
-            Some(Object::Program(_)) => Err(invalid_op(call, format!("{name} is a program, not a shader"))),
+            Some(Object::Program(_)) => Err(invalid_op(
+                call,
+                format!("{name} is a program, not a shader"),
+            )),
             None => Err(invalid_value(call, format!("no shader named {name}"))),
         }
     }
@@ -131,7 +138,10 @@ impl Context {
     pub(crate) fn program_obj(&mut self, call: &str, name: u32) -> GlResult<&mut ProgramObj> {
         match self.programs.objects.get_mut(&name) {
             Some(Object::Program(p)) => Ok(p),
-            Some(Object::Shader(_)) => Err(invalid_op(call, format!("{name} is a shader, not a program"))),
+            Some(Object::Shader(_)) => Err(invalid_op(
+                call,
+                format!("{name} is a shader, not a program"),
+            )),
             None => Err(invalid_value(call, format!("no program named {name}"))),
         }
     }
@@ -142,12 +152,19 @@ impl Context {
             c::VERTEX_SHADER => Stage::Vertex,
             c::FRAGMENT_SHADER => Stage::Fragment,
             _ => {
-                self.err.record(invalid_enum("glCreateShader", "shader type", ty));
+                self.err
+                    .record(invalid_enum("glCreateShader", "shader type", ty));
                 return 0;
             }
         };
         let name = self.programs.new_name();
-        let obj = ShaderObj { stage, source: None, compiled: false, log: String::new(), delete_pending: false };
+        let obj = ShaderObj {
+            stage,
+            source: None,
+            compiled: false,
+            log: String::new(),
+            delete_pending: false,
+        };
         self.programs.objects.insert(name, Object::Shader(obj));
         name
     }
@@ -179,7 +196,10 @@ impl Context {
         let call = "glCompileShader";
         let opts = self.compile_options();
         let r = self.shader_mut(call, shader).map(|s| {
-            let unit = SourceUnit { name: format!("shader {shader}"), text: s.source.clone().unwrap_or_default() };
+            let unit = SourceUnit {
+                name: format!("shader {shader}"),
+                text: s.source.clone().unwrap_or_default(),
+            };
             match vitrail_glsl::compile_unit(s.stage, &unit, &opts) {
                 Ok(warnings) => {
                     s.compiled = true;
@@ -217,13 +237,17 @@ impl Context {
 
     /// `glGetShaderInfoLog`.
     pub fn get_shader_info_log(&mut self, shader: u32) -> String {
-        let r = self.shader_mut("glGetShaderInfoLog", shader).map(|s| s.log.clone());
+        let r = self
+            .shader_mut("glGetShaderInfoLog", shader)
+            .map(|s| s.log.clone());
         self.check_value(r).unwrap_or_default()
     }
 
     /// `glGetShaderSource`.
     pub fn get_shader_source(&mut self, shader: u32) -> String {
-        let r = self.shader_mut("glGetShaderSource", shader).map(|s| s.source.clone().unwrap_or_default());
+        let r = self
+            .shader_mut("glGetShaderSource", shader)
+            .map(|s| s.source.clone().unwrap_or_default());
         self.check_value(r).unwrap_or_default()
     }
 
@@ -232,8 +256,14 @@ impl Context {
         if shader == 0 {
             return;
         }
-        let attached = self.programs.objects.values().any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
-        let r = self.shader_mut("glDeleteShader", shader).map(|s| s.delete_pending = true);
+        let attached = self
+            .programs
+            .objects
+            .values()
+            .any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
+        let r = self
+            .shader_mut("glDeleteShader", shader)
+            .map(|s| s.delete_pending = true);
         if r.is_ok() && !attached {
             self.programs.objects.remove(&shader);
         }
@@ -248,7 +278,9 @@ impl Context {
     /// `glCreateProgram`.
     pub fn create_program(&mut self) -> u32 {
         let name = self.programs.new_name();
-        self.programs.objects.insert(name, Object::Program(ProgramObj::default()));
+        self.programs
+            .objects
+            .insert(name, Object::Program(Box::default()));
         name
     }
 
@@ -263,7 +295,10 @@ impl Context {
         let r = self.shader_mut(call, shader).map(|_| ()).and_then(|_| {
             let p = self.program_obj(call, program)?;
             if p.shaders.contains(&shader) {
-                return Err(invalid_op(call, format!("shader {shader} is already attached")));
+                return Err(invalid_op(
+                    call,
+                    format!("shader {shader} is already attached"),
+                ));
             }
             p.shaders.push(shader);
             Ok(())
@@ -274,21 +309,31 @@ impl Context {
     /// `glDetachShader`: a shader marked for deletion goes once detached everywhere.
     pub fn detach_shader(&mut self, program: u32, shader: u32) {
         let call = "glDetachShader";
-        let r = self.shader_mut(call, shader).map(|s| s.delete_pending).and_then(|pending| {
-            let p = self.program_obj(call, program)?;
-            let Some(i) = p.shaders.iter().position(|&s| s == shader) else {
-                return Err(invalid_op(call, format!("shader {shader} is not attached to program {program}")));
-            };
-            p.shaders.remove(i);
-            Ok(pending)
-        });
+        let r = self
+            .shader_mut(call, shader)
+            .map(|s| s.delete_pending)
+            .and_then(|pending| {
+                let p = self.program_obj(call, program)?;
+                let Some(i) = p.shaders.iter().position(|&s| s == shader) else {
+                    return Err(invalid_op(
+                        call,
+                        format!("shader {shader} is not attached to program {program}"),
+                    ));
+                };
+                p.shaders.remove(i);
+                Ok(pending)
+            });
         if let Some(true) = self.check_value(r) {
             self.collect_shader(shader);
         }
     }
 
     fn collect_shader(&mut self, shader: u32) {
-        let attached = self.programs.objects.values().any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
+        let attached = self
+            .programs
+            .objects
+            .values()
+            .any(|o| matches!(o, Object::Program(p) if p.shaders.contains(&shader)));
         if !attached {
             self.programs.objects.remove(&shader);
         }
@@ -296,19 +341,26 @@ impl Context {
 
     /// `glGetAttachedShaders`.
     pub fn get_attached_shaders(&mut self, program: u32) -> Vec<u32> {
-        let r = self.program_obj("glGetAttachedShaders", program).map(|p| p.shaders.clone());
+        let r = self
+            .program_obj("glGetAttachedShaders", program)
+            .map(|p| p.shaders.clone());
         self.check_value(r).unwrap_or_default()
     }
 
     /// `glBindAttribLocation`: applied at the next link. Names starting with `gl_` are
-    /// INVALID_OPERATION, an index ≥ MAX_VERTEX_ATTRIBS INVALID_VALUE.
+    /// INVALID_OPERATION, an index ≥ N_VERTEX_ATTRIBS INVALID_VALUE.
     pub fn bind_attrib_location(&mut self, program: u32, index: u32, name: &str) {
         let call = "glBindAttribLocation";
-        if index as usize >= MAX_VERTEX_ATTRIBS {
-            return self.err.record(invalid_value(call, format!("index {index} ≥ {MAX_VERTEX_ATTRIBS}")));
+        if index as usize >= N_VERTEX_ATTRIBS {
+            return self.err.record(invalid_value(
+                call,
+                format!("index {index} ≥ {N_VERTEX_ATTRIBS}"),
+            ));
         }
         if name.starts_with("gl_") {
-            return self.err.record(invalid_op(call, format!("`{name}` is a reserved name")));
+            return self
+                .err
+                .record(invalid_op(call, format!("`{name}` is a reserved name")));
         }
         let r = self.program_obj(call, program).map(|p| {
             p.attrib_bindings.retain(|(n, _)| n != name);
@@ -321,13 +373,17 @@ impl Context {
     /// state at draw time. The info log holds the front end's diagnostics.
     pub fn link_program(&mut self, program: u32) {
         let call = "glLinkProgram";
-        let r = self.not_in_begin(call).and_then(|_| self.program_obj(call, program).map(|_| ()));
+        let r = self
+            .not_in_begin(call)
+            .and_then(|_| self.program_obj(call, program).map(|_| ()));
         if let Err(e) = r {
             return self.err.record(e);
         }
         let outcome = self.link_impl(program);
         let is_current = self.programs.current == program;
-        let Some(p) = self.programs.program_mut(program) else { return };
+        let Some(p) = self.programs.program_mut(program) else {
+            return;
+        };
         match outcome {
             Ok((linked, log)) => {
                 p.linked = Some(linked);
@@ -350,11 +406,16 @@ impl Context {
         let mut vs = Vec::new();
         let mut fs = Vec::new();
         for &s in &p.shaders {
-            let Some(Object::Shader(sh)) = self.programs.objects.get(&s) else { continue };
+            let Some(Object::Shader(sh)) = self.programs.objects.get(&s) else {
+                continue;
+            };
             if !sh.compiled {
                 return Err(format!("error: shader {s} is not compiled successfully\n"));
             }
-            let unit = SourceUnit { name: format!("shader {s}"), text: sh.source.clone().unwrap_or_default() };
+            let unit = SourceUnit {
+                name: format!("shader {s}"),
+                text: sh.source.clone().unwrap_or_default(),
+            };
             match sh.stage {
                 Stage::Vertex => vs.push(unit),
                 Stage::Fragment => fs.push(unit),
@@ -367,8 +428,11 @@ impl Context {
         options.attrib_bindings = p.attrib_bindings.clone();
         // The missing stage, if any, as the fixed-function state is now.
         let (vs_full, fs_full) = self.complete_stages(&vs, &fs);
-        let linked = vitrail_glsl::link_program(&vs_full, &fs_full, &options).map_err(|d| log_of(&d))?;
-        let mut log = log_of(&Diagnostics { items: linked.warnings.clone() });
+        let linked =
+            vitrail_glsl::link_program(&vs_full, &fs_full, &options).map_err(|d| log_of(&d))?;
+        let mut log = log_of(&Diagnostics {
+            items: linked.warnings.clone(),
+        });
         let kernels = build_kernels(self.executor, &linked);
         let kernels = match kernels {
             Ok(k) => Some(k),
@@ -376,14 +440,9 @@ impl Context {
                 return Err(format!("error: {e}\n"));
             }
         };
-        let mut completions = HashMap::new();
+        // A completed program is linked again at draw time for the fixed-function state then
+        // (and cached per state key); this link checks it and fixes the interface.
         let complete = vs.is_empty() || fs.is_empty();
-        if complete {
-            let key = self.stage_key(vs.is_empty(), fs.is_empty());
-            if let Some(k) = kernels.clone() {
-                completions.insert(key, Arc::new(k));
-            }
-        }
         let interface = linked.interface;
         let arena = initial_arena(&interface);
         let locations = uniform_locations(&interface);
@@ -399,7 +458,7 @@ impl Context {
                 options,
                 locations,
                 arena,
-                completions,
+                completions: HashMap::new(),
             },
             log,
         ))
@@ -427,9 +486,15 @@ impl Context {
     }
 
     fn collect_program(&mut self, program: u32) {
-        let pending = self.programs.program(program).is_some_and(|p| p.delete_pending);
-        if pending && self.programs.current != program {
-            if let Some(Object::Program(p)) = self.programs.objects.remove(&program) {
+        let pending = self
+            .programs
+            .program(program)
+            .is_some_and(|p| p.delete_pending);
+        if pending
+            && self.programs.current != program
+            && let Some(Object::Program(p)) = self.programs.objects.remove(&program)
+        {
+            {
                 for s in p.shaders {
                     let pending = matches!(self.programs.objects.get(&s), Some(Object::Shader(sh)) if sh.delete_pending);
                     if pending {
@@ -445,7 +510,9 @@ impl Context {
         if program == 0 {
             return;
         }
-        let r = self.program_obj("glDeleteProgram", program).map(|p| p.delete_pending = true);
+        let r = self
+            .program_obj("glDeleteProgram", program)
+            .map(|p| p.delete_pending = true);
         self.check(r);
         self.collect_program(program);
     }
@@ -457,7 +524,9 @@ impl Context {
             let ok = p.link_status && p.linked.as_ref().is_some_and(samplers_consistent);
             p.validate_status = ok;
             if !ok {
-                p.log.push_str("error: program is not linked, or two sampler types share a texture unit\n");
+                p.log.push_str(
+                    "error: program is not linked, or two sampler types share a texture unit\n",
+                );
             }
         });
         self.check(r);
@@ -469,14 +538,34 @@ impl Context {
     pub fn get_program_iv(&mut self, program: u32, pname: u32) -> i32 {
         let call = "glGetProgramiv";
         let r = self.program_obj(call, program).and_then(|p| {
-            let uniforms = p.linked.as_ref().map(active_uniform_names).unwrap_or_default();
-            let attribs = p.linked.as_ref().map(|l| l.interface.attributes.iter().map(|a| a.name.clone()).collect::<Vec<_>>()).unwrap_or_default();
+            let uniforms = p
+                .linked
+                .as_ref()
+                .map(active_uniform_names)
+                .unwrap_or_default();
+            let attribs = p
+                .linked
+                .as_ref()
+                .map(|l| {
+                    l.interface
+                        .attributes
+                        .iter()
+                        .map(|a| a.name.clone())
+                        .collect::<Vec<_>>()
+                })
+                .unwrap_or_default();
             let max_len = |v: &[String]| v.iter().map(|n| n.len() as i32 + 1).max().unwrap_or(0);
             Ok(match pname {
                 c::DELETE_STATUS => p.delete_pending as i32,
                 c::LINK_STATUS => p.link_status as i32,
                 c::VALIDATE_STATUS => p.validate_status as i32,
-                c::INFO_LOG_LENGTH => if p.log.is_empty() { 0 } else { p.log.len() as i32 + 1 },
+                c::INFO_LOG_LENGTH => {
+                    if p.log.is_empty() {
+                        0
+                    } else {
+                        p.log.len() as i32 + 1
+                    }
+                }
                 c::ATTACHED_SHADERS => p.shaders.len() as i32,
                 c::ACTIVE_UNIFORMS => uniforms.len() as i32,
                 c::ACTIVE_UNIFORM_MAX_LENGTH => max_len(&uniforms),
@@ -490,7 +579,9 @@ impl Context {
 
     /// `glGetProgramInfoLog`.
     pub fn get_program_info_log(&mut self, program: u32) -> String {
-        let r = self.program_obj("glGetProgramInfoLog", program).map(|p| p.log.clone());
+        let r = self
+            .program_obj("glGetProgramInfoLog", program)
+            .map(|p| p.log.clone());
         self.check_value(r).unwrap_or_default()
     }
 
@@ -499,7 +590,11 @@ impl Context {
     pub fn get_attrib_location(&mut self, program: u32, name: &str) -> i32 {
         let call = "glGetAttribLocation";
         let r = self.program_obj(call, program).and_then(|p| {
-            let l = p.linked.as_ref().filter(|_| p.link_status).ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            let l = p
+                .linked
+                .as_ref()
+                .filter(|_| p.link_status)
+                .ok_or_else(|| invalid_op(call, "program is not linked"))?;
             Ok(l.interface
                 .attributes
                 .iter()
@@ -513,8 +608,15 @@ impl Context {
     pub fn get_active_attrib(&mut self, program: u32, index: u32) -> Option<(i32, u32, String)> {
         let call = "glGetActiveAttrib";
         let r = self.program_obj(call, program).and_then(|p| {
-            let l = p.linked.as_ref().ok_or_else(|| invalid_op(call, "program is not linked"))?;
-            let a = l.interface.attributes.get(index as usize).ok_or_else(|| invalid_value(call, format!("index {index}")))?;
+            let l = p
+                .linked
+                .as_ref()
+                .ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            let a = l
+                .interface
+                .attributes
+                .get(index as usize)
+                .ok_or_else(|| invalid_value(call, format!("index {index}")))?;
             Ok((1, crate::uniform::gl_type_enum(a.ty), a.name.clone()))
         });
         self.check_value(r)
@@ -531,7 +633,9 @@ fn samplers_consistent(l: &LinkedProgram) -> bool {
             let n = u.array_len.unwrap_or(1);
             for e in 0..n {
                 let off = (u.offset + e * u.stride) as usize;
-                let Some(b) = l.arena.get(off..off + 4) else { continue };
+                let Some(b) = l.arena.get(off..off + 4) else {
+                    continue;
+                };
                 let unit = i32::from_ne_bytes([b[0], b[1], b[2], b[3]]);
                 if *seen.entry(unit).or_insert(kind) != kind {
                     return false;
@@ -548,7 +652,13 @@ pub(crate) fn active_uniform_names(l: &LinkedProgram) -> Vec<String> {
         .uniforms
         .iter()
         .filter(|u| u.active)
-        .map(|u| if u.array_len.is_some() { format!("{}[0]", u.name) } else { u.name.clone() })
+        .map(|u| {
+            if u.array_len.is_some() {
+                format!("{}[0]", u.name)
+            } else {
+                u.name.clone()
+            }
+        })
         .collect()
 }
 

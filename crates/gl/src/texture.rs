@@ -6,18 +6,18 @@ use std::collections::HashMap;
 use std::sync::Arc;
 
 use vitrail_kernel::texture::{
-    BaseFormat, CompareFunc, DepthMode, Image, MagFilter, MinFilter, SamplerParams, TextureTarget, Wrap,
-    build_mipmaps, expand_texel,
+    BaseFormat, CompareFunc, DepthMode, Image, MagFilter, MinFilter, SamplerParams, TextureTarget,
+    Wrap, build_mipmaps, expand_texel,
 };
 use vitrail_kernel::{Texture, TextureUnit};
 
 use crate::consts as c;
 use crate::data::{GlData, ScalarType, to_bytes};
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
-use crate::{Context, MAX_TEXTURE_IMAGE_UNITS};
+use crate::{Context, N_TEX_IMAGE_UNITS};
 
-/// `MAX_TEXTURE_SIZE` (and the 3D and cube limits).
-pub const MAX_TEXTURE_SIZE: i32 = 4096;
+/// `TEXTURE_SIZE_LIMIT` (and the 3D and cube limits).
+pub const TEXTURE_SIZE_LIMIT: i32 = 4096;
 const MAX_LEVELS: i32 = 13;
 
 #[derive(Clone, Debug)]
@@ -60,7 +60,9 @@ impl TexObject {
     fn regenerate_mipmaps(&mut self) {
         let base = self.params.base_level as usize;
         for face in &mut self.faces {
-            let Some(Some(img)) = face.get(base) else { continue };
+            let Some(Some(img)) = face.get(base) else {
+                continue;
+            };
             let levels = build_mipmaps(img);
             face.truncate(base + 1);
             face.extend(levels.into_iter().map(Some));
@@ -81,7 +83,7 @@ pub(crate) struct TextureState {
     /// Texture object 0 of each target.
     defaults: [TexObject; 4],
     pub(crate) active_unit: usize,
-    pub(crate) units: [UnitBindings; MAX_TEXTURE_IMAGE_UNITS],
+    pub(crate) units: [UnitBindings; N_TEX_IMAGE_UNITS],
     pub(crate) unpack_alignment: usize,
     pub(crate) pack_alignment: usize,
 }
@@ -91,9 +93,15 @@ impl Default for TextureState {
         TextureState {
             objects: HashMap::new(),
             next_name: 0,
-            defaults: [TextureTarget::D1, TextureTarget::D2, TextureTarget::D3, TextureTarget::Cube].map(TexObject::new),
+            defaults: [
+                TextureTarget::D1,
+                TextureTarget::D2,
+                TextureTarget::D3,
+                TextureTarget::Cube,
+            ]
+            .map(TexObject::new),
             active_unit: 0,
-            units: [UnitBindings::default(); MAX_TEXTURE_IMAGE_UNITS],
+            units: [UnitBindings::default(); N_TEX_IMAGE_UNITS],
             unpack_alignment: 4,
             pack_alignment: 4,
         }
@@ -137,7 +145,9 @@ fn internal_base(v: i32) -> Option<BaseFormat> {
     const RGBA16: u32 = 0x805B;
     Some(match v as u32 {
         1 | c::LUMINANCE | LUMINANCE4..=LUMINANCE16 => BaseFormat::Luminance,
-        2 | c::LUMINANCE_ALPHA | LUMINANCE4_ALPHA4..=LUMINANCE16_ALPHA16 => BaseFormat::LuminanceAlpha,
+        2 | c::LUMINANCE_ALPHA | LUMINANCE4_ALPHA4..=LUMINANCE16_ALPHA16 => {
+            BaseFormat::LuminanceAlpha
+        }
         3 | c::RGB | R3_G3_B2 | RGB4..=RGB16 => BaseFormat::Rgb,
         4 | c::RGBA | RGBA2..=RGBA16 => BaseFormat::Rgba,
         c::ALPHA | ALPHA4..=ALPHA16 => BaseFormat::Alpha,
@@ -197,21 +207,37 @@ impl Context {
         data: Option<&[u8]>,
     ) -> GlResult<Pixels> {
         let chans = pixel_format(call, format)?;
-        let st = ScalarType::from_gl(ty).filter(|t| *t != ScalarType::F64).ok_or_else(|| invalid_enum(call, "type", ty))?;
+        let st = ScalarType::from_gl(ty)
+            .filter(|t| *t != ScalarType::F64)
+            .ok_or_else(|| invalid_enum(call, "type", ty))?;
         let (w, h, d) = (w as usize, h as usize, d as usize);
         let n = chans.len();
         let s = st.size();
         let a = self.textures.unpack_alignment;
-        let row = if s >= a { n * w * s } else { (s * n * w).div_ceil(a) * a };
+        let row = if s >= a {
+            n * w * s
+        } else {
+            (s * n * w).div_ceil(a) * a
+        };
         let count = w * h * d;
         let mut rgba = Vec::with_capacity(count);
         match data {
             None => rgba.resize(count, [0.0, 0.0, 0.0, 1.0]),
             Some(bytes) => {
                 let rows = h * d;
-                let need = if rows == 0 || w == 0 { 0 } else { row * (rows - 1) + n * w * s };
+                let need = if rows == 0 || w == 0 {
+                    0
+                } else {
+                    row * (rows - 1) + n * w * s
+                };
                 if bytes.len() < need {
-                    return Err(invalid_value(call, format!("{w}x{h}x{d} pixels need {need} bytes, data has {}", bytes.len())));
+                    return Err(invalid_value(
+                        call,
+                        format!(
+                            "{w}x{h}x{d} pixels need {need} bytes, data has {}",
+                            bytes.len()
+                        ),
+                    ));
                 }
                 for r in 0..rows {
                     for x in 0..w {
@@ -233,7 +259,12 @@ impl Context {
                 }
             }
         }
-        Ok(Pixels { width: w, height: h, depth: d, rgba })
+        Ok(Pixels {
+            width: w,
+            height: h,
+            depth: d,
+            rgba,
+        })
     }
 
     fn object_mut(&mut self, target: TextureTarget) -> &mut TexObject {
@@ -242,13 +273,16 @@ impl Context {
         if name == 0 {
             return &mut t.defaults[target_index(target)];
         }
-        t.objects.entry(name).or_insert_with(|| TexObject::new(target))
+        t.objects
+            .entry(name)
+            .or_insert_with(|| TexObject::new(target))
     }
 
     /// `glGenTextures`.
     pub fn gen_textures(&mut self, n: i32) -> Vec<u32> {
         if n < 0 {
-            self.err.record(invalid_value("glGenTextures", format!("n = {n}")));
+            self.err
+                .record(invalid_value("glGenTextures", format!("n = {n}")));
             return Vec::new();
         }
         let t = &mut self.textures;
@@ -259,8 +293,11 @@ impl Context {
                     t.next_name += 1;
                 }
                 // Reserved; the object gets its target at the first bind.
-                t.objects.insert(t.next_name, TexObject::new(TextureTarget::D2));
-                t.objects.get_mut(&t.next_name).map(|o| o.faces.clear());
+                t.objects
+                    .insert(t.next_name, TexObject::new(TextureTarget::D2));
+                if let Some(o) = t.objects.get_mut(&t.next_name) {
+                    o.faces.clear();
+                }
                 t.next_name
             })
             .collect()
@@ -293,7 +330,10 @@ impl Context {
                     // First bind of a generated name: it takes this target.
                     *o = TexObject::new(tt);
                 } else if o.target != tt {
-                    return Err(invalid_op(call, format!("texture {texture} was created with another target")));
+                    return Err(invalid_op(
+                        call,
+                        format!("texture {texture} was created with another target"),
+                    ));
                 }
             }
             let unit = self.textures.active_unit;
@@ -321,17 +361,27 @@ impl Context {
 
     /// `glActiveTexture`: `TEXTURE0` … `TEXTURE15`.
     pub fn active_texture(&mut self, texture: u32) {
-        match texture.checked_sub(c::TEXTURE0).map(|u| u as usize).filter(|&u| u < MAX_TEXTURE_IMAGE_UNITS) {
+        match texture
+            .checked_sub(c::TEXTURE0)
+            .map(|u| u as usize)
+            .filter(|&u| u < N_TEX_IMAGE_UNITS)
+        {
             Some(u) => self.textures.active_unit = u,
-            None => self.err.record(invalid_enum("glActiveTexture", "texture", texture)),
+            None => self
+                .err
+                .record(invalid_enum("glActiveTexture", "texture", texture)),
         }
     }
 
     /// `glPixelStorei`: `UNPACK_ALIGNMENT` and `PACK_ALIGNMENT` (1, 2, 4, 8).
     pub fn pixel_store_i(&mut self, pname: u32, param: i32) {
         let call = "glPixelStorei";
-        if !matches!(param, 1 | 2 | 4 | 8) && matches!(pname, c::UNPACK_ALIGNMENT | c::PACK_ALIGNMENT) {
-            return self.err.record(invalid_value(call, format!("alignment {param}")));
+        if !matches!(param, 1 | 2 | 4 | 8)
+            && matches!(pname, c::UNPACK_ALIGNMENT | c::PACK_ALIGNMENT)
+        {
+            return self
+                .err
+                .record(invalid_value(call, format!("alignment {param}")));
         }
         match pname {
             c::UNPACK_ALIGNMENT => self.textures.unpack_alignment = param as usize,
@@ -344,9 +394,10 @@ impl Context {
         Ok(match (dims, target) {
             (1, c::TEXTURE_1D) => (TextureTarget::D1, 0),
             (2, c::TEXTURE_2D) => (TextureTarget::D2, 0),
-            (2, c::TEXTURE_CUBE_MAP_POSITIVE_X..=c::TEXTURE_CUBE_MAP_NEGATIVE_Z) => {
-                (TextureTarget::Cube, (target - c::TEXTURE_CUBE_MAP_POSITIVE_X) as usize)
-            }
+            (2, c::TEXTURE_CUBE_MAP_POSITIVE_X..=c::TEXTURE_CUBE_MAP_NEGATIVE_Z) => (
+                TextureTarget::Cube,
+                (target - c::TEXTURE_CUBE_MAP_POSITIVE_X) as usize,
+            ),
             (3, c::TEXTURE_3D) => (TextureTarget::D3, 0),
             _ => return Err(invalid_enum(call, "target", target)),
         })
@@ -374,22 +425,36 @@ impl Context {
         if !(0..MAX_LEVELS).contains(&level) {
             return Err(invalid_value(call, format!("level {level}")));
         }
-        let max = MAX_TEXTURE_SIZE >> level;
+        let max = TEXTURE_SIZE_LIMIT >> level;
         if [w, h, d].iter().any(|&v| v < 0 || v > max.max(1)) {
-            return Err(invalid_value(call, format!("size {w}x{h}x{d} at level {level}")));
+            return Err(invalid_value(
+                call,
+                format!("size {w}x{h}x{d} at level {level}"),
+            ));
         }
         if border != 0 {
             // Texture borders (GL 2.1 §3.8.1) are not implemented: refuse rather than misdraw.
-            return Err(invalid_value(call, format!("border {border} (only 0 is supported)")));
+            return Err(invalid_value(
+                call,
+                format!("border {border} (only 0 is supported)"),
+            ));
         }
         if tt == TextureTarget::Cube && w != h {
-            return Err(invalid_value(call, format!("cube face {w}x{h} is not square")));
+            return Err(invalid_value(
+                call,
+                format!("cube face {w}x{h} is not square"),
+            ));
         }
         let depth_fmt = format == c::DEPTH_COMPONENT;
         if depth_fmt != (base == BaseFormat::DepthComponent) {
-            return Err(invalid_op(call, "DEPTH_COMPONENT format and internal format must go together"));
+            return Err(invalid_op(
+                call,
+                "DEPTH_COMPONENT format and internal format must go together",
+            ));
         }
-        if base == BaseFormat::DepthComponent && !matches!(tt, TextureTarget::D1 | TextureTarget::D2) {
+        if base == BaseFormat::DepthComponent
+            && !matches!(tt, TextureTarget::D1 | TextureTarget::D2)
+        {
             return Err(invalid_op(call, "depth textures are 1D or 2D only"));
         }
         let px = self.unpack(call, size, format, ty, data.as_deref())?;
@@ -429,7 +494,18 @@ impl Context {
         data: Option<&[T]>,
     ) {
         let d = data.map(to_bytes);
-        let r = self.tex_image("glTexImage1D", 1, target, level, internal_format, (width, 1, 1), border, format, ty, d);
+        let r = self.tex_image(
+            "glTexImage1D",
+            1,
+            target,
+            level,
+            internal_format,
+            (width, 1, 1),
+            border,
+            format,
+            ty,
+            d,
+        );
         self.check(r);
     }
 
@@ -448,8 +524,18 @@ impl Context {
         data: Option<&[T]>,
     ) {
         let d = data.map(to_bytes);
-        let r =
-            self.tex_image("glTexImage2D", 2, target, level, internal_format, (width, height, 1), border, format, ty, d);
+        let r = self.tex_image(
+            "glTexImage2D",
+            2,
+            target,
+            level,
+            internal_format,
+            (width, height, 1),
+            border,
+            format,
+            ty,
+            d,
+        );
         self.check(r);
     }
 
@@ -513,7 +599,10 @@ impl Context {
             .ok_or_else(|| invalid_op(call, format!("level {level} was never specified")))?;
         let (x0, y0, z0) = offset;
         let fits = |o: i32, s: i32, dim: u32| o >= 0 && (o as i64 + s as i64) <= dim as i64;
-        if !(fits(x0, size.0, img.width) && fits(y0, size.1, img.height) && fits(z0, size.2, img.depth)) {
+        if !(fits(x0, size.0, img.width)
+            && fits(y0, size.1, img.height)
+            && fits(z0, size.2, img.depth))
+        {
             return Err(invalid_value(call, "region outside the image"));
         }
         let (w, h) = (img.width as usize, img.height as usize);
@@ -597,7 +686,17 @@ impl Context {
         ty: u32,
         data: &[T],
     ) {
-        let r = self.tex_sub_image("glTexSubImage3D", 3, target, level, offset, size, format, ty, &to_bytes(data));
+        let r = self.tex_sub_image(
+            "glTexSubImage3D",
+            3,
+            target,
+            level,
+            offset,
+            size,
+            format,
+            ty,
+            &to_bytes(data),
+        );
         self.check(r);
     }
 
@@ -615,11 +714,15 @@ impl Context {
         border: i32,
     ) {
         let call = "glCopyTexImage2D";
-        if width < 0 || height < 0 || width > MAX_TEXTURE_SIZE || height > MAX_TEXTURE_SIZE {
-            return self.err.record(invalid_value(call, format!("size {width}x{height}")));
+        if width < 0 || height < 0 || width > TEXTURE_SIZE_LIMIT || height > TEXTURE_SIZE_LIMIT {
+            return self
+                .err
+                .record(invalid_value(call, format!("size {width}x{height}")));
         }
         if internal_base(internal_format as i32) == Some(BaseFormat::DepthComponent) {
-            return self.err.record(invalid_op(call, "copying depth is not supported"));
+            return self
+                .err
+                .record(invalid_op(call, "copying depth is not supported"));
         }
         let bytes = self.fb.read_pixels(x, y, width as u32, height as u32);
         let saved = self.textures.unpack_alignment;
@@ -642,13 +745,25 @@ impl Context {
 
     /// `glTexParameteri`.
     pub fn tex_parameter_i(&mut self, target: u32, pname: u32, param: i32) {
-        let r = self.tex_parameter("glTexParameteri", target, pname, &[param as f32], Some(param as u32));
+        let r = self.tex_parameter(
+            "glTexParameteri",
+            target,
+            pname,
+            &[param as f32],
+            Some(param as u32),
+        );
         self.check(r);
     }
 
     /// `glTexParameterf`.
     pub fn tex_parameter_f(&mut self, target: u32, pname: u32, param: f32) {
-        let r = self.tex_parameter("glTexParameterf", target, pname, &[param], Some(param as u32));
+        let r = self.tex_parameter(
+            "glTexParameterf",
+            target,
+            pname,
+            &[param],
+            Some(param as u32),
+        );
         self.check(r);
     }
 
@@ -659,7 +774,14 @@ impl Context {
         self.check(r);
     }
 
-    fn tex_parameter(&mut self, call: &str, target: u32, pname: u32, p: &[f32], e: Option<u32>) -> GlResult {
+    fn tex_parameter(
+        &mut self,
+        call: &str,
+        target: u32,
+        pname: u32,
+        p: &[f32],
+        e: Option<u32>,
+    ) -> GlResult {
         self.not_in_begin(call)?;
         let tt = bind_target(call, target)?;
         let first = *p.first().ok_or_else(|| invalid_value(call, "no value"))?;
@@ -702,7 +824,8 @@ impl Context {
                 if p.len() < 4 {
                     return Err(invalid_value(call, "border colour needs 4 values"));
                 }
-                prm.border_color = [p[0], p[1], p[2], p[3]].map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) });
+                prm.border_color = [p[0], p[1], p[2], p[3]]
+                    .map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) });
             }
             c::TEXTURE_MIN_LOD => prm.min_lod = first,
             c::TEXTURE_MAX_LOD => prm.max_lod = first,
@@ -764,7 +887,10 @@ impl Context {
         let r = bind_target(call, target).and_then(|tt| {
             let o = self.object_mut(tt);
             let base = o.params.base_level as usize;
-            if o.faces.iter().any(|f| !matches!(f.get(base), Some(Some(_)))) {
+            if o.faces
+                .iter()
+                .any(|f| !matches!(f.get(base), Some(Some(_))))
+            {
                 return Err(invalid_op(call, "the base level is not specified"));
             }
             o.regenerate_mipmaps();
@@ -796,12 +922,16 @@ impl Context {
 
     /// The texture units as shaders see them (every image unit).
     pub(crate) fn texture_units(&mut self) -> Vec<TextureUnit> {
-        let mut out = Vec::with_capacity(MAX_TEXTURE_IMAGE_UNITS);
-        for u in 0..MAX_TEXTURE_IMAGE_UNITS {
+        let mut out = Vec::with_capacity(N_TEX_IMAGE_UNITS);
+        for u in 0..N_TEX_IMAGE_UNITS {
             let names = self.textures.units[u].names;
             let mut get = |i: usize| -> Option<Arc<Texture>> {
                 let t = &mut self.textures;
-                let o = if names[i] == 0 { Some(&mut t.defaults[i]) } else { t.objects.get_mut(&names[i]) }?;
+                let o = if names[i] == 0 {
+                    Some(&mut t.defaults[i])
+                } else {
+                    t.objects.get_mut(&names[i])
+                }?;
                 if o.faces.iter().all(|f| f.iter().all(Option::is_none)) {
                     return None;
                 }

@@ -7,7 +7,7 @@ use vitrail_glsl::{GlslType, SamplerKind};
 use crate::consts as c;
 use crate::error::{GlResult, invalid_op, invalid_value};
 use crate::program::LinkedProgram;
-use crate::{Context, MAX_TEXTURE_IMAGE_UNITS};
+use crate::{Context, N_TEX_IMAGE_UNITS};
 
 /// The GL type enumerant of a GLSL type (GL 2.1 table 2.9).
 pub(crate) fn gl_type_enum(t: GlslType) -> u32 {
@@ -24,15 +24,42 @@ pub(crate) fn gl_type_enum(t: GlslType) -> u32 {
         GlslType::BVec2 => c::BOOL_VEC2,
         GlslType::BVec3 => c::BOOL_VEC3,
         GlslType::BVec4 => c::BOOL_VEC4,
-        GlslType::Mat { columns: 2, rows: 2 } => c::FLOAT_MAT2,
-        GlslType::Mat { columns: 3, rows: 3 } => c::FLOAT_MAT3,
-        GlslType::Mat { columns: 4, rows: 4 } => c::FLOAT_MAT4,
-        GlslType::Mat { columns: 2, rows: 3 } => c::FLOAT_MAT2X3,
-        GlslType::Mat { columns: 2, rows: 4 } => c::FLOAT_MAT2X4,
-        GlslType::Mat { columns: 3, rows: 2 } => c::FLOAT_MAT3X2,
-        GlslType::Mat { columns: 3, rows: 4 } => c::FLOAT_MAT3X4,
-        GlslType::Mat { columns: 4, rows: 2 } => c::FLOAT_MAT4X2,
-        GlslType::Mat { columns: 4, rows: 3 } => c::FLOAT_MAT4X3,
+        GlslType::Mat {
+            columns: 2,
+            rows: 2,
+        } => c::FLOAT_MAT2,
+        GlslType::Mat {
+            columns: 3,
+            rows: 3,
+        } => c::FLOAT_MAT3,
+        GlslType::Mat {
+            columns: 4,
+            rows: 4,
+        } => c::FLOAT_MAT4,
+        GlslType::Mat {
+            columns: 2,
+            rows: 3,
+        } => c::FLOAT_MAT2X3,
+        GlslType::Mat {
+            columns: 2,
+            rows: 4,
+        } => c::FLOAT_MAT2X4,
+        GlslType::Mat {
+            columns: 3,
+            rows: 2,
+        } => c::FLOAT_MAT3X2,
+        GlslType::Mat {
+            columns: 3,
+            rows: 4,
+        } => c::FLOAT_MAT3X4,
+        GlslType::Mat {
+            columns: 4,
+            rows: 2,
+        } => c::FLOAT_MAT4X2,
+        GlslType::Mat {
+            columns: 4,
+            rows: 3,
+        } => c::FLOAT_MAT4X3,
         GlslType::Mat { .. } => c::FLOAT_MAT4,
         GlslType::Sampler(k) => match k {
             SamplerKind::D1 => c::SAMPLER_1D,
@@ -56,9 +83,15 @@ enum Base {
 
 fn base_of(t: GlslType) -> (Base, u32) {
     match t {
-        GlslType::Float | GlslType::Vec2 | GlslType::Vec3 | GlslType::Vec4 => (Base::Float, t.components()),
-        GlslType::Int | GlslType::IVec2 | GlslType::IVec3 | GlslType::IVec4 => (Base::Int, t.components()),
-        GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4 => (Base::Bool, t.components()),
+        GlslType::Float | GlslType::Vec2 | GlslType::Vec3 | GlslType::Vec4 => {
+            (Base::Float, t.components())
+        }
+        GlslType::Int | GlslType::IVec2 | GlslType::IVec3 | GlslType::IVec4 => {
+            (Base::Int, t.components())
+        }
+        GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4 => {
+            (Base::Bool, t.components())
+        }
         GlslType::Sampler(_) => (Base::Sampler, 1),
         GlslType::Mat { columns, rows } => (Base::Mat(columns, rows), t.components()),
     }
@@ -70,7 +103,12 @@ enum Supplied<'a> {
     F(&'a [f32]),
     I(&'a [i32]),
     /// Column-major unless `transpose`.
-    Mat { cols: u8, rows: u8, transpose: bool, v: &'a [f32] },
+    Mat {
+        cols: u8,
+        rows: u8,
+        transpose: bool,
+        v: &'a [f32],
+    },
 }
 
 /// Resolves a GL uniform name: exact leaf name (`"u"`, `"s.m"`, `"s.a[1].x"`), or an array
@@ -83,14 +121,22 @@ fn find_location(l: &LinkedProgram, name: &str) -> i32 {
         _ => (name, None),
     };
     let lookup = |n: &str, e: u32, need_array: bool| {
-        let (k, u) = l.interface.uniforms.iter().enumerate().find(|(_, u)| u.active && u.name == n)?;
+        let (k, u) = l
+            .interface
+            .uniforms
+            .iter()
+            .enumerate()
+            .find(|(_, u)| u.active && u.name == n)?;
         if need_array && u.array_len.is_none() {
             return None;
         }
         if e >= u.array_len.unwrap_or(1) {
             return None;
         }
-        l.locations.iter().position(|&(i, el)| i == k && el == e).map(|p| p as i32)
+        l.locations
+            .iter()
+            .position(|&(i, el)| i == k && el == e)
+            .map(|p| p as i32)
     };
     if let Some(loc) = lookup(name, 0, false) {
         return loc;
@@ -107,8 +153,16 @@ impl Context {
     pub fn get_uniform_location(&mut self, program: u32, name: &str) -> i32 {
         let call = "glGetUniformLocation";
         let r = self.program_obj(call, program).and_then(|p| {
-            let l = p.linked.as_ref().filter(|_| p.link_status).ok_or_else(|| invalid_op(call, "program is not linked"))?;
-            Ok(if name.starts_with("gl_") { -1 } else { find_location(l, name) })
+            let l = p
+                .linked
+                .as_ref()
+                .filter(|_| p.link_status)
+                .ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            Ok(if name.starts_with("gl_") {
+                -1
+            } else {
+                find_location(l, name)
+            })
         });
         self.check_value(r).unwrap_or(-1)
     }
@@ -117,7 +171,10 @@ impl Context {
     pub fn get_active_uniform(&mut self, program: u32, index: u32) -> Option<(i32, u32, String)> {
         let call = "glGetActiveUniform";
         let r = self.program_obj(call, program).and_then(|p| {
-            let l = p.linked.as_ref().ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            let l = p
+                .linked
+                .as_ref()
+                .ok_or_else(|| invalid_op(call, "program is not linked"))?;
             let u = l
                 .interface
                 .uniforms
@@ -125,7 +182,11 @@ impl Context {
                 .filter(|u| u.active)
                 .nth(index as usize)
                 .ok_or_else(|| invalid_value(call, format!("index {index}")))?;
-            let name = if u.array_len.is_some() { format!("{}[0]", u.name) } else { u.name.clone() };
+            let name = if u.array_len.is_some() {
+                format!("{}[0]", u.name)
+            } else {
+                u.name.clone()
+            };
             Ok((u.array_len.unwrap_or(1) as i32, gl_type_enum(u.ty), name))
         });
         self.check_value(r)
@@ -136,7 +197,10 @@ impl Context {
     pub fn get_uniform_fv(&mut self, program: u32, location: i32) -> Vec<f32> {
         let call = "glGetUniformfv";
         let r = self.program_obj(call, program).and_then(|p| {
-            let l = p.linked.as_ref().ok_or_else(|| invalid_op(call, "program is not linked"))?;
+            let l = p
+                .linked
+                .as_ref()
+                .ok_or_else(|| invalid_op(call, "program is not linked"))?;
             let &(k, e) = usize::try_from(location)
                 .ok()
                 .and_then(|i| l.locations.get(i))
@@ -145,7 +209,9 @@ impl Context {
             let (base, n) = base_of(u.ty);
             let at = (u.offset + e * u.stride) as usize;
             let word = |o: usize| -> [u8; 4] {
-                l.arena.get(o..o + 4).map_or([0; 4], |b| [b[0], b[1], b[2], b[3]])
+                l.arena
+                    .get(o..o + 4)
+                    .map_or([0; 4], |b| [b[0], b[1], b[2], b[3]])
             };
             let mut out = Vec::new();
             match base {
@@ -156,15 +222,24 @@ impl Context {
                         }
                     }
                 }
-                Base::Float => (0..n as usize).for_each(|i| out.push(f32::from_ne_bytes(word(at + 4 * i)))),
-                _ => (0..n as usize).for_each(|i| out.push(i32::from_ne_bytes(word(at + 4 * i)) as f32)),
+                Base::Float => {
+                    (0..n as usize).for_each(|i| out.push(f32::from_ne_bytes(word(at + 4 * i))))
+                }
+                _ => (0..n as usize)
+                    .for_each(|i| out.push(i32::from_ne_bytes(word(at + 4 * i)) as f32)),
             }
             Ok(out)
         });
         self.check_value(r).unwrap_or_default()
     }
 
-    fn set_uniform(&mut self, call: &str, location: i32, count: i32, what: Supplied<'_>) -> GlResult {
+    fn set_uniform(
+        &mut self,
+        call: &str,
+        location: i32,
+        count: i32,
+        what: Supplied<'_>,
+    ) -> GlResult {
         self.not_in_begin(call)?;
         if count < 0 {
             return Err(invalid_value(call, format!("count {count}")));
@@ -177,8 +252,14 @@ impl Context {
         if location == -1 {
             return Ok(());
         }
-        let p = self.programs.program_mut(current).ok_or_else(|| invalid_op(call, "no program in use"))?;
-        let l = p.linked.as_mut().ok_or_else(|| invalid_op(call, "program is not linked"))?;
+        let p = self
+            .programs
+            .program_mut(current)
+            .ok_or_else(|| invalid_op(call, "no program in use"))?;
+        let l = p
+            .linked
+            .as_mut()
+            .ok_or_else(|| invalid_op(call, "program is not linked"))?;
         let &(k, first) = usize::try_from(location)
             .ok()
             .and_then(|i| l.locations.get(i))
@@ -191,15 +272,22 @@ impl Context {
         };
         let count = count as usize;
         if count > 1 && u.array_len.is_none() {
-            return Err(invalid_op(call, format!("count {count} for `{}`, which is not an array", u.name)));
+            return Err(invalid_op(
+                call,
+                format!("count {count} for `{}`, which is not an array", u.name),
+            ));
         }
         // Type rules: float calls for float and bool uniforms, int calls for int, bool and
         // sampler (1i only) uniforms, matrix calls for the matching matrix type; the call's
         // component count must equal the uniform's.
         let (ok, arity) = match what {
-            Supplied::F(v) => (matches!(base, Base::Float | Base::Bool), v.len() / count.max(1)),
+            Supplied::F(v) => (
+                matches!(base, Base::Float | Base::Bool),
+                v.len() / count.max(1),
+            ),
             Supplied::I(v) => (
-                matches!(base, Base::Int | Base::Bool) || (base == Base::Sampler && v.len() / count.max(1) == 1),
+                matches!(base, Base::Int | Base::Bool)
+                    || (base == Base::Sampler && v.len() / count.max(1) == 1),
                 v.len() / count.max(1),
             ),
             Supplied::Mat { cols, rows, .. } => (base == Base::Mat(cols, rows), per),
@@ -207,7 +295,11 @@ impl Context {
         if !ok || (count > 0 && arity != per) {
             return Err(invalid_op(
                 call,
-                format!("`{}` is a {}, which this call cannot set", u.name, u.ty.glsl_name()),
+                format!(
+                    "`{}` is a {}, which this call cannot set",
+                    u.name,
+                    u.ty.glsl_name()
+                ),
             ));
         }
         let total = match what {
@@ -215,14 +307,25 @@ impl Context {
             Supplied::I(v) => v.len(),
         };
         if total < per * count {
-            return Err(invalid_value(call, format!("{count} values of {per} components need {} numbers, got {total}", per * count)));
+            return Err(invalid_value(
+                call,
+                format!(
+                    "{count} values of {per} components need {} numbers, got {total}",
+                    per * count
+                ),
+            ));
         }
         let elems = u.array_len.unwrap_or(1);
         let count = count.min((elems - first) as usize);
         if let (Supplied::I(v), Base::Sampler) = (what, base)
-            && v[..count].iter().any(|&unit| unit < 0 || unit as usize >= MAX_TEXTURE_IMAGE_UNITS)
+            && v[..count]
+                .iter()
+                .any(|&unit| unit < 0 || unit as usize >= N_TEX_IMAGE_UNITS)
         {
-            return Err(invalid_value(call, format!("sampler unit outside 0..{MAX_TEXTURE_IMAGE_UNITS}")));
+            return Err(invalid_value(
+                call,
+                format!("sampler unit outside 0..{N_TEX_IMAGE_UNITS}"),
+            ));
         }
         for e in 0..count {
             let at = (u.offset + (first + e as u32) * u.stride) as usize;
@@ -235,23 +338,40 @@ impl Context {
                 Supplied::F(v) => {
                     for i in 0..per {
                         let x = v[e * per + i];
-                        let w = if base == Base::Bool { ((x != 0.0) as i32).to_ne_bytes() } else { x.to_ne_bytes() };
+                        let w = if base == Base::Bool {
+                            ((x != 0.0) as i32).to_ne_bytes()
+                        } else {
+                            x.to_ne_bytes()
+                        };
                         put(4 * i, w);
                     }
                 }
                 Supplied::I(v) => {
                     for i in 0..per {
                         let x = v[e * per + i];
-                        let w = if base == Base::Bool { ((x != 0) as i32).to_ne_bytes() } else { x.to_ne_bytes() };
+                        let w = if base == Base::Bool {
+                            ((x != 0) as i32).to_ne_bytes()
+                        } else {
+                            x.to_ne_bytes()
+                        };
                         put(4 * i, w);
                     }
                 }
-                Supplied::Mat { cols, rows, transpose, v } => {
+                Supplied::Mat {
+                    cols,
+                    rows,
+                    transpose,
+                    v,
+                } => {
                     let m = &v[e * per..(e + 1) * per];
                     for col in 0..cols as usize {
                         for row in 0..rows as usize {
                             // Row-major input when transposed: element (row, col) at row*cols+col.
-                            let x = if transpose { m[row * cols as usize + col] } else { m[col * rows as usize + row] };
+                            let x = if transpose {
+                                m[row * cols as usize + col]
+                            } else {
+                                m[col * rows as usize + row]
+                            };
                             put(col * 16 + row * 4, x.to_ne_bytes());
                         }
                     }
@@ -306,14 +426,20 @@ impl Context {
     fn ufv(&mut self, call: &str, n: usize, location: i32, count: i32, v: &[f32]) {
         let want = n * count.max(0) as usize;
         if v.len() < want {
-            return self.err.record(invalid_value(call, format!("{count} × {n} values needed, got {}", v.len())));
+            return self.err.record(invalid_value(
+                call,
+                format!("{count} × {n} values needed, got {}", v.len()),
+            ));
         }
         self.uf(call, location, count, &v[..want]);
     }
     fn uiv(&mut self, call: &str, n: usize, location: i32, count: i32, v: &[i32]) {
         let want = n * count.max(0) as usize;
         if v.len() < want {
-            return self.err.record(invalid_value(call, format!("{count} × {n} values needed, got {}", v.len())));
+            return self.err.record(invalid_value(
+                call,
+                format!("{count} × {n} values needed, got {}", v.len()),
+            ));
         }
         self.ui(call, location, count, &v[..want]);
     }
@@ -351,26 +477,90 @@ impl Context {
         self.uiv("glUniform4iv", 4, location, count, value);
     }
 
-    fn umat(&mut self, call: &str, cols: u8, rows: u8, location: i32, count: i32, transpose: bool, v: &[f32]) {
+    fn umat(
+        &mut self,
+        call: &str,
+        cols: u8,
+        rows: u8,
+        location: i32,
+        count: i32,
+        transpose: bool,
+        v: &[f32],
+    ) {
         let per = cols as usize * rows as usize;
         let want = per * count.max(0) as usize;
         if v.len() < want {
-            return self.err.record(invalid_value(call, format!("{count} matrices need {want} values, got {}", v.len())));
+            return self.err.record(invalid_value(
+                call,
+                format!("{count} matrices need {want} values, got {}", v.len()),
+            ));
         }
-        let r = self.set_uniform(call, location, count, Supplied::Mat { cols, rows, transpose, v: &v[..want] });
+        let r = self.set_uniform(
+            call,
+            location,
+            count,
+            Supplied::Mat {
+                cols,
+                rows,
+                transpose,
+                v: &v[..want],
+            },
+        );
         self.check(r);
     }
 
     /// `glUniformMatrix2fv`.
-    pub fn uniform_matrix_2fv(&mut self, location: i32, count: i32, transpose: bool, value: &[f32]) {
-        self.umat("glUniformMatrix2fv", 2, 2, location, count, transpose, value);
+    pub fn uniform_matrix_2fv(
+        &mut self,
+        location: i32,
+        count: i32,
+        transpose: bool,
+        value: &[f32],
+    ) {
+        self.umat(
+            "glUniformMatrix2fv",
+            2,
+            2,
+            location,
+            count,
+            transpose,
+            value,
+        );
     }
     /// `glUniformMatrix3fv`.
-    pub fn uniform_matrix_3fv(&mut self, location: i32, count: i32, transpose: bool, value: &[f32]) {
-        self.umat("glUniformMatrix3fv", 3, 3, location, count, transpose, value);
+    pub fn uniform_matrix_3fv(
+        &mut self,
+        location: i32,
+        count: i32,
+        transpose: bool,
+        value: &[f32],
+    ) {
+        self.umat(
+            "glUniformMatrix3fv",
+            3,
+            3,
+            location,
+            count,
+            transpose,
+            value,
+        );
     }
     /// `glUniformMatrix4fv`.
-    pub fn uniform_matrix_4fv(&mut self, location: i32, count: i32, transpose: bool, value: &[f32]) {
-        self.umat("glUniformMatrix4fv", 4, 4, location, count, transpose, value);
+    pub fn uniform_matrix_4fv(
+        &mut self,
+        location: i32,
+        count: i32,
+        transpose: bool,
+        value: &[f32],
+    ) {
+        self.umat(
+            "glUniformMatrix4fv",
+            4,
+            4,
+            location,
+            count,
+            transpose,
+            value,
+        );
     }
 }

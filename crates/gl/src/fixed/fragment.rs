@@ -35,7 +35,10 @@ pub(crate) fn source(k: &FragmentKey) -> String {
         let _ = writeln!(s, "    {{\n        vec4 t = {fetch};");
         let env = format!("gl_TextureEnvColor[{i}]");
         let (rgb, a) = env_mode(*mode, *format, &env);
-        let _ = writeln!(s, "        color = clamp(vec4({rgb}, {a}), 0.0, 1.0);\n    }}");
+        let _ = writeln!(
+            s,
+            "        color = clamp(vec4({rgb}, {a}), 0.0, 1.0);\n    }}"
+        );
     }
     if k.color_sum {
         s.push_str("    color.rgb = clamp(color.rgb + gl_SecondaryColor.rgb, 0.0, 1.0);\n");
@@ -44,7 +47,9 @@ pub(crate) fn source(k: &FragmentKey) -> String {
         let f = match mode {
             FogMode::Linear => "(gl_Fog.end - gl_FogFragCoord) * gl_Fog.scale",
             FogMode::Exp => "exp(-gl_Fog.density * gl_FogFragCoord)",
-            FogMode::Exp2 => "exp(-(gl_Fog.density * gl_FogFragCoord) * (gl_Fog.density * gl_FogFragCoord))",
+            FogMode::Exp2 => {
+                "exp(-(gl_Fog.density * gl_FogFragCoord) * (gl_Fog.density * gl_FogFragCoord))"
+            }
         };
         let _ = writeln!(s, "    float fogF = clamp({f}, 0.0, 1.0);");
         s.push_str("    color.rgb = mix(gl_Fog.color.rgb, color.rgb, fogF);\n");
@@ -59,12 +64,23 @@ pub(crate) fn source(k: &FragmentKey) -> String {
 fn env_mode(mode: TexEnvMode, format: BaseFormat, env: &str) -> (String, String) {
     use BaseFormat as F;
     let has_rgb = !matches!(format, F::Alpha);
-    let has_alpha = matches!(format, F::Alpha | F::LuminanceAlpha | F::Rgba | F::Intensity);
+    let has_alpha = matches!(
+        format,
+        F::Alpha | F::LuminanceAlpha | F::Rgba | F::Intensity
+    );
     let cf = ("color.rgb".to_string(), "color.a".to_string());
     let pick = |rgb: &str, a: &str| {
         (
-            if has_rgb { rgb.to_string() } else { cf.0.clone() },
-            if has_alpha { a.to_string() } else { cf.1.clone() },
+            if has_rgb {
+                rgb.to_string()
+            } else {
+                cf.0.clone()
+            },
+            if has_alpha {
+                a.to_string()
+            } else {
+                cf.1.clone()
+            },
         )
     };
     match mode {
@@ -77,11 +93,19 @@ fn env_mode(mode: TexEnvMode, format: BaseFormat, env: &str) -> (String, String)
             _ => cf,
         },
         TexEnvMode::Blend => {
-            let a = if format == F::Intensity { format!("mix(color.a, {env}.a, t.a)") } else { "color.a * t.a".into() };
+            let a = if format == F::Intensity {
+                format!("mix(color.a, {env}.a, t.a)")
+            } else {
+                "color.a * t.a".into()
+            };
             pick(&format!("mix(color.rgb, {env}.rgb, t.rgb)"), &a)
         }
         TexEnvMode::Add => {
-            let a = if format == F::Intensity { "color.a + t.a" } else { "color.a * t.a" };
+            let a = if format == F::Intensity {
+                "color.a + t.a"
+            } else {
+                "color.a * t.a"
+            };
             pick("color.rgb + t.rgb", a)
         }
     }

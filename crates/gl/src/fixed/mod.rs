@@ -18,14 +18,14 @@ use crate::draw::Resolved;
 use crate::error::{GlResult, invalid_op};
 use crate::lighting::{ColorMaterialMode, FogMode, TexEnvMode, TexGenMode};
 use crate::program::build_kernels;
-use crate::{Context, MAX_LIGHTS, MAX_TEXTURE_COORDS, MAX_TEXTURE_UNITS};
+use crate::{Context, N_LIGHTS, N_TEX_COORDS, N_TEX_UNITS};
 
 /// What the generated vertex stage depends on.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct VertexKey {
     pub(crate) lighting: Option<LightingKey>,
     /// Texture coordinate sets to output (`gl_TexCoord[i]`), with texgen modes for s, t, r, q.
-    pub(crate) tex_coords: [Option<[Option<TexGenMode>; 4]>; MAX_TEXTURE_COORDS],
+    pub(crate) tex_coords: [Option<[Option<TexGenMode>; 4]>; N_TEX_COORDS],
     pub(crate) fog: Option<bool>,
     pub(crate) normalize: bool,
     pub(crate) rescale_normal: bool,
@@ -34,7 +34,7 @@ pub(crate) struct VertexKey {
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct LightingKey {
     /// Per enabled light: (positional, spot, attenuated).
-    pub(crate) lights: [Option<LightKey>; MAX_LIGHTS],
+    pub(crate) lights: [Option<LightKey>; N_LIGHTS],
     pub(crate) local_viewer: bool,
     pub(crate) two_side: bool,
     pub(crate) separate_specular: bool,
@@ -60,7 +60,7 @@ pub(crate) enum UnitTarget {
 /// What the generated fragment stage depends on.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub(crate) struct FragmentKey {
-    pub(crate) units: [Option<(UnitTarget, TexEnvMode, BaseFormat)>; MAX_TEXTURE_UNITS],
+    pub(crate) units: [Option<(UnitTarget, TexEnvMode, BaseFormat)>; N_TEX_UNITS],
     pub(crate) color_sum: bool,
     pub(crate) fog: Option<FogMode>,
 }
@@ -107,7 +107,11 @@ impl Context {
             separate_specular: l.separate_specular,
             color_material: caps.color_material.then(|| {
                 let f = l.color_material_face;
-                (f != crate::consts::BACK, f != crate::consts::FRONT, l.color_material_mode)
+                (
+                    f != crate::consts::BACK,
+                    f != crate::consts::FRONT,
+                    l.color_material_mode,
+                )
             }),
         });
         let tex_coords = std::array::from_fn(|i| {
@@ -116,9 +120,10 @@ impl Context {
             let wanted = if user_fragment {
                 true
             } else {
-                i < MAX_TEXTURE_UNITS && caps.texture[i].iter().any(|&e| e)
+                i < N_TEX_UNITS && caps.texture[i].iter().any(|&e| e)
             };
-            wanted.then(|| std::array::from_fn(|k| caps.texgen[i][k].then_some(l.texgen[i][k].mode)))
+            wanted
+                .then(|| std::array::from_fn(|k| caps.texgen[i][k].then_some(l.texgen[i][k].mode)))
         });
         VertexKey {
             lighting,
@@ -160,32 +165,49 @@ impl Context {
     pub(crate) fn stage_key(&mut self, vertex_missing: bool, fragment_missing: bool) -> StageKey {
         StageKey {
             vertex: vertex_missing.then(|| self.vertex_key(!fragment_missing)),
-            fragment: if fragment_missing { Some(self.fragment_key()) } else { None },
+            fragment: if fragment_missing {
+                Some(self.fragment_key())
+            } else {
+                None
+            },
         }
     }
 
     /// The application's units plus generated ones for a missing stage.
-    pub(crate) fn complete_stages(&mut self, vs: &[SourceUnit], fs: &[SourceUnit]) -> (Vec<SourceUnit>, Vec<SourceUnit>) {
+    pub(crate) fn complete_stages(
+        &mut self,
+        vs: &[SourceUnit],
+        fs: &[SourceUnit],
+    ) -> (Vec<SourceUnit>, Vec<SourceUnit>) {
         let key = self.stage_key(vs.is_empty(), fs.is_empty());
         generate(&key, vs, fs)
     }
 
-    fn build(&self, key: &StageKey, vs: &[SourceUnit], fs: &[SourceUnit], opts: &vitrail_glsl::Options) -> Result<Built, String> {
+    fn build(
+        &self,
+        key: &StageKey,
+        vs: &[SourceUnit],
+        fs: &[SourceUnit],
+        opts: &vitrail_glsl::Options,
+    ) -> Result<Built, String> {
         let (vs, fs) = generate(key, vs, fs);
-        let p = vitrail_glsl::link_program(&vs, &fs, opts).map_err(|d| {
-            format!("fixed-function stage failed to compile (a vitrail bug):\n{d}")
-        })?;
+        let p = vitrail_glsl::link_program(&vs, &fs, opts)
+            .map_err(|d| format!("fixed-function stage failed to compile (a vitrail bug):\n{d}"))?;
         let kernels = build_kernels(self.executor, &p)?;
         let mut arena = vec![0u8; p.interface.arena_size as usize];
         for u in &p.interface.uniforms {
             if let GlslType::Sampler(_) = u.ty
-                && let Some(i) = (0..MAX_TEXTURE_UNITS).find(|&i| u.name == sampler_name(i))
+                && let Some(i) = (0..N_TEX_UNITS).find(|&i| u.name == sampler_name(i))
                 && let Some(dst) = arena.get_mut(u.offset as usize..u.offset as usize + 4)
             {
                 dst.copy_from_slice(&(i as i32).to_ne_bytes());
             }
         }
-        Ok(Built { kernels: Arc::new(kernels), interface: p.interface, arena })
+        Ok(Built {
+            kernels: Arc::new(kernels),
+            interface: p.interface,
+            arena,
+        })
     }
 
     /// The kernels and uniforms a draw issued now runs.
@@ -196,12 +218,19 @@ impl Context {
             let built = match self.fixed.programs.get(&key) {
                 Some(b) => b.clone(),
                 None => {
-                    let b = Arc::new(self.build(&key, &[], &[], &self.compile_options()).map_err(|e| invalid_op(call, e))?);
+                    let b = Arc::new(
+                        self.build(&key, &[], &[], &self.compile_options())
+                            .map_err(|e| invalid_op(call, e))?,
+                    );
                     self.fixed.programs.insert(key, b.clone());
                     b
                 }
             };
-            return Ok(Resolved { kernels: built.kernels.clone(), arena: built.arena.clone(), user_vertex: false });
+            return Ok(Resolved {
+                kernels: built.kernels.clone(),
+                arena: built.arena.clone(),
+                user_vertex: false,
+            });
         }
         let Some(p) = self.programs.program(current) else {
             return Err(invalid_op(call, "the current program was deleted"));
@@ -210,26 +239,52 @@ impl Context {
             return Err(invalid_op(call, "the current program has no executable"));
         };
         if let Some(k) = &l.kernels {
-            return Ok(Resolved { kernels: Arc::new(k.clone()), arena: l.arena.clone(), user_vertex: true });
+            return Ok(Resolved {
+                kernels: Arc::new(k.clone()),
+                arena: l.arena.clone(),
+                user_vertex: true,
+            });
         }
         let user_vertex = !l.vertex_units.is_empty();
         let key = self.stage_key(l.vertex_units.is_empty(), l.fragment_units.is_empty());
-        let l = self.programs.program(current).and_then(|p| p.linked.as_ref()).ok_or_else(|| invalid_op(call, "no executable"))?;
+        let l = self
+            .programs
+            .program(current)
+            .and_then(|p| p.linked.as_ref())
+            .ok_or_else(|| invalid_op(call, "no executable"))?;
         let built = match l.completions.get(&key) {
             Some(b) => b.clone(),
             None => {
-                let b = Arc::new(self.build(&key, &l.vertex_units, &l.fragment_units, &l.options).map_err(|e| invalid_op(call, e))?);
-                if let Some(l) = self.programs.program_mut(current).and_then(|p| p.linked.as_mut()) {
+                let b = Arc::new(
+                    self.build(&key, &l.vertex_units, &l.fragment_units, &l.options)
+                        .map_err(|e| invalid_op(call, e))?,
+                );
+                if let Some(l) = self
+                    .programs
+                    .program_mut(current)
+                    .and_then(|p| p.linked.as_mut())
+                {
                     l.completions.insert(key, b.clone());
                 }
                 b
             }
         };
-        let l = self.programs.program(current).and_then(|p| p.linked.as_ref()).ok_or_else(|| invalid_op(call, "no executable"))?;
+        let l = self
+            .programs
+            .program(current)
+            .and_then(|p| p.linked.as_ref())
+            .ok_or_else(|| invalid_op(call, "no executable"))?;
         // The application's uniform values, moved by name into this link's layout.
         let mut arena = built.arena.clone();
         for u in &l.interface.uniforms {
-            let Some(dst) = built.interface.uniforms.iter().find(|d| d.name == u.name && d.ty == u.ty) else { continue };
+            let Some(dst) = built
+                .interface
+                .uniforms
+                .iter()
+                .find(|d| d.name == u.name && d.ty == u.ty)
+            else {
+                continue;
+            };
             let n = u.array_len.unwrap_or(1).min(dst.array_len.unwrap_or(1));
             // std140: a matrix is one vec4 per column, anything else fits one 16-byte slot.
             let size = match u.ty {
@@ -237,23 +292,42 @@ impl Context {
                 _ => 16,
             };
             for e in 0..n {
-                let (s, d) = ((u.offset + e * u.stride) as usize, (dst.offset + e * dst.stride) as usize);
-                let len = size.min(l.arena.len().saturating_sub(s)).min(arena.len().saturating_sub(d));
+                let (s, d) = (
+                    (u.offset + e * u.stride) as usize,
+                    (dst.offset + e * dst.stride) as usize,
+                );
+                let len = size
+                    .min(l.arena.len().saturating_sub(s))
+                    .min(arena.len().saturating_sub(d));
                 arena[d..d + len].copy_from_slice(&l.arena[s..s + len]);
             }
         }
-        Ok(Resolved { kernels: built.kernels.clone(), arena, user_vertex })
+        Ok(Resolved {
+            kernels: built.kernels.clone(),
+            arena,
+            user_vertex,
+        })
     }
 }
 
-fn generate(key: &StageKey, vs: &[SourceUnit], fs: &[SourceUnit]) -> (Vec<SourceUnit>, Vec<SourceUnit>) {
+fn generate(
+    key: &StageKey,
+    vs: &[SourceUnit],
+    fs: &[SourceUnit],
+) -> (Vec<SourceUnit>, Vec<SourceUnit>) {
     let mut vs = vs.to_vec();
     let mut fs = fs.to_vec();
     if let Some(k) = &key.vertex {
-        vs = vec![SourceUnit { name: "fixed-function vertex stage".into(), text: vertex::source(k) }];
+        vs = vec![SourceUnit {
+            name: "fixed-function vertex stage".into(),
+            text: vertex::source(k),
+        }];
     }
     if let Some(k) = &key.fragment {
-        fs = vec![SourceUnit { name: "fixed-function fragment stage".into(), text: fragment::source(k) }];
+        fs = vec![SourceUnit {
+            name: "fixed-function fragment stage".into(),
+            text: fragment::source(k),
+        }];
     }
     (vs, fs)
 }

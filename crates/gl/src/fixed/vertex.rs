@@ -11,7 +11,10 @@ pub(crate) fn source(k: &VertexKey) -> String {
     let mut s = String::from("#version 110\n");
     let needs_normal = k.lighting.is_some()
         || k.tex_coords.iter().flatten().flatten().flatten().any(|m| {
-            matches!(m, TexGenMode::SphereMap | TexGenMode::NormalMap | TexGenMode::ReflectionMap)
+            matches!(
+                m,
+                TexGenMode::SphereMap | TexGenMode::NormalMap | TexGenMode::ReflectionMap
+            )
         });
     if let Some(l) = &k.lighting {
         lighting_function(&mut s, l);
@@ -34,7 +37,11 @@ pub(crate) fn source(k: &VertexKey) -> String {
         Some(l) => {
             s.push_str("    vec4 primary; vec4 secondary;\n");
             let (f_cm, b_cm) = l.color_material.map_or((false, false), |(f, b, _)| (f, b));
-            let _ = writeln!(s, "    light(ecPos, normal, {}, primary, secondary);", if f_cm { "true" } else { "false" });
+            let _ = writeln!(
+                s,
+                "    light(ecPos, normal, {}, primary, secondary);",
+                if f_cm { "true" } else { "false" }
+            );
             s.push_str("    gl_FrontColor = primary;\n");
             if l.separate_specular {
                 s.push_str("    gl_FrontSecondaryColor = secondary;\n");
@@ -42,7 +49,11 @@ pub(crate) fn source(k: &VertexKey) -> String {
                 s.push_str("    gl_FrontSecondaryColor = vec4(0.0, 0.0, 0.0, 1.0);\n");
             }
             if l.two_side {
-                let _ = writeln!(s, "    lightBack(ecPos, -normal, {}, primary, secondary);", if b_cm { "true" } else { "false" });
+                let _ = writeln!(
+                    s,
+                    "    lightBack(ecPos, -normal, {}, primary, secondary);",
+                    if b_cm { "true" } else { "false" }
+                );
                 s.push_str("    gl_BackColor = primary;\n");
                 if l.separate_specular {
                     s.push_str("    gl_BackSecondaryColor = secondary;\n");
@@ -59,9 +70,9 @@ pub(crate) fn source(k: &VertexKey) -> String {
         }
     }
     for (i, tc) in k.tex_coords.iter().enumerate() {
-        let Some(gen) = tc else { continue };
+        let Some(texgen_of) = tc else { continue };
         let _ = writeln!(s, "    vec4 tc{i} = gl_MultiTexCoord{i};");
-        for (c, mode) in gen.iter().enumerate() {
+        for (c, mode) in texgen_of.iter().enumerate() {
             let Some(mode) = mode else { continue };
             let comp = ["s", "t", "p", "q"][c];
             let plane = ["S", "T", "R", "Q"][c];
@@ -81,7 +92,10 @@ pub(crate) fn source(k: &VertexKey) -> String {
                 }
                 TexGenMode::NormalMap => format!("normal.{}", ["x", "y", "z", "x"][c]),
                 TexGenMode::ReflectionMap => {
-                    format!("reflect(normalize(ecPos.xyz), normal).{}", ["x", "y", "z", "x"][c])
+                    format!(
+                        "reflect(normalize(ecPos.xyz), normal).{}",
+                        ["x", "y", "z", "x"][c]
+                    )
                 }
             };
             let _ = writeln!(s, "    tc{i}.{comp} = {expr};");
@@ -101,22 +115,32 @@ pub(crate) fn source(k: &VertexKey) -> String {
 /// Writes `light(...)` (front) and `lightBack(...)` (back): the GL 2.1 §2.14.1 equation,
 /// primary = e + a·as + Σ att·spot·(a·al + (n·VP) d·dl [+ f (n·h)^s s·sl]), alpha = diffuse alpha.
 fn lighting_function(s: &mut String, l: &LightingKey) {
-    for (fname, mat, lmp) in [("light", "gl_FrontMaterial", "gl_FrontLightModelProduct"), ("lightBack", "gl_BackMaterial", "gl_BackLightModelProduct")] {
+    for (fname, mat, lmp) in [
+        ("light", "gl_FrontMaterial", "gl_FrontLightModelProduct"),
+        ("lightBack", "gl_BackMaterial", "gl_BackLightModelProduct"),
+    ] {
         if fname == "lightBack" && !l.two_side {
             continue;
         }
-        let _ = writeln!(s, "void {fname}(vec4 ecPos, vec3 n, bool tracked, out vec4 primary, out vec4 secondary) {{");
+        let _ = writeln!(
+            s,
+            "void {fname}(vec4 ecPos, vec3 n, bool tracked, out vec4 primary, out vec4 secondary) {{"
+        );
         let mode = l.color_material.map(|c| c.2);
         let pick = |comp: &str, m: ColorMaterialMode| -> String {
-            let tracked = match (m, comp) {
-                (ColorMaterialMode::AmbientAndDiffuse, "ambient" | "diffuse") => true,
-                (ColorMaterialMode::Ambient, "ambient")
-                | (ColorMaterialMode::Diffuse, "diffuse")
-                | (ColorMaterialMode::Specular, "specular")
-                | (ColorMaterialMode::Emission, "emission") => true,
-                _ => false,
-            };
-            if tracked { format!("(tracked ? gl_Color : {mat}.{comp})") } else { format!("{mat}.{comp}") }
+            let tracked = matches!(
+                (m, comp),
+                (ColorMaterialMode::AmbientAndDiffuse, "ambient" | "diffuse")
+                    | (ColorMaterialMode::Ambient, "ambient")
+                    | (ColorMaterialMode::Diffuse, "diffuse")
+                    | (ColorMaterialMode::Specular, "specular")
+                    | (ColorMaterialMode::Emission, "emission")
+            );
+            if tracked {
+                format!("(tracked ? gl_Color : {mat}.{comp})")
+            } else {
+                format!("{mat}.{comp}")
+            }
         };
         let comp = |c: &str| match mode {
             Some(m) => pick(c, m),
@@ -127,20 +151,30 @@ fn lighting_function(s: &mut String, l: &LightingKey) {
         let _ = writeln!(s, "    vec4 diffuse = {};", comp("diffuse"));
         let _ = writeln!(s, "    vec4 specular = {};", comp("specular"));
         if mode.is_some() {
-            let _ = writeln!(s, "    vec3 sum = emission.rgb + ambient.rgb * gl_LightModel.ambient.rgb;");
+            let _ = writeln!(
+                s,
+                "    vec3 sum = emission.rgb + ambient.rgb * gl_LightModel.ambient.rgb;"
+            );
         } else {
             let _ = writeln!(s, "    vec3 sum = {lmp}.sceneColor.rgb;");
         }
         s.push_str("    vec3 spec = vec3(0.0);\n");
         s.push_str("    vec3 eye = ");
-        s.push_str(if l.local_viewer { "-normalize(ecPos.xyz / ecPos.w);\n" } else { "vec3(0.0, 0.0, 1.0);\n" });
+        s.push_str(if l.local_viewer {
+            "-normalize(ecPos.xyz / ecPos.w);\n"
+        } else {
+            "vec3(0.0, 0.0, 1.0);\n"
+        });
         s.push_str("    n = normalize(n);\n");
         for (i, lk) in l.lights.iter().enumerate() {
             let Some(lk) = lk else { continue };
             let ls = format!("gl_LightSource[{i}]");
             s.push_str("    {\n");
             if lk.positional {
-                let _ = writeln!(s, "        vec3 d = {ls}.position.xyz / {ls}.position.w - ecPos.xyz / ecPos.w;");
+                let _ = writeln!(
+                    s,
+                    "        vec3 d = {ls}.position.xyz / {ls}.position.w - ecPos.xyz / ecPos.w;"
+                );
                 s.push_str("        float dist = length(d);\n        vec3 VP = d / dist;\n");
                 let _ = writeln!(
                     s,
@@ -151,7 +185,10 @@ fn lighting_function(s: &mut String, l: &LightingKey) {
                 s.push_str("        float att = 1.0;\n");
             }
             if lk.spot {
-                let _ = writeln!(s, "        float sd = dot(-VP, normalize({ls}.spotDirection));");
+                let _ = writeln!(
+                    s,
+                    "        float sd = dot(-VP, normalize({ls}.spotDirection));"
+                );
                 let _ = writeln!(
                     s,
                     "        att *= sd >= {ls}.spotCosCutoff ? pow(max(sd, 0.0), {ls}.spotExponent) : 0.0;"
@@ -165,15 +202,23 @@ fn lighting_function(s: &mut String, l: &LightingKey) {
                 s,
                 "        float pf = nDotVP > 0.0 ? ({mat}.shininess > 0.0 ? pow(nDotH, {mat}.shininess) : 1.0) : 0.0;"
             );
-            let _ = writeln!(s, "        sum += att * (ambient.rgb * {ls}.ambient.rgb + nDotVP * diffuse.rgb * {ls}.diffuse.rgb);");
-            let _ = writeln!(s, "        spec += att * pf * specular.rgb * {ls}.specular.rgb;");
+            let _ = writeln!(
+                s,
+                "        sum += att * (ambient.rgb * {ls}.ambient.rgb + nDotVP * diffuse.rgb * {ls}.diffuse.rgb);"
+            );
+            let _ = writeln!(
+                s,
+                "        spec += att * pf * specular.rgb * {ls}.specular.rgb;"
+            );
             s.push_str("    }\n");
         }
         if l.separate_specular {
             s.push_str("    primary = vec4(clamp(sum, 0.0, 1.0), clamp(diffuse.a, 0.0, 1.0));\n");
             s.push_str("    secondary = vec4(clamp(spec, 0.0, 1.0), 0.0);\n");
         } else {
-            s.push_str("    primary = vec4(clamp(sum + spec, 0.0, 1.0), clamp(diffuse.a, 0.0, 1.0));\n");
+            s.push_str(
+                "    primary = vec4(clamp(sum + spec, 0.0, 1.0), clamp(diffuse.a, 0.0, 1.0));\n",
+            );
             s.push_str("    secondary = vec4(0.0, 0.0, 0.0, 0.0);\n");
         }
         s.push_str("}\n");
