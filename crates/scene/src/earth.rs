@@ -7,7 +7,10 @@ use crate::texture::TextureImage;
 
 /// A lattice hash in [0, 1).
 fn hash(x: i32, y: i32, z: i32, seed: u32) -> f64 {
-    let mut h = (x as u32).wrapping_mul(0x8da6_b343) ^ (y as u32).wrapping_mul(0xd816_3841) ^ (z as u32).wrapping_mul(0xcb1a_b31f) ^ seed;
+    let mut h = (x as u32).wrapping_mul(0x8da6_b343)
+        ^ (y as u32).wrapping_mul(0xd816_3841)
+        ^ (z as u32).wrapping_mul(0xcb1a_b31f)
+        ^ seed;
     h ^= h >> 13;
     h = h.wrapping_mul(0x5bd1_e995);
     h ^= h >> 15;
@@ -24,7 +27,9 @@ fn value_noise(p: [f64; 3], seed: u32) -> f64 {
     let mut acc = 0.0;
     for corner in 0..8 {
         let d = [corner & 1, corner >> 1 & 1, corner >> 2 & 1];
-        let w: f64 = (0..3).map(|k| if d[k] == 1 { f[k] } else { 1.0 - f[k] }).product();
+        let w: f64 = (0..3)
+            .map(|k| if d[k] == 1 { f[k] } else { 1.0 - f[k] })
+            .product();
         acc += w * hash(i[0] + d[0], i[1] + d[1], i[2] + d[2], seed);
     }
     acc
@@ -45,7 +50,10 @@ fn fbm(p: [f64; 3], octaves: u32, seed: u32) -> f64 {
 fn sphere_point(i: u32, j: u32, w: u32, h: u32) -> (f64, [f64; 3]) {
     let lon = 2.0 * std::f64::consts::PI * (i as f64 + 0.5) / w as f64;
     let lat = std::f64::consts::PI * ((j as f64 + 0.5) / h as f64 - 0.5);
-    (lat, [lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos()])
+    (
+        lat,
+        [lat.cos() * lon.sin(), lat.sin(), lat.cos() * lon.cos()],
+    )
 }
 
 fn land(p: [f64; 3]) -> f64 {
@@ -75,16 +83,26 @@ pub fn day(w: u32, h: u32) -> TextureImage {
             let c = if ice {
                 [0.93, 0.95, 0.97]
             } else if e < SEA_LEVEL {
-                mix([0.02, 0.08, 0.30], [0.10, 0.30, 0.55], (e - 0.3) / (SEA_LEVEL - 0.3))
+                mix(
+                    [0.02, 0.08, 0.30],
+                    [0.10, 0.30, 0.55],
+                    (e - 0.3) / (SEA_LEVEL - 0.3),
+                )
             } else {
-                let dry = fbm(p.map(|c| c * 4.0 + 11.0), 3, 23) + 0.4 * (1.0 - lat.abs() / 1.3).max(0.0) - 0.2;
+                let dry = fbm(p.map(|c| c * 4.0 + 11.0), 3, 23)
+                    + 0.4 * (1.0 - lat.abs() / 1.3).max(0.0)
+                    - 0.2;
                 let base = mix([0.16, 0.42, 0.14], [0.62, 0.52, 0.32], (dry - 0.35) * 2.5);
                 mix(base, [0.45, 0.40, 0.36], (e - 0.68) * 5.0)
             };
             rgba(c)
         })
         .collect();
-    TextureImage { width: w, height: h, texels }
+    TextureImage {
+        width: w,
+        height: h,
+        texels,
+    }
 }
 
 /// The night map: dark oceans and land, warm city lights scattered on land away from the poles.
@@ -102,7 +120,11 @@ pub fn night(w: u32, h: u32) -> TextureImage {
             rgba(mix([0.03, 0.03, 0.02], [1.0, 0.82, 0.45], lit))
         })
         .collect();
-    TextureImage { width: w, height: h, texels }
+    TextureImage {
+        width: w,
+        height: h,
+        texels,
+    }
 }
 
 #[cfg(test)]
@@ -113,15 +135,32 @@ mod tests {
     fn maps_have_land_sea_ice_and_lights() {
         let d = day(64, 32);
         let n = night(64, 32);
-        let blue = d.texels.iter().filter(|t| t[2] > t[0] && t[2] > t[1]).count();
-        let green = d.texels.iter().filter(|t| t[1] > t[0] && t[1] > t[2]).count();
-        assert!(blue > 64 * 32 / 5 && green > 64 * 32 / 20, "blue {blue}, green {green}");
-        assert!(d.texels[..64].iter().all(|t| t[0] > 200), "the south pole row is ice");
+        let blue = d
+            .texels
+            .iter()
+            .filter(|t| t[2] > t[0] && t[2] > t[1])
+            .count();
+        let green = d
+            .texels
+            .iter()
+            .filter(|t| t[1] > t[0] && t[1] > t[2])
+            .count();
+        assert!(
+            blue > 64 * 32 / 5 && green > 64 * 32 / 20,
+            "blue {blue}, green {green}"
+        );
+        assert!(
+            d.texels[..64].iter().all(|t| t[0] > 200),
+            "the south pole row is ice"
+        );
         let lit = n.texels.iter().filter(|t| t[0] > 128).count();
         assert!(lit > 10 && lit < 64 * 32 / 3, "lit {lit}");
         // s = 0 and s = 1 meet without a seam: the noise is sampled on the sphere.
         let row = 16;
         let (a, b) = (d.texel(0, row), d.texel(63, row));
-        assert!(a.iter().zip(b).all(|(x, y)| x.abs_diff(y) < 60), "{a:?} vs {b:?}");
+        assert!(
+            a.iter().zip(b).all(|(x, y)| x.abs_diff(y) < 60),
+            "{a:?} vs {b:?}"
+        );
     }
 }

@@ -8,6 +8,8 @@
 
 pub mod earth;
 pub mod error;
+#[cfg(feature = "context")]
+mod gl_context;
 pub mod load;
 pub mod mesh;
 pub mod model;

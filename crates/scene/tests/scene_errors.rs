@@ -124,7 +124,11 @@ fn every_course_scene_loads() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "toml") {
             let s = Scene::from_file(&p).unwrap_or_else(|e| panic!("{e}"));
-            assert!(s.vertex.is_some() && s.fragment.is_some() && !s.objects.is_empty(), "{}", p.display());
+            assert!(
+                s.vertex.is_some() && s.fragment.is_some() && !s.objects.is_empty(),
+                "{}",
+                p.display()
+            );
             n += 1;
         }
     }

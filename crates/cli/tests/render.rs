@@ -1,0 +1,277 @@
+//! `vitrail render` end to end: every course scene through the built binary, decoded and
+//! checked for size and non-trivial content; frame sequences; exit codes.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = root().join("target/test-out/render").join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn vitrail(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_vitrail"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run vitrail")
+}
+
+fn check_ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "exit {:?}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Size, distinct colours, and the centre pixel against the clear colour.
+fn content(png: &Path) -> (u32, u32, usize, [u8; 4], [u8; 4]) {
+    let img = image::open(png)
+        .unwrap_or_else(|e| panic!("{}: {e}", png.display()))
+        .to_rgba8();
+    let (w, h) = img.dimensions();
+    let colours: HashSet<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+    (
+        w,
+        h,
+        colours.len(),
+        img.get_pixel(w / 2, h / 2).0,
+        img.get_pixel(0, 0).0,
+    )
+}
+
+const COURSE: &[(&str, usize)] = &[
+    // (scene, minimum distinct colours): flat-coloured scenes have few by nature.
+    ("couleurs", 100),
+    ("essai", 2),
+    ("gouraud", 50),
+    ("phong", 50),
+    ("dilatation", 20),
+    ("dilatation_sphere", 20),
+    ("texture", 3),
+    ("jour_nuit", 50),
+];
+
+#[test]
+fn every_course_scene_renders() {
+    let dir = out_dir("course");
+    let listed: HashSet<&str> = COURSE.iter().map(|c| c.0).collect();
+    for e in std::fs::read_dir(root().join("shaders/course")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "toml") {
+            let stem = p.file_stem().unwrap().to_str().unwrap().to_owned();
+            assert!(
+                listed.contains(stem.as_str()),
+                "course scene {stem} is not checked here"
+            );
+        }
+    }
+    for (name, min_colours) in COURSE {
+        let png = dir.join(format!("{name}.png"));
+        let o = vitrail(&[
+            "render",
+            &format!("shaders/course/{name}.toml"),
+            "-o",
+            png.to_str().unwrap(),
+            "--threads",
+            "2",
+        ]);
+        check_ok(&o);
+        let (w, h, colours, centre, corner) = content(&png);
+        assert_eq!((w, h), (256, 256), "{name}");
+        assert!(
+            colours >= *min_colours,
+            "{name}: only {colours} distinct colours"
+        );
+        assert_ne!(
+            centre, corner,
+            "{name}: the centre pixel is the clear colour"
+        );
+    }
+}
+
+#[test]
+fn square_corners_have_the_course_colours() {
+    let png = out_dir("square").join("couleurs.png");
+    check_ok(&vitrail(&[
+        "render",
+        "shaders/course/couleurs.toml",
+        "-o",
+        png.to_str().unwrap(),
+        "--size",
+        "64x32",
+    ]));
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(img.dimensions(), (64, 32));
+    // Window y up: vertex (-1,-1) red is the image's bottom-left, (1,1) yellow its top-right.
+    let bl = img.get_pixel(0, 31).0;
+    let tr = img.get_pixel(63, 0).0;
+    assert!(
+        bl[0] > 200 && bl[1] < 40 && bl[2] < 40,
+        "bottom-left {bl:?}"
+    );
+    assert!(tr[0] > 200 && tr[1] > 200 && tr[2] < 40, "top-right {tr:?}");
+}
+
+#[test]
+fn frames_and_gif() {
+    let dir = out_dir("frames");
+    let frag = dir.join("t.frag");
+    std::fs::write(&frag, "uniform float u_time;\nuniform vec2 u_resolution;\nvoid main() {\n  gl_FragColor = vec4(gl_FragCoord.xy / u_resolution, fract(u_time), 1.0);\n}\n").unwrap();
+    let gif = dir.join("t.gif");
+    let pattern = dir.join("f_%03d.png");
+    let o = vitrail(&[
+        "render",
+        frag.to_str().unwrap(),
+        "--size",
+        "16x16",
+        "--frames",
+        "3",
+        "--fps",
+        "4",
+        "--gif",
+        gif.to_str().unwrap(),
+        "-o",
+        pattern.to_str().unwrap(),
+    ]);
+    check_ok(&o);
+    use image::AnimationDecoder;
+    let dec = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&gif).unwrap(),
+    ))
+    .unwrap();
+    let frames = dec.into_frames().collect_frames().unwrap();
+    assert_eq!(frames.len(), 3);
+    for k in 0..3 {
+        let (w, h, colours, _, _) = content(&dir.join(format!("f_{k:03}.png")));
+        assert_eq!((w, h), (16, 16));
+        assert!(colours > 16, "frame {k}: {colours} colours");
+    }
+    // u_time = k / 4: the blue channel differs between frames.
+    let b = |k: u32| {
+        image::open(dir.join(format!("f_{k:03}.png")))
+            .unwrap()
+            .to_rgba8()
+            .get_pixel(8, 8)
+            .0[2]
+    };
+    assert!(b(0) < b(1) && b(1) < b(2), "{} {} {}", b(0), b(1), b(2));
+    // Several frames to a single file is a usage error.
+    let o = vitrail(&[
+        "render",
+        frag.to_str().unwrap(),
+        "--frames",
+        "2",
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn shadertoy_main_image_renders() {
+    let dir = out_dir("shadertoy");
+    let frag = dir.join("toy.frag");
+    std::fs::write(
+        &frag,
+        "void mainImage(out vec4 c, in vec2 p) {\n  c = vec4(p / iResolution.xy, 0.5, 1.0);\n}\n",
+    )
+    .unwrap();
+    let png = dir.join("toy.png");
+    check_ok(&vitrail(&[
+        "render",
+        frag.to_str().unwrap(),
+        "--size",
+        "32x32",
+        "-o",
+        png.to_str().unwrap(),
+    ]));
+    let img = image::open(&png).unwrap().to_rgba8();
+    let px = img.get_pixel(31, 31).0; // bottom-right: x high, y low
+    assert!(px[0] > 240 && px[1] < 10 && px[3] == 255, "{px:?}");
+}
+
+#[test]
+fn vertex_and_fragment_without_scene_draw_the_default_sphere() {
+    let png = out_dir("pair").join("diffus.png");
+    let o = vitrail(&[
+        "render",
+        "shaders/course/diffus.vert",
+        "shaders/course/diffus.frag",
+        "--size",
+        "64x64",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    check_ok(&o);
+    let (_, _, colours, centre, corner) = content(&png);
+    assert!(colours > 10);
+    assert_ne!(centre, corner);
+}
+
+#[test]
+fn exit_codes() {
+    let dir = out_dir("errors");
+    let bad = dir.join("bad.frag");
+    std::fs::write(&bad, "void main() {\n  gl_FragColor = vec4(1.0) +;\n}\n").unwrap();
+    let o = vitrail(&[
+        "render",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.join("bad.png").to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("bad.frag"),
+        "diagnostics name the file"
+    );
+
+    let scene = dir.join("s.toml");
+    std::fs::write(&scene, "[render]\nsize = [8, 8]\ncolour = 1\n").unwrap();
+    let o = vitrail(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        dir.join("s.png").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("s.toml:3:1"), "{err}");
+
+    assert_eq!(vitrail(&["render", "nope.toml"]).status.code(), Some(2));
+    assert_eq!(
+        vitrail(&["render", "--size", "0x3", "x.frag"])
+            .status
+            .code(),
+        Some(2)
+    );
+    assert_eq!(vitrail(&["render"]).status.code(), Some(2));
+}
+
+#[test]
+fn png_to_stdout() {
+    let o = vitrail(&[
+        "render",
+        "shaders/course/essai.toml",
+        "--size",
+        "8x8",
+        "-o",
+        "-",
+    ]);
+    check_ok(&o);
+    let img = image::load_from_memory(&o.stdout).unwrap();
+    assert_eq!((img.width(), img.height()), (8, 8));
+}

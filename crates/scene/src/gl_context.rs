@@ -1,0 +1,292 @@
+//! [`GlTarget`] for `vitrail_gl::Context` (feature `context`): each trait call is the GL entry
+//! point of the same name. Programs are first linked by the front end with the user's file
+//! names so diagnostics name `phong.vert:12:5`, not `shader 3`; the GL objects are then made
+//! exactly as a C program makes them.
+
+use vitrail_gl::{Context, consts as c};
+use vitrail_glsl::{ErrorFormat, Options, SourceUnit, render_diagnostics};
+
+use crate::target::{ElementSource, GlTarget, Pointer, ProgramInfo, ShaderError};
+use crate::uniforms::UniformDecl;
+
+impl GlTarget for Context {
+    fn viewport(&mut self, x: i32, y: i32, width: i32, height: i32) {
+        Context::viewport(self, x, y, width, height)
+    }
+    fn clear_color(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        Context::clear_color(self, r, g, b, a)
+    }
+    fn clear(&mut self, mask: u32) {
+        Context::clear(self, mask)
+    }
+    fn enable(&mut self, cap: u32) {
+        Context::enable(self, cap)
+    }
+    fn disable(&mut self, cap: u32) {
+        Context::disable(self, cap)
+    }
+    fn cull_face(&mut self, mode: u32) {
+        Context::cull_face(self, mode)
+    }
+    fn matrix_mode(&mut self, mode: u32) {
+        Context::matrix_mode(self, mode)
+    }
+    fn load_identity(&mut self) {
+        Context::load_identity(self)
+    }
+    fn push_matrix(&mut self) {
+        Context::push_matrix(self)
+    }
+    fn pop_matrix(&mut self) {
+        Context::pop_matrix(self)
+    }
+    fn perspective(&mut self, fovy_deg: f64, aspect: f64, near: f64, far: f64) {
+        Context::perspective(self, fovy_deg, aspect, near, far)
+    }
+    fn ortho(&mut self, l: f64, r: f64, b: f64, t: f64, n: f64, f: f64) {
+        Context::ortho(self, l, r, b, t, n, f)
+    }
+    fn look_at(&mut self, eye: [f64; 3], center: [f64; 3], up: [f64; 3]) {
+        Context::look_at(
+            self, eye[0], eye[1], eye[2], center[0], center[1], center[2], up[0], up[1], up[2],
+        )
+    }
+    fn translate_f(&mut self, x: f32, y: f32, z: f32) {
+        Context::translate_f(self, x, y, z)
+    }
+    fn rotate_f(&mut self, angle_deg: f32, x: f32, y: f32, z: f32) {
+        Context::rotate_f(self, angle_deg, x, y, z)
+    }
+    fn scale_f(&mut self, x: f32, y: f32, z: f32) {
+        Context::scale_f(self, x, y, z)
+    }
+    fn light_fv(&mut self, light: u32, pname: u32, params: &[f32]) {
+        Context::light_fv(self, light, pname, params)
+    }
+    fn light_model_fv(&mut self, pname: u32, params: &[f32]) {
+        Context::light_model_fv(self, pname, params)
+    }
+    fn material_fv(&mut self, face: u32, pname: u32, params: &[f32]) {
+        Context::material_fv(self, face, pname, params)
+    }
+    fn color_4f(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        Context::color_4f(self, r, g, b, a)
+    }
+    fn normal_3f(&mut self, x: f32, y: f32, z: f32) {
+        Context::normal_3f(self, x, y, z)
+    }
+    fn multi_tex_coord_4f(&mut self, unit: u32, s: f32, t: f32, r: f32, q: f32) {
+        Context::multi_tex_coord_4f(self, unit, s, t, r, q)
+    }
+
+    fn build_program(
+        &mut self,
+        vertex: Option<(&str, &str)>,
+        fragment: Option<(&str, &str)>,
+    ) -> Result<ProgramInfo, ShaderError> {
+        let unit = |s: Option<(&str, &str)>| {
+            s.map(|(name, text)| SourceUnit {
+                name: name.into(),
+                text: text.into(),
+            })
+        };
+        let (vs, fs) = (unit(vertex), unit(fragment));
+        let sources: Vec<SourceUnit> = vs.iter().chain(fs.iter()).cloned().collect();
+        // The front end's own link, with file names, for diagnostics and the uniform table. A
+        // missing stage is the fixed-function one, which the context generates; lacking it here,
+        // only the given stage is compiled.
+        let opts = Options::default();
+        let (uniforms, warnings) = match (&vs, &fs) {
+            (Some(v), Some(f)) => {
+                let p = vitrail_glsl::link_program(
+                    std::slice::from_ref(v),
+                    std::slice::from_ref(f),
+                    &opts,
+                )
+                .map_err(|d| ShaderError {
+                    rendered: render_diagnostics(&d.items, &sources, ErrorFormat::Human),
+                })?;
+                let uniforms = p
+                    .interface
+                    .uniforms
+                    .iter()
+                    .filter(|u| u.active)
+                    .map(|u| UniformDecl {
+                        name: u.name.clone(),
+                        ty: u.ty,
+                        array_len: u.array_len,
+                        declared_at: None,
+                    })
+                    .collect();
+                (uniforms, p.warnings)
+            }
+            _ => {
+                let (stage, u) = match (&vs, &fs) {
+                    (Some(v), _) => (vitrail_glsl::Stage::Vertex, v),
+                    (_, Some(f)) => (vitrail_glsl::Stage::Fragment, f),
+                    _ => unreachable!("build_program is called with at least one stage"),
+                };
+                let w = vitrail_glsl::compile_unit(stage, u, &opts).map_err(|d| ShaderError {
+                    rendered: render_diagnostics(&d.items, &sources, ErrorFormat::Human),
+                })?;
+                (Vec::new(), w)
+            }
+        };
+        let warnings = if warnings.is_empty() {
+            Vec::new()
+        } else {
+            vec![render_diagnostics(&warnings, &sources, ErrorFormat::Human)]
+        };
+
+        let program = self.create_program();
+        for (src, ty) in [(&vs, c::VERTEX_SHADER), (&fs, c::FRAGMENT_SHADER)] {
+            let Some(src) = src else { continue };
+            let sh = self.create_shader(ty);
+            self.shader_source(sh, &[src.text.as_str()], None);
+            self.compile_shader(sh);
+            if self.get_shader_iv(sh, c::COMPILE_STATUS) == 0 {
+                return Err(ShaderError {
+                    rendered: format!("{}: {}", src.name, self.get_shader_info_log(sh)),
+                });
+            }
+            self.attach_shader(program, sh);
+        }
+        self.link_program(program);
+        if self.get_program_iv(program, c::LINK_STATUS) == 0 {
+            return Err(ShaderError {
+                rendered: self.get_program_info_log(program),
+            });
+        }
+        Ok(ProgramInfo {
+            id: program,
+            uniforms,
+            warnings,
+        })
+    }
+    fn use_program(&mut self, program: u32) {
+        Context::use_program(self, program)
+    }
+    fn get_uniform_location(&mut self, program: u32, name: &str) -> i32 {
+        Context::get_uniform_location(self, program, name)
+    }
+    fn uniform_fv(&mut self, location: i32, components: u32, count: u32, values: &[f32]) {
+        let n = count as i32;
+        match components {
+            1 => self.uniform_1fv(location, n, values),
+            2 => self.uniform_2fv(location, n, values),
+            3 => self.uniform_3fv(location, n, values),
+            _ => self.uniform_4fv(location, n, values),
+        }
+    }
+    fn uniform_iv(&mut self, location: i32, components: u32, count: u32, values: &[i32]) {
+        let n = count as i32;
+        match components {
+            1 => self.uniform_1iv(location, n, values),
+            2 => self.uniform_2iv(location, n, values),
+            3 => self.uniform_3iv(location, n, values),
+            _ => self.uniform_4iv(location, n, values),
+        }
+    }
+    fn uniform_matrix_fv(
+        &mut self,
+        location: i32,
+        columns: u32,
+        rows: u32,
+        count: u32,
+        values: &[f32],
+    ) {
+        // GL 2.1 has square matrices only (GL 2.1 §2.15.3); GLSL 1.20's mat2x3 … are not set here.
+        let n = count as i32;
+        match (columns, rows) {
+            (2, 2) => self.uniform_matrix_2fv(location, n, false, values),
+            (3, 3) => self.uniform_matrix_3fv(location, n, false, values),
+            _ => self.uniform_matrix_4fv(location, n, false, values),
+        }
+    }
+
+    fn gen_buffer(&mut self) -> u32 {
+        Context::gen_buffer(self)
+    }
+    fn bind_buffer(&mut self, target: u32, buffer: u32) {
+        Context::bind_buffer(self, target, buffer)
+    }
+    fn buffer_data(&mut self, target: u32, bytes: &[u8], usage: u32) {
+        Context::buffer_data(self, target, bytes.len() as isize, Some(bytes), usage)
+    }
+    fn enable_client_state(&mut self, array: u32) {
+        Context::enable_client_state(self, array)
+    }
+    fn disable_client_state(&mut self, array: u32) {
+        Context::disable_client_state(self, array)
+    }
+    fn client_active_texture(&mut self, unit: u32) {
+        Context::client_active_texture(self, unit)
+    }
+    fn vertex_pointer(&mut self, size: i32, stride: i32, pointer: Pointer<'_>) {
+        match pointer {
+            Pointer::Offset(o) => Context::vertex_pointer(self, size, c::FLOAT, stride, o),
+            Pointer::Client(d) => Context::vertex_pointer(self, size, c::FLOAT, stride, d),
+        }
+    }
+    fn normal_pointer(&mut self, stride: i32, pointer: Pointer<'_>) {
+        match pointer {
+            Pointer::Offset(o) => Context::normal_pointer(self, c::FLOAT, stride, o),
+            Pointer::Client(d) => Context::normal_pointer(self, c::FLOAT, stride, d),
+        }
+    }
+    fn color_pointer(&mut self, size: i32, stride: i32, pointer: Pointer<'_>) {
+        match pointer {
+            Pointer::Offset(o) => Context::color_pointer(self, size, c::FLOAT, stride, o),
+            Pointer::Client(d) => Context::color_pointer(self, size, c::FLOAT, stride, d),
+        }
+    }
+    fn tex_coord_pointer(&mut self, size: i32, stride: i32, pointer: Pointer<'_>) {
+        match pointer {
+            Pointer::Offset(o) => Context::tex_coord_pointer(self, size, c::FLOAT, stride, o),
+            Pointer::Client(d) => Context::tex_coord_pointer(self, size, c::FLOAT, stride, d),
+        }
+    }
+    fn draw_arrays(&mut self, mode: u32, first: i32, count: i32) {
+        Context::draw_arrays(self, mode, first, count)
+    }
+    fn draw_elements(&mut self, mode: u32, count: i32, indices: ElementSource<'_>) {
+        match indices {
+            ElementSource::Offset(o) => {
+                Context::draw_elements(self, mode, count, c::UNSIGNED_INT, o)
+            }
+            ElementSource::Client(i) => {
+                Context::draw_elements(self, mode, count, c::UNSIGNED_INT, i)
+            }
+        }
+    }
+
+    fn gen_texture(&mut self) -> u32 {
+        Context::gen_texture(self)
+    }
+    fn active_texture(&mut self, unit: u32) {
+        Context::active_texture(self, unit)
+    }
+    fn bind_texture(&mut self, target: u32, texture: u32) {
+        Context::bind_texture(self, target, texture)
+    }
+    fn tex_image_2d_rgba8(&mut self, target: u32, width: i32, height: i32, rgba: &[u8]) {
+        Context::tex_image_2d(
+            self,
+            target,
+            0,
+            c::RGBA as i32,
+            width,
+            height,
+            0,
+            c::RGBA,
+            c::UNSIGNED_BYTE,
+            Some(rgba),
+        )
+    }
+    fn tex_parameter_i(&mut self, target: u32, pname: u32, value: i32) {
+        Context::tex_parameter_i(self, target, pname, value)
+    }
+    fn generate_mipmap(&mut self, target: u32) {
+        Context::generate_mipmap(self, target)
+    }
+}
