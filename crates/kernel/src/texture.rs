@@ -241,10 +241,8 @@ pub fn sample_quad(
     let lambdas = lod::lambdas(lod, &stp, base.scale(dims), tex, unit.lod_bias);
     let is_shadow = matches!(kind, SamplerKind::Shadow1D | SamplerKind::Shadow2D);
     let compare = is_shadow && tex.format == BaseFormat::DepthComponent && tex.params.compare;
-    for lane in 0..4 {
-        let reference = if compare { Some(coords[lane][2]) } else { None };
-        out[lane] = filter::sample_lane(tex, &levels, 0, lambdas[lane], stp[lane], reference);
-    }
+    let refs = compare.then(|| coords.map(|c| c[2]));
+    filter::sample_lanes(tex, &levels, [0; 4], lambdas, &stp, refs, out);
     if tex.format == BaseFormat::DepthComponent {
         for texel in out.iter_mut() {
             *texel = depth_texel(tex.params.depth_mode, texel[0]);

@@ -65,11 +65,31 @@ impl<'a> LevelView<'a> {
         })
     }
 
+    /// The view of an image `check` has validated with [`LevelView::new`].
+    #[inline]
+    fn trusted(img: &'a Image, dims: usize) -> Self {
+        let w = img.width as usize;
+        LevelView {
+            texels: &img.texels,
+            width: img.width as i32,
+            height: if dims >= 2 { img.height as i32 } else { 1 },
+            depth: if dims >= 3 { img.depth as i32 } else { 1 },
+            uses_t: dims >= 2,
+            uses_r: dims >= 3,
+            row: w,
+            slice: w * img.height.max(1) as usize,
+        }
+    }
+
     /// The texel at integer coordinates, or `None` outside the image (a border texel: the
     /// caller substitutes `TEXTURE_BORDER_COLOR`, GL 2.1 §3.8.8).
     #[inline]
     pub(super) fn texel(&self, i: i32, j: i32, k: i32) -> Option<&'a [f32; 4]> {
-        if i < 0 || j < 0 || k < 0 || i >= self.width || j >= self.height || k >= self.depth {
+        // One unsigned compare per axis catches both i < 0 and i ≥ width.
+        if i as u32 >= self.width as u32
+            || j as u32 >= self.height as u32
+            || k as u32 >= self.depth as u32
+        {
             return None;
         }
         // In range by the check above and the length check of `new`.
@@ -99,14 +119,20 @@ impl<'a> LevelView<'a> {
 pub(super) struct Levels<'a> {
     pub(super) base: usize,
     pub(super) q: usize,
+    /// Dimensionality of the lookup (1, 2 or 3; cube faces are 2).
+    pub(super) dims: usize,
     tex: &'a Texture,
-    dims: usize,
+    /// Face 0's base level, the one magnification and non-mipmap filters read.
+    base0: LevelView<'a>,
 }
 
 impl<'a> Levels<'a> {
     /// The view of `level` (clamped to base..=q) of `face`.
     #[inline]
     pub(super) fn image(&self, face: usize, level: usize) -> LevelView<'a> {
+        if face == 0 && level <= self.base {
+            return self.base0;
+        }
         let level = level.clamp(self.base, self.q);
         let view = self
             .tex
@@ -114,9 +140,10 @@ impl<'a> Levels<'a> {
             .get(face)
             .and_then(|chain| chain.get(level))
             .and_then(Option::as_ref)
-            .and_then(|img| LevelView::new(img, self.dims));
-        // `check` validated every face and level in base..=q, so this is always `Some`; the
-        // fallback keeps the function total instead of panicking.
+            .map(|img| LevelView::trusted(img, self.dims));
+        // `check` validated every face and level in base..=q (dimensions and texel count), so
+        // this is always `Some` and the view needs no second validation (and `texel` is bounds
+        // checked anyway); the fallback keeps the function total instead of panicking.
         view.unwrap_or_else(unreachable_view)
     }
 }
@@ -154,7 +181,6 @@ pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
     }
     let params = &tex.params;
     let base = params.base_level as usize;
-    let mut levels = Levels { base, q: base, tex, dims };
 
     let base_view = |face: usize| -> Option<LevelView<'_>> {
         let img = tex.faces[face].get(base)?.as_ref()?;
@@ -162,10 +188,11 @@ pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
     };
     let first = base_view(0)?;
     let (w, h, d) = first.extent();
+    let mut levels = Levels { base, q: base, dims, tex, base0: first };
     if n_faces == 6 && w != h {
         return None;
     }
-    for face in 0..n_faces {
+    for face in 1..n_faces {
         let v = base_view(face)?;
         if v.extent() != (w, h, d) {
             return None;

@@ -53,11 +53,14 @@ pub(super) fn sample_quad(
     let projected = dirs.map(|d| face_coords(d, face0));
     let scale = levels.image(0, levels.base).scale(2);
     let lambdas = lod::lambdas(lod, &projected, scale, tex, unit_bias);
+    let faces = dirs.map(face_of);
+    let mut st = projected;
     for lane in 0..4 {
-        let face = face_of(dirs[lane]);
-        let st = if face == face0 { projected[lane] } else { face_coords(dirs[lane], face) };
-        out[lane] = filter::sample_lane(tex, levels, face, lambdas[lane], st, None);
+        if faces[lane] != face0 {
+            st[lane] = face_coords(dirs[lane], faces[lane]);
+        }
     }
+    filter::sample_lanes(tex, levels, faces, lambdas, &st, None, out);
     // GL 2.1 has no depth cube maps; expanding keeps a depth texture consistent with 2D.
     if tex.format == BaseFormat::DepthComponent {
         for texel in out.iter_mut() {

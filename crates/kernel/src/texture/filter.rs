@@ -18,7 +18,7 @@ struct ColorTap {
 }
 
 impl Tap for ColorTap {
-    #[inline]
+    #[inline(always)]
     fn tap(&self, texel: Option<&[f32; 4]>) -> [f32; 4] {
         match texel {
             Some(t) => *t,
@@ -38,7 +38,7 @@ struct CompareTap {
 }
 
 impl Tap for CompareTap {
-    #[inline]
+    #[inline(always)]
     fn tap(&self, texel: Option<&[f32; 4]>) -> [f32; 4] {
         let d = texel.map_or(self.border_depth, |t| t[0]).clamp(0.0, 1.0);
         let r = self.reference;
@@ -56,88 +56,219 @@ impl Tap for CompareTap {
     }
 }
 
-/// Sample one lane of `face` at λ. `reference` is the shadow reference when the lookup
-/// compares (a shadow sampler on a depth texture with `COMPARE_R_TO_TEXTURE`).
-#[inline]
-pub(super) fn sample_lane(
+/// Sample the four lanes of a quad: lane `l` reads `faces[l]` at `lambdas[l]` and
+/// `stp[l]`; `refs` are the shadow references when the lookup compares (a shadow sampler on a
+/// depth texture with `COMPARE_R_TO_TEXTURE`).
+///
+/// The wrap modes are matched once per quad: when every used axis has the same REPEAT or
+/// CLAMP_TO_EDGE mode (the usual case) the filters are compiled for that mode, so the per-texel
+/// path has no wrap dispatch.
+pub(super) fn sample_lanes(
     tex: &Texture,
     levels: &Levels<'_>,
-    face: usize,
-    lambda: f32,
-    stp: [f32; 3],
-    reference: Option<f32>,
-) -> [f32; 4] {
-    let border = expand_texel(tex.format, tex.params.border_color);
-    match reference {
-        None => sample_with(tex, levels, face, lambda, stp, &ColorTap { border }),
-        Some(r) => {
-            let tap = CompareTap {
-                border_depth: border[0],
-                // GL 2.1 §3.8.14: "r is clamped to the range [0, 1]".
-                reference: if r.is_nan() { 0.0 } else { r.clamp(0.0, 1.0) },
-                func: tex.params.compare_func,
-            };
-            sample_with(tex, levels, face, lambda, stp, &tap)
+    faces: [usize; 4],
+    lambdas: [f32; 4],
+    stp: &[[f32; 3]; 4],
+    refs: Option<[f32; 4]>,
+    out: &mut [[f32; 4]; 4],
+) {
+    let p = &tex.params;
+    let dims = levels.dims;
+    let all = |w: Wrap| p.wrap_s == w && (dims < 2 || p.wrap_t == w) && (dims < 3 || p.wrap_r == w);
+    if all(Wrap::Repeat) {
+        lanes::<RepeatAll>(tex, levels, faces, lambdas, stp, refs, out);
+    } else if all(Wrap::ClampToEdge) {
+        lanes::<EdgeAll>(tex, levels, faces, lambdas, stp, refs, out);
+    } else {
+        lanes::<AsGiven>(tex, levels, faces, lambdas, stp, refs, out);
+    }
+}
+
+/// A wrap mode fixed at compile time for every axis, or `None` for the texture's own.
+trait WrapChoice {
+    const FIXED: Option<Wrap>;
+    #[inline(always)]
+    fn pick(w: Wrap) -> Wrap {
+        match Self::FIXED {
+            Some(f) => f,
+            None => w,
+        }
+    }
+}
+struct RepeatAll;
+impl WrapChoice for RepeatAll {
+    const FIXED: Option<Wrap> = Some(Wrap::Repeat);
+}
+struct EdgeAll;
+impl WrapChoice for EdgeAll {
+    const FIXED: Option<Wrap> = Some(Wrap::ClampToEdge);
+}
+struct AsGiven;
+impl WrapChoice for AsGiven {
+    const FIXED: Option<Wrap> = None;
+}
+
+#[inline(always)]
+fn lanes<W: WrapChoice>(
+    tex: &Texture,
+    levels: &Levels<'_>,
+    faces: [usize; 4],
+    lambdas: [f32; 4],
+    stp: &[[f32; 3]; 4],
+    refs: Option<[f32; 4]>,
+    out: &mut [[f32; 4]; 4],
+) {
+    let p = &tex.params;
+    let wraps = [W::pick(p.wrap_s), W::pick(p.wrap_t), W::pick(p.wrap_r)];
+    let border = expand_texel(tex.format, p.border_color);
+    let picks = lambdas.map(|l| pick(tex, levels, l));
+    match refs {
+        None => {
+            let tap = ColorTap { border };
+            // The common case: one face, and every lane reads the same single level with the
+            // same filter (λ is per quad, biases usually uniform): one view for the quad.
+            if faces == [0; 4] && picks[1..].iter().all(|pk| *pk == picks[0]) && picks[0].f == 0.0 {
+                let img = levels.image(0, picks[0].d1);
+                for l in 0..4 {
+                    out[l] = if picks[0].linear {
+                        filter_linear(&img, stp[l], wraps, &tap)
+                    } else {
+                        filter_nearest(&img, stp[l], wraps, &tap)
+                    };
+                }
+                return;
+            }
+            for l in 0..4 {
+                out[l] = apply(levels, faces[l], picks[l], stp[l], wraps, &tap);
+            }
+        }
+        Some(refs) => {
+            for l in 0..4 {
+                let r = refs[l];
+                let tap = CompareTap {
+                    border_depth: border[0],
+                    // GL 2.1 §3.8.14: "r is clamped to the range [0, 1]".
+                    reference: if r.is_nan() { 0.0 } else { r.clamp(0.0, 1.0) },
+                    func: p.compare_func,
+                };
+                out[l] = apply(levels, faces[l], picks[l], stp[l], wraps, &tap);
+            }
         }
     }
 }
 
-fn sample_with<T: Tap>(
-    tex: &Texture,
-    levels: &Levels<'_>,
-    face: usize,
-    lambda: f32,
-    stp: [f32; 3],
-    tap: &T,
-) -> [f32; 4] {
+/// Which level(s) one lane reads and how (GL 2.1 §3.8.9): level `d1` with NEAREST or LINEAR,
+/// blended with weight `f` with level `d2` for the *_MIPMAP_LINEAR filters (`f = 0`: `d1` only).
+#[derive(Clone, Copy, PartialEq)]
+struct Pick {
+    d1: usize,
+    d2: usize,
+    f: f32,
+    linear: bool,
+}
+
+#[inline(always)]
+fn pick(tex: &Texture, levels: &Levels<'_>, lambda: f32) -> Pick {
     let p = &tex.params;
-    let wraps = [p.wrap_s, p.wrap_t, p.wrap_r];
     let (base, q) = (levels.base, levels.q);
-    let one = |level: usize, linear: bool| {
-        let img = levels.image(face, level);
-        if linear {
-            filter_linear(&img, stp, wraps, tap)
-        } else {
-            filter_nearest(&img, stp, wraps, tap)
-        }
-    };
+    let single = |d: usize, linear: bool| Pick { d1: d, d2: d, f: 0.0, linear };
     if lambda <= switch_point(p.mag_filter, p.min_filter) {
-        return one(base, p.mag_filter == MagFilter::Linear);
+        return single(base, p.mag_filter == MagFilter::Linear);
     }
     match p.min_filter {
-        MinFilter::Nearest => one(base, false),
-        MinFilter::Linear => one(base, true),
-        MinFilter::NearestMipmapNearest => one(nearest_level(lambda, base, q), false),
-        MinFilter::LinearMipmapNearest => one(nearest_level(lambda, base, q), true),
+        MinFilter::Nearest => single(base, false),
+        MinFilter::Linear => single(base, true),
+        MinFilter::NearestMipmapNearest => single(nearest_level(lambda, base, q), false),
+        MinFilter::LinearMipmapNearest => single(nearest_level(lambda, base, q), true),
         MinFilter::NearestMipmapLinear | MinFilter::LinearMipmapLinear => {
             let linear = p.min_filter == MinFilter::LinearMipmapLinear;
             let (d1, d2, f) = linear_levels(lambda, base, q);
-            let t1 = one(d1, linear);
-            if d1 == d2 || f == 0.0 {
-                return t1;
-            }
-            lerp4(t1, one(d2, linear), f)
+            if d1 == d2 { single(d1, linear) } else { Pick { d1, d2, f, linear } }
         }
     }
 }
 
-#[inline]
+/// One lane's lookup per its [`Pick`].
+#[inline(always)]
+fn apply<T: Tap>(
+    levels: &Levels<'_>,
+    face: usize,
+    pk: Pick,
+    stp: [f32; 3],
+    wraps: [Wrap; 3],
+    tap: &T,
+) -> [f32; 4] {
+    let t1 = one_level(levels, face, pk.d1, pk.linear, stp, wraps, tap);
+    if pk.f == 0.0 {
+        return t1;
+    }
+    lerp4(t1, one_level(levels, face, pk.d2, pk.linear, stp, wraps, tap), pk.f)
+}
+
+/// NEAREST or LINEAR on one level of one face.
+#[inline(always)]
+fn one_level<T: Tap>(
+    levels: &Levels<'_>,
+    face: usize,
+    level: usize,
+    linear: bool,
+    stp: [f32; 3],
+    wraps: [Wrap; 3],
+    tap: &T,
+) -> [f32; 4] {
+    let img = levels.image(face, level);
+    if linear {
+        filter_linear(&img, stp, wraps, tap)
+    } else {
+        filter_nearest(&img, stp, wraps, tap)
+    }
+}
+
+#[inline(always)]
 fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
-    [0, 1, 2, 3].map(|c| a[c] + f * (b[c] - a[c]))
+    [
+        a[0] + f * (b[0] - a[0]),
+        a[1] + f * (b[1] - a[1]),
+        a[2] + f * (b[2] - a[2]),
+        a[3] + f * (b[3] - a[3]),
+    ]
+}
+
+/// ⌊x⌋ without a libm call (baseline x86-64 has no SSE4.1 `roundss`, so `f32::floor` is a call
+/// to `floorf`, which dominated the profile). Exact: every |x| ≥ 2²³ is already an integer.
+#[inline(always)]
+pub(super) fn floor(x: f32) -> f32 {
+    if x.abs() < 8_388_608.0 {
+        let t = x as i32 as f32;
+        if t > x { t - 1.0 } else { t }
+    } else {
+        x
+    }
+}
+
+/// ⌊x⌋ as an integer, x first clamped to ±2³⁰ (so the result and ±1 on it never overflow;
+/// texel coordinates are far smaller); NaN gives 0.
+#[inline(always)]
+fn ifloor(x: f32) -> i32 {
+    let x = x.clamp(-1.0e9, 1.0e9);
+    let t = x as i32;
+    if t as f32 > x { t - 1 } else { t }
 }
 
 /// f − ⌊f⌋ whatever the sign of f (GL 2.1 §3.8.7, REPEAT).
-#[inline]
+#[inline(always)]
 fn fract(f: f32) -> f32 {
-    f - f.floor()
+    f - floor(f)
 }
 
 /// mirror(f) of GL 2.1 §3.8.7: frac f when ⌊f⌋ is even, 1 − frac f when odd.
-#[inline]
+#[inline(always)]
 fn mirror(f: f32) -> f32 {
-    let fl = f.floor();
+    let fl = floor(f);
     let fr = f - fl;
-    if fl.rem_euclid(2.0) == 0.0 { fr } else { 1.0 - fr }
+    // Floats of magnitude ≥ 2²⁴ are even integers.
+    let odd = fl.abs() < 16_777_216.0 && (fl as i32) & 1 != 0;
+    if odd { 1.0 - fr } else { fr }
 }
 
 /// Texel index of NEAREST along one axis of `size` texels (GL 2.1 eq. 3.19: i = ⌊u⌋, and
@@ -145,31 +276,34 @@ fn mirror(f: f32) -> f32 {
 ///
 /// Clamping u to [½, size − ½] (CLAMP_TO_EDGE) or [0, size] (CLAMP) and then flooring is the
 /// same as clamping ⌊u⌋ to [0, size − 1], which is what is done here.
-#[inline]
+#[inline(always)]
 fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
     let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
     match wrap {
-        // frac(s)·size can round up to size for tiny negative s: wrap the index too.
-        Wrap::Repeat => ((fract(s) * n).floor() as i32).rem_euclid(size),
-        Wrap::Clamp | Wrap::ClampToEdge => ((s * n).floor() as i32).clamp(0, size - 1),
+        // frac(s)·size can round up to size for tiny negative s: wrap that index to 0.
+        Wrap::Repeat => {
+            let i = ifloor(fract(s) * n);
+            if i >= size { 0 } else { i }
+        }
+        Wrap::Clamp | Wrap::ClampToEdge => ifloor(s * n).clamp(0, size - 1),
         // Clamping s to [−1/2N, 1 + 1/2N] lets ⌊u⌋ reach −1 and N: border texels.
         Wrap::ClampToBorder => {
             if s == 1.0 {
                 size - 1
             } else {
-                (s.clamp(-0.5 / n, 1.0 + 0.5 / n) * n).floor() as i32
+                ifloor(s.clamp(-0.5 / n, 1.0 + 0.5 / n) * n)
             }
         }
         // "The mirrored coordinate is then clamped as described for CLAMP_TO_EDGE."
-        Wrap::MirroredRepeat => ((mirror(s) * n).floor() as i32).clamp(0, size - 1),
+        Wrap::MirroredRepeat => ifloor(mirror(s) * n).clamp(0, size - 1),
     }
 }
 
 /// The two texel indices i0, i1 of LINEAR along one axis and the weight α of i1
 /// (GL 2.1 eq. 3.20: i0 = ⌊u − ½⌋, i1 = i0 + 1, both mod size for REPEAT; α = frac(u − ½)).
 /// Indices outside [0, size) are border texels (CLAMP and CLAMP_TO_BORDER reach them).
-#[inline]
+#[inline(always)]
 fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
     let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
@@ -181,13 +315,14 @@ fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
         Wrap::MirroredRepeat => (mirror(s) * n).clamp(0.5, n - 0.5),
     };
     let x = u - 0.5;
-    let fl = x.floor();
-    let alpha = x - fl;
-    let i0 = fl as i32;
+    let i0 = ifloor(x);
+    let alpha = x - i0 as f32;
     match wrap {
+        // u ∈ [0, size]: i0 ∈ [−1, size − 1], i1 ∈ [0, size]; wrapping is one compare each.
         Wrap::Repeat => {
-            let i0 = i0.rem_euclid(size);
-            (i0, (i0 + 1) % size, alpha)
+            let i0 = if i0 < 0 { i0 + size } else { i0 };
+            let i1 = if i0 + 1 >= size { i0 + 1 - size } else { i0 + 1 };
+            (i0, i1, alpha)
         }
         // α = 0 at the last texel: i1 would be a border texel of weight 0; keep it inside.
         Wrap::ClampToEdge | Wrap::MirroredRepeat => (i0, (i0 + 1).min(size - 1), alpha),
@@ -196,7 +331,7 @@ fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
 }
 
 /// NEAREST on one level; an unused dimension reads index 0.
-#[inline]
+#[inline(always)]
 fn filter_nearest<T: Tap>(
     img: &LevelView<'_>,
     stp: [f32; 3],
@@ -210,7 +345,11 @@ fn filter_nearest<T: Tap>(
 }
 
 /// LINEAR on one level: 2, 4 or 8 taps for 1D, 2D, 3D (GL 2.1 eq. 3.21 and its 1D/3D forms).
-#[inline]
+/// A dimension the lookup does not use (1D's t, 2D's r) is a single tap at index 0, so it never
+/// reads border texels; a used dimension of size 1 filters like any other (CLAMP_TO_BORDER
+/// still blends with the border there). Taps of weight 0 are still read and weighted by 0,
+/// which keeps the path branch-free and changes nothing for finite texels.
+#[inline(always)]
 fn filter_linear<T: Tap>(
     img: &LevelView<'_>,
     stp: [f32; 3],
@@ -218,34 +357,16 @@ fn filter_linear<T: Tap>(
     tap: &T,
 ) -> [f32; 4] {
     let (i0, i1, a) = wrap_linear(stp[0], img.width, wraps[0]);
-    // A dimension of size 1 that the lookup does not use (1D's t, 2D's r) must not read
-    // border texels, so it is a single tap at index 0. A used dimension of size 1 filters like
-    // any other (CLAMP_TO_BORDER still blends with the border there).
-    let row = |j: i32, k: i32| {
-        let t0 = tap.tap(img.texel(i0, j, k));
-        if a == 0.0 {
-            return t0;
-        }
-        lerp4(t0, tap.tap(img.texel(i1, j, k)), a)
-    };
-    let plane = |k: i32| {
-        if !img.uses_t {
-            return row(0, k);
-        }
-        let (j0, j1, b) = wrap_linear(stp[1], img.height, wraps[1]);
-        let r0 = row(j0, k);
-        if b == 0.0 {
-            return r0;
-        }
-        lerp4(r0, row(j1, k), b)
-    };
+    let row = |j: i32, k: i32| lerp4(tap.tap(img.texel(i0, j, k)), tap.tap(img.texel(i1, j, k)), a);
+    if !img.uses_t {
+        return row(0, 0);
+    }
+    let (j0, j1, b) = wrap_linear(stp[1], img.height, wraps[1]);
     if !img.uses_r {
-        return plane(0);
+        return lerp4(row(j0, 0), row(j1, 0), b);
     }
     let (k0, k1, g) = wrap_linear(stp[2], img.depth, wraps[2]);
-    let p0 = plane(k0);
-    if g == 0.0 {
-        return p0;
-    }
-    lerp4(p0, plane(k1), g)
+    let p0 = lerp4(row(j0, k0), row(j1, k0), b);
+    let p1 = lerp4(row(j0, k1), row(j1, k1), b);
+    lerp4(p0, p1, g)
 }

@@ -1,5 +1,6 @@
 //! Level of detail (GL 2.1 §3.8.8, equations 3.16–3.18) and level selection (§3.8.9).
 
+use super::filter::floor;
 use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, Texture};
 
 /// λ for each lane of a quad.
@@ -13,6 +14,17 @@ use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, Texture};
 /// λ' = λ_base + clamp(bias_texobj + bias_texunit + bias_shader, ±MAX_TEXTURE_LOD_BIAS),
 /// λ = λ' clamped to [min_lod, max_lod] (a NaN λ' becomes min_lod; min_lod > max_lod, undefined
 /// in GL, gives max_lod).
+/// Whether λ can change the result: with a non-mipmap minification filter of the same kind
+/// as the magnification filter (LINEAR/LINEAR, NEAREST/NEAREST) both sides of the switch read
+/// the base level the same way, so the log2 of ρ can be skipped.
+#[inline]
+pub(super) fn lambda_matters(min: MinFilter, mag: MagFilter) -> bool {
+    !matches!(
+        (min, mag),
+        (MinFilter::Linear, MagFilter::Linear) | (MinFilter::Nearest, MagFilter::Nearest)
+    )
+}
+
 pub(super) fn lambdas(
     lod: Lod,
     stp: &[[f32; 3]; 4],
@@ -21,6 +33,9 @@ pub(super) fn lambdas(
     unit_bias: f32,
 ) -> [f32; 4] {
     let p = &tex.params;
+    if !lambda_matters(p.min_filter, p.mag_filter) {
+        return [0.0; 4];
+    }
     let fixed_bias = p.lod_bias + unit_bias;
     let (base, shader_bias) = match lod {
         Lod::Implicit { bias } => {
@@ -72,7 +87,8 @@ pub(super) fn nearest_level(lambda: f32, base: usize, q: usize) -> usize {
         return base;
     }
     let span = (q - base) as f32;
-    let d = ((lambda + 0.5).ceil() - 1.0).clamp(0.0, span);
+    // ⌈y⌉ − 1 = −⌊−y⌋ − 1 (no libm `ceilf` call).
+    let d = (-floor(-(lambda + 0.5)) - 1.0).clamp(0.0, span);
     base + d as usize
 }
 
@@ -85,7 +101,7 @@ pub(super) fn linear_levels(lambda: f32, base: usize, q: usize) -> (usize, usize
     if lambda >= (q - base) as f32 {
         return (q, q, 0.0);
     }
-    let fl = lambda.floor();
+    let fl = floor(lambda);
     let d1 = base + fl as usize;
     (d1, d1 + 1, lambda - fl)
 }
