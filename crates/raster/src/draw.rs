@@ -16,7 +16,7 @@ use crate::clip::Clipper;
 use crate::fragment_ops::FragOps;
 use crate::interface::IoPlan;
 use crate::primitive::PrimBuilder;
-use crate::setup::{PixRect, SetupCtx};
+use crate::setup::{PixRect, Prim, SetupCtx};
 use crate::tile::{Band, RasterJob, Worker};
 use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 
@@ -73,16 +73,41 @@ pub(crate) fn draw(
         prims: Vec::new(),
         arena: Vec::new(),
     };
-    assemble(call.mode, &el, |a| {
-        stats.primitives_in += 1;
-        builder.push(a);
-    });
-    let PrimBuilder { prims, arena, .. } = builder;
-    stats.primitives_out = prims.len() as u64;
-    if prims.is_empty() {
-        return Ok(stats);
+    let mut assembled = Vec::new();
+    assemble(call.mode, &el, |a| assembled.push(a));
+    stats.primitives_in = assembled.len() as u64;
+    // Set up and rasterize in passes of bounded size (memory stays bounded for huge meshes);
+    // passes run one after the other, so draw order is kept.
+    for chunk in assembled.chunks(PRIMS_PER_PASS) {
+        builder.prims.clear();
+        builder.arena.clear();
+        for &a in chunk {
+            builder.push(a);
+        }
+        stats.primitives_out += builder.prims.len() as u64;
+        if !builder.prims.is_empty() {
+            let (shaded, written) =
+                raster_pass(r, fb, call, &plan, &builder.prims, &builder.arena)?;
+            stats.fragments_shaded += shaded;
+            stats.fragments_written += written;
+        }
     }
+    Ok(stats)
+}
 
+/// Primitives set up, binned and rasterized together.
+const PRIMS_PER_PASS: usize = 1 << 15;
+
+/// Bin `prims` into tiles and rasterize them with the renderer's threads. Returns
+/// (fragments shaded, fragments written).
+fn raster_pass(
+    r: &Renderer,
+    fb: &mut Framebuffer,
+    call: &DrawCall<'_>,
+    plan: &IoPlan,
+    prims: &[Prim],
+    arena: &[f32],
+) -> Result<(u64, u64), KernelError> {
     // Bin by bounding box, in draw order.
     let ts = r.tile_size() as i32;
     let (w, h) = (fb.width as i32, fb.height as i32);
@@ -98,13 +123,13 @@ pub(crate) fn draw(
     }
 
     let fs = &*call.kernels.fragment;
-    let ops = FragOps::new(st);
+    let ops = FragOps::new(call.state);
     let job = RasterJob {
         call,
-        plan: &plan,
+        plan,
         ops,
-        prims: &prims,
-        arena: &arena,
+        prims,
+        arena,
         early_z: ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth(),
         fb_width: fb.width as usize,
         tile_size: r.tile_size(),
@@ -136,15 +161,18 @@ pub(crate) fn draw(
             let taken = bands[b].lock().map_or(None, |mut g| g.take());
             let Some(mut band) = taken else { continue };
             let ty = b as i32;
-            let rows = (band.color.len() / fb_width(&job)) as i32;
+            let rows = (band.color.len() / job.fb_width) as i32;
             for tx in 0..tiles_x {
+                let bin = &bins[(ty * tiles_x + tx) as usize];
+                if bin.is_empty() {
+                    continue;
+                }
                 let tile = PixRect {
                     x0: tx * ts,
                     y0: ty * ts,
                     x1: ((tx + 1) * ts).min(w),
                     y1: ty * ts + rows,
                 };
-                let bin = &bins[(ty * tiles_x + tx) as usize];
                 if let Err(e) = worker.tile(&mut band, tile, bin) {
                     failed.store(true, Ordering::Relaxed);
                     return Err(e);
@@ -152,7 +180,10 @@ pub(crate) fn draw(
             }
         }
     };
-    let threads = r.threads().min(tiles_y as usize).max(1);
+    // Small passes are not worth a thread each.
+    let busy_bands = (0..tiles_y)
+        .filter(|&ty| (0..tiles_x).any(|tx| !bins[(ty * tiles_x + tx) as usize].is_empty()));
+    let threads = r.threads().min(busy_bands.count()).max(1);
     let results: Vec<Result<(u64, u64), KernelError>> = if threads == 1 {
         vec![run()]
     } else {
@@ -168,14 +199,11 @@ pub(crate) fn draw(
                 .collect()
         })
     };
+    let mut totals = (0, 0);
     for res in results {
         let (shaded, written) = res?;
-        stats.fragments_shaded += shaded;
-        stats.fragments_written += written;
+        totals.0 += shaded;
+        totals.1 += written;
     }
-    Ok(stats)
-}
-
-fn fb_width(job: &RasterJob<'_>) -> usize {
-    job.fb_width
+    Ok(totals)
 }

@@ -64,6 +64,42 @@ fn jittered_grid_hits_every_pixel_exactly_once() {
 }
 
 #[test]
+fn many_small_triangles_over_several_passes_hit_every_pixel_once() {
+    // 1.5 x 1.25 pixel cells over 240 x 150 pixels: 38,400 triangles, more than one setup pass
+    // (32,768 primitives), with edges at all sorts of sub-pixel offsets.
+    let (w, h) = (240u32, 150u32);
+    let (nx, ny) = (160usize, 120usize);
+    let mut pos = Vec::new();
+    for j in 0..=ny {
+        for i in 0..=nx {
+            pos.push(win(i as f32 * 1.5, j as f32 * 1.25, w, h));
+        }
+    }
+    let mut ix = Vec::new();
+    for j in 0..ny as u32 {
+        for i in 0..nx as u32 {
+            let a = j * (nx as u32 + 1) + i;
+            let c = a + nx as u32 + 1;
+            ix.extend_from_slice(&[a, a + 1, c + 1, a, c + 1, c]);
+        }
+    }
+    let mut fb = Framebuffer::new(w, h);
+    let st = additive(state(w, h));
+    let s = draw(
+        &Renderer::new(2).with_tile_size(32),
+        &mut fb,
+        &const_program(HIT),
+        &st,
+        PrimitiveMode::Triangles,
+        &pos,
+        Some(&ix),
+    );
+    assert_eq!(s.primitives_out, 38_400);
+    assert_eq!(s.fragments_written, (w * h) as u64);
+    assert!(reds(&fb).iter().all(|&r| r == 1), "{}", picture(&fb));
+}
+
+#[test]
 fn fan_through_pixel_centres_hits_every_pixel_exactly_once() {
     // Centre on a pixel centre and spokes through pixel centres and corners: many exact ties.
     let (w, h) = (40u32, 40u32);
