@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod check;
+mod conform;
 mod frames;
 mod render;
 
@@ -25,6 +26,8 @@ enum Command {
     Render(render::Args),
     /// Print a program's interface: attributes, varyings, uniforms, samplers.
     Info(check::InfoArgs),
+    /// Run piglit's GLSL 1.10 tests (shader_runner and compiler tests).
+    Conform(conform::Args),
 }
 
 fn main() -> ExitCode {
@@ -40,5 +43,6 @@ fn main() -> ExitCode {
         Command::Check(args) => check::run(args),
         Command::Render(args) => render::run(args),
         Command::Info(args) => check::info(args),
+        Command::Conform(args) => conform::run(args),
     }
 }

@@ -267,6 +267,18 @@ pub fn run_all(root: &Path, tests: &[String], opts: &RunOptions, mut on_result: 
     results.into_iter().flatten().collect()
 }
 
+/// A result for a test that was not run (listed as `Skip` in the expectations).
+pub fn skipped_result(rel: &str, why: &str) -> TestResult {
+    TestResult {
+        path: rel.to_string(),
+        kind: TestKind::of(rel).unwrap_or(TestKind::Execution),
+        status: Status::Skip,
+        message: why.to_string(),
+        duration: Duration::ZERO,
+        image: None,
+    }
+}
+
 /// Selects tests: `list` (paths relative to the root, one per line, `#` comments) or every
 /// discovered test, then those whose path contains `filter`.
 pub fn select(root: &Path, list: Option<&str>, filter: Option<&str>) -> Result<Vec<String>, String> {
