@@ -206,8 +206,8 @@ pub enum Lod {
 ///
 /// With [`Lod::Implicit`] the scale factor ρ is computed **once per quad** from lane 0's
 /// differences (lanes 1 − 0 for x, 2 − 0 for y), as llvmpipe and GPUs do; the shader bias is
-/// still applied per lane. Non-finite coordinates never panic: a non-finite coordinate (NaN, ±∞) reads
-/// as 0 and a NaN level of detail as `min_lod`.
+/// still applied per lane. Nothing panics on odd input: a non-finite coordinate (NaN, ±∞)
+/// reads as 0 and a NaN level of detail as `min_lod`.
 pub fn sample_quad(
     unit: Option<&TextureUnit>,
     kind: SamplerKind,
@@ -241,7 +241,7 @@ pub fn sample_quad(
     let lambdas = lod::lambdas(lod, &stp, base.scale(dims), tex, unit.lod_bias);
     let is_shadow = matches!(kind, SamplerKind::Shadow1D | SamplerKind::Shadow2D);
     let compare = is_shadow && tex.format == BaseFormat::DepthComponent && tex.params.compare;
-    let refs = compare.then(|| coords.map(|c| c[2]));
+    let refs = compare.then(|| [coords[0][2], coords[1][2], coords[2][2], coords[3][2]]);
     filter::sample_lanes(tex, &levels, [0; 4], lambdas, &stp, refs, out);
     if tex.format == BaseFormat::DepthComponent {
         for texel in out.iter_mut() {

@@ -8,7 +8,7 @@ use super::{BaseFormat, Lod, Texture, depth_texel, filter, lod};
 /// x, then y (the spec lets the implementation choose; this is softpipe's and llvmpipe's order).
 #[inline]
 pub(super) fn face_of(dir: [f32; 3]) -> usize {
-    let [x, y, z] = dir.map(f32::abs);
+    let [x, y, z] = [dir[0].abs(), dir[1].abs(), dir[2].abs()];
     if x >= y && x >= z {
         if dir[0] >= 0.0 { 0 } else { 1 }
     } else if y >= z {
@@ -48,12 +48,15 @@ pub(super) fn sample_quad(
     lod: Lod,
     out: &mut [[f32; 4]; 4],
 ) {
-    let dirs = coords.map(|c| [c[0], c[1], c[2]]);
+    // Explicit per-lane arrays: `[T; 4]::map` does not optimise away in this hot path.
+    let dir = |l: usize| [coords[l][0], coords[l][1], coords[l][2]];
+    let dirs = [dir(0), dir(1), dir(2), dir(3)];
     let face0 = face_of(dirs[0]);
-    let projected = dirs.map(|d| face_coords(d, face0));
+    let on0 = |l: usize| face_coords(dirs[l], face0);
+    let projected = [on0(0), on0(1), on0(2), on0(3)];
     let scale = levels.image(0, levels.base).scale(2);
     let lambdas = lod::lambdas(lod, &projected, scale, tex, unit_bias);
-    let faces = dirs.map(face_of);
+    let faces = [face_of(dirs[0]), face_of(dirs[1]), face_of(dirs[2]), face_of(dirs[3])];
     let mut st = projected;
     for lane in 0..4 {
         if faces[lane] != face0 {

@@ -121,7 +121,13 @@ fn lanes<W: WrapChoice>(
     let p = &tex.params;
     let wraps = [W::pick(p.wrap_s), W::pick(p.wrap_t), W::pick(p.wrap_r)];
     let border = expand_texel(tex.format, p.border_color);
-    let picks = lambdas.map(|l| pick(tex, levels, l));
+    // Explicit, not `[T; 4]::map`, which does not optimise away here.
+    let picks = [
+        pick(tex, levels, lambdas[0]),
+        pick(tex, levels, lambdas[1]),
+        pick(tex, levels, lambdas[2]),
+        pick(tex, levels, lambdas[3]),
+    ];
     match refs {
         None => {
             let tap = ColorTap { border };

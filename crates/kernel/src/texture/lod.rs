@@ -13,7 +13,8 @@ use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, Texture};
 /// above), λ_base = log2 ρ. Explicit: λ_base is the given value.
 /// λ' = λ_base + clamp(bias_texobj + bias_texunit + bias_shader, ±MAX_TEXTURE_LOD_BIAS),
 /// λ = λ' clamped to [min_lod, max_lod] (a NaN λ' becomes min_lod; min_lod > max_lod, undefined
-/// in GL, gives max_lod).
+/// in GL, gives max_lod). When λ cannot change the result ([`lambda_matters`]) it is not
+/// computed and reads 0.
 /// Whether λ can change the result: with a non-mipmap minification filter of the same kind
 /// as the magnification filter (LINEAR/LINEAR, NEAREST/NEAREST) both sides of the switch read
 /// the base level the same way, so the log2 of ρ can be skipped.
