@@ -1,5 +1,5 @@
 //! Rasterizer throughput with near-free kernels (SoA copies), to see the rasterizer's own cost:
-//! `cargo run --release -p vitrail-raster --example raster_bench [threads]`.
+//! `cargo run --release -p vitrail-raster --example raster_bench [threads] [frames]`.
 //! Scenes: a full-screen quad (fill rate) and a 20k-triangle sphere with depth test.
 
 use std::sync::Arc;
@@ -133,7 +133,7 @@ fn main() {
         env,
         state: &st,
     };
-    let frames = 20;
+    let frames = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(20);
     let t = Instant::now();
     for _ in 0..frames {
         renderer.draw(&mut fb, &call).unwrap();

@@ -24,7 +24,7 @@ impl PrimBuilder<'_> {
         match a {
             Assembled::Point(v) => {
                 if let Some(v) = self.verts.get(v) {
-                    self.point(v);
+                    self.point(v, v, true);
                 }
             }
             Assembled::Line { v, provoking } => {
@@ -53,7 +53,8 @@ impl PrimBuilder<'_> {
         }
     }
 
-    fn point(&mut self, v: &[[f32; 4]]) {
+    /// A point; `provoking` and `front` differ from (v, true) for polygons drawn as points.
+    fn point(&mut self, v: &[[f32; 4]], provoking: &[[f32; 4]], front: bool) {
         if !self.clipper.point_inside(v) {
             return;
         }
@@ -64,11 +65,11 @@ impl PrimBuilder<'_> {
         };
         let w = self.ctx.to_window(v[self.pos]);
         if let Some((p, bbox)) = self.ctx.point(w, size) {
-            let attrs = self.ctx.push_attrs(&mut self.arena, [v, v, v], v, true);
+            let attrs = self.ctx.push_attrs(&mut self.arena, [v, v, v], provoking, front);
             self.prims.push(Prim {
                 bbox,
                 attrs,
-                front: true,
+                front,
                 kind: PrimKind::Point(p),
             });
         }
@@ -256,7 +257,7 @@ impl PrimBuilder<'_> {
             PolygonMode::Point => {
                 for (i, v) in v.iter().enumerate() {
                     if edges & (1 << i) != 0 {
-                        self.point(v);
+                        self.point(v, provoking, front);
                     }
                 }
                 true
