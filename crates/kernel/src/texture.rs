@@ -192,7 +192,9 @@ pub enum Lod {
     /// Fragment shaders: λ from the quad's coordinate derivatives, plus this per-lane bias
     /// (the `bias` argument of `texture2D(s, p, bias)`, 0 without it).
     Implicit { bias: [f32; 4] },
-    /// `texture*Lod` and vertex-shader lookups: λ given per lane.
+    /// `texture*Lod` and vertex-shader lookups: λ given per lane, used in place of log2 ρ
+    /// (GL 2.1 §2.15.4, §3.8.8); the object and unit `lod_bias` are still added. A vertex
+    /// shader's lookup without `Lod` has no derivatives: pass `Explicit([0.0; 4])`.
     Explicit([f32; 4]),
 }
 

@@ -249,3 +249,47 @@ fn build_mipmaps_box_filters_down_to_one_texel() {
         "generated chain",
     );
 }
+
+/// An 8x8 chain whose texel i of level L is 10·L + i (whatever j): both the level choice and
+/// the filtering inside a level show in the result.
+fn ramp_chain() -> Vec<Image> {
+    (0..4)
+        .map(|l| image(8 >> l, 8 >> l, 1, move |i, _, _| [(10 * l + i) as f32, 0.0, 0.0, 1.0]))
+        .collect()
+}
+
+#[test]
+fn mipmap_modes_filter_inside_the_selected_levels() {
+    let c = [0.4, 0.5, 0.0, 0.0];
+    let unit = |min| {
+        let p = params(min, MagFilter::Linear, Wrap::Repeat);
+        unit_with(D2, texture(TextureTarget::D2, BaseFormat::Rgba, ramp_chain(), p))
+    };
+    // NEAREST_MIPMAP_LINEAR, λ 1.5: level 1 (4 wide) u 1.6 → i 1 → 11; level 2 (2 wide) u 0.8 →
+    // i 0 → 20; ½ each → 15.5.
+    let got = at(&unit(MinFilter::NearestMipmapLinear), D2, c, 1.5);
+    assert_close(got, [15.5, 0.0, 0.0, 1.0], TOL, "NEAREST_MIPMAP_LINEAR");
+    // LINEAR_MIPMAP_NEAREST, λ 1.2: level ⌈1.7⌉ − 1 = 1; u 1.6 → i0 1, α 0.1 → 11.1.
+    let got = at(&unit(MinFilter::LinearMipmapNearest), D2, c, 1.2);
+    assert_close(got, [11.1, 0.0, 0.0, 1.0], TOL, "LINEAR_MIPMAP_NEAREST");
+    // LINEAR_MIPMAP_LINEAR, λ 1.5: level 1 → 11.1; level 2: u 0.8 → i0 0, α 0.3 → 20.3; ½ each.
+    let got = at(&unit(MinFilter::LinearMipmapLinear), D2, c, 1.5);
+    assert_close(got, [15.7, 0.0, 0.0, 1.0], TOL, "LINEAR_MIPMAP_LINEAR");
+    // NEAREST_MIPMAP_NEAREST, λ 2.8: level ⌈3.3⌉ − 1 = 3, the 1x1 level → 30.
+    let got = at(&unit(MinFilter::NearestMipmapNearest), D2, c, 2.8);
+    assert_close(got, [30.0, 0.0, 0.0, 1.0], 0.0, "NEAREST_MIPMAP_NEAREST");
+}
+
+#[test]
+fn one_d_lod_ignores_t_derivatives() {
+    // An 8-wide 1D chain (8, 4, 2, 1); level L is constant L.
+    let levels: Vec<Image> =
+        (0..4).map(|l| image(8 >> l, 1, 1, move |_, _, _| [l as f32, 0.0, 0.0, 1.0])).collect();
+    let u = unit_with(
+        SamplerKind::D1,
+        texture(TextureTarget::D1, BaseFormat::Rgba, levels, trilinear()),
+    );
+    // s step 2/8 along x → ρ = 2, λ = 1; the huge t steps must not count.
+    let out = quad(&u, SamplerKind::D1, [0.3, 0.6], [2.0 / 8.0, 5.0], [0.0, 7.0], [0.0; 4]);
+    assert_reds(out.map(|t| t[0]), [1.0; 4], "1D λ");
+}
