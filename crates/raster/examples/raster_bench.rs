@@ -1,6 +1,7 @@
 //! Rasterizer throughput with near-free kernels (SoA copies), to see the rasterizer's own cost:
 //! `cargo run --release -p vitrail-raster --example raster_bench [threads] [frames]`.
 //! Scenes: a full-screen quad (fill rate) and a 20k-triangle sphere with depth test.
+//! Knobs: `QUADS=n` fragment batch width (default 4), `NODEPTH=1` sphere without depth test.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -104,7 +105,7 @@ fn main() {
     };
     let kernels = ProgramKernels {
         vertex: Arc::new(CopyVs(vs_io, 8)),
-        fragment: Arc::new(CopyFs(fs_io, 4)),
+        fragment: Arc::new(CopyFs(fs_io, std::env::var("QUADS").ok().and_then(|s| s.parse().ok()).unwrap_or(4))),
     };
     let legacy = LegacyState::default();
     let env = KernelEnv {
