@@ -95,26 +95,29 @@ const MATH_OPS: [MathOp; 18] = [
 ];
 
 pub(crate) fn math_scalar(op: MathOp, a: f32, b: f32) -> f32 {
+    use vitrail_kernel::math as km;
+    // The kernel crate's helpers, shared with the interpreter so both executors agree bit for
+    // bit on these functions (accuracy bounds stated there).
     match op {
-        MathOp::Sin => a.sin(),
-        MathOp::Cos => a.cos(),
-        MathOp::Tan => a.tan(),
-        MathOp::Asin => a.asin(),
-        MathOp::Acos => a.acos(),
-        MathOp::Atan => a.atan(),
+        MathOp::Sin => km::sin(a),
+        MathOp::Cos => km::cos(a),
+        MathOp::Tan => km::tan(a),
+        MathOp::Asin => km::asin(a),
+        MathOp::Acos => km::acos(a),
+        MathOp::Atan => km::atan(a),
         // GLSL atan(y, x): `a` is y.
-        MathOp::Atan2 => a.atan2(b),
+        MathOp::Atan2 => km::atan2(a, b),
         MathOp::Sinh => a.sinh(),
         MathOp::Cosh => a.cosh(),
         MathOp::Tanh => a.tanh(),
         MathOp::Asinh => a.asinh(),
         MathOp::Acosh => a.acosh(),
         MathOp::Atanh => a.atanh(),
-        MathOp::Exp => a.exp(),
-        MathOp::Exp2 => a.exp2(),
-        MathOp::Log => a.ln(),
-        MathOp::Log2 => a.log2(),
-        MathOp::Pow => a.powf(b),
+        MathOp::Exp => km::exp(a),
+        MathOp::Exp2 => km::exp2(a),
+        MathOp::Log => km::log(a),
+        MathOp::Log2 => km::log2(a),
+        MathOp::Pow => km::pow(a, b),
     }
 }
 

@@ -37,8 +37,10 @@ impl Kind {
 /// std140 computed from the type: naga 31's GLSL front end aligns a struct member of a std140
 /// block to its largest member (4 for `gl_DepthRangeParameters`) instead of 16 (GLSL 4.50
 /// §7.6.2.2 rule 9), so its IR offsets for `gl_DepthRange` onwards are 16 bytes short of
-/// `LegacyState`'s `offset_of!` values. Computing std140 ourselves matches the Rust struct
-/// (pinned by a test against `legacy_member_offsets`).
+/// `LegacyState`'s `offset_of!` values unless the front end pads the block (vitrail-glsl adds
+/// scalar `__glx_pad*` members, which std140 places exactly where naga does). Computing std140
+/// ourselves matches the Rust struct either way (pinned by a test against
+/// `legacy_member_offsets` on the unpadded text).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum Rule {
     Std140,

@@ -158,7 +158,8 @@ impl Gen<'_, '_> {
                         let m1 = g.f_const(-1.0);
                         let gt = g.b.ins().fcmp(FloatCC::GreaterThan, v, z);
                         let lt = g.b.ins().fcmp(FloatCC::LessThan, v, z);
-                        let t = g.blend(lt, m1, v);
+                        // NaN and ±0 give 0 (`vitrail_kernel::math::sign`).
+                        let t = g.blend(lt, m1, z);
                         g.blend(gt, one, t)
                     })
                 } else {
