@@ -73,6 +73,10 @@ struct Lowerer<'a> {
     zero_div: bool,
     /// Sized redeclarations of unsized local arrays, already emitted at the unsized one.
     skip_decl: HashSet<usize>,
+    /// For each token: the float vector/matrix constructor whose argument list it is directly in.
+    ctor_of: Vec<Option<usize>>,
+    /// Text to emit right after token `i` (closing what a rewrite opened).
+    after: HashMap<usize, Vec<String>>,
 }
 
 /// Lower one stage (all its units' tokens, concatenated).
@@ -101,6 +105,8 @@ pub(crate) fn lower(
         position_missing: stage == Stage::Vertex && !scan.idents.contains_key("gl_Position"),
         zero_div: false,
         skip_decl: HashSet::new(),
+        ctor_of: ctor_args(toks),
+        after: HashMap::new(),
     };
     for item in items {
         match item {
@@ -149,7 +155,42 @@ impl Lowerer<'_> {
 
     /// Emit token `i` (rewritten), returning how many tokens it consumed.
     fn tok(&mut self, i: usize, end: usize) -> usize {
+        let n = self.tok_inner(i, end).max(1);
+        for k in i..i + n {
+            if let Some(v) = self.after.remove(&k) {
+                for s in v {
+                    self.emit(s, k);
+                }
+            }
+        }
+        n
+    }
+
+    fn tok_inner(&mut self, i: usize, end: usize) -> usize {
         let t = &self.toks[i];
+        let arg_start = i > 0 && matches!(self.toks[i - 1].text.as_str(), "(" | ",");
+        let in_float_ctor = self.ctor_of.get(i).copied().flatten().is_some();
+        if in_float_ctor && arg_start && t.kind == crate::pp::TokKind::Int {
+            // `mat2(1, 0, 0, 1)`: naga would build an int matrix; constructors convert anyway
+            // (GLSL 1.10 §5.4.1), so spell the literal as a float.
+            if self.toks.get(i + 1).is_some_and(|n| n.is(",") || n.is(")")) {
+                self.emit(format!("{}.0", t.text), i);
+                return 1;
+            }
+        }
+        if in_float_ctor && arg_start && t.is_ident() && self.toks.get(i + 1).is_some_and(|n| n.is("(")) {
+            // `vec3(1.0, ivec2(…))`: naga does not convert int/bool vector arguments.
+            if let Some(n) = t.text.strip_prefix("ivec").or_else(|| t.text.strip_prefix("bvec")) {
+                if matches!(n, "2" | "3" | "4") {
+                    let close = matching(self.toks, i + 1, "(", ")");
+                    self.emit(format!("vec{n}"), i);
+                    self.emit("(", i);
+                    self.emit(t.text.clone(), i);
+                    self.after.entry(close).or_default().push(")".into());
+                    return 1;
+                }
+            }
+        }
         if !t.is_ident() {
             // `x / 0.0` is undefined but legal GLSL (§5.9); naga's constant folding rejects it,
             // so divide by a private global holding zero instead.
@@ -164,6 +205,13 @@ impl Lowerer<'_> {
             return 1;
         }
         let n = t.text.as_str();
+        if n == "struct" && self.toks.get(i + 1).is_some_and(|t| t.is("{")) {
+            // naga has no anonymous structs: name it.
+            self.anon += 1;
+            self.emit("struct", i);
+            self.emit(format!("__glx_anon{}", self.anon), i);
+            return 1;
+        }
         let call = self.toks.get(i + 1).is_some_and(|t| t.is("("));
         let after_dot = i > 0 && self.toks[i - 1].is(".");
         if after_dot {
@@ -172,6 +220,21 @@ impl Lowerer<'_> {
             return 1;
         }
         if call && prelude::is_texture_function(n) && !self.scan.declared.contains(n) {
+            // `texture2D(s[i], p)` with a non-literal index: a per-array helper selects the
+            // element (naga GLSL has no binding arrays).
+            if let Some([s, o]) = self.toks.get(i + 2..i + 4) {
+                let dynamic = self.scan.sampler(&s.text).is_some_and(|(_, len)| len.is_some())
+                    && o.is("[")
+                    && !(self.toks.get(i + 4).is_some_and(|k| k.kind == crate::pp::TokKind::Int)
+                        && self.toks.get(i + 5).is_some_and(|c| c.is("]")));
+                if dynamic && !self.sampler_params.contains_key(&s.text) {
+                    let close = matching(self.toks, i + 3, "[", "]");
+                    self.emit(format!("__glx_{n}__{}", s.text), i);
+                    self.emit("(", i + 1);
+                    self.range(i + 4..close);
+                    return close + 1 - i;
+                }
+            }
             self.emit(format!("__glx_{n}"), i);
             return 1;
         }
@@ -286,16 +349,50 @@ impl Lowerer<'_> {
             d.ty_name.clone()
         };
         if let Some(b) = d.struct_body.clone() {
-            self.emit("struct", d.ty.start);
-            self.emit(name.clone(), d.ty.start);
-            self.range(b.clone());
-            self.emit(";", b.end - 1);
+            self.struct_named(&name, d.ty.start, b);
         }
         name
     }
 
+    /// Emit `struct name { body };`, hoisting nested struct definitions (which naga cannot
+    /// parse) in front of it as structs of their own.
+    fn struct_named(&mut self, name: &str, at: usize, body: std::ops::Range<usize>) {
+        let mut nested: Vec<(std::ops::Range<usize>, String)> = Vec::new();
+        let mut k = body.start + 1;
+        while k + 1 < body.end {
+            if self.toks[k].is("struct") {
+                let mut open = k + 1;
+                let inner = if self.toks[open].is_ident() {
+                    open += 1;
+                    self.toks[k + 1].text.clone()
+                } else {
+                    self.anon += 1;
+                    format!("__glx_anon{}", self.anon)
+                };
+                if self.toks.get(open).is_some_and(|t| t.is("{")) {
+                    let close = matching(self.toks, open, "{", "}").min(body.end - 1);
+                    self.struct_named(&inner, k, open..close + 1);
+                    nested.push((k..close + 1, inner));
+                    k = close + 1;
+                    continue;
+                }
+            }
+            k += 1;
+        }
+        self.emit("struct", at);
+        self.emit(name.to_string(), at);
+        let mut k = body.start;
+        for (r, n) in nested {
+            self.range(k..r.start);
+            self.emit(n, r.start);
+            k = r.end;
+        }
+        self.range(k..body.end);
+        self.emit(";", body.end - 1);
+    }
+
     fn plain_decl(&mut self, d: &Decl) {
-        if d.decls.len() <= 1 && !d.ty_name.is_empty() {
+        if d.decls.len() <= 1 && !d.ty_name.is_empty() && d.struct_body.is_none() {
             self.range(d.range.clone());
             return;
         }
@@ -324,9 +421,13 @@ impl Lowerer<'_> {
                 continue;
             };
             let at = dc.name;
+            let implicit = self.scan.uniforms.iter().find(|u| u.name == n).and_then(|u| u.array_len);
             let arr = |l: &mut Self| {
                 if let Some(a) = dc.array.clone() {
                     l.emit("[", a.start.saturating_sub(1));
+                    if a.is_empty() {
+                        l.emit(implicit.unwrap_or(1).to_string(), a.start.saturating_sub(1));
+                    }
                     l.range(a.clone());
                     l.emit("]", a.end);
                 }
@@ -348,6 +449,9 @@ impl Lowerer<'_> {
                 }
                 if dc.array.is_some() && len.is_none() {
                     self.error(at, format!("sampler array `{n}` needs a constant integer size"));
+                }
+                if let Some(len) = len {
+                    self.sampler_array_helpers(&n, tex, len, at);
                 }
                 continue;
             }
@@ -535,6 +639,12 @@ impl Lowerer<'_> {
             }
             // `T a[];` (an unsized local array, redeclared later with a size): naga has no
             // unsized locals, and the sized redeclaration is the one that matters.
+            if stmt_start && t.is("while") && self.while_decl(i, close) {
+                i += 2;
+                let cond_close = matching(self.toks, i - 1, "(", ")");
+                i = cond_close + 1;
+                continue;
+            }
             if stmt_start && self.skip_decl.contains(&i) {
                 i = stmt_end(self.toks, i, close) + 1;
                 continue;
@@ -544,11 +654,19 @@ impl Lowerer<'_> {
                 if let Some([n, o, c, semi]) = w {
                     if n.is_ident() && o.is("[") && c.is("]") && semi.is(";") {
                         // Declare it with the size of its redeclaration in the same block.
-                        if let Some((at, size)) = self.sized_redeclaration(i, close) {
+                        let redecl = self.sized_redeclaration(i, close);
+                        if redecl.as_ref().is_some_and(|(at, _)| self.skip_decl.contains(at)) {
+                            // Already declared with that size at an earlier `T a[];`.
+                        } else if let Some((at, size)) = redecl {
                             self.range(i..i + 3);
                             self.range(size);
                             self.range(i + 3..i + 5);
                             self.skip_decl.insert(at);
+                        } else {
+                            // Otherwise sized by its largest constant index (§4.1.9).
+                            self.range(i..i + 3);
+                            self.emit(crate::scan::implicit_len(self.toks, &n.text).to_string(), i + 2);
+                            self.range(i + 3..i + 5);
                         }
                         i += 5;
                         continue;
@@ -567,6 +685,60 @@ impl Lowerer<'_> {
             self.emit(format!("{ret} __glx_ret; return __glx_ret;"), close);
         }
         self.emit("}", close);
+    }
+
+    /// `while (T x = e) S` (a condition declaration, GLSL 1.10 §6.3), which naga cannot parse:
+    /// emitted as `while (true) { T x = e; if (!x) break; S }`. Returns whether it applied;
+    /// the caller continues after the `)`.
+    fn while_decl(&mut self, i: usize, close: usize) -> bool {
+        let Some([o, ty, name, eq]) = self.toks.get(i + 1..i + 5) else { return false };
+        if !(o.is("(") && ty.is_ident() && self.scan.is_type(&ty.text) && name.is_ident() && eq.is("=")) {
+            return false;
+        }
+        let name = name.text.clone();
+        let cond_close = matching(self.toks, i + 1, "(", ")");
+        let s = cond_close + 1;
+        if s >= close {
+            return false;
+        }
+        let stmt_last = if self.toks[s].is("{") { matching(self.toks, s, "{", "}") } else { stmt_end(self.toks, s, close) };
+        self.emit("while ( true ) {", i);
+        self.range(i + 2..cond_close);
+        self.emit(format!("; if ( ! {name} ) break ;"), cond_close);
+        self.after.entry(stmt_last).or_default().push("}".into());
+        true
+    }
+
+    /// `__glx_<fn>__<s>(int i, coord p[, float b])` for each texture function the stage uses
+    /// on sampler type `tex`: selects element `i` of sampler array `s` with an `if` chain.
+    fn sampler_array_helpers(&mut self, s: &str, tex: &str, len: u32, at: usize) {
+        let mut used: Vec<&String> = self.scan.idents.keys().filter(|n| prelude::is_texture_function(n)).collect();
+        used.sort();
+        let mut text = String::new();
+        for f in used {
+            let lod = f.ends_with("Lod");
+            for (t, coord) in prelude::texture_overloads(f) {
+                if t != tex {
+                    continue;
+                }
+                let mut forms = vec![("", "")];
+                if lod {
+                    forms = vec![(", float l", ", l")];
+                } else if self.stage == Stage::Fragment {
+                    forms.push((", float b", ", b"));
+                }
+                for (params, args) in forms {
+                    text.push_str(&format!("vec4 __glx_{f}__{s}(int i, {coord} p{params}) {{ "));
+                    for k in 0..len {
+                        text.push_str(&format!("if (i == {k}) return __glx_{f}({s}__{k}__t, {s}__{k}__s, p{args}); "));
+                    }
+                    text.push_str("return vec4(0.0); } ");
+                }
+            }
+        }
+        if !text.is_empty() {
+            self.emit(text, at);
+        }
     }
 
     /// For `T a[];` at `i`: the later `T a[N];` in the same block (its index, `N`'s tokens).
@@ -721,4 +893,28 @@ fn stmt_end(toks: &[Tok], i: usize, close: usize) -> usize {
         }
     }
     close
+}
+
+/// For each token, the float vector/matrix constructor (its token index) whose argument list
+/// directly contains it.
+fn ctor_args(toks: &[Tok]) -> Vec<Option<usize>> {
+    let mut out = vec![None; toks.len()];
+    let mut stack: Vec<Option<usize>> = Vec::new();
+    for (i, t) in toks.iter().enumerate() {
+        match t.text.as_str() {
+            "(" | "[" => {
+                out[i] = stack.last().copied().flatten();
+                let callee = (t.is("(") && i > 0)
+                    .then(|| i - 1)
+                    .filter(|&c| FLOATISH.contains(&toks[c].text.as_str()) && toks[c].text != "float");
+                stack.push(callee);
+            }
+            ")" | "]" => {
+                stack.pop();
+                out[i] = stack.last().copied().flatten();
+            }
+            _ => out[i] = stack.last().copied().flatten(),
+        }
+    }
+    out
 }

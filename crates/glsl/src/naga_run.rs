@@ -41,6 +41,29 @@ impl Mapper<'_> {
     }
 }
 
+thread_local! {
+    /// Set while this crate runs naga, so the panic hook stays quiet for panics we catch.
+    static IN_NAGA: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Run `f` (a naga call) catching panics; the default hook's message is suppressed for them
+/// (the panic becomes a diagnostic), every other panic is reported as usual.
+fn guarded<T>(f: impl FnOnce() -> T) -> std::thread::Result<T> {
+    static HOOK: std::sync::Once = std::sync::Once::new();
+    HOOK.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !IN_NAGA.with(|c| c.get()) {
+                previous(info);
+            }
+        }));
+    });
+    IN_NAGA.with(|c| c.set(true));
+    let r = catch_unwind(AssertUnwindSafe(f));
+    IN_NAGA.with(|c| c.set(false));
+    r
+}
+
 fn panic_text(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
         .map(|s| s.to_string())
@@ -58,10 +81,10 @@ pub(crate) fn parse_validate(
         Stage::Vertex => naga::ShaderStage::Vertex,
         Stage::Fragment => naga::ShaderStage::Fragment,
     };
-    let parsed = catch_unwind(AssertUnwindSafe(|| {
+    let parsed = guarded(|| {
         let mut fe = naga::front::glsl::Frontend::default();
         fe.parse(&naga::front::glsl::Options::from(ns), text)
-    }));
+    });
     let module = match parsed {
         Err(p) => return Err(vec![internal(&panic_text(&*p), "parsing")]),
         Ok(Err(errs)) => {
@@ -73,7 +96,7 @@ pub(crate) fn parse_validate(
         Ok(Ok(module)) => module,
     };
     let flags = ValidationFlags::all() - ValidationFlags::STRUCT_LAYOUTS - ValidationFlags::CONTROL_FLOW_UNIFORMITY;
-    let validated = catch_unwind(AssertUnwindSafe(|| Validator::new(flags, Capabilities::all()).validate(&module)));
+    let validated = guarded(|| Validator::new(flags, Capabilities::all()).validate(&module));
     match validated {
         Err(p) => Err(vec![internal(&panic_text(&*p), "validation")]),
         Ok(Err(e)) => {

@@ -118,6 +118,13 @@ const TEX_FUNCS: &[(&str, &str, &str, &str, &str)] = &[
     ("shadow2DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
 ];
 
+/// The `(lowered texture type, coordinate type)` overloads of legacy texture function `name`
+/// (plain or `Lod`).
+pub(crate) fn texture_overloads(name: &str) -> Vec<(&'static str, &'static str)> {
+    let base = name.strip_suffix("Lod").unwrap_or(name);
+    TEX_FUNCS.iter().filter(|f| f.0 == base).map(|f| (f.1, f.2)).collect()
+}
+
 /// Whether `name` is a legacy texture function (plain or `Lod`).
 pub(crate) fn is_texture_function(name: &str) -> bool {
     let base = name.strip_suffix("Lod").unwrap_or(name);

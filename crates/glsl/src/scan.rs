@@ -163,7 +163,12 @@ fn scan_decl(toks: &[Tok], d: &Decl, s: &mut StageScan) {
         if !name.starts_with("gl_") {
             s.declared.insert(name.clone());
         }
-        let array_len = dc.array.as_ref().and_then(|r| s.array_len(toks, r));
+        let array_len = match &dc.array {
+            // An unsized array is sized by its largest constant index (GLSL 1.10 §4.1.9).
+            Some(r) if r.is_empty() => Some(implicit_len(toks, &name)),
+            Some(r) => s.array_len(toks, r),
+            None => None,
+        };
         if d.storage == Storage::Const && d.ty_name == "int" && dc.array.is_none() {
             if let Some(init) = &dc.init {
                 if init.len() == 1 && toks[init.start].kind == TokKind::Int {
@@ -207,6 +212,19 @@ fn call_arity(toks: &[Tok], open: usize) -> usize {
             ")" | "]" => depth -= 1,
             "," if depth == 0 => n += 1,
             _ => {}
+        }
+    }
+    n
+}
+
+/// One more than the largest integer-literal index `name[K]` in the stage (at least 1).
+pub(crate) fn implicit_len(toks: &[Tok], name: &str) -> u32 {
+    let mut n = 1;
+    for w in toks.windows(4) {
+        if w[0].text == name && w[1].is("[") && w[2].kind == TokKind::Int && w[3].is("]") {
+            if let Ok(k) = w[2].text.parse::<u32>() {
+                n = n.max(k.saturating_add(1)).min(1 << 16);
+            }
         }
     }
     n
