@@ -11,6 +11,25 @@
 //! Output is byte-identical for any thread count and tile size: setup is sequential in draw
 //! order, each tile replays its bin in that order, and every per-pixel value is computed from
 //! absolute window coordinates only.
+//!
+//! Rules followed (GL 2.1 unless said otherwise):
+//! * triangles: 8 sub-pixel bits (round to nearest even), pixel centres at half-integers, and on
+//!   an exact tie the *left* and *bottom* edges (window y up) own the pixel, as llvmpipe does;
+//!   clipping against near/far and user planes (`gl_ClipVertex`), a guard band for x/y (the
+//!   viewport rectangle does the exact side clipping); NaN/inf positions drop the primitive;
+//! * varyings perspective-correct; depth and `gl_FragCoord.w` (1/w) linear in screen space;
+//!   colours (locations 0..=3) clamped after the vertex stage and flat-shaded from the
+//!   provoking vertex of table 2.12 when `flat_shading`;
+//! * points: squares of the rounded size (§3.3.1), `gl_PointCoord` with origin upper left;
+//! * lines: the §3.4.2 column rule (x-major: each column whose centre lies in the half-open
+//!   span from the first endpoint gets `width` pixels); for width 1 this is the diamond-exit
+//!   result except next to the endpoints. (llvmpipe draws lines as two triangles; expect
+//!   small differences at line ends.)
+//! * per fragment: scissor, alpha test, depth test (early when the shader can neither discard
+//!   nor write depth), blending with every GL 2.1 factor/equation, colour mask; unorm8 by
+//!   round-half-to-even of `float32(c * 255)`. No stencil, dithering, logic op, stipple,
+//!   antialiasing, or polygon offset for line/point polygon modes; only colour output 0 is
+//!   written (one colour buffer).
 
 mod assemble;
 mod clip;

@@ -378,7 +378,7 @@ impl<'a> SetupCtx<'a> {
     /// Set up a line between two window vertices (GL 2.1 §3.4.2 non-antialiased wide-line rule:
     /// for an x-major line, each pixel column whose centre lies in the half-open span from the
     /// first endpoint to the second gets `width` pixels vertically centred on the line; a
-    /// width of 1 gives the diamond-exit result for all but endpoint ties).
+    /// width of 1 gives the diamond-exit result except next to the endpoints).
     pub(crate) fn line(
         &self,
         a: WinVertex,
