@@ -156,7 +156,8 @@ fn sphere_follows_the_formula() {
         );
     }
     // Cell (i, j) = (1, 2): a = 1*8+2, b = a+1, c = a+8, d = c+1; triangles (a,b,d), (a,d,c).
-    let cell = (1 * l + 2) as usize * 6;
+    let (ci, cj) = (1, 2);
+    let cell = (ci * l + cj) as usize * 6;
     assert_eq!(m.indices[cell..cell + 6], [10, 11, 19, 10, 19, 18]);
     assert_ccw_outside(&m, |_| [0.0; 3]);
     let d = mesh::builtin("sphere", &MeshParams::default())

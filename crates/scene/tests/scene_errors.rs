@@ -134,3 +134,38 @@ fn every_course_scene_loads() {
     }
     assert!(n >= 7, "{n} course scenes");
 }
+
+#[test]
+fn implicit_scenes_and_overrides() {
+    use vitrail_scene::model::Projection;
+    let f = Scene::fragment_only();
+    assert_eq!(f.desc.camera.projection, Projection::Identity);
+    assert!(!f.desc.render.depth_test);
+    assert_eq!(f.objects[0].mesh.positions.len(), 4);
+    assert!(
+        f.vertex
+            .as_ref()
+            .unwrap()
+            .text
+            .contains("gl_Position = gl_Vertex")
+    );
+
+    let mut d = Scene::default_3d();
+    assert_eq!(
+        d.objects[0].mesh.positions.len(),
+        33 * 65,
+        "the default sphere"
+    );
+    d.set_mesh("torus").unwrap();
+    assert_eq!(d.objects[0].mesh.positions.len(), 33 * 17);
+    let e = d.set_mesh("teacup").unwrap_err();
+    assert!(e.location.is_none() && e.message.contains("teacup"), "{e}");
+    assert!(
+        d.add_texture(Some("t"), Path::new("/nonexistent/x.png"))
+            .is_err()
+    );
+    assert!(
+        d.set_shader_file(Path::new("shader.glsl")).is_err(),
+        "no stage from the extension"
+    );
+}
