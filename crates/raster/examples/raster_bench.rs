@@ -1,6 +1,6 @@
 //! Rasterizer throughput with near-free kernels (SoA copies), to see the rasterizer's own cost:
 //! `cargo run --release -p vitrail-raster --example raster_bench [threads] [frames]`.
-//! Scenes: a full-screen quad (fill rate) and a 20k-triangle sphere with depth test.
+//! Prints the best frame of each scene. Scenes: a full-screen quad (fill rate) and a 20k-triangle sphere with depth test.
 //! Knobs: `QUADS=n` fragment batch width (default 4), `NODEPTH=1` sphere without depth test.
 
 use std::sync::Arc;
@@ -105,7 +105,13 @@ fn main() {
     };
     let kernels = ProgramKernels {
         vertex: Arc::new(CopyVs(vs_io, 8)),
-        fragment: Arc::new(CopyFs(fs_io, std::env::var("QUADS").ok().and_then(|s| s.parse().ok()).unwrap_or(4))),
+        fragment: Arc::new(CopyFs(
+            fs_io,
+            std::env::var("QUADS")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(4),
+        )),
     };
     let legacy = LegacyState::default();
     let env = KernelEnv {
@@ -134,7 +140,10 @@ fn main() {
         env,
         state: &st,
     };
-    let frames = std::env::args().nth(2).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let frames = std::env::args()
+        .nth(2)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
     let t = Instant::now();
     for _ in 0..frames {
         renderer.draw(&mut fb, &call).unwrap();
@@ -161,13 +170,14 @@ fn main() {
         env,
         state: &st,
     };
-    let t = Instant::now();
     let mut stats = Default::default();
+    let mut dt = f64::MAX;
     for _ in 0..frames {
         fb.clear_depth(1.0, None);
+        let t = Instant::now();
         stats = renderer.draw(&mut fb, &call).unwrap();
+        dt = dt.min(t.elapsed().as_secs_f64());
     }
-    let dt = t.elapsed().as_secs_f64() / frames as f64;
     println!(
         "sphere {} triangles: {:.2} ms/frame {stats:?}",
         ix.len() / 3,

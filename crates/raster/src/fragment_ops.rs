@@ -89,30 +89,38 @@ impl FragOps {
             return written;
         }
         // The common case, converted four lanes at a time.
-        let mut u = [[0u8; 4]; 4];
-        for (uc, qc) in u.iter_mut().zip(&q.color) {
-            for (ui, &qi) in uc.iter_mut().zip(qc) {
-                *ui = float_to_unorm8(qi);
-            }
-        }
-        for i in 0..4 {
-            if q.mask & (1 << i) == 0 {
-                continue;
-            }
-            let (px, d) = if i < 2 {
-                (&mut c0[i], &mut d0[i])
-            } else {
-                (&mut c1[i - 2], &mut d1[i - 2])
-            };
+        let u = |c: usize| {
+            let ch = &q.color[c];
+            [
+                float_to_unorm8(ch[0]),
+                float_to_unorm8(ch[1]),
+                float_to_unorm8(ch[2]),
+                float_to_unorm8(ch[3]),
+            ]
+        };
+        let (r, g, b, a) = (u(0), u(1), u(2), u(3));
+        let lane = |i: usize, px: &mut [u8; 4], d: &mut f32| -> u64 {
             let z = clamp01(q.z[i]);
             if !depth_tested && !self.depth_pass(z, *d) {
-                continue;
+                return 0;
             }
             if self.depth_write {
                 *d = z;
             }
-            *px = [u[0][i], u[1][i], u[2][i], u[3][i]];
-            written += 1;
+            *px = [r[i], g[i], b[i], a[i]];
+            1
+        };
+        if q.mask & 1 != 0 {
+            written += lane(0, &mut c0[0], &mut d0[0]);
+        }
+        if q.mask & 2 != 0 {
+            written += lane(1, &mut c0[1], &mut d0[1]);
+        }
+        if q.mask & 4 != 0 {
+            written += lane(2, &mut c1[0], &mut d1[0]);
+        }
+        if q.mask & 8 != 0 {
+            written += lane(3, &mut c1[1], &mut d1[1]);
         }
         written
     }

@@ -65,7 +65,9 @@ impl PrimBuilder<'_> {
         };
         let w = self.ctx.to_window(v[self.pos]);
         if let Some((p, bbox)) = self.ctx.point(w, size) {
-            let attrs = self.ctx.push_attrs(&mut self.arena, [v, v, v], provoking, front);
+            let attrs = self
+                .ctx
+                .push_attrs(&mut self.arena, [v, v, v], provoking, front);
             self.prims.push(Prim {
                 bbox,
                 attrs,

@@ -12,7 +12,7 @@ use vitrail_kernel::KernelError;
 use crate::DrawCall;
 use crate::fragment_ops::{FragOps, QuadOut};
 use crate::interface::{InSource, IoPlan};
-use crate::setup::{LineSetup, PixRect, Prim, PrimKind, TriSetup};
+use crate::setup::{LineSetup, PixRect, Plane, Prim, PrimKind, TriSetup};
 
 /// What every worker shares for one draw.
 pub(crate) struct RasterJob<'a> {
@@ -233,8 +233,9 @@ impl<'a> Worker<'a> {
         if live == 0 {
             return Ok(());
         }
-        let q = ((qy - self.tile.y0) / 2) as usize * self.stamp_stride
-            + ((qx - self.tile.x0) / 2) as usize;
+        // Tiles start at even coordinates and contain the quad: the offsets are even, >= 0.
+        let q = ((qy - self.tile.y0) >> 1) as usize * self.stamp_stride
+            + ((qx - self.tile.x0) >> 1) as usize;
         if self.stamp[q] == self.generation {
             self.flush(band)?;
         }
@@ -282,31 +283,32 @@ impl<'a> Worker<'a> {
             self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
             for (j, src) in job.plan.fs_inputs.iter().enumerate() {
-                let dst = |c: usize| (j * 4 + c) * lanes + 4 * q;
-                let mut put =
-                    |c: usize, v: [f32; 4]| self.fs_in[dst(c)..dst(c) + 4].copy_from_slice(&v);
+                // Slot j's four components for this quad's lanes.
+                let at = |c: usize| (j * 4 + c) * lanes + 4 * q;
+                let fs_in = &mut self.fs_in;
+                let mut put = |c: usize, v: [f32; 4]| put4(fs_in, at(c), v);
                 match *src {
                     InSource::Varying { .. } => {
                         let base = prim.attrs as usize + job.plan.varying_index[j] * 12;
                         let t: &[f32; 12] =
                             job.arena[base..base + 12].try_into().expect("12 floats");
-                        for c in 0..4 {
-                            let (v0, d1, d2) = (t[3 * c], t[3 * c + 1], t[3 * c + 2]);
-                            put(c, std::array::from_fn(|i| v0 + w.p1[i] * d1 + w.p2[i] * d2));
-                        }
+                        put(0, lerp4(t[0], t[1], t[2], &w));
+                        put(1, lerp4(t[3], t[4], t[5], &w));
+                        put(2, lerp4(t[6], t[7], t[8], &w));
+                        put(3, lerp4(t[9], t[10], t[11], &w));
                     }
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
                     InSource::FragCoord => {
-                        put(0, LANE_DX.map(|d| fx + d));
-                        put(1, LANE_DY.map(|d| fy + d));
+                        put(0, [fx, fx + 1.0, fx, fx + 1.0]);
+                        put(1, [fy, fy, fy + 1.0, fy + 1.0]);
                         put(2, w.z);
                         put(3, w.inv_w);
                     }
                     InSource::FrontFacing => {
                         put(0, [if prim.front { 1.0 } else { 0.0 }; 4]);
-                        for c in 1..4 {
-                            put(c, [0.0; 4]);
-                        }
+                        put(1, [0.0; 4]);
+                        put(2, [0.0; 4]);
+                        put(3, [0.0; 4]);
                     }
                     InSource::PointCoord => {
                         put(0, w.point[0]);
@@ -315,9 +317,10 @@ impl<'a> Worker<'a> {
                         put(3, [0.0; 4]);
                     }
                     InSource::Zero => {
-                        for c in 0..4 {
-                            put(c, [0.0; 4]);
-                        }
+                        put(0, [0.0; 4]);
+                        put(1, [0.0; 4]);
+                        put(2, [0.0; 4]);
+                        put(3, [0.0; 4]);
                     }
                 }
             }
@@ -377,6 +380,23 @@ impl<'a> Worker<'a> {
     }
 }
 
+/// `v0 + p1 d1 + p2 d2` on the four lanes (exact for constant varyings: d1 = d2 = 0).
+#[inline(always)]
+fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> [f32; 4] {
+    [
+        v0 + w.p1[0] * d1 + w.p2[0] * d2,
+        v0 + w.p1[1] * d1 + w.p2[1] * d2,
+        v0 + w.p1[2] * d1 + w.p2[2] * d2,
+        v0 + w.p1[3] * d1 + w.p2[3] * d2,
+    ]
+}
+
+#[inline(always)]
+fn put4(buf: &mut [f32], at: usize, v: [f32; 4]) {
+    let dst: &mut [f32; 4] = (&mut buf[at..at + 4]).try_into().expect("4 lanes");
+    *dst = v;
+}
+
 /// Lanes of the quad at (qx, qy) inside `r`.
 #[inline]
 fn rect_mask(r: PixRect, qx: i32, qy: i32) -> u32 {
@@ -402,12 +422,8 @@ fn edge_mask(t: &TriSetup, qx: i32, qy: i32) -> u32 {
     let mut m = 0b1111;
     for e in &t.edges {
         let v0 = e.at(qx, qy);
-        let v = [v0, v0 + e.a, v0 + e.b, v0 + e.a + e.b];
-        for (i, &v) in v.iter().enumerate() {
-            if v <= e.thresh {
-                m &= !(1 << i);
-            }
-        }
+        let out = |v: i64, bit: u32| u32::from(v <= e.thresh) << bit;
+        m &= !(out(v0, 0) | out(v0 + e.a, 1) | out(v0 + e.b, 2) | out(v0 + e.a + e.b, 3));
     }
     m
 }
@@ -423,17 +439,20 @@ fn line_covers(l: &LineSetup, x: i32, y: i32) -> bool {
     n >= n0 && n < n0 + l.width
 }
 
+/// A plane at the four lanes of a quad whose lane 0 is `(fx, fy)` from the reference pixel.
+#[inline(always)]
+fn plane4(p: &Plane, fx: f32, fy: f32) -> [f32; 4] {
+    let (x1, y1) = (fx + 1.0, fy + 1.0);
+    [p.at(fx, fy), p.at(x1, fy), p.at(fx, y1), p.at(x1, y1)]
+}
+
 /// Window depth of the quad's lanes (for early-Z), the same values `quad_weights` gives.
 #[inline]
 fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> [f32; 4] {
     match &prim.kind {
         PrimKind::Tri(t) => {
             let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
-            let mut z = [0.0; 4];
-            for i in 0..4 {
-                z[i] = t.z.at(fx + LANE_DX[i], fy + LANE_DY[i]);
-            }
-            z
+            plane4(&t.z, fx, fy)
         }
         _ => quad_weights(prim, qx, qy).z,
     }
@@ -442,20 +461,33 @@ fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> [f32; 4] {
 /// Interpolation weights of the quad at (qx, qy).
 #[inline]
 fn quad_weights(prim: &Prim, qx: i32, qy: i32) -> QuadWeights {
+    if let PrimKind::Tri(t) = &prim.kind {
+        let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
+        let s = plane4(&t.s, fx, fy);
+        let q1 = plane4(&t.q1, fx, fy);
+        let q2 = plane4(&t.q2, fx, fy);
+        let inv_s = [1.0 / s[0], 1.0 / s[1], 1.0 / s[2], 1.0 / s[3]];
+        return QuadWeights {
+            p1: [
+                q1[0] * inv_s[0],
+                q1[1] * inv_s[1],
+                q1[2] * inv_s[2],
+                q1[3] * inv_s[3],
+            ],
+            p2: [
+                q2[0] * inv_s[0],
+                q2[1] * inv_s[1],
+                q2[2] * inv_s[2],
+                q2[3] * inv_s[3],
+            ],
+            z: plane4(&t.z, fx, fy),
+            inv_w: s,
+            point: [[0.0; 4]; 2],
+        };
+    }
     let mut w = QuadWeights::default();
     match &prim.kind {
-        PrimKind::Tri(t) => {
-            let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
-            for i in 0..4 {
-                let (x, y) = (fx + LANE_DX[i], fy + LANE_DY[i]);
-                w.z[i] = t.z.at(x, y);
-                let s = t.s.at(x, y);
-                let inv_s = 1.0 / s;
-                w.p1[i] = t.q1.at(x, y) * inv_s;
-                w.p2[i] = t.q2.at(x, y) * inv_s;
-                w.inv_w[i] = s;
-            }
-        }
+        PrimKind::Tri(_) => unreachable!("handled above"),
         PrimKind::Line(l) => {
             for i in 0..4 {
                 let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
