@@ -114,7 +114,10 @@ pub(crate) fn parse_validate(
                 .filter(|s| s.to_range().is_some_and(|r| m.locate(r.start as u32).is_some()))
                 .last()
                 .or_else(|| e.spans().next().map(|(s, _)| *s));
-            Err(vec![m.diag(msg, span)])
+            let (msg, notes) = validation_message(&msg);
+            let mut d = m.diag(msg, span);
+            d.notes.extend(notes);
+            Err(vec![d])
         }
         Ok(Ok(info)) => Ok((module, info)),
     }
@@ -139,4 +142,42 @@ fn parse_message(kind: &naga::front::glsl::ErrorKind) -> String {
         return format!("{s} (no function with this name takes these argument types)");
     }
     s
+}
+
+/// naga's validation messages speak of IR handles (`Function [0] 'main' is invalid: Expression
+/// [14] is invalid: …`); keep the reason, say which function in a note, and reword the common
+/// type errors the way a GLSL compiler reports them.
+fn validation_message(raw: &str) -> (String, Vec<String>) {
+    let mut notes = Vec::new();
+    let mut rest = raw;
+    if let Some(r) = rest.strip_prefix("Function [") {
+        if let Some((head, tail)) = r.split_once(" is invalid: ") {
+            if let Some(name) = head.split('\'').nth(1) {
+                notes.push(format!("in function `{}`", demangle(name)));
+            }
+            rest = tail;
+        }
+    }
+    // Drop `Expression [N] is invalid: ` and similar handle-only prefixes.
+    loop {
+        let Some(pos) = rest.find("] is invalid: ") else { break };
+        if rest[..pos].contains('[') && rest[..pos].len() < 40 {
+            rest = &rest[pos + "] is invalid: ".len()..];
+        } else {
+            break;
+        }
+    }
+    let msg = if rest.contains("doesn't match the type stored in") {
+        "type mismatch: the value does not have the type of the variable it is assigned to".to_string()
+    } else if rest.contains("Initializer doesn't match the variable type") {
+        "type mismatch: the initialiser does not have the declared type".to_string()
+    } else if rest.contains("does not match the declared return type") || rest.contains("The `return` value") {
+        "type mismatch: the returned value does not have the function's return type".to_string()
+    } else if rest.contains("has not been processed yet") {
+        notes.push("naga orders functions by first use and fails on some prototype chains (gfx-rs/naga#2225)".into());
+        "internal compiler error: function call order not supported".to_string()
+    } else {
+        rest.to_string()
+    };
+    (msg, notes)
 }

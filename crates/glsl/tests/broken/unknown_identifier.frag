@@ -1,0 +1,7 @@
+#version 110
+
+varying vec4 couleur;
+
+void main() {
+    gl_FragColor=couleur*intensite;
+}
