@@ -15,7 +15,7 @@ use crate::assemble::{Elements, assemble};
 use crate::clip::Clipper;
 use crate::fragment_ops::FragOps;
 use crate::interface::IoPlan;
-use crate::primitive::PrimBuilder;
+use crate::primitive::{NON_FINITE, PrimBuilder};
 use crate::setup::{PixRect, Prim, SetupCtx};
 use crate::tile::{Band, RasterJob, Worker};
 use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
@@ -72,7 +72,14 @@ pub(crate) fn draw(
         pos,
         prims: Vec::new(),
         arena: Vec::new(),
+        codes: Vec::new(),
     };
+    builder.codes = (0..verts.count)
+        .map(|i| {
+            let v = &verts.data[i * verts.n_out..(i + 1) * verts.n_out];
+            if builder.clipper.finite(v) { builder.clipper.outcode(v) } else { NON_FINITE }
+        })
+        .collect();
     let mut assembled = Vec::new();
     assemble(call.mode, &el, |a| assembled.push(a));
     stats.primitives_in = assembled.len() as u64;
@@ -81,6 +88,8 @@ pub(crate) fn draw(
     for chunk in assembled.chunks(PRIMS_PER_PASS) {
         builder.prims.clear();
         builder.arena.clear();
+        builder.prims.reserve(chunk.len());
+        builder.arena.reserve(chunk.len() * plan.varying_index.len() * 12);
         for &a in chunk {
             builder.push(a);
         }

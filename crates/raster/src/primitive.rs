@@ -14,7 +14,13 @@ pub(crate) struct PrimBuilder<'a> {
     pub(crate) pos: usize,
     pub(crate) prims: Vec<Prim>,
     pub(crate) arena: Vec<f32>,
+    /// Per shaded vertex: its clip outcode, or [`NON_FINITE`] (computed once per vertex, not
+    /// once per triangle using it).
+    pub(crate) codes: Vec<u32>,
 }
+
+/// Outcode of a vertex whose position has a NaN or infinite component.
+pub(crate) const NON_FINITE: u32 = 1 << 31;
 
 /// Most vertices of a clipped triangle.
 const MAX_POLY: usize = 3 + MAX_PLANES;
@@ -47,7 +53,9 @@ impl PrimBuilder<'_> {
                     verts.get(v[2]),
                     verts.get(provoking),
                 ) {
-                    self.triangle([a, b, c], p, edges);
+                    let first = verts.first;
+                    let codes = v.map(|i| self.codes[i as usize - first]);
+                    self.triangle([a, b, c], codes, p, edges);
                 }
             }
         }
@@ -124,12 +132,8 @@ impl PrimBuilder<'_> {
         }
     }
 
-    fn triangle(&mut self, v: [&[[f32; 4]]; 3], provoking: &[[f32; 4]], edges: u8) {
-        if !v.iter().all(|v| self.clipper.finite(v)) {
-            return;
-        }
-        let codes = v.map(|v| self.clipper.outcode(v));
-        if codes[0] & codes[1] & codes[2] != 0 {
+    fn triangle(&mut self, v: [&[[f32; 4]]; 3], codes: [u32; 3], provoking: &[[f32; 4]], edges: u8) {
+        if (codes[0] | codes[1] | codes[2]) & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0 {
             return;
         }
         let clip_mask = codes[0] | codes[1] | codes[2];

@@ -162,10 +162,19 @@ pub(crate) struct WinVertex {
 impl WinVertex {
     #[inline]
     pub(crate) fn fixed(&self) -> (i64, i64) {
-        let f =
-            |v: f32| ((v * ONE as f32).round_ties_even() as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT);
-        (f(self.x), f(self.y))
+        (to_fixed(self.x), to_fixed(self.y))
     }
+}
+
+/// Window coordinate → fixed point, rounding to nearest even like llvmpipe's `lrintf`.
+#[inline]
+fn to_fixed(v: f32) -> i64 {
+    let v = v * ONE as f32;
+    // Below 2^22, adding 1.5 * 2^23 leaves no fraction bits, so the FPU's round-to-nearest-
+    // even does the rounding (no libm call); larger values are rare (guard band) or integral.
+    const MAGIC: f32 = 12_582_912.0;
+    let r = if v.abs() < (1 << 22) as f32 { (v + MAGIC) - MAGIC } else { v.round_ties_even() };
+    (r as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT)
 }
 
 /// Per-draw constants of setup.
@@ -470,5 +479,24 @@ impl<'a> SetupCtx<'a> {
             inv_w: v.inv_w,
         };
         (!bbox.is_empty()).then_some((setup, bbox))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::to_fixed;
+
+    #[test]
+    fn fixed_point_rounds_half_to_even() {
+        // 1/512 is half a sub-pixel step: ties go to the even step.
+        assert_eq!(to_fixed(1.0 / 512.0), 0);
+        assert_eq!(to_fixed(3.0 / 512.0), 2);
+        assert_eq!(to_fixed(-3.0 / 512.0), -2);
+        for k in -100_000..100_000 {
+            let v = k as f32 * 0.013_7;
+            assert_eq!(to_fixed(v), (v * 256.0).round_ties_even() as i64, "{v}");
+        }
+        assert_eq!(to_fixed(f32::NAN), 0);
+        assert_eq!(to_fixed(1e30), 1 << 28);
     }
 }
