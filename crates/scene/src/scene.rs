@@ -265,6 +265,34 @@ impl Scene {
                 d.light.len()
             )));
         }
+        // GL 2.1 §2.14.2: INVALID_VALUE outside these ranges, so say it here with the place.
+        for (i, l) in d.light.iter().enumerate() {
+            if let Some(c) = l.spot_cutoff
+                && !((0.0..=90.0).contains(&c) || c == 180.0)
+            {
+                return Err(SceneError::new(format!(
+                    "[[light]] {i}: spot_cutoff = {c} must be in 0..=90 or 180"
+                )));
+            }
+            if let Some(e) = l.spot_exponent
+                && !(0.0..=128.0).contains(&e)
+            {
+                return Err(SceneError::new(format!(
+                    "[[light]] {i}: spot_exponent = {e} must be in 0..=128"
+                )));
+            }
+        }
+        for (i, o) in d.object.iter().enumerate() {
+            for m in [&o.material, &o.back_material].into_iter().flatten() {
+                if !(0.0..=128.0).contains(&m.shininess) {
+                    return Err(SceneError::new(format!(
+                        "[[object]] {i} (mesh `{}`): shininess = {} must be in 0..=128",
+                        o.mesh.get_ref(),
+                        m.shininess
+                    )));
+                }
+            }
+        }
         let c = &d.camera;
         if c.projection == Projection::Perspective
             && !(c.near > 0.0 && c.far > c.near && c.fovy > 0.0 && c.fovy < 180.0)

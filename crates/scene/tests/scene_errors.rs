@@ -169,3 +169,18 @@ fn implicit_scenes_and_overrides() {
         "no stage from the extension"
     );
 }
+
+#[test]
+fn gl_range_checks() {
+    for text in [
+        "[[light]]\nspot_cutoff = 120\n",
+        "[[light]]\nspot_exponent = -1\n",
+        "[[object]]\nmesh = \"cube\"\n[object.material]\nshininess = 200\n",
+        "[render]\nsize = [0, 10]\n",
+        "[camera]\nnear = 0\n",
+    ] {
+        let e = parse(text).expect_err(text);
+        assert!(!e.message.is_empty());
+    }
+    assert!(parse("[[light]]\nspot_cutoff = 180\n").is_ok());
+}
