@@ -179,7 +179,9 @@ impl<'a> Exec<'a> {
             match *stmt {
                 S::Emit(ref range) => {
                     for h in range.clone() {
-                        self.eval(fid, h)?;
+                        if !plan.skip[h.index()] {
+                            self.eval(fid, h)?;
+                        }
                     }
                 }
                 S::Block(ref b) => mask = self.block(fid, b, mask)?,

@@ -18,6 +18,7 @@ mod layout;
 mod math;
 mod plan;
 mod sample;
+mod uses;
 
 use std::sync::{Arc, Mutex};
 

@@ -70,6 +70,8 @@ pub(crate) struct FnPlan {
     pub(crate) result: Option<(u32, u32)>,
     /// For each argument, the `FunctionArgument(i)` expressions that read it.
     pub(crate) arg_exprs: Vec<Vec<u32>>,
+    /// Expressions an `Emit` need not evaluate (see [`crate::uses`]).
+    pub(crate) skip: Vec<bool>,
 }
 
 pub(crate) struct UniformPlan {
@@ -258,6 +260,7 @@ pub(crate) fn build(
                 locals: Vec::new(),
                 result: None,
                 arg_exprs: Vec::new(),
+                skip: Vec::new(),
             });
         }
     }
@@ -535,8 +538,10 @@ impl PlanCtx<'_> {
             }
             None => None,
         };
+        let skip = crate::uses::skippable(f, &exprs, &mut self.ptrs[ptr_base..]);
         Ok(FnPlan {
             name,
+            skip,
             exprs,
             ptr_base,
             locals,
