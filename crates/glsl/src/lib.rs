@@ -57,6 +57,8 @@ pub struct StageModule {
     pub info: naga::valid::ModuleInfo,
     /// The lowered GLSL 4.50 text given to naga (for `--dump lowered`).
     pub lowered: String,
+    /// Bytes of `lowered` taken by the built-in prelude (all on line 1, before user tokens).
+    pub prelude_len: usize,
 }
 
 /// A user attribute (`attribute T name;`) or a built-in one the vertex stage reads.
@@ -169,7 +171,8 @@ impl Front {
         let m = naga_run::Mapper { lowered: &lowered, toks: &self.toks, units: &self.units };
         match naga_run::parse_validate(self.stage, &m) {
             Ok((module, info)) => {
-                Ok((StageModule { stage: self.stage, module, info, lowered: lowered.text }, diags))
+                let prelude_len = lowered.prelude_len;
+                Ok((StageModule { stage: self.stage, module, info, lowered: lowered.text, prelude_len }, diags))
             }
             Err(e) => {
                 diags.extend(e);
