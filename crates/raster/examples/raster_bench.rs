@@ -186,7 +186,12 @@ fn main() {
 
     // Vertex/setup bound: a 1M-triangle sphere.
     let (attribs, ix) = sphere(500, 1000);
-    let call = DrawCall { attribs: &attribs, vertex_count: attribs.len() / 2, indices: Some(&ix), ..call };
+    let call = DrawCall {
+        attribs: &attribs,
+        vertex_count: attribs.len() / 2,
+        indices: Some(&ix),
+        ..call
+    };
     let mut dt = f64::MAX;
     for _ in 0..frames.min(5) {
         fb.clear_depth(1.0, None);
@@ -194,5 +199,9 @@ fn main() {
         stats = renderer.draw(&mut fb, &call).unwrap();
         dt = dt.min(t.elapsed().as_secs_f64());
     }
-    println!("sphere {} triangles: {:.2} ms/frame {stats:?}", ix.len() / 3, dt * 1e3);
+    println!(
+        "sphere {} triangles: {:.2} ms/frame {stats:?}",
+        ix.len() / 3,
+        dt * 1e3
+    );
 }

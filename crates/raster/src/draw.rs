@@ -11,13 +11,14 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use vitrail_kernel::KernelError;
 use vitrail_kernel::state::MAX_CLIP_PLANES;
 
+use crate::assemble::Assembled;
 use crate::assemble::{Elements, assemble};
 use crate::clip::Clipper;
 use crate::fragment_ops::FragOps;
 use crate::interface::IoPlan;
 use crate::primitive::{NON_FINITE, PrimBuilder};
-use crate::setup::{PixRect, Prim, SetupCtx};
-use crate::tile::{Band, RasterJob, Worker};
+use crate::setup::{PixRect, SetupCtx};
+use crate::tile::{Band, PrimSet, RasterJob, Worker};
 use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 
 pub(crate) fn draw(
@@ -59,25 +60,43 @@ pub(crate) fn draw(
     let user_planes = (0..MAX_CLIP_PLANES)
         .filter(|i| st.clip_planes & (1 << i) != 0)
         .map(|i| call.env.legacy.clip_plane[i]);
-    let mut builder = PrimBuilder {
-        ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
-        clipper: Clipper::new(
+    let user_planes: Vec<[f32; 4]> = user_planes.collect();
+    let clipper = || {
+        Clipper::new(
             verts.n_out,
             pos,
             plan.vs_clip_vertex,
-            user_planes,
+            user_planes.iter().copied(),
             (st.viewport.w, st.viewport.h),
-        ),
-        verts: &verts,
-        pos,
-        prims: Vec::new(),
-        arena: Vec::new(),
-        codes: Vec::new(),
+        )
     };
-    builder.codes = (0..verts.count)
-        .map(|i| {
-            let v = &verts.data[i * verts.n_out..(i + 1) * verts.n_out];
-            if builder.clipper.finite(v) { builder.clipper.outcode(v) } else { NON_FINITE }
+    let codes: Vec<u32> = {
+        let c = clipper();
+        verts
+            .data
+            .chunks(verts.n_out.max(1))
+            .take(verts.count)
+            .map(|v| {
+                if c.finite(v) {
+                    c.outcode(v)
+                } else {
+                    NON_FINITE
+                }
+            })
+            .collect()
+    };
+    // One builder per setup thread; each sets up a contiguous share of a pass, and the shares
+    // are read back in order, so the result does not depend on the split.
+    let setup_threads = r.threads().max(1);
+    let mut builders: Vec<PrimBuilder<'_>> = (0..setup_threads)
+        .map(|_| PrimBuilder {
+            ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
+            clipper: clipper(),
+            verts: &verts,
+            pos,
+            prims: Vec::new(),
+            arena: Vec::new(),
+            codes: &codes,
         })
         .collect();
     let mut assembled = Vec::new();
@@ -86,23 +105,45 @@ pub(crate) fn draw(
     // Set up and rasterize in passes of bounded size (memory stays bounded for huge meshes);
     // passes run one after the other, so draw order is kept.
     for chunk in assembled.chunks(PRIMS_PER_PASS) {
-        builder.prims.clear();
-        builder.arena.clear();
-        builder.prims.reserve(chunk.len());
-        builder.arena.reserve(chunk.len() * plan.varying_index.len() * 12);
-        for &a in chunk {
-            builder.push(a);
+        let n = if chunk.len() >= MIN_PRIMS_PER_SETUP_THREAD * 2 {
+            setup_threads
+        } else {
+            1
+        };
+        let share = chunk.len().div_ceil(n);
+        let setup = |b: &mut PrimBuilder<'_>, part: &[Assembled]| {
+            b.prims.clear();
+            b.arena.clear();
+            b.prims.reserve(part.len());
+            b.arena.reserve(part.len() * plan.varying_index.len() * 12);
+            for &a in part {
+                b.push(a);
+            }
+        };
+        if n == 1 {
+            setup(&mut builders[0], chunk);
+        } else {
+            std::thread::scope(|s| {
+                for (b, part) in builders.iter_mut().zip(chunk.chunks(share)) {
+                    s.spawn(move || setup(b, part));
+                }
+            });
         }
-        stats.primitives_out += builder.prims.len() as u64;
-        if !builder.prims.is_empty() {
-            let (shaded, written) =
-                raster_pass(r, fb, call, &plan, &builder.prims, &builder.arena)?;
+        let used = &builders[..n.min(chunk.len().div_ceil(share))];
+        let set = PrimSet::new(used.iter().map(|b| (&b.prims[..], &b.arena[..])).collect());
+        let total: usize = used.iter().map(|b| b.prims.len()).sum();
+        stats.primitives_out += total as u64;
+        if total > 0 {
+            let (shaded, written) = raster_pass(r, fb, call, &plan, set)?;
             stats.fragments_shaded += shaded;
             stats.fragments_written += written;
         }
     }
     Ok(stats)
 }
+
+/// Below this many primitives per thread, setup stays on one thread.
+const MIN_PRIMS_PER_SETUP_THREAD: usize = 2048;
 
 /// Primitives set up, binned and rasterized together.
 const PRIMS_PER_PASS: usize = 1 << 15;
@@ -114,8 +155,7 @@ fn raster_pass(
     fb: &mut Framebuffer,
     call: &DrawCall<'_>,
     plan: &IoPlan,
-    prims: &[Prim],
-    arena: &[f32],
+    prims: PrimSet<'_>,
 ) -> Result<(u64, u64), KernelError> {
     // Bin by bounding box, in draw order.
     let ts = r.tile_size() as i32;
@@ -123,10 +163,10 @@ fn raster_pass(
     let tiles_x = (w + ts - 1) / ts;
     let tiles_y = (h + ts - 1) / ts;
     let mut bins: Vec<Vec<u32>> = vec![Vec::new(); (tiles_x * tiles_y) as usize];
-    for (i, p) in prims.iter().enumerate() {
+    for (i, p) in prims.iter() {
         for ty in p.bbox.y0 / ts..=(p.bbox.y1 - 1) / ts {
             for tx in p.bbox.x0 / ts..=(p.bbox.x1 - 1) / ts {
-                bins[(ty * tiles_x + tx) as usize].push(i as u32);
+                bins[(ty * tiles_x + tx) as usize].push(i);
             }
         }
     }
@@ -138,7 +178,6 @@ fn raster_pass(
         plan,
         ops,
         prims,
-        arena,
         early_z: ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth(),
         fb_width: fb.width as usize,
         tile_size: r.tile_size(),

@@ -16,7 +16,7 @@ pub(crate) struct PrimBuilder<'a> {
     pub(crate) arena: Vec<f32>,
     /// Per shaded vertex: its clip outcode, or [`NON_FINITE`] (computed once per vertex, not
     /// once per triangle using it).
-    pub(crate) codes: Vec<u32>,
+    pub(crate) codes: &'a [u32],
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
@@ -132,8 +132,15 @@ impl PrimBuilder<'_> {
         }
     }
 
-    fn triangle(&mut self, v: [&[[f32; 4]]; 3], codes: [u32; 3], provoking: &[[f32; 4]], edges: u8) {
-        if (codes[0] | codes[1] | codes[2]) & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0 {
+    fn triangle(
+        &mut self,
+        v: [&[[f32; 4]]; 3],
+        codes: [u32; 3],
+        provoking: &[[f32; 4]],
+        edges: u8,
+    ) {
+        if (codes[0] | codes[1] | codes[2]) & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0
+        {
             return;
         }
         let clip_mask = codes[0] | codes[1] | codes[2];

@@ -173,7 +173,11 @@ fn to_fixed(v: f32) -> i64 {
     // Below 2^22, adding 1.5 * 2^23 leaves no fraction bits, so the FPU's round-to-nearest-
     // even does the rounding (no libm call); larger values are rare (guard band) or integral.
     const MAGIC: f32 = 12_582_912.0;
-    let r = if v.abs() < (1 << 22) as f32 { (v + MAGIC) - MAGIC } else { v.round_ties_even() };
+    let r = if v.abs() < (1 << 22) as f32 {
+        (v + MAGIC) - MAGIC
+    } else {
+        v.round_ties_even()
+    };
     (r as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT)
 }
 

@@ -19,12 +19,49 @@ pub(crate) struct RasterJob<'a> {
     pub(crate) call: &'a DrawCall<'a>,
     pub(crate) plan: &'a IoPlan,
     pub(crate) ops: FragOps,
-    pub(crate) prims: &'a [Prim],
-    pub(crate) arena: &'a [f32],
+    pub(crate) prims: PrimSet<'a>,
     /// Depth test before shading (the kernel cannot discard or write depth).
     pub(crate) early_z: bool,
     pub(crate) fb_width: usize,
     pub(crate) tile_size: u32,
+}
+
+/// The primitives of one pass, set up by several threads: segment k holds global indices
+/// `starts[k]..starts[k + 1]`, each with its own attribute arena.
+pub(crate) struct PrimSet<'a> {
+    pub(crate) segments: Vec<(&'a [Prim], &'a [f32])>,
+    pub(crate) starts: Vec<u32>,
+}
+
+impl<'a> PrimSet<'a> {
+    pub(crate) fn new(segments: Vec<(&'a [Prim], &'a [f32])>) -> Self {
+        let mut starts = Vec::with_capacity(segments.len());
+        let mut n = 0u32;
+        for (p, _) in &segments {
+            starts.push(n);
+            n += p.len() as u32;
+        }
+        PrimSet { segments, starts }
+    }
+
+    /// All primitives in draw order, with their global indices.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = (u32, &'a Prim)> + '_ {
+        self.segments
+            .iter()
+            .zip(&self.starts)
+            .flat_map(|(&(p, _), &s)| (s..).zip(p))
+    }
+
+    /// Primitive `i` and the arena its `attrs` offset points into.
+    #[inline]
+    pub(crate) fn get(&self, i: u32) -> (&'a Prim, &'a [f32]) {
+        let mut k = 0;
+        while k + 1 < self.starts.len() && i >= self.starts[k + 1] {
+            k += 1;
+        }
+        let (prims, arena) = self.segments[k];
+        (&prims[(i - self.starts[k]) as usize], arena)
+    }
 }
 
 /// A band of framebuffer rows `[y0, y0 + rows)`, owned by one worker at a time.
@@ -116,7 +153,7 @@ impl<'a> Worker<'a> {
         self.tile = tile;
         self.next_generation();
         for &i in bin {
-            let prim = &self.job.prims[i as usize];
+            let (prim, _) = self.job.prims.get(i);
             let r = prim.bbox.intersect(tile);
             if r.is_empty() {
                 continue;
@@ -143,6 +180,16 @@ impl<'a> Worker<'a> {
         t: &TriSetup,
         r: PixRect,
     ) -> Result<(), KernelError> {
+        // Small triangles (the common case of dense meshes): per-quad tests straight away.
+        if (r.x1 - r.x0) <= 4 && (r.y1 - r.y0) <= 4 {
+            for qy in (r.y0 & !1..r.y1).step_by(2) {
+                for qx in (r.x0 & !1..r.x1).step_by(2) {
+                    let live = rect_mask(r, qx, qy) & edge_mask(t, qx, qy);
+                    self.emit(band, prim, qx, qy, live)?;
+                }
+            }
+            return Ok(());
+        }
         for by in (r.y0 & !(BLOCK - 1)..r.y1).step_by(BLOCK as usize) {
             'block: for bx in (r.x0 & !(BLOCK - 1)..r.x1).step_by(BLOCK as usize) {
                 let c = PixRect {
@@ -241,7 +288,7 @@ impl<'a> Worker<'a> {
         }
         let job = self.job;
         if job.early_z {
-            let z = quad_depth(&job.prims[prim as usize], qx, qy);
+            let z = quad_depth(job.prims.get(prim).0, qx, qy);
             for (i, &z) in z.iter().enumerate() {
                 if live & (1 << i) != 0 {
                     let idx = (qy + (i as i32 >> 1) - band.y0) as usize * job.fb_width
@@ -278,7 +325,7 @@ impl<'a> Worker<'a> {
         let mut live_mask = 0u32;
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
-            let prim = &job.prims[quad.prim as usize];
+            let (prim, arena) = job.prims.get(quad.prim);
             let w = quad_weights(prim, quad.x, quad.y);
             self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
@@ -290,8 +337,7 @@ impl<'a> Worker<'a> {
                 match *src {
                     InSource::Varying { .. } => {
                         let base = prim.attrs as usize + job.plan.varying_index[j] * 12;
-                        let t: &[f32; 12] =
-                            job.arena[base..base + 12].try_into().expect("12 floats");
+                        let t: &[f32; 12] = arena[base..base + 12].try_into().expect("12 floats");
                         put(0, lerp4(t[0], t[1], t[2], &w));
                         put(1, lerp4(t[3], t[4], t[5], &w));
                         put(2, lerp4(t[6], t[7], t[8], &w));

@@ -161,3 +161,64 @@ fn identical_for_any_threads_tile_size_and_batch_width() {
     colors.dedup();
     assert!(colors.len() > 1000, "{}", colors.len());
 }
+
+#[test]
+fn identical_with_parallel_setup_of_a_large_mesh() {
+    // 40,000 small triangles (more than one 32k-primitive pass, several setup threads), some
+    // crossing the near plane, blended so any reordering would show.
+    let mut rng = Lcg(99);
+    let mut attribs = Vec::new();
+    for _ in 0..40_000 {
+        let c = [rng.range(-1.1, 1.1), rng.range(-1.1, 1.1)];
+        let z = rng.range(-1.2, 1.0);
+        for _ in 0..3 {
+            let w = rng.range(0.8, 1.5);
+            attribs.push([
+                (c[0] + rng.range(-0.03, 0.03)) * w,
+                (c[1] + rng.range(-0.03, 0.03)) * w,
+                (z + rng.range(-0.3, 0.3)) * w,
+                w,
+            ]);
+            attribs.push([rng.next_f32(), rng.next_f32(), rng.next_f32(), 0.5]);
+        }
+    }
+    let prog = program(
+        &[IoKind::Position, IoKind::Location(0)],
+        &[IoKind::Location(0)],
+        |i| Some(i[0]),
+    );
+    let st = RasterState {
+        blend: Some(Blend {
+            src_rgb: BlendFactor::SrcAlpha,
+            dst_rgb: BlendFactor::OneMinusSrcAlpha,
+            ..Blend::default()
+        }),
+        ..state(W, H)
+    };
+    let render = |threads: usize, tile: u32| {
+        let mut fb = Framebuffer::new(W, H);
+        let s = draw(
+            &Renderer::new(threads).with_tile_size(tile),
+            &mut fb,
+            &prog,
+            &st,
+            PrimitiveMode::Triangles,
+            &attribs,
+            None,
+        );
+        (fb, s)
+    };
+    let (reference, s1) = render(1, 64);
+    assert!(
+        s1.primitives_out > 30_000 && s1.fragments_written > 50_000,
+        "{s1:?}"
+    );
+    for (threads, tile) in [(2, 64), (4, 32), (3, 16)] {
+        let (fb, s) = render(threads, tile);
+        assert_eq!(s, s1, "{threads} threads");
+        assert!(
+            fb.color == reference.color,
+            "{threads} threads, tile {tile}: colours differ"
+        );
+    }
+}
