@@ -235,3 +235,59 @@ fn polygon_mode_line_and_point_draw_boundaries_only() {
     st.polygon_mode = (PolygonMode::Point, PolygonMode::Fill);
     assert_eq!(covered(&hits(&st, PrimitiveMode::Quads, &quad)).len(), 4);
 }
+
+#[test]
+fn lines_and_points_are_clipped_in_clip_space() {
+    // A line from z = -3 to z = 1 (w = 1) across the viewport: the part with z < -1 (the first
+    // half of the way, window x < 8) is clipped by the near plane.
+    let mut a = win(0.0, 5.5, W, H);
+    a[2] = -3.0;
+    let mut b = win(16.0, 5.5, W, H);
+    b[2] = 1.0;
+    let mut fb = Framebuffer::new(W, H);
+    let st = additive(state(W, H));
+    draw(
+        &Renderer::new(1),
+        &mut fb,
+        &const_program(HIT),
+        &st,
+        PrimitiveMode::Lines,
+        &[a, b],
+        None,
+    );
+    let c = covered(&fb);
+    // Clipped start at x = 8.0: columns with centres in [8, 16).
+    assert_eq!(c, (8..16).map(|x| (x, 5)).collect::<Vec<_>>());
+
+    // User clip plane on points: keep clip-vertex x >= 0.
+    let prog = program(&[IoKind::Position, IoKind::Location(5)], &[], |_| {
+        Some([HIT[0], 0.0, 0.0, 0.0])
+    });
+    let pts = [
+        win(3.5, 3.5, W, H),
+        [-1.0, 0.0, 0.0, 1.0],
+        win(9.5, 3.5, W, H),
+        [1.0, 0.0, 0.0, 1.0],
+    ];
+    let mut legacy = *legacy();
+    legacy.clip_plane[0] = [1.0, 0.0, 0.0, 0.0];
+    let st = vitrail_raster::RasterState {
+        clip_planes: 1,
+        ..additive(state(W, H))
+    };
+    let mut fb = Framebuffer::new(W, H);
+    let call = vitrail_raster::DrawCall {
+        mode: PrimitiveMode::Points,
+        attribs: &pts,
+        vertex_count: 2,
+        indices: None,
+        kernels: &prog,
+        env: vitrail_kernel::KernelEnv {
+            legacy: &legacy,
+            ..env()
+        },
+        state: &st,
+    };
+    Renderer::new(1).draw(&mut fb, &call).unwrap();
+    assert_eq!(covered(&fb), vec![(9, 3)]);
+}
