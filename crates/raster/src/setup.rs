@@ -114,7 +114,7 @@ impl LineSetup {
     #[inline]
     pub(crate) fn minor_start(&self, m: i32) -> i32 {
         let c = self.start[1] + (m as f32 + 0.5 - self.start[0]) * self.slope;
-        (c - self.width as f32 * 0.5 + 0.5).floor() as i32
+        to_px((c - self.width as f32 * 0.5 + 0.5).floor())
     }
     /// Line parameter of pixel column `m`, clamped to [0, 1].
     #[inline]
@@ -164,6 +164,14 @@ impl WinVertex {
     pub(crate) fn fixed(&self) -> (i64, i64) {
         (to_fixed(self.x), to_fixed(self.y))
     }
+}
+
+/// A whole pixel coordinate as i32, clamped far outside any framebuffer so that adding a
+/// width or 1 cannot overflow (NaN → 0).
+#[inline]
+pub(crate) fn to_px(v: f32) -> i32 {
+    const LIMIT: f32 = (1 << 24) as f32;
+    v.clamp(-LIMIT, LIMIT) as i32
 }
 
 /// Window coordinate → fixed point, rounding to nearest even like llvmpipe's `lrintf`.
@@ -411,17 +419,22 @@ impl<'a> SetupCtx<'a> {
         }
         // Columns m whose centre m + 0.5 is in [start, end) (or (end, start] going backwards).
         let range = if dm > 0.0 {
-            ((sa[0] - 0.5).ceil() as i32, (sb[0] - 0.5).ceil() as i32)
+            (to_px((sa[0] - 0.5).ceil()), to_px((sb[0] - 0.5).ceil()))
         } else {
             (
-                (sb[0] - 0.5).floor() as i32 + 1,
-                (sa[0] - 0.5).floor() as i32 + 1,
+                to_px((sb[0] - 0.5).floor()) + 1,
+                to_px((sa[0] - 0.5).floor()) + 1,
             )
         };
         if range.0 >= range.1 {
             return None;
         }
-        let width = width_px.round().clamp(1.0, MAX_POINT_SIZE) as i32;
+        // NaN widths (f32::clamp keeps NaN) become 1.
+        let width = if width_px.is_nan() {
+            1
+        } else {
+            width_px.round().clamp(1.0, MAX_POINT_SIZE) as i32
+        };
         let setup = LineSetup {
             x_major,
             start: sa,
@@ -466,8 +479,8 @@ impl<'a> SetupCtx<'a> {
         } else {
             size.round().clamp(1.0, MAX_POINT_SIZE)
         };
-        let x0 = (v.x - s * 0.5 + 0.5).floor() as i32;
-        let y0 = (v.y - s * 0.5 + 0.5).floor() as i32;
+        let x0 = to_px((v.x - s * 0.5 + 0.5).floor());
+        let y0 = to_px((v.y - s * 0.5 + 0.5).floor());
         let si = s as i32;
         let bbox = PixRect {
             x0,

@@ -486,3 +486,79 @@ fn scissor_and_viewport_bound_triangles() {
         }
     }
 }
+
+#[test]
+fn extreme_coordinates_never_panic() {
+    // Every mode, with positions drawn from extreme and special values, through user clip
+    // planes and polygon offset: whatever is drawn, nothing may panic or write out of bounds.
+    let specials = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        1e-38,
+        -1e-38,
+        1e38,
+        -1e38,
+        3e9,
+        -3e9,
+        f32::MAX,
+        f32::MIN,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+    ];
+    let mut rng = Lcg(3);
+    let mut pos = Vec::new();
+    for _ in 0..3000 {
+        let mut p = [0.0f32; 4];
+        for c in &mut p {
+            *c = if rng.next_f32() < 0.5 {
+                specials[(rng.next_f32() * specials.len() as f32) as usize % specials.len()]
+            } else {
+                rng.range(-2.0, 2.0)
+            };
+        }
+        pos.push(p);
+    }
+    let (w, h) = (33u32, 17u32);
+    let modes = [
+        PrimitiveMode::Points,
+        PrimitiveMode::Lines,
+        PrimitiveMode::LineLoop,
+        PrimitiveMode::Triangles,
+        PrimitiveMode::TriangleStrip,
+        PrimitiveMode::Quads,
+        PrimitiveMode::Polygon,
+    ];
+    let mut drawn = 0;
+    for mode in modes {
+        for extreme_state in [false, true] {
+            let mut st = additive(state(w, h));
+            if extreme_state {
+                st.polygon_offset = Some((1e30, -1e30));
+                st.point_size = 1e9;
+                st.line_width = f32::NAN;
+                st.viewport = vitrail_raster::Rect::new(-5, -3, 4000, 3);
+            } else {
+                st.polygon_offset = Some((1.0, 1.0));
+                st.line_width = 3.0;
+                st.point_size = 2.0;
+            }
+            let mut fb = Framebuffer::new(w, h);
+            let s = draw(
+                &Renderer::new(2).with_tile_size(8),
+                &mut fb,
+                &const_program(HIT),
+                &st,
+                mode,
+                &pos,
+                None,
+            );
+            assert!(fb.depth.iter().all(|d| (0.0..=1.0).contains(d)));
+            drawn += s.fragments_written;
+        }
+    }
+    assert!(drawn > 1000, "{drawn}");
+}
