@@ -57,6 +57,21 @@ fn cube_face_is_the_major_axis() {
 }
 
 #[test]
+fn cube_face_ties_prefer_z_then_y() {
+    // GL leaves ties to the implementation; these are Mesa llvmpipe 22.3's choices, observed.
+    let u = cube_unit(1, params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge));
+    let cases = [
+        ([1.0, 1.0, 0.5], 2.0),    // |x| = |y|: +Y
+        ([0.5, 1.0, 1.0], 4.0),    // |y| = |z|: +Z
+        ([-1.0, 0.3, 1.0], 4.0),   // |x| = |z|: +Z
+        ([-1.0, -1.0, -1.0], 5.0), // all equal: −Z
+    ];
+    for (d, face) in cases {
+        assert_eq!(at(&u, CUBE, [d[0], d[1], d[2], 0.0], 0.0)[0], face, "direction {d:?}");
+    }
+}
+
+#[test]
 fn cube_face_coordinates_follow_table_3_21() {
     // 2x2 faces: s, t = ½(sc/|ma| + 1), ½(tc/|ma| + 1); ±0.5 components give s, t of ¼ or ¾,
     // i.e. texel 0 or 1. Expected (face, i, j) worked out from the table per row.

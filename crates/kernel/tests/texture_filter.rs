@@ -50,7 +50,9 @@ fn nearest_wrap_modes() {
         (Wrap::ClampToBorder, -0.1, BORDER), // u −0.4 → −1
         (Wrap::ClampToBorder, -0.2, BORDER), // clamped to −1/8, u −0.5 → −1
         (Wrap::ClampToBorder, 1.1, BORDER),  // clamped to 9/8, u 4.5 → 4
-        (Wrap::ClampToBorder, 1.0, texel(3.0)),
+        // s = 1 is u = 4: the border (GL 3.0+'s wrap(⌊u⌋), and what Mesa llvmpipe returns; the
+        // literal GL 2.1 eq. 3.19 would give texel 3).
+        (Wrap::ClampToBorder, 1.0, BORDER),
         (Wrap::ClampToBorder, 0.0, texel(0.0)),
         // MIRRORED_REPEAT: frac(s) for even ⌊s⌋, 1 − frac(s) for odd.
         (Wrap::MirroredRepeat, 1.375, texel(2.0)), // odd: 0.625, u 2.5

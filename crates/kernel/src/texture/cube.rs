@@ -4,19 +4,20 @@
 use super::complete::Levels;
 use super::{BaseFormat, Lod, Texture, depth_texel, filter, lod};
 
-/// The face (GL order +X, −X, +Y, −Y, +Z, −Z) whose major axis `dir` points along. Ties go to
-/// x, then y (the spec lets the implementation choose; this is softpipe's and llvmpipe's order).
+/// The face (GL order +X, −X, +Y, −Y, +Z, −Z) whose major axis `dir` points along. GL 2.1
+/// §3.8.6 lets the implementation break ties; like Mesa llvmpipe (checked against it), z wins
+/// over x and y, then y over x.
 #[inline]
 pub(super) fn face_of(dir: [f32; 3]) -> usize {
     let [x, y, z] = [dir[0].abs(), dir[1].abs(), dir[2].abs()];
-    if x >= y && x >= z {
-        if dir[0] >= 0.0 { 0 } else { 1 }
-    } else if y >= z {
+    if z >= x && z >= y {
+        if dir[2] >= 0.0 { 4 } else { 5 }
+    } else if y >= x {
         if dir[1] >= 0.0 { 2 } else { 3 }
-    } else if dir[2] >= 0.0 {
-        4
+    } else if dir[0] >= 0.0 {
+        0
     } else {
-        5
+        1
     }
 }
 

@@ -278,7 +278,9 @@ fn mirror(f: f32) -> f32 {
 }
 
 /// Texel index of NEAREST along one axis of `size` texels (GL 2.1 eq. 3.19: i = ⌊u⌋, and
-/// w_t − 1 at s = 1). Out of [0, size) means a border texel.
+/// w_t − 1 at s = 1). Out of [0, size) means a border texel. CLAMP_TO_BORDER does not take the
+/// s = 1 exception: s = 1 reads the border there, as in GL 3.0+'s wrap(⌊u⌋) and Mesa llvmpipe
+/// (checked against it), where the literal GL 2.1 formula would read texel w_t − 1.
 ///
 /// Clamping u to [½, size − ½] (CLAMP_TO_EDGE) or [0, size] (CLAMP) and then flooring is the
 /// same as clamping ⌊u⌋ to [0, size − 1], which is what is done here.
@@ -294,13 +296,7 @@ fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
         }
         Wrap::Clamp | Wrap::ClampToEdge => ifloor(s * n).clamp(0, size - 1),
         // Clamping s to [−1/2N, 1 + 1/2N] lets ⌊u⌋ reach −1 and N: border texels.
-        Wrap::ClampToBorder => {
-            if s == 1.0 {
-                size - 1
-            } else {
-                ifloor(s.clamp(-0.5 / n, 1.0 + 0.5 / n) * n)
-            }
-        }
+        Wrap::ClampToBorder => ifloor(s.clamp(-0.5 / n, 1.0 + 0.5 / n) * n),
         // "The mirrored coordinate is then clamped as described for CLAMP_TO_EDGE."
         Wrap::MirroredRepeat => ifloor(mirror(s) * n).clamp(0, size - 1),
     }

@@ -10,7 +10,9 @@ use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, Texture};
 ///
 /// Implicit: ρ = max(‖∂(u,v,w)/∂x‖, ‖∂(u,v,w)/∂y‖) with the derivatives taken once per quad
 /// from lane 0 (x: lane 1 − lane 0, y: lane 2 − lane 0; window y up, so lane 2 is the row
-/// above), λ_base = log2 ρ. Explicit: λ_base is the given value.
+/// above), λ_base = log2 ρ, exactly (Mesa llvmpipe approximates it as ½·log2(ρ²) with a
+/// piecewise-linear log2, so its λ is up to ≈ 0.043 lower between powers of two; measured:
+/// ρ = 3 gives 1.5625 there, 1.585 here). Explicit: λ_base is the given value.
 /// λ' = λ_base + clamp(bias_texobj + bias_texunit + bias_shader, ±MAX_TEXTURE_LOD_BIAS),
 /// λ = λ' clamped to [min_lod, max_lod] (a NaN λ' becomes min_lod; min_lod > max_lod, undefined
 /// in GL, gives max_lod). When λ cannot change the result ([`lambda_matters`]) it is not
@@ -69,7 +71,9 @@ pub(super) fn lambdas(
 
 /// The minification/magnification switch-over point c (GL 2.1 §3.8.9): 0.5 when the
 /// magnification filter is LINEAR and the minification filter NEAREST_MIPMAP_NEAREST or
-/// NEAREST_MIPMAP_LINEAR, else 0. λ ≤ c magnifies.
+/// NEAREST_MIPMAP_LINEAR, else 0. λ ≤ c magnifies. (GL 3.0+ and Mesa llvmpipe use c = 0 always,
+/// so for those two filter pairs and 0 < λ ≤ ½ llvmpipe filters with the min filter where this
+/// follows GL 2.1 and uses the mag filter.)
 #[inline]
 pub(super) fn switch_point(mag: MagFilter, min: MinFilter) -> f32 {
     match (mag, min) {
