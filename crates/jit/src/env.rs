@@ -123,11 +123,17 @@ pub(crate) fn math_scalar(op: MathOp, a: f32, b: f32) -> f32 {
 
 /// `out[i] = op(a[i], b[i])` for `n` lanes. `b` is read only by two-argument ops.
 pub(crate) extern "C" fn math_helper(op: u32, a: *const f32, b: *const f32, out: *mut f32, n: u32) {
-    let Some(&op) = MATH_OPS.get(op as usize) else { return };
+    let Some(&op) = MATH_OPS.get(op as usize) else {
+        return;
+    };
     for i in 0..n as usize {
         // SAFETY: generated code passes stack buffers of `n` f32 each for a, b and out.
         unsafe {
-            let bv = if matches!(op, MathOp::Atan2 | MathOp::Pow) { *b.add(i) } else { 0.0 };
+            let bv = if matches!(op, MathOp::Atan2 | MathOp::Pow) {
+                *b.add(i)
+            } else {
+                0.0
+            };
             *out.add(i) = math_scalar(op, *a.add(i), bv);
         }
     }
@@ -182,7 +188,10 @@ pub(crate) extern "C" fn sample_helper(
         } else {
             None
         };
-        let kind = SAMPLER_KINDS.get(kind as usize).copied().unwrap_or(SamplerKind::D2);
+        let kind = SAMPLER_KINDS
+            .get(kind as usize)
+            .copied()
+            .unwrap_or(SamplerKind::D2);
         let mut coords = [[0.0f32; 4]; 4];
         for (lane, c) in coords.iter_mut().enumerate() {
             for (comp, v) in c.iter_mut().enumerate() {
@@ -191,7 +200,11 @@ pub(crate) extern "C" fn sample_helper(
         }
         let mut lod4 = [0.0f32; 4];
         lod4.copy_from_slice(&buf[SB_LOD as usize..SB_LOD as usize + 4]);
-        let lod = if lod_mode == LOD_EXPLICIT { Lod::Explicit(lod4) } else { Lod::Implicit { bias: lod4 } };
+        let lod = if lod_mode == LOD_EXPLICIT {
+            Lod::Explicit(lod4)
+        } else {
+            Lod::Implicit { bias: lod4 }
+        };
         let mut out = [[0.0f32; 4]; 4];
         sample_quad(unit, kind, &coords, lod, &mut out);
         for (lane, texel) in out.iter().enumerate() {
@@ -227,9 +240,21 @@ mod tests {
         let a = [0.5f32, 1.0, 2.0, 3.0];
         let b = [2.0f32; 4];
         let mut out = [0.0f32; 4];
-        math_helper(MathOp::Pow as u32, a.as_ptr(), b.as_ptr(), out.as_mut_ptr(), 4);
+        math_helper(
+            MathOp::Pow as u32,
+            a.as_ptr(),
+            b.as_ptr(),
+            out.as_mut_ptr(),
+            4,
+        );
         assert_eq!(out, [0.25, 1.0, 4.0, 9.0]);
-        math_helper(MathOp::Atan2 as u32, a.as_ptr(), b.as_ptr(), out.as_mut_ptr(), 1);
+        math_helper(
+            MathOp::Atan2 as u32,
+            a.as_ptr(),
+            b.as_ptr(),
+            out.as_mut_ptr(),
+            1,
+        );
         assert_eq!(out[0], 0.5f32.atan2(2.0));
         for (i, op) in MATH_OPS.iter().enumerate() {
             assert_eq!(*op as usize, i);

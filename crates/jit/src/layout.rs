@@ -49,7 +49,9 @@ pub(crate) enum Rule {
 fn array_len(size: ArraySize) -> Result<u32, JitError> {
     match size {
         ArraySize::Constant(n) => Ok(n.get()),
-        _ => Err(JitError::unsupported("runtime-sized or override-sized array")),
+        _ => Err(JitError::unsupported(
+            "runtime-sized or override-sized array",
+        )),
     }
 }
 
@@ -67,7 +69,11 @@ fn push_kinds(module: &Module, ty: &TypeInner, out: &mut Vec<Kind>) -> Result<()
             let k = Kind::of(scalar)?;
             out.extend(std::iter::repeat_n(k, size as usize));
         }
-        TypeInner::Matrix { columns, rows, scalar } => {
+        TypeInner::Matrix {
+            columns,
+            rows,
+            scalar,
+        } => {
             let k = Kind::of(scalar)?;
             out.extend(std::iter::repeat_n(k, columns as usize * rows as usize));
         }
@@ -128,7 +134,9 @@ pub(crate) fn child_count(ty: &TypeInner) -> Result<u32, JitError> {
         TypeInner::Vector { size, .. } => Ok(size as u32),
         TypeInner::Matrix { columns, .. } => Ok(columns as u32),
         TypeInner::Array { size, .. } => array_len(size),
-        ref other => Err(JitError::unsupported(format!("dynamic index into {other:?}"))),
+        ref other => Err(JitError::unsupported(format!(
+            "dynamic index into {other:?}"
+        ))),
     }
 }
 
@@ -262,7 +270,10 @@ mod tests {
             vitrail_kernel::state::LEGACY_STATE_GLSL
         );
         let module = naga::front::glsl::Frontend::default()
-            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), &src)
+            .parse(
+                &naga::front::glsl::Options::from(naga::ShaderStage::Vertex),
+                &src,
+            )
             .expect("prelude parses");
         let block = module
             .global_variables
@@ -287,7 +298,10 @@ struct S { float a; vec3 b; vec2 c; mat3 m; float f[3]; };
 layout(binding = 1) uniform S s;
 void main() { gl_Position = vec4(s.a); }";
         let module = naga::front::glsl::Frontend::default()
-            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), src)
+            .parse(
+                &naga::front::glsl::Options::from(naga::ShaderStage::Vertex),
+                src,
+            )
             .expect("parses");
         let s = module
             .global_variables
@@ -295,7 +309,9 @@ void main() { gl_Position = vec4(s.a); }";
             .find(|(_, g)| g.space == naga::AddressSpace::Uniform)
             .map(|(_, g)| module.types[g.ty].inner.clone())
             .unwrap();
-        let offs: Vec<u32> = (0..5).map(|i| mem_child(&module, &s, i, Rule::Std140).unwrap().0).collect();
+        let offs: Vec<u32> = (0..5)
+            .map(|i| mem_child(&module, &s, i, Rule::Std140).unwrap().0)
+            .collect();
         assert_eq!(offs, [0, 16, 32, 48, 96]);
         assert_eq!(std140_size_align(&module, &s).unwrap(), (144, 16));
         let comps = mem_comps(&module, &s, Rule::Std140).unwrap();

@@ -7,7 +7,10 @@
 //! divergent control flow under execution masks; transcendental functions and texture sampling in
 //! Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
 //! freed when the last `Arc` to the kernel drops (program deleted or relinked).
-#![allow(unsafe_code, reason = "calling JIT-compiled code and helper callbacks; each block has a SAFETY line")]
+#![allow(
+    unsafe_code,
+    reason = "calling JIT-compiled code and helper callbacks; each block has a SAFETY line"
+)]
 
 mod codegen;
 mod env;
@@ -36,7 +39,10 @@ pub struct JitOptions {
 
 impl Default for JitOptions {
     fn default() -> Self {
-        JitOptions { quads: 2, lanes: 16 }
+        JitOptions {
+            quads: 2,
+            lanes: 16,
+        }
     }
 }
 
@@ -114,31 +120,55 @@ fn compile(
     let ptr = isa.pointer_type();
     let call_conv = isa.default_call_conv();
     let frontend = isa.frontend_config();
-    let mut jm = JITModule::new(JITBuilder::with_isa(isa, cranelift_module::default_libcall_names()));
+    let mut jm = JITModule::new(JITBuilder::with_isa(
+        isa,
+        cranelift_module::default_libcall_names(),
+    ));
     let mut ctx = jm.make_context();
     ctx.func.signature = codegen::kernel_signature(ptr, call_conv);
     let mut fctx = FunctionBuilderContext::new();
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
-    let desc = codegen::translate(module, info, bindings, stage, q, b, ptr, call_conv, frontend)?;
+    let desc = codegen::translate(
+        module, info, bindings, stage, q, b, ptr, call_conv, frontend,
+    )?;
     let clif = ctx.func.display().to_string();
-    let id = jm.declare_function("kernel", Linkage::Local, &ctx.func.signature).map_err(|e| cg(&e))?;
-    jm.define_function(id, &mut ctx).map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+    let id = jm
+        .declare_function("kernel", Linkage::Local, &ctx.func.signature)
+        .map_err(|e| cg(&e))?;
+    jm.define_function(id, &mut ctx)
+        .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
     jm.finalize_definitions().map_err(|e| cg(&e))?;
     let p = jm.get_finalized_function(id);
     // SAFETY: `p` is the finalised code of a function with signature `kernel_signature`, which
     // matches `KernelFn` under the platform's default calling convention.
     let f: KernelFn = unsafe { std::mem::transmute::<*const u8, KernelFn>(p) };
-    Ok(Compiled { code: Code { module: Some(jm), f }, desc, clif })
+    Ok(Compiled {
+        code: Code {
+            module: Some(jm),
+            f,
+        },
+        desc,
+        clif,
+    })
 }
 
 fn check_buffers(what: &str, have: usize, need: usize) -> Result<(), KernelError> {
     if have < need {
-        return Err(KernelError::Internal(format!("{what} buffer has {have} floats, the kernel needs {need}")));
+        return Err(KernelError::Internal(format!(
+            "{what} buffer has {have} floats, the kernel needs {need}"
+        )));
     }
     Ok(())
 }
 
-fn call(c: &Compiled, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], lanes: usize, live: u32) -> Result<u32, KernelError> {
+fn call(
+    c: &Compiled,
+    env: &KernelEnv<'_>,
+    inputs: &[f32],
+    outputs: &mut [f32],
+    lanes: usize,
+    live: u32,
+) -> Result<u32, KernelError> {
     check_buffers("input", inputs.len(), c.desc.io.inputs.len() * 4 * lanes)?;
     check_buffers("output", outputs.len(), c.desc.io.outputs.len() * 4 * lanes)?;
     if env.uniforms.len() < c.desc.arena_bytes as usize {
@@ -172,9 +202,18 @@ impl VertexKernel for JitVertex {
     fn lanes(&self) -> usize {
         self.lanes
     }
-    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], count: usize) -> Result<(), KernelError> {
+    fn run(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        count: usize,
+    ) -> Result<(), KernelError> {
         if count > self.lanes {
-            return Err(KernelError::Internal(format!("{count} vertices for a {}-lane kernel", self.lanes)));
+            return Err(KernelError::Internal(format!(
+                "{count} vertices for a {}-lane kernel",
+                self.lanes
+            )));
         }
         call(&self.c, env, inputs, outputs, self.lanes, u32::MAX).map(|_| ())
     }
@@ -198,20 +237,34 @@ impl FragmentKernel for JitFragment {
     fn writes_depth(&self) -> bool {
         self.c.desc.writes_depth
     }
-    fn run(&self, env: &KernelEnv<'_>, inputs: &[f32], outputs: &mut [f32], live: u32) -> Result<u32, KernelError> {
+    fn run(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        live: u32,
+    ) -> Result<u32, KernelError> {
         call(&self.c, env, inputs, outputs, 4 * self.quads, live)
     }
 }
 
 fn check_quads(q: usize) -> Result<usize, JitError> {
-    if matches!(q, 1 | 2 | 4) { Ok(q) } else { Err(JitError::Options(format!("quads = {q}, expected 1, 2 or 4"))) }
+    if matches!(q, 1 | 2 | 4) {
+        Ok(q)
+    } else {
+        Err(JitError::Options(format!(
+            "quads = {q}, expected 1, 2 or 4"
+        )))
+    }
 }
 
 fn check_lanes(l: usize) -> Result<usize, JitError> {
-    if l > 0 && l % 4 == 0 && l <= 64 {
+    if l > 0 && l.is_multiple_of(4) && l <= 64 {
         Ok(l / 4)
     } else {
-        Err(JitError::Options(format!("lanes = {l}, expected a multiple of 4 up to 64")))
+        Err(JitError::Options(format!(
+            "lanes = {l}, expected a multiple of 4 up to 64"
+        )))
     }
 }
 
@@ -224,7 +277,10 @@ pub fn vertex_kernel(
 ) -> Result<Arc<dyn VertexKernel>, JitError> {
     let q = check_lanes(opts.lanes)?;
     let c = compile(module, info, bindings, ShaderStage::Vertex, q)?;
-    Ok(Arc::new(JitVertex { c, lanes: opts.lanes }))
+    Ok(Arc::new(JitVertex {
+        c,
+        lanes: opts.lanes,
+    }))
 }
 
 /// Compile the module's fragment entry point.
@@ -247,7 +303,10 @@ pub fn dump_clif(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<String, JitError> {
-    let ep = module.entry_points.first().ok_or_else(|| JitError::unsupported("a module without entry point"))?;
+    let ep = module
+        .entry_points
+        .first()
+        .ok_or_else(|| JitError::unsupported("a module without entry point"))?;
     let q = match ep.stage {
         ShaderStage::Vertex => check_lanes(opts.lanes)?,
         _ => check_quads(opts.quads)?,

@@ -4,6 +4,11 @@
 //! through the same `vitrail_kernel::math` helpers in both executors, so the remaining
 //! differences come from operation order (dot products, matrix products, `normalize`).
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 mod common;
 
 use std::sync::Arc;
@@ -11,13 +16,17 @@ use std::sync::Arc;
 use common::*;
 use vitrail_interp::InterpOptions;
 use vitrail_jit::JitOptions;
-use vitrail_kernel::texture::{BaseFormat, Image, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget};
+use vitrail_kernel::texture::{
+    BaseFormat, Image, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget,
+};
 use vitrail_kernel::{BindingMap, FragmentKernel, IoKind, KernelEnv, TextureUnit, VertexKernel};
 
 const QUADS: [usize; 3] = [1, 2, 4];
 
 fn agree(jit: f32, reference: f32, tol: f32) -> bool {
-    (jit.is_nan() && reference.is_nan()) || jit == reference || (jit - reference).abs() <= tol * reference.abs().max(1.0)
+    (jit.is_nan() && reference.is_nan())
+        || jit == reference
+        || (jit - reference).abs() <= tol * reference.abs().max(1.0)
 }
 
 fn compare_fs(
@@ -30,11 +39,26 @@ fn compare_fs(
     seed: u64,
 ) {
     for q in QUADS {
-        let jit = vitrail_jit::fragment_kernel(m, info, bindings, &JitOptions { quads: q, lanes: 16 })
-            .unwrap_or_else(|e| panic!("{what}: {e}"));
-        let reference: Arc<dyn FragmentKernel> =
-            vitrail_interp::fragment_kernel(m, info, bindings, &InterpOptions { lanes: 16, quads: q })
-                .unwrap_or_else(|e| panic!("{what}: {e}"));
+        let jit = vitrail_jit::fragment_kernel(
+            m,
+            info,
+            bindings,
+            &JitOptions {
+                quads: q,
+                lanes: 16,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
+        let reference: Arc<dyn FragmentKernel> = vitrail_interp::fragment_kernel(
+            m,
+            info,
+            bindings,
+            &InterpOptions {
+                lanes: 16,
+                quads: q,
+            },
+        )
+        .unwrap_or_else(|e| panic!("{what}: {e}"));
         assert_eq!(jit.io(), reference.io(), "{what}: interfaces differ");
         assert_eq!(jit.may_discard(), reference.may_discard(), "{what}");
         let io = jit.io().clone();
@@ -104,11 +128,16 @@ fn compare_vs(
         assert_eq!(jit.io(), reference.io(), "{what}: interfaces differ");
         let io = jit.io().clone();
         let mut rng = Rng(seed);
-        let inp: Vec<f32> = (0..io.inputs.len() * 4 * lanes).map(|_| rng.next_f32(-2.0, 2.0)).collect();
+        let inp: Vec<f32> = (0..io.inputs.len() * 4 * lanes)
+            .map(|_| rng.next_f32(-2.0, 2.0))
+            .collect();
         let mut oj = vec![0.0; io.outputs.len() * 4 * lanes];
         let mut or = oj.clone();
-        jit.run(env, &inp, &mut oj, lanes).unwrap_or_else(|e| panic!("{what}: {e}"));
-        reference.run(env, &inp, &mut or, lanes).unwrap_or_else(|e| panic!("{what}: {e}"));
+        jit.run(env, &inp, &mut oj, lanes)
+            .unwrap_or_else(|e| panic!("{what}: {e}"));
+        reference
+            .run(env, &inp, &mut or, lanes)
+            .unwrap_or_else(|e| panic!("{what}: {e}"));
         for (s, slot) in io.outputs.iter().enumerate() {
             for c in 0..slot.components as usize {
                 for l in 0..lanes {
@@ -130,26 +159,74 @@ fn compare_vs(
 const EXPRESSIONS: &[(&str, f32)] = &[
     ("a + b * 2.0 - a.wzyx / (abs(b) + 1.0)", 1e-6),
     ("sin(a) + cos(b) + tan(a * 0.5)", 1e-6),
-    ("asin(clamp(a, -1.0, 1.0)) + acos(clamp(b, -1.0, 1.0)) + atan(a) + atan(a, b)", 1e-6),
-    ("pow(abs(a) + 0.1, b) + exp(a) + exp2(b) + log(abs(a) + 0.5) + log2(abs(b) + 0.5)", 1e-6),
+    (
+        "asin(clamp(a, -1.0, 1.0)) + acos(clamp(b, -1.0, 1.0)) + atan(a) + atan(a, b)",
+        1e-6,
+    ),
+    (
+        "pow(abs(a) + 0.1, b) + exp(a) + exp2(b) + log(abs(a) + 0.5) + log2(abs(b) + 0.5)",
+        1e-6,
+    ),
     ("sinh(a * 0.5) + cosh(b * 0.5) + tanh(a)", 1e-6),
     ("sqrt(abs(a)) + inversesqrt(abs(b) + 0.1)", 1e-6),
-    ("abs(a) + sign(b) + floor(a) + ceil(b) + fract(a * 3.0) + trunc(b * 2.0) + roundEven(a * 2.0)", 1e-6),
-    ("mod(a, b + 3.0) + min(a, b) + max(a, 0.5) + clamp(a, -0.5, 0.75) + clamp(b, -abs(a), abs(a))", 1e-5),
-    ("mix(a, b, 0.3) + mix(a, b, b) + step(0.2, a) + smoothstep(-1.0, 1.0, b)", 1e-5),
-    ("vec4(length(a), distance(a, b), dot(a, b), length(a.xyz))", 1e-5),
-    ("vec4(normalize(a.xyz), 0.0) + vec4(cross(a.xyz, b.xyz), 1.0)", 1e-5),
-    ("vec4(faceforward(a.xyz, b.xyz, a.zyx), 1.0) + vec4(reflect(a.xyz, normalize(b.xyz)), 0.0)", 1e-5),
-    ("vec4(refract(normalize(a.xyz), normalize(b.xyz), 0.7), 1.0)", 1e-4),
-    ("mat4(a, b, a.yzwx, b.wzyx) * a + b * mat4(b, a, a, b)", 1e-5),
-    ("vec4(transpose(mat3(a.xyz, b.xyz, a.zxy)) * b.xyz, determinant(mat3(a.xyz, b.xyz, a.zxy)))", 1e-4),
-    ("vec4(determinant(mat2(a.xy, b.xy)), determinant(mat4(a, b, a.yxwz, b.zwxy)), 0.0, 1.0)", 1e-4),
-    ("(mat3(a.xyz, b.xyz, a.zxy) * mat3(b.xyz, a.xyz, b.zxy))[1].xyzz + vec4(outerProduct(a.xy, b.xy)[1], 0.0, 0.0)", 1e-5),
-    ("vec4(greaterThan(a, b)) + vec4(lessThanEqual(a, b)) + vec4(any(greaterThan(a, b)), all(lessThan(a, b + 1.0)), 0.0, 0.0)", 0.0),
-    ("vec4(ivec4(a * 3.0) / ivec4(2) + ivec4(b * 4.0) % ivec4(3))", 0.0),
+    (
+        "abs(a) + sign(b) + floor(a) + ceil(b) + fract(a * 3.0) + trunc(b * 2.0) + roundEven(a * 2.0)",
+        1e-6,
+    ),
+    (
+        "mod(a, b + 3.0) + min(a, b) + max(a, 0.5) + clamp(a, -0.5, 0.75) + clamp(b, -abs(a), abs(a))",
+        1e-5,
+    ),
+    (
+        "mix(a, b, 0.3) + mix(a, b, b) + step(0.2, a) + smoothstep(-1.0, 1.0, b)",
+        1e-5,
+    ),
+    (
+        "vec4(length(a), distance(a, b), dot(a, b), length(a.xyz))",
+        1e-5,
+    ),
+    (
+        "vec4(normalize(a.xyz), 0.0) + vec4(cross(a.xyz, b.xyz), 1.0)",
+        1e-5,
+    ),
+    (
+        "vec4(faceforward(a.xyz, b.xyz, a.zyx), 1.0) + vec4(reflect(a.xyz, normalize(b.xyz)), 0.0)",
+        1e-5,
+    ),
+    (
+        "vec4(refract(normalize(a.xyz), normalize(b.xyz), 0.7), 1.0)",
+        1e-4,
+    ),
+    (
+        "mat4(a, b, a.yzwx, b.wzyx) * a + b * mat4(b, a, a, b)",
+        1e-5,
+    ),
+    (
+        "vec4(transpose(mat3(a.xyz, b.xyz, a.zxy)) * b.xyz, determinant(mat3(a.xyz, b.xyz, a.zxy)))",
+        1e-4,
+    ),
+    (
+        "vec4(determinant(mat2(a.xy, b.xy)), determinant(mat4(a, b, a.yxwz, b.zwxy)), 0.0, 1.0)",
+        1e-4,
+    ),
+    (
+        "(mat3(a.xyz, b.xyz, a.zxy) * mat3(b.xyz, a.xyz, b.zxy))[1].xyzz + vec4(outerProduct(a.xy, b.xy)[1], 0.0, 0.0)",
+        1e-5,
+    ),
+    (
+        "vec4(greaterThan(a, b)) + vec4(lessThanEqual(a, b)) + vec4(any(greaterThan(a, b)), all(lessThan(a, b + 1.0)), 0.0, 0.0)",
+        0.0,
+    ),
+    (
+        "vec4(ivec4(a * 3.0) / ivec4(2) + ivec4(b * 4.0) % ivec4(3))",
+        0.0,
+    ),
     ("radians(a) + degrees(b)", 1e-6),
     ("a.x > b.x ? a : b", 0.0),
-    ("(a.x > 0.0 && b.y < 0.5) || !(a.z > b.z) ? vec4(1.0) : vec4(-1.0)", 0.0),
+    (
+        "(a.x > 0.0 && b.y < 0.5) || !(a.z > b.z) ? vec4(1.0) : vec4(-1.0)",
+        0.0,
+    ),
     ("dFdx(a) + dFdy(b) + fwidth(a * b)", 1e-6),
     ("gl_FragCoord + vec4(gl_FrontFacing ? 1.0 : 0.0)", 0.0),
 ];
@@ -166,7 +243,15 @@ layout(location = 0) out vec4 o;
 void main() {{ o = vec4({expr}); }}"
         );
         let (m, info) = parse(&src, naga::ShaderStage::Fragment);
-        compare_fs(expr, &m, &info, &BindingMap::default(), &env.kernel_env(), *tol, 100 + i as u64);
+        compare_fs(
+            expr,
+            &m,
+            &info,
+            &BindingMap::default(),
+            &env.kernel_env(),
+            *tol,
+            100 + i as u64,
+        );
     }
 }
 
@@ -194,18 +279,44 @@ layout(location = 0) out vec4 o;
 {body}"
         );
         let (m, info) = parse(&src, naga::ShaderStage::Fragment);
-        compare_fs(body, &m, &info, &BindingMap::default(), &env.kernel_env(), 1e-6, 500 + i as u64);
+        compare_fs(
+            body,
+            &m,
+            &info,
+            &BindingMap::default(),
+            &env.kernel_env(),
+            1e-6,
+            500 + i as u64,
+        );
     }
 }
 
 fn checker_texture(seed: u64) -> Arc<Texture> {
     let mut rng = Rng(seed);
-    let texels = (0..16).map(|_| [rng.next_f32(0.0, 1.0), rng.next_f32(0.0, 1.0), rng.next_f32(0.0, 1.0), 1.0]).collect();
+    let texels = (0..16)
+        .map(|_| {
+            [
+                rng.next_f32(0.0, 1.0),
+                rng.next_f32(0.0, 1.0),
+                rng.next_f32(0.0, 1.0),
+                1.0,
+            ]
+        })
+        .collect();
     Arc::new(Texture {
         target: TextureTarget::D2,
         format: BaseFormat::Rgba,
-        faces: vec![vec![Some(Image { width: 4, height: 4, depth: 1, texels })]],
-        params: SamplerParams { min_filter: MinFilter::Linear, mag_filter: MagFilter::Linear, ..SamplerParams::default() },
+        faces: vec![vec![Some(Image {
+            width: 4,
+            height: 4,
+            depth: 1,
+            texels,
+        })]],
+        params: SamplerParams {
+            min_filter: MinFilter::Linear,
+            mag_filter: MagFilter::Linear,
+            ..SamplerParams::default()
+        },
     })
 }
 
@@ -227,7 +338,14 @@ fn random_legacy(env: &mut Env, seed: u64) {
     let n = mat();
     l.normal_matrix = [n[0], n[1], n[2]];
     let mut rng = Rng(seed + 1);
-    let mut v4 = || [rng.next_f32(0.0, 1.0), rng.next_f32(0.0, 1.0), rng.next_f32(0.0, 1.0), rng.next_f32(0.0, 1.0)];
+    let mut v4 = || {
+        [
+            rng.next_f32(0.0, 1.0),
+            rng.next_f32(0.0, 1.0),
+            rng.next_f32(0.0, 1.0),
+            rng.next_f32(0.0, 1.0),
+        ]
+    };
     l.light_source[0].position = v4();
     l.light_source[0].diffuse = v4();
     l.light_source[0].specular = v4();
@@ -251,8 +369,12 @@ fn course_shaders_match_the_interpreter() {
             name: format!("{stem}.{ext}"),
             text: std::fs::read_to_string(format!("{dir}{stem}.{ext}")).expect("shader file"),
         };
-        let prog = vitrail_glsl::link_program(&[unit("vert")], &[unit("frag")], &vitrail_glsl::Options::default())
-            .unwrap_or_else(|d| panic!("{stem}: {d:?}"));
+        let prog = vitrail_glsl::link_program(
+            &[unit("vert")],
+            &[unit("frag")],
+            &vitrail_glsl::Options::default(),
+        )
+        .unwrap_or_else(|d| panic!("{stem}: {d:?}"));
         let itf = &prog.interface;
         let mut rng = Rng(900 + i as u64);
         let mut uniforms = vec![0u8; (itf.arena_size as usize).max(16)];
@@ -269,9 +391,30 @@ fn course_shaders_match_the_interpreter() {
         }
         let mut env = Env::new(uniforms);
         random_legacy(&mut env, 1000 + i as u64);
-        env.units = (0..2).map(|k| TextureUnit { tex_2d: Some(checker_texture(k)), ..TextureUnit::default() }).collect();
+        env.units = (0..2)
+            .map(|k| TextureUnit {
+                tex_2d: Some(checker_texture(k)),
+                ..TextureUnit::default()
+            })
+            .collect();
         let b = &itf.bindings;
-        compare_vs(&format!("{stem}.vert"), &prog.vertex.module, &prog.vertex.info, b, &env.kernel_env(), 1e-5, 7 + i as u64);
-        compare_fs(&format!("{stem}.frag"), &prog.fragment.module, &prog.fragment.info, b, &env.kernel_env(), 1e-4, 70 + i as u64);
+        compare_vs(
+            &format!("{stem}.vert"),
+            &prog.vertex.module,
+            &prog.vertex.info,
+            b,
+            &env.kernel_env(),
+            1e-5,
+            7 + i as u64,
+        );
+        compare_fs(
+            &format!("{stem}.frag"),
+            &prog.fragment.module,
+            &prog.fragment.info,
+            b,
+            &env.kernel_env(),
+            1e-4,
+            70 + i as u64,
+        );
     }
 }

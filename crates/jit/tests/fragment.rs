@@ -1,5 +1,10 @@
 //! Fragment kernels against values computed here in Rust, under 1, 2 and 4 quads per call.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 mod common;
 
 use common::*;
@@ -17,7 +22,7 @@ fn fill(kind: IoKind, c: usize, l: usize) -> f32 {
     match kind {
         IoKind::Location(loc) => varying(loc, c, l),
         IoKind::FragCoord => [(l % 2) as f32 + 0.5, (l % 4 / 2) as f32 + 0.5, 0.5, 1.0][c],
-        IoKind::FrontFacing => (l % 3 == 0) as u8 as f32,
+        IoKind::FrontFacing => l.is_multiple_of(3) as u8 as f32,
         _ => 0.0,
     }
 }
@@ -43,7 +48,10 @@ void main() {
         let mut out = vec![0.0; io.outputs.len() * 4 * lanes];
         let env = Env::new(Vec::new());
         let live = (1u32 << lanes) - 1;
-        assert_eq!(k.run(&env.kernel_env(), &inp, &mut out, live).unwrap(), live);
+        assert_eq!(
+            k.run(&env.kernel_env(), &inp, &mut out, live).unwrap(),
+            live
+        );
         for l in 0..lanes {
             let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
             let b: Vec<f32> = (0..2).map(|c| varying(1, c, l)).collect();
@@ -56,7 +64,11 @@ void main() {
             ];
             for c in 0..4 {
                 let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
-                assert!(close(got, want[c], 1e-5), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+                assert!(
+                    close(got, want[c], 1e-5),
+                    "q={q} lane {l} comp {c}: {got} vs {}",
+                    want[c]
+                );
             }
         }
     }
@@ -105,7 +117,8 @@ void main() {
         let io = k.io().clone();
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 4 * lanes];
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         for l in 0..lanes {
             let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
             // GLSL: out-of-range index undefined; the JIT clamps.
@@ -114,7 +127,10 @@ void main() {
                 let mv: f32 = (0..4).map(|c| m[c][r] * a[c]).sum();
                 let want = mv + v[r] * arr[i];
                 let got = output(&io, &out, IoKind::Location(0), r, l, lanes);
-                assert!(close(got, want, 1e-5), "q={q} lane {l} row {r}: {got} vs {want}");
+                assert!(
+                    close(got, want, 1e-5),
+                    "q={q} lane {l} row {r}: {got} vs {want}"
+                );
             }
         }
     }
@@ -154,7 +170,11 @@ void main() {
             if killed {
                 continue;
             }
-            let want = if a[0] > 0.0 { [1.0, a[1], a[2], 1.0] } else { [0.5, 0.5, a[2], 0.5] };
+            let want = if a[0] > 0.0 {
+                [1.0, a[1], a[2], 1.0]
+            } else {
+                [0.5, 0.5, a[2], 0.5]
+            };
             for c in 0..4 {
                 let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
                 assert_eq!(got, want[c], "q={q} lane {l} comp {c}");
@@ -189,7 +209,8 @@ void main() {
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 4 * lanes];
         let env = Env::new(Vec::new());
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         for l in 0..lanes {
             let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
             let n = (a[0] * 4.0 + 8.0) as i32;
@@ -205,8 +226,15 @@ void main() {
                 s += i as f32;
             }
             s += 0.75;
-            assert_eq!(output(&io, &out, IoKind::Location(0), 0, l, lanes), s, "q={q} lane {l}");
-            assert_eq!(output(&io, &out, IoKind::Location(0), 1, l, lanes), n as f32);
+            assert_eq!(
+                output(&io, &out, IoKind::Location(0), 0, l, lanes),
+                s,
+                "q={q} lane {l}"
+            );
+            assert_eq!(
+                output(&io, &out, IoKind::Location(0), 1, l, lanes),
+                n as f32
+            );
         }
     }
 }
@@ -233,14 +261,19 @@ void main() {
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 4 * lanes];
         let env = Env::new(Vec::new());
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         let f = |x: f32| if x < 0.0 { -x * 10.0 } else { x + 1.0 };
         for l in 0..lanes {
             let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
             let want = [f(a[2]), f(a[3]), a[0] * 3.0 + 1.0, a[1] * 3.0];
             for c in 0..4 {
                 let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
-                assert!(close(got, want[c], 1e-6), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+                assert!(
+                    close(got, want[c], 1e-6),
+                    "q={q} lane {l} comp {c}: {got} vs {}",
+                    want[c]
+                );
             }
         }
     }
@@ -264,7 +297,8 @@ void main() {
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 8 * lanes];
         let env = Env::new(Vec::new());
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         for l in 0..lanes {
             let a: Vec<f32> = (0..4).map(|c| varying(0, c, l)).collect();
             let len = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
@@ -283,7 +317,10 @@ void main() {
             for (i, w) in want.iter().enumerate() {
                 let kind = IoKind::Location((i / 4) as u32);
                 let got = output(&io, &out, kind, i % 4, l, lanes);
-                assert!(close(got, *w, 1e-5), "q={q} lane {l} value {i}: {got} vs {w}");
+                assert!(
+                    close(got, *w, 1e-5),
+                    "q={q} lane {l} value {i}: {got} vs {w}"
+                );
             }
         }
     }
@@ -303,7 +340,8 @@ void main() { o = vec4(dFdx(a.x), dFdy(a.x), fwidth(a.y), gl_FragCoord.x + (gl_F
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 4 * lanes];
         let env = Env::new(Vec::new());
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         for l in 0..lanes {
             let base = l & !3;
             let v = |i: usize, c: usize| varying(0, c, base + i);
@@ -311,11 +349,15 @@ void main() { o = vec4(dFdx(a.x), dFdy(a.x), fwidth(a.y), gl_FragCoord.x + (gl_F
             let dx = v(yv * 2 + 1, 0) - v(yv * 2, 0);
             let dy = v(2 + x, 0) - v(x, 0);
             let wy = (v(yv * 2 + 1, 1) - v(yv * 2, 1)).abs() + (v(2 + x, 1) - v(x, 1)).abs();
-            let ff = if l % 3 == 0 { 10.0 } else { 0.0 };
+            let ff = if l.is_multiple_of(3) { 10.0 } else { 0.0 };
             let want = [dx, dy, wy, (l % 2) as f32 + 0.5 + ff];
             for c in 0..4 {
                 let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
-                assert!(close(got, want[c], 1e-6), "q={q} lane {l} comp {c}: {got} vs {}", want[c]);
+                assert!(
+                    close(got, want[c], 1e-6),
+                    "q={q} lane {l} comp {c}: {got} vs {}",
+                    want[c]
+                );
             }
         }
     }
@@ -333,7 +375,10 @@ void main() { float x = 1.0; while (a.x < 100.0) { x += 1.0; } o = vec4(x); }";
     let mut out = vec![0.0; 32];
     let mut env = Env::new(Vec::new());
     env.budget = 1000;
-    assert_eq!(k.run(&env.kernel_env(), &inp, &mut out, 0xFF), Err(KernelError::LoopBudget));
+    assert_eq!(
+        k.run(&env.kernel_env(), &inp, &mut out, 0xFF),
+        Err(KernelError::LoopBudget)
+    );
 }
 
 #[test]
@@ -347,7 +392,13 @@ layout(binding = 2) uniform sampler s;
 void main() { o = texture(sampler2D(t, s), a.xy) + vec4(a.z); }";
     let bindings = BindingMap {
         entries: vec![
-            (1, BindingTarget::Texture { unit_offset: 0, kind: vitrail_kernel::SamplerKind::D2 }),
+            (
+                1,
+                BindingTarget::Texture {
+                    unit_offset: 0,
+                    kind: vitrail_kernel::SamplerKind::D2,
+                },
+            ),
             (2, BindingTarget::Sampler),
         ],
     };
@@ -358,7 +409,8 @@ void main() { o = texture(sampler2D(t, s), a.xy) + vec4(a.z); }";
         let inp = inputs(&io, lanes, fill);
         let mut out = vec![0.0; 4 * lanes];
         let env = Env::new(vec![0; 16]);
-        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1).unwrap();
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
         for l in 0..lanes {
             let z = varying(0, 2, l);
             let want = [z, z, z, 1.0 + z];
@@ -388,7 +440,10 @@ fn bad_options_are_rejected() {
 layout(location = 0) out vec4 o;
 void main() { o = vec4(1.0); }";
     let (m, i) = parse(src, naga::ShaderStage::Fragment);
-    let opts = vitrail_jit::JitOptions { quads: 3, lanes: 16 };
+    let opts = vitrail_jit::JitOptions {
+        quads: 3,
+        lanes: 16,
+    };
     assert!(matches!(
         vitrail_jit::fragment_kernel(&m, &i, &BindingMap::default(), &opts),
         Err(vitrail_jit::JitError::Options(_))

@@ -1,5 +1,10 @@
 //! Vertex kernels: legacy state block reads (IR offsets), built-in outputs, lane batches.
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 mod common;
 
 use common::*;
@@ -27,7 +32,9 @@ void main() {{
     gl_PointSize = gl_Point.size;
 }}"
     );
-    let bindings = BindingMap { entries: vec![(0, BindingTarget::Legacy)] };
+    let bindings = BindingMap {
+        entries: vec![(0, BindingTarget::Legacy)],
+    };
     for lanes in [4, 8, 16] {
         let k = vs(&src, &bindings, lanes);
         let io = k.io().clone();
@@ -42,7 +49,11 @@ void main() {{
             }
         }
         env.legacy.model_view_projection_matrix = mvp;
-        env.legacy.normal_matrix = [[0.0, 2.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 3.0, 0.0]];
+        env.legacy.normal_matrix = [
+            [0.0, 2.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 3.0, 0.0],
+        ];
         for (i, light) in env.legacy.light_source.iter_mut().enumerate() {
             light.diffuse = [i as f32, 0.5, 0.25, 1.0];
         }
@@ -62,15 +73,21 @@ void main() {{
             for r in 0..4 {
                 let want: f32 = (0..4).map(|c| mvp[c][r] * v[c]).sum();
                 let got = output(&io, &out, IoKind::Position, r, l, lanes);
-                assert!(close(got, want, 1e-5), "lanes={lanes} lane {l} row {r}: {got} vs {want}");
+                assert!(
+                    close(got, want, 1e-5),
+                    "lanes={lanes} lane {l} row {r}: {got} vs {want}"
+                );
             }
             let nz = 3.0 * n[2];
-            let light = ((l % 10) as usize).min(7);
+            let light = (l % 10).min(7);
             let diffuse = [light as f32, 0.5, 0.25, 1.0];
             for c in 0..4 {
                 let want = diffuse[c] * nz.max(0.0) + 7.0;
                 let got = output(&io, &out, IoKind::Location(0), c, l, lanes);
-                assert!(close(got, want, 1e-5), "lanes={lanes} lane {l} colour {c}: {got} vs {want}");
+                assert!(
+                    close(got, want, 1e-5),
+                    "lanes={lanes} lane {l} colour {c}: {got} vs {want}"
+                );
             }
             assert_eq!(output(&io, &out, IoKind::PointSize, 0, l, lanes), 4.5);
         }
@@ -101,7 +118,15 @@ void main() {
     };
     let env = Env::new(arena(
         80,
-        &[(4, 2.0), (12, 0.5), (16, 3.0), (20, -1.0), (32, 10.0), (48, 4.0), (68, 0.25)],
+        &[
+            (4, 2.0),
+            (12, 0.5),
+            (16, 3.0),
+            (20, -1.0),
+            (32, 10.0),
+            (48, 4.0),
+            (68, 0.25),
+        ],
     ));
     let k = vs(src, &bindings, 8);
     let io = k.io().clone();
@@ -111,7 +136,11 @@ void main() {
     for l in 0..8 {
         let want = [2.5, 12.0, 10.25, -1.0];
         for c in 0..4 {
-            assert_eq!(output(&io, &out, IoKind::Location(16), c, l, 8), want[c], "lane {l} comp {c}");
+            assert_eq!(
+                output(&io, &out, IoKind::Location(16), c, l, 8),
+                want[c],
+                "lane {l} comp {c}"
+            );
         }
     }
 }

@@ -18,7 +18,10 @@ impl<'a> Gen<'a, '_> {
     }
 
     pub(super) fn is_pointer(&self, fr: &Frame<'a>, h: Handle<naga::Expression>) -> bool {
-        matches!(self.ty_of(fr, h), TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. })
+        matches!(
+            self.ty_of(fr, h),
+            TypeInner::Pointer { .. } | TypeInner::ValuePointer { .. }
+        )
     }
 
     pub(super) fn resolve_global(
@@ -32,18 +35,29 @@ impl<'a> Gen<'a, '_> {
                 Some(Arg::Global(g)) => Ok(*g),
                 _ => Err(JitError::internal("image argument not bound to a global")),
             },
-            ref other => Err(JitError::unsupported(format!("texture or sampler from {other:?}"))),
+            ref other => Err(JitError::unsupported(format!(
+                "texture or sampler from {other:?}"
+            ))),
         }
     }
 
-    pub(super) fn eval_place(&mut self, fr: &mut Frame<'a>, h: Handle<naga::Expression>) -> Result<Place, JitError> {
+    pub(super) fn eval_place(
+        &mut self,
+        fr: &mut Frame<'a>,
+        h: Handle<naga::Expression>,
+    ) -> Result<Place, JitError> {
         if let Some(Cached::Place(p)) = &fr.cache[h.index()] {
             return Ok(p.clone());
         }
         match fr.fun.expressions[h] {
             E::LocalVariable(l) => {
                 let ty = self.m.types[fr.fun.local_variables[l].ty].inner.clone();
-                Ok(Place { root: super::Root::Vars(fr.locals[l.index()]), base: 0, dyns: Vec::new(), ty })
+                Ok(Place {
+                    root: super::Root::Vars(fr.locals[l.index()]),
+                    base: 0,
+                    dyns: Vec::new(),
+                    ty,
+                })
             }
             E::GlobalVariable(g) => self.global_place(g),
             E::FunctionArgument(i) => match fr.args.get(i as usize) {
@@ -60,13 +74,19 @@ impl<'a> Gen<'a, '_> {
                 let idx = self.index_lanes(&i.0[0]);
                 self.place_dyn(p, idx)
             }
-            ref other => Err(JitError::unsupported(format!("pointer expression {other:?}"))),
+            ref other => Err(JitError::unsupported(format!(
+                "pointer expression {other:?}"
+            ))),
         }
     }
 
     fn index_lanes(&mut self, c: &Comp) -> Vec<Value> {
         match c.kind {
-            Kind::F => c.q.iter().map(|&v| self.b.ins().fcvt_to_sint_sat(I32X4, v)).collect(),
+            Kind::F => {
+                c.q.iter()
+                    .map(|&v| self.b.ins().fcvt_to_sint_sat(I32X4, v))
+                    .collect()
+            }
             // An unsigned index above i32::MAX reads as negative and clamps to 0; fine for GLSL
             // where out-of-range indices are undefined.
             _ => c.q.clone(),
@@ -87,7 +107,10 @@ impl<'a> Gen<'a, '_> {
 
     fn zero_of(&mut self, ty: Handle<naga::Type>) -> Result<Val, JitError> {
         let kinds = layout::flat_kinds(self.m, &self.m.types[ty].inner)?;
-        Ok(Val(kinds.into_iter().map(|k| self.comp_const(k, 0)).collect()))
+        Ok(Val(kinds
+            .into_iter()
+            .map(|k| self.comp_const(k, 0))
+            .collect()))
     }
 
     /// A constant expression of `module.global_expressions` (constants, global initialisers).
@@ -107,11 +130,17 @@ impl<'a> Gen<'a, '_> {
                 let v = self.const_expr(value)?;
                 Ok(Val(vec![v.0[0].clone(); size as usize]))
             }
-            ref other => Err(JitError::unsupported(format!("constant expression {other:?}"))),
+            ref other => Err(JitError::unsupported(format!(
+                "constant expression {other:?}"
+            ))),
         }
     }
 
-    pub(super) fn eval(&mut self, fr: &mut Frame<'a>, h: Handle<naga::Expression>) -> Result<Val, JitError> {
+    pub(super) fn eval(
+        &mut self,
+        fr: &mut Frame<'a>,
+        h: Handle<naga::Expression>,
+    ) -> Result<Val, JitError> {
         if let Some(Cached::Val(v)) = &fr.cache[h.index()] {
             return Ok(v.clone());
         }
@@ -131,13 +160,21 @@ impl<'a> Gen<'a, '_> {
                 let v = self.eval(fr, value)?;
                 Val(vec![v.0[0].clone(); size as usize])
             }
-            E::Swizzle { size, vector, pattern } => {
+            E::Swizzle {
+                size,
+                vector,
+                pattern,
+            } => {
                 let v = self.eval(fr, vector)?;
-                Val((0..size as usize).map(|i| v.0[pattern[i] as usize].clone()).collect())
+                Val((0..size as usize)
+                    .map(|i| v.0[pattern[i] as usize].clone())
+                    .collect())
             }
             E::AccessIndex { base, index } => {
                 if self.is_pointer(fr, base) {
-                    return Err(JitError::internal("pointer AccessIndex evaluated as a value"));
+                    return Err(JitError::internal(
+                        "pointer AccessIndex evaluated as a value",
+                    ));
                 }
                 let ty = self.ty_of(fr, base);
                 let (off, child) = layout::flat_child(self.m, ty, index)?;
@@ -158,7 +195,10 @@ impl<'a> Gen<'a, '_> {
                 for k in 1..count as usize {
                     for q in 0..self.q {
                         let c = self.i_const(k as i32);
-                        let ge = self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, idx[q], c);
+                        let ge = self
+                            .b
+                            .ins()
+                            .icmp(IntCC::SignedGreaterThanOrEqual, idx[q], c);
                         for (j, a) in acc.iter_mut().enumerate() {
                             a.q[q] = self.blend(ge, v.0[k * n + j].q[q], a.q[q]);
                         }
@@ -190,14 +230,20 @@ impl<'a> Gen<'a, '_> {
                 let b = self.eval(fr, right)?;
                 self.binary(op, lt, rt, &a, &b)?
             }
-            E::Select { condition, accept, reject } => {
+            E::Select {
+                condition,
+                accept,
+                reject,
+            } => {
                 let c = self.eval(fr, condition)?;
                 let a = self.eval(fr, accept)?;
                 let r = self.eval(fr, reject)?;
                 let mut out = Vec::with_capacity(a.0.len());
                 for (i, (ac, rc)) in a.0.iter().zip(&r.0).enumerate() {
                     let cc = &c.0[if c.0.len() == 1 { 0 } else { i }];
-                    let q = (0..self.q).map(|q| self.blend(cc.q[q], ac.q[q], rc.q[q])).collect();
+                    let q = (0..self.q)
+                        .map(|q| self.blend(cc.q[q], ac.q[q], rc.q[q]))
+                        .collect();
                     out.push(Comp { kind: ac.kind, q });
                 }
                 Val(out)
@@ -217,9 +263,14 @@ impl<'a> Gen<'a, '_> {
                                 };
                             }
                         }
-                        Val(vec![Comp { kind: Kind::B, q: acc }])
+                        Val(vec![Comp {
+                            kind: Kind::B,
+                            q: acc,
+                        }])
                     }
-                    R::IsNan => self.map1_kind(&v, Kind::B, |g, x| g.b.ins().fcmp(FloatCC::Unordered, x, x)),
+                    R::IsNan => {
+                        self.map1_kind(&v, Kind::B, |g, x| g.b.ins().fcmp(FloatCC::Unordered, x, x))
+                    }
                     R::IsInf => self.map1_kind(&v, Kind::B, |g, x| {
                         let a = g.b.ins().fabs(x);
                         let inf = g.f_const(f32::INFINITY);
@@ -227,7 +278,13 @@ impl<'a> Gen<'a, '_> {
                     }),
                 }
             }
-            E::Math { fun, arg, arg1, arg2, arg3 } => {
+            E::Math {
+                fun,
+                arg,
+                arg1,
+                arg2,
+                arg3,
+            } => {
                 let ty = self.ty_of(fr, arg);
                 let mut args = vec![self.eval(fr, arg)?];
                 for a in [arg1, arg2, arg3].into_iter().flatten() {
@@ -243,19 +300,29 @@ impl<'a> Gen<'a, '_> {
             E::Derivative { axis, ctrl, expr } => {
                 use naga::{DerivativeAxis as Ax, DerivativeControl as Ct};
                 if self.stage != naga::ShaderStage::Fragment {
-                    return Err(JitError::unsupported("derivative outside a fragment shader"));
+                    return Err(JitError::unsupported(
+                        "derivative outside a fragment shader",
+                    ));
                 }
                 let v = self.eval(fr, expr)?;
                 let coarse = ctrl == Ct::Coarse;
                 self.map1(&v, |g, _, x| {
                     let dx = |g: &mut Gen<'_, '_>, x| {
-                        let (a, b) = if coarse { ([1, 1, 1, 1], [0, 0, 0, 0]) } else { ([1, 1, 3, 3], [0, 0, 2, 2]) };
+                        let (a, b) = if coarse {
+                            ([1, 1, 1, 1], [0, 0, 0, 0])
+                        } else {
+                            ([1, 1, 3, 3], [0, 0, 2, 2])
+                        };
                         let hi = g.shuffle_lanes(x, a);
                         let lo = g.shuffle_lanes(x, b);
                         g.b.ins().fsub(hi, lo)
                     };
                     let dy = |g: &mut Gen<'_, '_>, x| {
-                        let (a, b) = if coarse { ([2, 2, 2, 2], [0, 0, 0, 0]) } else { ([2, 3, 2, 3], [0, 1, 0, 1]) };
+                        let (a, b) = if coarse {
+                            ([2, 2, 2, 2], [0, 0, 0, 0])
+                        } else {
+                            ([2, 3, 2, 3], [0, 1, 0, 1])
+                        };
                         let hi = g.shuffle_lanes(x, a);
                         let lo = g.shuffle_lanes(x, b);
                         g.b.ins().fsub(hi, lo)
@@ -273,9 +340,20 @@ impl<'a> Gen<'a, '_> {
                     }
                 })
             }
-            E::ImageSample { image, coordinate, array_index, offset, level, depth_ref, gather, .. } => {
+            E::ImageSample {
+                image,
+                coordinate,
+                array_index,
+                offset,
+                level,
+                depth_ref,
+                gather,
+                ..
+            } => {
                 if gather.is_some() || array_index.is_some() || offset.is_some() {
-                    return Err(JitError::unsupported("texture gather, array or offset lookup"));
+                    return Err(JitError::unsupported(
+                        "texture gather, array or offset lookup",
+                    ));
                 }
                 let g = self.resolve_global(fr, image)?;
                 let coords = self.eval(fr, coordinate)?;
@@ -284,14 +362,20 @@ impl<'a> Gen<'a, '_> {
                     None => None,
                 };
                 let (mode, lod) = match level {
-                    naga::SampleLevel::Auto if self.stage == naga::ShaderStage::Fragment => (env::LOD_IMPLICIT, None),
+                    naga::SampleLevel::Auto if self.stage == naga::ShaderStage::Fragment => {
+                        (env::LOD_IMPLICIT, None)
+                    }
                     naga::SampleLevel::Auto | naga::SampleLevel::Zero => (env::LOD_EXPLICIT, None),
                     naga::SampleLevel::Exact(e) => (env::LOD_EXPLICIT, Some(self.eval(fr, e)?)),
                     // GLSL 1.10 §8.7: the bias form exists only in fragment shaders.
                     naga::SampleLevel::Bias(e) if self.stage == naga::ShaderStage::Fragment => {
                         (env::LOD_IMPLICIT, Some(self.eval(fr, e)?))
                     }
-                    _ => return Err(JitError::unsupported("texture lookup with gradients or vertex bias")),
+                    _ => {
+                        return Err(JitError::unsupported(
+                            "texture lookup with gradients or vertex bias",
+                        ));
+                    }
                 };
                 let scalar_result = matches!(self.ty_of(fr, h), TypeInner::Scalar(_));
                 self.sample(g, &coords, dref.as_ref(), mode, lod.as_ref(), scalar_result)?
@@ -310,16 +394,34 @@ impl<'a> Gen<'a, '_> {
         scalar_result: bool,
     ) -> Result<Val, JitError> {
         let gv = &self.m.global_variables[g];
-        let rb = gv.binding.as_ref().ok_or_else(|| JitError::unsupported("texture without binding"))?;
-        let Some(BindingTarget::Texture { unit_offset, kind }) = self.bindings.get(rb.binding) else {
-            return Err(JitError::unsupported(format!("texture binding {} has no texture target", rb.binding)));
+        let rb = gv
+            .binding
+            .as_ref()
+            .ok_or_else(|| JitError::unsupported("texture without binding"))?;
+        let Some(BindingTarget::Texture { unit_offset, kind }) = self.bindings.get(rb.binding)
+        else {
+            return Err(JitError::unsupported(format!(
+                "texture binding {} has no texture target",
+                rb.binding
+            )));
         };
         self.arena_bytes = self.arena_bytes.max(unit_offset + 4);
-        let kind_no = env::SAMPLER_KINDS.iter().position(|&k| k == kind).unwrap_or(1) as i64;
-        let helper = self.b.ins().iconst(self.ptr, env::sample_helper as *const () as usize as i64);
+        let kind_no = env::SAMPLER_KINDS
+            .iter()
+            .position(|&k| k == kind)
+            .unwrap_or(1) as i64;
+        let helper = self
+            .b
+            .ins()
+            .iconst(self.ptr, env::sample_helper as *const () as usize as i64);
         let flags = MemFlagsData::trusted();
         let zero = self.f_const(0.0);
-        let mut out: Vec<Comp> = (0..4).map(|_| Comp { kind: Kind::F, q: Vec::new() }).collect();
+        let mut out: Vec<Comp> = (0..4)
+            .map(|_| Comp {
+                kind: Kind::F,
+                q: Vec::new(),
+            })
+            .collect();
         for q in 0..self.q {
             let buf = self.b.ins().stack_addr(self.ptr, self.scratch, 0);
             for c in 0..4 {
@@ -330,16 +432,23 @@ impl<'a> Gen<'a, '_> {
                     // Shadow lookups carry the reference in r (`sample_quad`'s layout).
                     v = d.0[0].q[q];
                 }
-                self.b.ins().store(flags, v, buf, (env::SB_COORDS + 4 * c as i32) * 4);
+                self.b
+                    .ins()
+                    .store(flags, v, buf, (env::SB_COORDS + 4 * c as i32) * 4);
             }
             let l = lod.map_or(zero, |x| x.0[0].q[q]);
             self.b.ins().store(flags, l, buf, env::SB_LOD * 4);
             let uo = self.b.ins().iconst(I32, unit_offset as i64);
             let kn = self.b.ins().iconst(I32, kind_no);
             let md = self.b.ins().iconst(I32, mode as i64);
-            self.b.ins().call_indirect(self.sample_sig, helper, &[self.env, uo, kn, md, buf]);
+            self.b
+                .ins()
+                .call_indirect(self.sample_sig, helper, &[self.env, uo, kn, md, buf]);
             for (c, o) in out.iter_mut().enumerate() {
-                let v = self.b.ins().load(F32X4, flags, buf, (env::SB_OUT + 4 * c as i32) * 4);
+                let v = self
+                    .b
+                    .ins()
+                    .load(F32X4, flags, buf, (env::SB_OUT + 4 * c as i32) * 4);
                 o.q.push(v);
             }
         }
@@ -351,16 +460,35 @@ impl<'a> Gen<'a, '_> {
 
     // ---- element-wise helpers ----------------------------------------------------------
 
-    pub(super) fn map1(&mut self, v: &Val, mut f: impl FnMut(&mut Self, Kind, Value) -> Value) -> Val {
+    pub(super) fn map1(
+        &mut self,
+        v: &Val,
+        mut f: impl FnMut(&mut Self, Kind, Value) -> Value,
+    ) -> Val {
         Val(v
             .0
             .iter()
-            .map(|c| Comp { kind: c.kind, q: c.q.iter().map(|&x| f(self, c.kind, x)).collect() })
+            .map(|c| Comp {
+                kind: c.kind,
+                q: c.q.iter().map(|&x| f(self, c.kind, x)).collect(),
+            })
             .collect())
     }
 
-    pub(super) fn map1_kind(&mut self, v: &Val, kind: Kind, mut f: impl FnMut(&mut Self, Value) -> Value) -> Val {
-        Val(v.0.iter().map(|c| Comp { kind, q: c.q.iter().map(|&x| f(self, x)).collect() }).collect())
+    pub(super) fn map1_kind(
+        &mut self,
+        v: &Val,
+        kind: Kind,
+        mut f: impl FnMut(&mut Self, Value) -> Value,
+    ) -> Val {
+        Val(v
+            .0
+            .iter()
+            .map(|c| Comp {
+                kind,
+                q: c.q.iter().map(|&x| f(self, x)).collect(),
+            })
+            .collect())
     }
 
     /// Element-wise over two values, broadcasting a one-component operand.
@@ -376,8 +504,13 @@ impl<'a> Gen<'a, '_> {
         for i in 0..n {
             let ac = &a.0[if a.0.len() == 1 { 0 } else { i }];
             let bc = &b.0[if b.0.len() == 1 { 0 } else { i }];
-            let q = (0..self.q).map(|q| f(self, ac.kind, ac.q[q], bc.q[q])).collect();
-            out.push(Comp { kind: kind.unwrap_or(ac.kind), q });
+            let q = (0..self.q)
+                .map(|q| f(self, ac.kind, ac.q[q], bc.q[q]))
+                .collect();
+            out.push(Comp {
+                kind: kind.unwrap_or(ac.kind),
+                q,
+            });
         }
         Val(out)
     }
@@ -434,7 +567,14 @@ impl Val {
 }
 
 impl<'a> Gen<'a, '_> {
-    fn binary(&mut self, op: Bo, lt: &TypeInner, rt: &TypeInner, a: &Val, b: &Val) -> Result<Val, JitError> {
+    fn binary(
+        &mut self,
+        op: Bo,
+        lt: &TypeInner,
+        rt: &TypeInner,
+        a: &Val,
+        b: &Val,
+    ) -> Result<Val, JitError> {
         if op == Bo::Multiply {
             match (lt, rt) {
                 (&TypeInner::Matrix { columns, rows, .. }, &TypeInner::Vector { .. }) => {
@@ -443,7 +583,14 @@ impl<'a> Gen<'a, '_> {
                 (&TypeInner::Vector { .. }, &TypeInner::Matrix { columns, rows, .. }) => {
                     return Ok(self.vec_mat(a, b, columns as usize, rows as usize));
                 }
-                (&TypeInner::Matrix { columns: k, rows: r, .. }, &TypeInner::Matrix { columns: c, .. }) => {
+                (
+                    &TypeInner::Matrix {
+                        columns: k,
+                        rows: r,
+                        ..
+                    },
+                    &TypeInner::Matrix { columns: c, .. },
+                ) => {
                     let (k, r, c) = (k as usize, r as usize, c as usize);
                     let mut out = Vec::new();
                     for col in 0..c {
@@ -455,17 +602,15 @@ impl<'a> Gen<'a, '_> {
                 _ => {}
             }
         }
-        let kind = a.0[0].kind;
-        let cmp = matches!(op, Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual);
+        let cmp = matches!(
+            op,
+            Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual
+        );
         let out_kind = if cmp { Some(Kind::B) } else { None };
         if matches!(op, Bo::ShiftLeft | Bo::ShiftRight) {
             return Err(JitError::unsupported("shift operators"));
         }
         Ok(self.map2(a, b, out_kind, |g, k, x, y| g.binary_lane(op, k, x, y)))
-        .map(|v| {
-            let _ = kind;
-            v
-        })
     }
 
     fn binary_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
@@ -510,12 +655,24 @@ impl<'a> Gen<'a, '_> {
                 let p = self.b.ins().imul(d, y);
                 self.b.ins().isub(x, p)
             }
-            (Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual, Kind::F) => {
-                self.b.ins().fcmp(fcc(op), x, y)
-            }
-            (Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual, _) => {
-                self.b.ins().icmp(icc(op, k == Kind::U), x, y)
-            }
+            (
+                Bo::Equal
+                | Bo::NotEqual
+                | Bo::Less
+                | Bo::LessEqual
+                | Bo::Greater
+                | Bo::GreaterEqual,
+                Kind::F,
+            ) => self.b.ins().fcmp(fcc(op), x, y),
+            (
+                Bo::Equal
+                | Bo::NotEqual
+                | Bo::Less
+                | Bo::LessEqual
+                | Bo::Greater
+                | Bo::GreaterEqual,
+                _,
+            ) => self.b.ins().icmp(icc(op, k == Kind::U), x, y),
             (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
             (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
             (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
@@ -527,9 +684,15 @@ impl<'a> Gen<'a, '_> {
     /// integer precision (GLSL 1.10 §4.1.3); Cranelift has no i32x4 division.
     fn int_div(&mut self, k: Kind, x: Value, y: Value) -> Value {
         let (fx, fy) = if k == Kind::U {
-            (self.b.ins().fcvt_from_uint(F32X4, x), self.b.ins().fcvt_from_uint(F32X4, y))
+            (
+                self.b.ins().fcvt_from_uint(F32X4, x),
+                self.b.ins().fcvt_from_uint(F32X4, y),
+            )
         } else {
-            (self.b.ins().fcvt_from_sint(F32X4, x), self.b.ins().fcvt_from_sint(F32X4, y))
+            (
+                self.b.ins().fcvt_from_sint(F32X4, x),
+                self.b.ins().fcvt_from_sint(F32X4, y),
+            )
         };
         let d = self.b.ins().fdiv(fx, fy);
         let t = self.b.ins().trunc(d);

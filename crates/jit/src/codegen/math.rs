@@ -38,12 +38,28 @@ impl Gen<'_, '_> {
         }
         let pb = self.b.ins().iadd_imm_s(buf, 16 * q as i64);
         let po = self.b.ins().iadd_imm_s(buf, 32 * q as i64);
-        let opv = self.b.ins().iconst(cranelift_codegen::ir::types::I32, op as i64);
-        let n = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 4 * q as i64);
-        let f = self.b.ins().iconst(self.ptr, env::math_helper as *const () as usize as i64);
-        self.b.ins().call_indirect(self.math_sig, f, &[opv, buf, pb, po, n]);
-        let out = (0..self.q).map(|i| self.b.ins().load(F32X4, flags, buf, 32 * q + 16 * i as i32)).collect();
-        Comp { kind: Kind::F, q: out }
+        let opv = self
+            .b
+            .ins()
+            .iconst(cranelift_codegen::ir::types::I32, op as i64);
+        let n = self
+            .b
+            .ins()
+            .iconst(cranelift_codegen::ir::types::I32, 4 * q as i64);
+        let f = self
+            .b
+            .ins()
+            .iconst(self.ptr, env::math_helper as *const () as usize as i64);
+        self.b
+            .ins()
+            .call_indirect(self.math_sig, f, &[opv, buf, pb, po, n]);
+        let out = (0..self.q)
+            .map(|i| self.b.ins().load(F32X4, flags, buf, 32 * q + 16 * i as i32))
+            .collect();
+        Comp {
+            kind: Kind::F,
+            q: out,
+        }
     }
 
     fn helper1(&mut self, op: MathOp, v: &Val) -> Val {
@@ -70,31 +86,61 @@ impl Gen<'_, '_> {
 
     fn length(&mut self, v: &Val) -> Comp {
         let d = self.dot(v, v);
-        Comp { kind: Kind::F, q: d.q.iter().map(|&x| self.b.ins().sqrt(x)).collect() }
+        Comp {
+            kind: Kind::F,
+            q: d.q.iter().map(|&x| self.b.ins().sqrt(x)).collect(),
+        }
     }
 
     fn clamp(&mut self, x: &Val, lo: &Val, hi: &Val) -> Val {
         let k = x.0[0].kind;
-        let t = self.map2(x, lo, None, |g, _, a, b| if k == Kind::F { g.fmax(a, b) } else { g.imax(k, a, b) });
-        self.map2(&t, hi, None, |g, _, a, b| if k == Kind::F { g.fmin(a, b) } else { g.imin(k, a, b) })
+        let t = self.map2(x, lo, None, |g, _, a, b| {
+            if k == Kind::F {
+                g.fmax(a, b)
+            } else {
+                g.imax(k, a, b)
+            }
+        });
+        self.map2(&t, hi, None, |g, _, a, b| {
+            if k == Kind::F {
+                g.fmin(a, b)
+            } else {
+                g.imin(k, a, b)
+            }
+        })
     }
 
     fn imin(&mut self, k: Kind, a: Value, b: Value) -> Value {
-        if k == Kind::U { self.b.ins().umin(a, b) } else { self.b.ins().smin(a, b) }
+        if k == Kind::U {
+            self.b.ins().umin(a, b)
+        } else {
+            self.b.ins().smin(a, b)
+        }
     }
 
     fn imax(&mut self, k: Kind, a: Value, b: Value) -> Value {
-        if k == Kind::U { self.b.ins().umax(a, b) } else { self.b.ins().smax(a, b) }
+        if k == Kind::U {
+            self.b.ins().umax(a, b)
+        } else {
+            self.b.ins().smax(a, b)
+        }
     }
 
     fn broadcast(&self, v: &Val, n: usize) -> Val {
-        if v.0.len() == 1 && n > 1 { Val(vec![v.0[0].clone(); n]) } else { v.clone() }
+        if v.0.len() == 1 && n > 1 {
+            Val(vec![v.0[0].clone(); n])
+        } else {
+            v.clone()
+        }
     }
 
     pub(super) fn math(&mut self, fun: Mf, ty: &TypeInner, args: &[Val]) -> Result<Val, JitError> {
         let x = &args[0];
         let kind = x.0[0].kind;
-        let arg = |i: usize| args.get(i).ok_or_else(|| JitError::internal(format!("{fun:?} argument {i}")));
+        let arg = |i: usize| {
+            args.get(i)
+                .ok_or_else(|| JitError::internal(format!("{fun:?} argument {i}")))
+        };
         let helper = |op| Some(op);
         let trans = match fun {
             Mf::Sin => helper(MathOp::Sin),
@@ -121,9 +167,27 @@ impl Gen<'_, '_> {
         Ok(match fun {
             Mf::Atan2 => self.helper2(MathOp::Atan2, x, arg(1)?),
             Mf::Pow => self.helper2(MathOp::Pow, x, arg(1)?),
-            Mf::Abs => self.map1(x, |g, k, v| if k == Kind::F { g.b.ins().fabs(v) } else { g.b.ins().iabs(v) }),
-            Mf::Min => self.map2(x, arg(1)?, None, |g, k, a, b| if k == Kind::F { g.fmin(a, b) } else { g.imin(k, a, b) }),
-            Mf::Max => self.map2(x, arg(1)?, None, |g, k, a, b| if k == Kind::F { g.fmax(a, b) } else { g.imax(k, a, b) }),
+            Mf::Abs => self.map1(x, |g, k, v| {
+                if k == Kind::F {
+                    g.b.ins().fabs(v)
+                } else {
+                    g.b.ins().iabs(v)
+                }
+            }),
+            Mf::Min => self.map2(x, arg(1)?, None, |g, k, a, b| {
+                if k == Kind::F {
+                    g.fmin(a, b)
+                } else {
+                    g.imin(k, a, b)
+                }
+            }),
+            Mf::Max => self.map2(x, arg(1)?, None, |g, k, a, b| {
+                if k == Kind::F {
+                    g.fmax(a, b)
+                } else {
+                    g.imax(k, a, b)
+                }
+            }),
             Mf::Clamp => {
                 let (lo, hi) = (arg(1)?.clone(), arg(2)?.clone());
                 self.clamp(x, &lo, &hi)
@@ -200,12 +264,22 @@ impl Gen<'_, '_> {
                 // faceforward(N, I, Nref) = dot(Nref, I) < 0 ? N : -N (GLSL 1.10 §8.4).
                 let d = self.dot(arg(2)?, arg(1)?);
                 let z = self.f_const(0.0);
-                let m: Vec<Value> = d.q.iter().map(|&v| self.b.ins().fcmp(FloatCC::LessThan, v, z)).collect();
+                let m: Vec<Value> =
+                    d.q.iter()
+                        .map(|&v| self.b.ins().fcmp(FloatCC::LessThan, v, z))
+                        .collect();
                 let neg = self.map1(x, |g, _, v| g.b.ins().fneg(v));
-                Val(x.0.iter().zip(&neg.0).map(|(p, n)| Comp {
-                    kind: Kind::F,
-                    q: (0..self.q).map(|q| self.blend(m[q], p.q[q], n.q[q])).collect(),
-                }).collect())
+                Val(x
+                    .0
+                    .iter()
+                    .zip(&neg.0)
+                    .map(|(p, n)| Comp {
+                        kind: Kind::F,
+                        q: (0..self.q)
+                            .map(|q| self.blend(m[q], p.q[q], n.q[q]))
+                            .collect(),
+                    })
+                    .collect())
             }
             Mf::Reflect => {
                 // I - 2 dot(N, I) N
@@ -317,7 +391,9 @@ impl Gen<'_, '_> {
                 let mut out = Vec::new();
                 for rj in &r.0 {
                     for ci in &c.0 {
-                        let q = (0..self.q).map(|q| self.b.ins().fmul(ci.q[q], rj.q[q])).collect();
+                        let q = (0..self.q)
+                            .map(|q| self.b.ins().fmul(ci.q[q], rj.q[q]))
+                            .collect();
                         out.push(Comp { kind: Kind::F, q });
                     }
                 }
@@ -336,7 +412,11 @@ impl Gen<'_, '_> {
                     .collect();
                 Val(vec![Comp { kind: Kind::F, q }])
             }
-            other => return Err(JitError::unsupported(format!("built-in function {other:?}"))),
+            other => {
+                return Err(JitError::unsupported(format!(
+                    "built-in function {other:?}"
+                )));
+            }
         })
     }
 

@@ -8,6 +8,11 @@
 //! and a masked store is one `bitselect`. Uniforms are read from memory at offsets known at
 //! compile time (plus clamped dynamic indices).
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "per-quad loops index several parallel per-quad vectors at once"
+)]
+
 mod expr;
 mod math;
 mod stmt;
@@ -120,7 +125,12 @@ pub(crate) struct StageDesc {
 /// The kernel's signature: `(env, inputs, outputs, live) -> surviving lanes`.
 pub(crate) fn kernel_signature(ptr: Type, call_conv: CallConv) -> Signature {
     let mut sig = Signature::new(call_conv);
-    sig.params.extend([AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(I32)]);
+    sig.params.extend([
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(I32),
+    ]);
     sig.returns.push(AbiParam::new(I32));
     sig
 }
@@ -186,13 +196,29 @@ pub(crate) fn translate(
     let zero64 = b.ins().iconst(I64, 0);
     b.def_var(loop_count, zero64);
     let mut math = Signature::new(call_conv);
-    math.params.extend([AbiParam::new(I32), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(ptr), AbiParam::new(I32)]);
+    math.params.extend([
+        AbiParam::new(I32),
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(I32),
+    ]);
     let math_sig = b.import_signature(math);
     let mut sample = Signature::new(call_conv);
-    sample.params.extend([AbiParam::new(ptr), AbiParam::new(I32), AbiParam::new(I32), AbiParam::new(I32), AbiParam::new(ptr)]);
+    sample.params.extend([
+        AbiParam::new(ptr),
+        AbiParam::new(I32),
+        AbiParam::new(I32),
+        AbiParam::new(I32),
+        AbiParam::new(ptr),
+    ]);
     let sample_sig = b.import_signature(sample);
     let scratch_bytes = (48 * q as u32).max(env::SB_FLOATS * 4);
-    let scratch = b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, scratch_bytes, 4));
+    let scratch = b.create_sized_stack_slot(StackSlotData::new(
+        StackSlotKind::ExplicitSlot,
+        scratch_bytes,
+        4,
+    ));
     let abort_block = b.create_block();
     let exit_block = b.create_block();
     let mut g = Gen {
@@ -264,7 +290,8 @@ pub(crate) fn translate(
 
     g.b.switch_to_block(g.abort_block);
     let code = g.b.ins().iconst(I32, env::ABORT_LOOP_BUDGET as i64);
-    g.b.ins().store(MemFlagsData::trusted(), code, g.env, env::OFF_ABORT);
+    g.b.ins()
+        .store(MemFlagsData::trusted(), code, g.env, env::OFF_ABORT);
     let z = g.b.ins().iconst(I32, 0);
     g.b.ins().return_(&[z]);
 
@@ -303,7 +330,10 @@ impl<'a> Gen<'a, '_> {
             Kind::B => self.mask_const(bits != 0),
             Kind::I | Kind::U => self.i_const(bits as i32),
         };
-        Comp { kind, q: vec![v; self.q] }
+        Comp {
+            kind,
+            q: vec![v; self.q],
+        }
     }
 
     fn bitcast(&mut self, ty: Type, v: Value) -> Value {
@@ -395,7 +425,11 @@ impl<'a> Gen<'a, '_> {
         let mut set = Vec::with_capacity(kinds.len());
         for (i, &k) in kinds.iter().enumerate() {
             let comp = match init {
-                Some(v) => v.0.get(i).cloned().ok_or_else(|| JitError::internal("initialiser shape"))?,
+                Some(v) => {
+                    v.0.get(i)
+                        .cloned()
+                        .ok_or_else(|| JitError::internal("initialiser shape"))?
+                }
                 None => self.comp_const(k, 0),
             };
             let vars = comp
@@ -488,7 +522,9 @@ impl<'a> Gen<'a, '_> {
         match *ty {
             TypeInner::Scalar(_) => Ok(1),
             TypeInner::Vector { size, .. } => Ok(size as u8),
-            ref other => Err(JitError::unsupported(format!("interface value of type {other:?}"))),
+            ref other => Err(JitError::unsupported(format!(
+                "interface value of type {other:?}"
+            ))),
         }
     }
 
@@ -496,10 +532,9 @@ impl<'a> Gen<'a, '_> {
     fn load_inputs(&mut self, ep: &naga::Function, inputs: Value) -> Result<Vec<Arg>, JitError> {
         let mut args = Vec::new();
         for a in &ep.arguments {
-            let binding = a
-                .binding
-                .as_ref()
-                .ok_or_else(|| JitError::unsupported("entry argument without binding (struct input)"))?;
+            let binding = a.binding.as_ref().ok_or_else(|| {
+                JitError::unsupported("entry argument without binding (struct input)")
+            })?;
             let kind = self.io_kind(binding, true)?;
             let ty = &self.m.types[a.ty].inner;
             let components = Self::io_components(ty)?;
@@ -511,13 +546,20 @@ impl<'a> Gen<'a, '_> {
                 let mut qs = Vec::new();
                 for q in 0..self.q {
                     let idx = vitrail_kernel::soa_index(slot, c, 4 * q, self.lanes);
-                    let v = self.b.ins().load(F32X4, MemFlagsData::trusted(), inputs, (idx * 4) as i32);
+                    let v =
+                        self.b
+                            .ins()
+                            .load(F32X4, MemFlagsData::trusted(), inputs, (idx * 4) as i32);
                     let v = match k {
                         Kind::F => v,
                         // gl_FrontFacing: 1.0 / 0.0 in component 0.
                         Kind::B => {
                             let z = self.f_const(0.0);
-                            self.b.ins().fcmp(cranelift_codegen::ir::condcodes::FloatCC::NotEqual, v, z)
+                            self.b.ins().fcmp(
+                                cranelift_codegen::ir::condcodes::FloatCC::NotEqual,
+                                v,
+                                z,
+                            )
                         }
                         Kind::I | Kind::U => self.b.ins().fcvt_to_sint_sat(I32X4, v),
                     };
@@ -543,7 +585,9 @@ impl<'a> Gen<'a, '_> {
                 })
                 .collect::<Result<_, _>>()?,
             _ => vec![(
-                res.binding.clone().ok_or_else(|| JitError::unsupported("output without binding"))?,
+                res.binding
+                    .clone()
+                    .ok_or_else(|| JitError::unsupported("output without binding"))?,
                 res.ty,
             )],
         };
@@ -564,7 +608,11 @@ impl<'a> Gen<'a, '_> {
         for slot in 0..self.desc.io.outputs.len() {
             let n = self.desc.io.outputs[slot].components as usize;
             for c in 0..n {
-                let comp = val.0.get(c0 + c).cloned().ok_or_else(|| JitError::internal("output shape"))?;
+                let comp = val
+                    .0
+                    .get(c0 + c)
+                    .cloned()
+                    .ok_or_else(|| JitError::internal("output shape"))?;
                 for q in 0..self.q {
                     let v = match comp.kind {
                         Kind::F => comp.q[q],
@@ -576,7 +624,9 @@ impl<'a> Gen<'a, '_> {
                         Kind::I | Kind::U => self.b.ins().fcvt_from_sint(F32X4, comp.q[q]),
                     };
                     let idx = vitrail_kernel::soa_index(slot, c, 4 * q, self.lanes);
-                    self.b.ins().store(MemFlagsData::trusted(), v, self.outputs, (idx * 4) as i32);
+                    self.b
+                        .ins()
+                        .store(MemFlagsData::trusted(), v, self.outputs, (idx * 4) as i32);
                 }
             }
             c0 += n;
@@ -591,19 +641,38 @@ impl<'a> Gen<'a, '_> {
         let ty = self.m.types[gv.ty].inner.clone();
         match gv.space {
             naga::AddressSpace::Private => {
-                let set = *self.globals.get(&h).ok_or_else(|| JitError::internal("private global"))?;
-                Ok(Place { root: Root::Vars(set), base: 0, dyns: Vec::new(), ty })
+                let set = *self
+                    .globals
+                    .get(&h)
+                    .ok_or_else(|| JitError::internal("private global"))?;
+                Ok(Place {
+                    root: Root::Vars(set),
+                    base: 0,
+                    dyns: Vec::new(),
+                    ty,
+                })
             }
             naga::AddressSpace::Uniform => {
-                let rb = gv.binding.as_ref().ok_or_else(|| JitError::unsupported("uniform without binding"))?;
+                let rb = gv
+                    .binding
+                    .as_ref()
+                    .ok_or_else(|| JitError::unsupported("uniform without binding"))?;
                 match self.bindings.get(rb.binding) {
-                    Some(BindingTarget::Legacy) => {
-                        Ok(Place { root: Root::Mem(MemBase::Legacy, Rule::Std140), base: 0, dyns: Vec::new(), ty })
-                    }
+                    Some(BindingTarget::Legacy) => Ok(Place {
+                        root: Root::Mem(MemBase::Legacy, Rule::Std140),
+                        base: 0,
+                        dyns: Vec::new(),
+                        ty,
+                    }),
                     Some(BindingTarget::Arena { offset }) => {
                         let (size, _) = layout::std140_size_align(self.m, &ty)?;
                         self.arena_bytes = self.arena_bytes.max(offset + size);
-                        Ok(Place { root: Root::Mem(MemBase::Arena, Rule::Std140), base: offset, dyns: Vec::new(), ty })
+                        Ok(Place {
+                            root: Root::Mem(MemBase::Arena, Rule::Std140),
+                            base: offset,
+                            dyns: Vec::new(),
+                            ty,
+                        })
                     }
                     other => Err(JitError::unsupported(format!(
                         "uniform binding {} maps to {other:?}",
@@ -611,7 +680,9 @@ impl<'a> Gen<'a, '_> {
                     ))),
                 }
             }
-            space => Err(JitError::unsupported(format!("global in address space {space:?}"))),
+            space => Err(JitError::unsupported(format!(
+                "global in address space {space:?}"
+            ))),
         }
     }
 
@@ -689,7 +760,10 @@ impl<'a> Gen<'a, '_> {
             let comps = (base..base + n)
                 .map(|i| {
                     let (kind, vars) = self.vars[set][i].clone();
-                    Comp { kind, q: vars.iter().map(|&v| self.b.use_var(v)).collect() }
+                    Comp {
+                        kind,
+                        q: vars.iter().map(|&v| self.b.use_var(v)).collect(),
+                    }
                 })
                 .collect();
             return Val(comps);
@@ -700,7 +774,10 @@ impl<'a> Gen<'a, '_> {
             let vk = self.load_vars(set, base + (k * d.stride) as usize, n, rest);
             for q in 0..self.q {
                 let c = self.i_const(k as i32);
-                let ge = self.b.ins().icmp(IntCC::SignedGreaterThanOrEqual, d.idx[q], c);
+                let ge = self
+                    .b
+                    .ins()
+                    .icmp(IntCC::SignedGreaterThanOrEqual, d.idx[q], c);
                 for (a, v) in acc.0.iter_mut().zip(&vk.0) {
                     a.q[q] = self.blend(ge, v.q[q], a.q[q]);
                 }
@@ -710,7 +787,11 @@ impl<'a> Gen<'a, '_> {
     }
 
     fn load_mem(&mut self, base: MemBase, off: u32, kind: Kind, dyns: &[Dyn]) -> Comp {
-        let ptr = if base == MemBase::Legacy { self.legacy_ptr } else { self.arena_ptr };
+        let ptr = if base == MemBase::Legacy {
+            self.legacy_ptr
+        } else {
+            self.arena_ptr
+        };
         let sty = if kind == Kind::F { F32 } else { I32 };
         let flags = MemFlagsData::trusted().with_readonly();
         if dyns.is_empty() {
@@ -723,7 +804,10 @@ impl<'a> Gen<'a, '_> {
             } else {
                 v
             };
-            return Comp { kind, q: vec![v; self.q] };
+            return Comp {
+                kind,
+                q: vec![v; self.q],
+            };
         }
         let mut qs = Vec::with_capacity(self.q);
         for q in 0..self.q {
@@ -766,7 +850,14 @@ impl<'a> Gen<'a, '_> {
         Ok(())
     }
 
-    fn store_vars(&mut self, set: usize, base: usize, v: &Val, dyns: &[Dyn], extra: Option<Vec<Value>>) {
+    fn store_vars(
+        &mut self,
+        set: usize,
+        base: usize,
+        v: &Val,
+        dyns: &[Dyn],
+        extra: Option<Vec<Value>>,
+    ) {
         if let Some((d, rest)) = dyns.split_first() {
             for k in 0..d.count {
                 let mut m = Vec::with_capacity(self.q);
@@ -787,7 +878,11 @@ impl<'a> Gen<'a, '_> {
             (false, e) => {
                 let ex = self.exec_vals();
                 Some(match e {
-                    Some(e) => ex.iter().zip(&e).map(|(&a, &b)| self.b.ins().band(a, b)).collect(),
+                    Some(e) => ex
+                        .iter()
+                        .zip(&e)
+                        .map(|(&a, &b)| self.b.ins().band(a, b))
+                        .collect(),
                     None => ex,
                 })
             }
@@ -821,7 +916,10 @@ impl<'a> Gen<'a, '_> {
     /// Byte-shuffle a lane vector by a 4-lane pattern (derivatives).
     fn shuffle_lanes(&mut self, v: Value, pat: [u8; 4]) -> Value {
         let ty = self.b.func.dfg.value_type(v);
-        let bytes: Vec<u8> = pat.iter().flat_map(|&l| (0..4).map(move |i| l * 4 + i)).collect();
+        let bytes: Vec<u8> = pat
+            .iter()
+            .flat_map(|&l| (0..4).map(move |i| l * 4 + i))
+            .collect();
         let imm = self.b.func.dfg.immediates.push(bytes.as_slice().into());
         let x = self.bitcast(I8X16, v);
         let s = self.b.ins().shuffle(x, x, imm);

@@ -5,8 +5,8 @@
 //! `break`/`continue`/`return`/`discard` move lanes out of `exec` into a mask whose scope ends
 //! with the loop, the inlined function or the invocation.
 
-use cranelift_codegen::ir::{InstBuilder, Value};
 use cranelift_codegen::ir::condcodes::IntCC;
+use cranelift_codegen::ir::{InstBuilder, Value};
 use naga::{Block, Statement};
 
 use super::{Arg, Cached, Frame, Gen, INLINE_BUDGET, LoopCtx};
@@ -23,10 +23,16 @@ impl<'a> Gen<'a, '_> {
     /// Whether running `blk` may take lanes out of `exec` beyond its own end.
     fn may_remove_lanes(&self, blk: &Block) -> bool {
         blk.iter().any(|st| match st {
-            Statement::Kill | Statement::Return { .. } | Statement::Break | Statement::Continue => true,
+            Statement::Kill | Statement::Return { .. } | Statement::Break | Statement::Continue => {
+                true
+            }
             Statement::Block(b) => self.may_remove_lanes(b),
-            Statement::If { accept, reject, .. } => self.may_remove_lanes(accept) || self.may_remove_lanes(reject),
-            Statement::Loop { body, continuing, .. } => self.may_remove_lanes(body) || self.may_remove_lanes(continuing),
+            Statement::If { accept, reject, .. } => {
+                self.may_remove_lanes(accept) || self.may_remove_lanes(reject)
+            }
+            Statement::Loop {
+                body, continuing, ..
+            } => self.may_remove_lanes(body) || self.may_remove_lanes(continuing),
             Statement::Call { function, .. } => self.info[*function].may_kill,
             _ => false,
         })
@@ -45,7 +51,11 @@ impl<'a> Gen<'a, '_> {
                 }
             }
             Statement::Block(b) => self.block(fr, b)?,
-            Statement::If { condition, accept, reject } => {
+            Statement::If {
+                condition,
+                accept,
+                reject,
+            } => {
                 let c = self.eval(fr, *condition)?;
                 let c = c.0[0].q.clone();
                 let saved = self.exec_vals();
@@ -56,7 +66,13 @@ impl<'a> Gen<'a, '_> {
                         continue;
                     }
                     let m: Vec<Value> = (0..self.q)
-                        .map(|q| if side { self.b.ins().band(saved[q], c[q]) } else { self.b.ins().band_not(saved[q], c[q]) })
+                        .map(|q| {
+                            if side {
+                                self.b.ins().band(saved[q], c[q])
+                            } else {
+                                self.b.ins().band_not(saved[q], c[q])
+                            }
+                        })
                         .collect();
                     self.set_exec(&m);
                     self.full = false;
@@ -76,12 +92,19 @@ impl<'a> Gen<'a, '_> {
                 }
                 self.full = saved_full && !removes;
             }
-            Statement::Loop { body, continuing, break_if } => {
+            Statement::Loop {
+                body,
+                continuing,
+                break_if,
+            } => {
                 let saved = self.exec_vals();
                 let saved_full = self.full;
                 let brk = self.new_mask_vars();
                 let cont = self.new_mask_vars();
-                fr.loops.push(LoopCtx { brk: brk.clone(), cont: cont.clone() });
+                fr.loops.push(LoopCtx {
+                    brk: brk.clone(),
+                    cont: cont.clone(),
+                });
                 let header = self.b.create_block();
                 let checked = self.b.create_block();
                 let run = self.b.create_block();
@@ -92,7 +115,10 @@ impl<'a> Gen<'a, '_> {
                 let n = self.b.use_var(self.loop_count);
                 let n = self.b.ins().iadd_imm_s(n, 1);
                 self.b.def_var(self.loop_count, n);
-                let over = self.b.ins().icmp(IntCC::UnsignedGreaterThan, n, self.budget);
+                let over = self
+                    .b
+                    .ins()
+                    .icmp(IntCC::UnsignedGreaterThan, n, self.budget);
                 self.b.ins().brif(over, self.abort_block, &[], checked, &[]);
                 self.b.switch_to_block(checked);
                 let z = self.mask_const(false);
@@ -129,12 +155,18 @@ impl<'a> Gen<'a, '_> {
                 self.full = saved_full && !(self.may_remove_lanes_outside_loop(body));
             }
             Statement::Break => {
-                let l = fr.loops.last().ok_or_else(|| JitError::internal("break outside a loop"))?;
+                let l = fr
+                    .loops
+                    .last()
+                    .ok_or_else(|| JitError::internal("break outside a loop"))?;
                 let v = l.brk.clone();
                 self.retire_exec(&v);
             }
             Statement::Continue => {
-                let l = fr.loops.last().ok_or_else(|| JitError::internal("continue outside a loop"))?;
+                let l = fr
+                    .loops
+                    .last()
+                    .ok_or_else(|| JitError::internal("continue outside a loop"))?;
                 let v = l.cont.clone();
                 self.retire_exec(&v);
             }
@@ -157,7 +189,10 @@ impl<'a> Gen<'a, '_> {
                         let val = self.eval(fr, *v)?;
                         self.store_vars(set, 0, &val, &[], None);
                     }
-                    let rm = fr.ret_mask.clone().ok_or_else(|| JitError::internal("return mask"))?;
+                    let rm = fr
+                        .ret_mask
+                        .clone()
+                        .ok_or_else(|| JitError::internal("return mask"))?;
                     self.retire_exec(&rm);
                 }
             }
@@ -166,7 +201,11 @@ impl<'a> Gen<'a, '_> {
                 let v = self.eval(fr, *value)?;
                 self.store_place(&p, &v)?;
             }
-            Statement::Call { function, arguments, result } => {
+            Statement::Call {
+                function,
+                arguments,
+                result,
+            } => {
                 self.inlined += 1;
                 if self.inlined > INLINE_BUDGET {
                     return Err(JitError::unsupported(format!(
@@ -217,7 +256,8 @@ impl<'a> Gen<'a, '_> {
             Statement::Kill | Statement::Return { .. } => true,
             Statement::Block(b) => self.may_remove_lanes_outside_loop(b),
             Statement::If { accept, reject, .. } => {
-                self.may_remove_lanes_outside_loop(accept) || self.may_remove_lanes_outside_loop(reject)
+                self.may_remove_lanes_outside_loop(accept)
+                    || self.may_remove_lanes_outside_loop(reject)
             }
             Statement::Loop { body, .. } => self.may_remove_lanes_outside_loop(body),
             Statement::Call { function, .. } => self.info[*function].may_kill,
@@ -225,4 +265,3 @@ impl<'a> Gen<'a, '_> {
         })
     }
 }
-

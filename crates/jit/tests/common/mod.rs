@@ -4,9 +4,14 @@
 use std::sync::Arc;
 
 use vitrail_jit::JitOptions;
-use vitrail_kernel::{BindingMap, FragmentKernel, IoKind, KernelEnv, LegacyState, StageIo, VertexKernel, soa_index};
+use vitrail_kernel::{
+    BindingMap, FragmentKernel, IoKind, KernelEnv, LegacyState, StageIo, VertexKernel, soa_index,
+};
 
-pub(crate) fn parse(src: &str, stage: naga::ShaderStage) -> (naga::Module, naga::valid::ModuleInfo) {
+pub(crate) fn parse(
+    src: &str,
+    stage: naga::ShaderStage,
+) -> (naga::Module, naga::valid::ModuleInfo) {
     let mut fe = naga::front::glsl::Frontend::default();
     let module = fe
         .parse(&naga::front::glsl::Options::from(stage), src)
@@ -22,16 +27,22 @@ pub(crate) fn parse(src: &str, stage: naga::ShaderStage) -> (naga::Module, naga:
 
 pub(crate) fn fs(src: &str, bindings: &BindingMap, quads: usize) -> Arc<dyn FragmentKernel> {
     let (m, i) = parse(src, naga::ShaderStage::Fragment);
-    vitrail_jit::fragment_kernel(&m, &i, bindings, &JitOptions { quads, lanes: 16 }).expect("JIT compile")
+    vitrail_jit::fragment_kernel(&m, &i, bindings, &JitOptions { quads, lanes: 16 })
+        .expect("JIT compile")
 }
 
 pub(crate) fn vs(src: &str, bindings: &BindingMap, lanes: usize) -> Arc<dyn VertexKernel> {
     let (m, i) = parse(src, naga::ShaderStage::Vertex);
-    vitrail_jit::vertex_kernel(&m, &i, bindings, &JitOptions { quads: 2, lanes }).expect("JIT compile")
+    vitrail_jit::vertex_kernel(&m, &i, bindings, &JitOptions { quads: 2, lanes })
+        .expect("JIT compile")
 }
 
 /// Fill an SoA input buffer: `f(kind, component, lane)`.
-pub(crate) fn inputs(io: &StageIo, lanes: usize, f: impl Fn(IoKind, usize, usize) -> f32) -> Vec<f32> {
+pub(crate) fn inputs(
+    io: &StageIo,
+    lanes: usize,
+    f: impl Fn(IoKind, usize, usize) -> f32,
+) -> Vec<f32> {
     let mut buf = vec![0.0; io.inputs.len() * 4 * lanes];
     for (s, slot) in io.inputs.iter().enumerate() {
         for c in 0..4 {
@@ -43,7 +54,14 @@ pub(crate) fn inputs(io: &StageIo, lanes: usize, f: impl Fn(IoKind, usize, usize
     buf
 }
 
-pub(crate) fn output(io: &StageIo, buf: &[f32], kind: IoKind, c: usize, lane: usize, lanes: usize) -> f32 {
+pub(crate) fn output(
+    io: &StageIo,
+    buf: &[f32],
+    kind: IoKind,
+    c: usize,
+    lane: usize,
+    lanes: usize,
+) -> f32 {
     let s = io.output(kind).expect("output slot");
     buf[soa_index(s, c, lane, lanes)]
 }
@@ -57,10 +75,20 @@ pub(crate) struct Env {
 
 impl Env {
     pub(crate) fn new(uniforms: Vec<u8>) -> Env {
-        Env { legacy: LegacyState::default(), uniforms, units: Vec::new(), budget: vitrail_kernel::DEFAULT_LOOP_BUDGET }
+        Env {
+            legacy: LegacyState::default(),
+            uniforms,
+            units: Vec::new(),
+            budget: vitrail_kernel::DEFAULT_LOOP_BUDGET,
+        }
     }
     pub(crate) fn kernel_env(&self) -> KernelEnv<'_> {
-        KernelEnv { legacy: &self.legacy, uniforms: &self.uniforms, units: &self.units, loop_budget: self.budget }
+        KernelEnv {
+            legacy: &self.legacy,
+            uniforms: &self.uniforms,
+            units: &self.units,
+            loop_budget: self.budget,
+        }
     }
 }
 
@@ -78,7 +106,10 @@ pub(crate) struct Rng(pub(crate) u64);
 
 impl Rng {
     pub(crate) fn next_f32(&mut self, lo: f32, hi: f32) -> f32 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let u = (self.0 >> 40) as f32 / (1u64 << 24) as f32;
         lo + (hi - lo) * u
     }
