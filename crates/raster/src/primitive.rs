@@ -192,16 +192,17 @@ impl PrimBuilder<'_> {
         }
         // Facing of the whole clipped polygon (GL 2.1 §2.14.1: the signed area of the polygon).
         let fx: [(i64, i64); MAX_POLY] = std::array::from_fn(|k| win[k].fixed());
-        let area2: i64 = (1..m - 1)
+        // i128: up to 16 fan triangles of 2^59 each (coordinates are clamped to 2^28).
+        let area2: i128 = (1..m - 1)
             .map(|k| {
                 let (a, b, c) = (fx[0], fx[k], fx[k + 1]);
-                (b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)
+                ((b.0 - a.0) * (c.1 - a.1) - (c.0 - a.0) * (b.1 - a.1)) as i128
             })
             .sum();
         if area2 == 0 {
             return;
         }
-        let front = self.ctx.is_front(area2);
+        let front = self.ctx.is_front(area2.signum() as i64);
         if self.ctx.culled(front) {
             return;
         }

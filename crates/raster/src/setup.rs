@@ -6,6 +6,7 @@
 //! or *bottom* edge in GL window coordinates (y up) — what llvmpipe does, so edges shared by
 //! two triangles are drawn exactly once.
 
+use crate::framebuffer::clamp01;
 use crate::interface::{InSource, IoPlan};
 use crate::state::{Face, FrontFace, RasterState};
 
@@ -204,10 +205,8 @@ pub(crate) struct SetupCtx<'a> {
 impl<'a> SetupCtx<'a> {
     pub(crate) fn new(state: &'a RasterState, plan: &'a IoPlan, fb: (u32, u32)) -> Self {
         let vp = state.viewport;
-        let (n, f) = (
-            state.depth_range.0.clamp(0.0, 1.0),
-            state.depth_range.1.clamp(0.0, 1.0),
-        );
+        // Clamped to [0, 1] (GL 2.1 §2.11.1); NaN becomes 0.
+        let (n, f) = (clamp01(state.depth_range.0), clamp01(state.depth_range.1));
         let fb_rect = PixRect {
             x0: 0,
             y0: 0,

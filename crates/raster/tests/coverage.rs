@@ -534,17 +534,25 @@ fn extreme_coordinates_never_panic() {
     ];
     let mut drawn = 0;
     for mode in modes {
-        for extreme_state in [false, true] {
+        for variant in 0..3 {
             let mut st = additive(state(w, h));
-            if extreme_state {
-                st.polygon_offset = Some((1e30, -1e30));
-                st.point_size = 1e9;
-                st.line_width = f32::NAN;
-                st.viewport = vitrail_raster::Rect::new(-5, -3, 4000, 3);
-            } else {
-                st.polygon_offset = Some((1.0, 1.0));
-                st.line_width = 3.0;
-                st.point_size = 2.0;
+            match variant {
+                0 => {
+                    st.polygon_offset = Some((1.0, 1.0));
+                    st.line_width = 3.0;
+                    st.point_size = 2.0;
+                }
+                1 => {
+                    st.polygon_offset = Some((1e30, -1e30));
+                    st.point_size = 1e9;
+                    st.line_width = f32::NAN;
+                    st.viewport = vitrail_raster::Rect::new(-5, -3, 4000, 3);
+                }
+                _ => {
+                    st.viewport = vitrail_raster::Rect::new(i32::MIN / 2, -7, u32::MAX, u32::MAX);
+                    st.depth_range = (f32::NAN, 7.0);
+                    st.cull = Some(vitrail_raster::Face::Back);
+                }
             }
             let mut fb = Framebuffer::new(w, h);
             let s = draw(
