@@ -22,6 +22,8 @@ pub(crate) struct Scratch {
     pub(crate) ptrs: Vec<Place>,
     pub(crate) mem: Vec<L>,
     pub(crate) active: Vec<bool>,
+    /// The uniform data the hoisted expressions were last evaluated with (legacy block, arena).
+    seen: Option<(Vec<u8>, Vec<u8>)>,
 }
 
 impl Scratch {
@@ -31,7 +33,25 @@ impl Scratch {
             ptrs: p.ptrs_init.clone(),
             mem: vec![[0; 4]; p.mem_size],
             active: vec![false; p.fns.len()],
+            seen: None,
         }
+    }
+
+    pub(crate) fn forget(&mut self) {
+        self.seen = None;
+    }
+
+    /// Whether the hoisted values are stale for `env` (and remember `env`'s data if so).
+    pub(crate) fn stale(&mut self, env: &KernelEnv<'_>) -> bool {
+        let legacy = env.legacy.as_bytes();
+        if let Some((l, u)) = &self.seen
+            && l.as_slice() == legacy
+            && u.as_slice() == env.uniforms
+        {
+            return false;
+        }
+        self.seen = Some((legacy.to_vec(), env.uniforms.to_vec()));
+        true
     }
 }
 
@@ -86,6 +106,17 @@ impl<'a> Exec<'a> {
         self.killed = 0;
         self.iters = 0;
         self.targets.clear();
+    }
+
+    /// Evaluate every function's lane-invariant expressions (uniform data changed).
+    pub(crate) fn hoist(&mut self) -> Result<(), KernelError> {
+        let p = self.p;
+        for (fid, plan) in p.fns.iter().enumerate() {
+            for &h in &plan.hoist {
+                self.eval(fid, h)?;
+            }
+        }
+        Ok(())
     }
 
     /// Run function `fid` (its arguments already bound) for the lanes in `mask`.

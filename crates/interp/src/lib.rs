@@ -229,9 +229,13 @@ impl VertexKernel for Kernel {
         }
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
+        let stale = s.stale(env);
         let mut ex = Exec::new(&self.prog, *env, &mut s);
-        let mut r = Ok(());
+        let mut r = if stale { ex.hoist() } else { Ok(()) };
         for first in (0..count).step_by(4) {
+            if r.is_err() {
+                break;
+            }
             let n = (count - first).min(4);
             let mask = ((1u32 << n) - 1) as u8;
             if let Err(e) = self.group(&mut ex, inputs, outputs, first, mask, mask) {
@@ -240,6 +244,10 @@ impl VertexKernel for Kernel {
             }
         }
         drop(ex);
+        if r.is_err() {
+            // A failed call may leave hoisted values half evaluated.
+            s.forget();
+        }
         self.give(s);
         r
     }
@@ -267,10 +275,14 @@ impl FragmentKernel for Kernel {
     ) -> Result<u32, KernelError> {
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
+        let stale = s.stale(env);
         let mut ex = Exec::new(&self.prog, *env, &mut s);
-        let mut r = Ok(0u32);
+        let mut r = if stale { ex.hoist().map(|_| 0u32) } else { Ok(0u32) };
         let mut survive = 0u32;
         for q in 0..self.width / 4 {
+            if r.is_err() {
+                break;
+            }
             let lv = ((live >> (4 * q)) & 0xF) as u8;
             if lv == 0 {
                 continue;
@@ -285,6 +297,10 @@ impl FragmentKernel for Kernel {
             }
         }
         drop(ex);
+        if r.is_err() {
+            // A failed call may leave hoisted values half evaluated.
+            s.forget();
+        }
         self.give(s);
         r.map(|_| survive)
     }

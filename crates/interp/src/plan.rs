@@ -72,6 +72,8 @@ pub(crate) struct FnPlan {
     pub(crate) arg_exprs: Vec<Vec<u32>>,
     /// Expressions an `Emit` need not evaluate (see [`crate::uses`]).
     pub(crate) skip: Vec<bool>,
+    /// Lane-invariant expressions, evaluated once per uniform state.
+    pub(crate) hoist: Vec<Handle<naga::Expression>>,
 }
 
 pub(crate) struct UniformPlan {
@@ -261,6 +263,7 @@ pub(crate) fn build(
                 result: None,
                 arg_exprs: Vec::new(),
                 skip: Vec::new(),
+                hoist: Vec::new(),
             });
         }
     }
@@ -538,10 +541,11 @@ impl PlanCtx<'_> {
             }
             None => None,
         };
-        let skip = crate::uses::skippable(f, &exprs, &mut self.ptrs[ptr_base..]);
+        let crate::uses::Pruned { skip, hoist } = crate::uses::prune(f, &exprs, &mut self.ptrs[ptr_base..]);
         Ok(FnPlan {
             name,
             skip,
+            hoist,
             exprs,
             ptr_base,
             locals,

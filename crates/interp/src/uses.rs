@@ -7,7 +7,7 @@
 
 use naga::{Block, Expression as E, Function, Handle, SampleLevel, Statement as S};
 
-use crate::plan::{ExprPlan, Place};
+use crate::plan::{ExprPlan, Place, Root};
 
 fn operands(e: &E, mut f: impl FnMut(Handle<E>)) {
     match *e {
@@ -96,9 +96,17 @@ fn statement_uses(block: &Block, used: &mut [bool]) {
     }
 }
 
-/// Which expressions an `Emit` may skip: unused ones, and pointer `AccessIndex` chains on a
-/// fixed place, whose place this resolves into `ptrs` (the function's slice of the template).
-pub(crate) fn skippable(f: &Function, exprs: &[ExprPlan], ptrs: &mut [Place]) -> Vec<bool> {
+/// What an `Emit` may skip, and what to evaluate once per uniform state instead.
+pub(crate) struct Pruned {
+    /// Unused expressions, fixed pointer chains (resolved into `ptrs` here) and hoisted ones.
+    pub(crate) skip: Vec<bool>,
+    /// Lane-invariant expressions (built from uniforms and constants only), in handle order:
+    /// evaluated once whenever the uniform data changes, not per lane group.
+    pub(crate) hoist: Vec<Handle<E>>,
+}
+
+/// Prune a function; `ptrs` is the function's slice of the pointer template.
+pub(crate) fn prune(f: &Function, exprs: &[ExprPlan], ptrs: &mut [Place]) -> Pruned {
     let n = f.expressions.len();
     let mut used = vec![false; n];
     statement_uses(&f.body, &mut used);
@@ -109,9 +117,42 @@ pub(crate) fn skippable(f: &Function, exprs: &[ExprPlan], ptrs: &mut [Place]) ->
         }
     }
     let mut fixed = vec![false; n];
+    let mut invariant = vec![false; n];
+    let mut hoist = Vec::new();
     let mut skip: Vec<bool> = used.iter().map(|u| !u).collect();
     for (h, e) in f.expressions.iter() {
         let i = h.index();
+        let pure_op = matches!(
+            e,
+            E::Compose { .. }
+                | E::Splat { .. }
+                | E::Swizzle { .. }
+                | E::Access { .. }
+                | E::AccessIndex { .. }
+                | E::Unary { .. }
+                | E::Binary { .. }
+                | E::Select { .. }
+                | E::Relational { .. }
+                | E::Math { .. }
+                | E::As { .. }
+                | E::Bitcast { .. }
+        );
+        let mut all_inv = true;
+        operands(e, |o| all_inv &= invariant[o.index()]);
+        match *e {
+            E::Literal(_) | E::Constant(_) | E::ZeroValue(_) => invariant[i] = true,
+            E::Load { pointer } if fixed[pointer.index()] && ptrs[pointer.index()].root != Root::Mem => {
+                invariant[i] = true;
+            }
+            _ if pure_op && !exprs[i].ptr && all_inv => invariant[i] = true,
+            _ => {}
+        }
+        if invariant[i] && !matches!(e, E::Literal(_) | E::Constant(_) | E::ZeroValue(_)) {
+            skip[i] = true;
+            if used[i] {
+                hoist.push(h);
+            }
+        }
         match *e {
             E::GlobalVariable(_) | E::LocalVariable(_) => fixed[i] = exprs[i].ptr,
             E::AccessIndex { base, .. } if exprs[i].ptr && fixed[base.index()] => {
@@ -126,5 +167,5 @@ pub(crate) fn skippable(f: &Function, exprs: &[ExprPlan], ptrs: &mut [Place]) ->
             _ => {}
         }
     }
-    skip
+    Pruned { skip, hoist }
 }
