@@ -1,9 +1,10 @@
-//! One draw, end to end: vertex stage (parallel) → assembly, clipping and setup (sequential,
-//! in draw order) → binning into tiles → workers draining bands of tiles (parallel).
+//! One draw, end to end: vertex stage (parallel) → assembly (sequential) → in passes of up to
+//! 32k primitives: clipping and setup (contiguous shares in parallel) → binning into tiles in
+//! draw order → workers draining bands of tiles (parallel).
 //!
-//! Determinism: each tile replays its bin in primitive order and a pixel's value depends only
-//! on its window coordinates and that order, so the thread count and tile size cannot change
-//! a single byte.
+//! Determinism: setting up a primitive depends on that primitive alone, each tile replays its
+//! bin in primitive order, and a pixel's value depends only on its window coordinates and that
+//! order, so the thread count and tile size cannot change a single byte.
 
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};

@@ -8,9 +8,9 @@
 //! per-tile workers: coverage with the top-left rule, 2x2 quads, interpolation, fragment
 //! kernel (`tile`) → per-fragment operations (`fragment_ops`) → [`Framebuffer`].
 //!
-//! Output is byte-identical for any thread count and tile size: setup is sequential in draw
-//! order, each tile replays its bin in that order, and every per-pixel value is computed from
-//! absolute window coordinates only.
+//! Output is byte-identical for any thread count and tile size: each primitive's setup depends
+//! on it alone, each tile replays its bin in draw order, and every per-pixel value is computed
+//! from absolute window coordinates only (never incrementally across a tile).
 //!
 //! Rules followed (GL 2.1 unless said otherwise):
 //! * triangles: 8 sub-pixel bits (round to nearest even), pixel centres at half-integers, and on
