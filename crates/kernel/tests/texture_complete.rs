@@ -111,6 +111,10 @@ fn malformed_images_are_incomplete_not_panics() {
     assert_eq!(at(&unit2d(zero, lin()), D2, C, 0.0), INCOMPLETE_TEXEL, "zero width");
     let short = vec![Some(Image { width: 4, height: 4, depth: 1, texels: vec![GREEN; 15] })];
     assert_eq!(at(&unit2d(short, lin()), D2, C, 0.0), INCOMPLETE_TEXEL, "15 texels for 4x4");
+    // A mip level (not the base) with too few texels.
+    let mut chain = full_chain();
+    chain[2] = Some(Image { width: 2, height: 2, depth: 1, texels: vec![GREEN; 3] });
+    assert_eq!(at(&unit2d(chain, mip()), D2, C, 2.0), INCOMPLETE_TEXEL, "3 texels for 2x2 level");
     let no_faces = Texture {
         target: TextureTarget::D2,
         format: BaseFormat::Rgba,

@@ -209,13 +209,23 @@ pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
     let max_size = w.max(h).max(d) as u32;
     let p = base + (31 - max_size.leading_zeros()) as usize;
     let q = p.min(params.max_level as usize);
-    for face in 0..n_faces {
-        for level in base + 1..=q {
-            let k = (level - base) as u32;
-            let want = ((w >> k).max(1), (h >> k).max(1), (d >> k).max(1));
-            let img = tex.faces[face].get(level)?.as_ref()?;
-            let v = LevelView::new(img, dims)?;
-            if v.extent() != want {
+    // This loop runs per quad for every mipmapped lookup, so it checks exactly what
+    // `LevelView::new` would, with plain compares: the size of each used dimension, and
+    // enough texels for them (unused dimensions count 1, as in `LevelView`).
+    let chains = tex.faces.get(..n_faces)?;
+    for chain in chains {
+        let levels_needed = chain.get(base + 1..=q)?;
+        for (k, img) in (1u32..).zip(levels_needed) {
+            let img = img.as_ref()?;
+            let (ew, eh, ed) =
+                ((w >> k).max(1) as u32, (h >> k).max(1) as u32, (d >> k).max(1) as u32);
+            let eh_used = if dims >= 2 { eh } else { 1 };
+            let ed_used = if dims >= 3 { ed } else { 1 };
+            if img.width != ew
+                || (dims >= 2 && img.height != eh)
+                || (dims >= 3 && img.depth != ed)
+                || (img.texels.len() as u64) < ew as u64 * eh_used as u64 * ed_used as u64
+            {
                 return None;
             }
         }
