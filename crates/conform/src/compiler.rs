@@ -24,7 +24,11 @@ pub fn parse_config(text: &str) -> Result<CompilerConfig, String> {
     for (i, raw) in text.lines().enumerate() {
         let line = i + 1;
         let s = raw.trim_start();
-        let s = s.strip_prefix("//").or_else(|| s.strip_prefix("/*")).or_else(|| s.strip_prefix('*')).unwrap_or(s);
+        let s = s
+            .strip_prefix("//")
+            .or_else(|| s.strip_prefix("/*"))
+            .or_else(|| s.strip_prefix('*'))
+            .unwrap_or(s);
         let s = s.trim().trim_end_matches("*/").trim();
         if !inside {
             if s == "[config]" {
@@ -34,18 +38,29 @@ pub fn parse_config(text: &str) -> Result<CompilerConfig, String> {
         }
         if s == "[end config]" {
             let Some(expect_pass) = expect else {
-                return Err(format!("line {line}: the [config] block has no `expect_result`"));
+                return Err(format!(
+                    "line {line}: the [config] block has no `expect_result`"
+                ));
             };
             let Some(glsl_version) = version else {
-                return Err(format!("line {line}: the [config] block has no `glsl_version`"));
+                return Err(format!(
+                    "line {line}: the [config] block has no `glsl_version`"
+                ));
             };
-            return Ok(CompilerConfig { expect_pass, glsl_version, check_link, require_extensions: exts });
+            return Ok(CompilerConfig {
+                expect_pass,
+                glsl_version,
+                check_link,
+                require_extensions: exts,
+            });
         }
         if s.is_empty() {
             continue;
         }
         let Some((key, value)) = s.split_once(':') else {
-            return Err(format!("line {line}: expected `key: value` in [config], found `{s}`"));
+            return Err(format!(
+                "line {line}: expected `key: value` in [config], found `{s}`"
+            ));
         };
         let value = value.trim();
         match key.trim() {
@@ -53,18 +68,29 @@ pub fn parse_config(text: &str) -> Result<CompilerConfig, String> {
                 expect = Some(match value {
                     "pass" => true,
                     "fail" => false,
-                    v => return Err(format!("line {line}: expect_result must be pass or fail, found `{v}`")),
+                    v => {
+                        return Err(format!(
+                            "line {line}: expect_result must be pass or fail, found `{v}`"
+                        ));
+                    }
                 })
             }
             "glsl_version" => {
-                let parsed = value.split_once('.').and_then(|(a, b)| Some(a.parse::<u32>().ok()? * 100 + b.parse::<u32>().ok()?));
-                version = Some(parsed.ok_or_else(|| format!("line {line}: bad glsl_version `{value}`"))?);
+                let parsed = value
+                    .split_once('.')
+                    .and_then(|(a, b)| Some(a.parse::<u32>().ok()? * 100 + b.parse::<u32>().ok()?));
+                version =
+                    Some(parsed.ok_or_else(|| format!("line {line}: bad glsl_version `{value}`"))?);
             }
             "check_link" => {
                 check_link = match value {
                     "true" => true,
                     "false" => false,
-                    v => return Err(format!("line {line}: check_link must be true or false, found `{v}`")),
+                    v => {
+                        return Err(format!(
+                            "line {line}: check_link must be true or false, found `{v}`"
+                        ));
+                    }
                 }
             }
             "require_extensions" => exts = value.split_whitespace().map(str::to_string).collect(),
@@ -72,14 +98,21 @@ pub fn parse_config(text: &str) -> Result<CompilerConfig, String> {
             _ => {}
         }
     }
-    Err(if inside { "the [config] block has no [end config]".into() } else { "no [config] block".into() })
+    Err(if inside {
+        "the [config] block has no [end config]".into()
+    } else {
+        "no [config] block".into()
+    })
 }
 
 /// Outcome of a compiler test before pass/fail is decided.
 #[derive(Debug)]
 pub(crate) enum CompilerOutcome {
     /// The test passes or fails with this message.
-    Decided { pass: bool, message: String },
+    Decided {
+        pass: bool,
+        message: String,
+    },
     Skip(String),
 }
 
@@ -87,18 +120,35 @@ pub(crate) enum CompilerOutcome {
 pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> CompilerOutcome {
     let cfg = match parse_config(text) {
         Ok(c) => c,
-        Err(e) => return CompilerOutcome::Decided { pass: false, message: format!("{name}: {e}") },
+        Err(e) => {
+            return CompilerOutcome::Decided {
+                pass: false,
+                message: format!("{name}: {e}"),
+            };
+        }
     };
     if cfg.glsl_version > 110 {
-        return CompilerOutcome::Skip(format!("requires GLSL {}.{:02}", cfg.glsl_version / 100, cfg.glsl_version % 100));
+        return CompilerOutcome::Skip(format!(
+            "requires GLSL {}.{:02}",
+            cfg.glsl_version / 100,
+            cfg.glsl_version % 100
+        ));
     }
     // No extension is supported: a required one skips, a `!`-prefixed one is met.
     if let Some(e) = cfg.require_extensions.iter().find(|e| !e.starts_with('!')) {
         return CompilerOutcome::Skip(format!("requires extension {e}"));
     }
-    let opts = Options { strict: true, ..Options::default() };
-    let unit = SourceUnit { name: name.to_string(), text: text.to_string() };
-    let mut result = vitrail_glsl::compile_unit(stage, &unit, &opts).map(|_| ()).map_err(|d| first_error(&d));
+    let opts = Options {
+        strict: true,
+        ..Options::default()
+    };
+    let unit = SourceUnit {
+        name: name.to_string(),
+        text: text.to_string(),
+    };
+    let mut result = vitrail_glsl::compile_unit(stage, &unit, &opts)
+        .map(|_| ())
+        .map_err(|d| first_error(&d));
     let mut what = "compile";
     if result.is_ok() && cfg.check_link {
         // Linked alone: the other stage is absent (fixed function in GL 2.1).
@@ -106,7 +156,9 @@ pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> Compile
             Stage::Vertex => (vec![unit.clone()], vec![]),
             Stage::Fragment => (vec![], vec![unit.clone()]),
         };
-        result = vitrail_glsl::link_program(&v, &f, &opts).map(|_| ()).map_err(|d| first_error(&d));
+        result = vitrail_glsl::link_program(&v, &f, &opts)
+            .map(|_| ())
+            .map_err(|d| first_error(&d));
         what = "link";
     }
     let pass = result.is_ok() == cfg.expect_pass;
@@ -120,7 +172,10 @@ pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> Compile
 
 fn first_error(d: &vitrail_glsl::Diagnostics) -> String {
     let text = d.to_string();
-    let line = text.lines().find(|l| l.contains("error:")).or_else(|| text.lines().next());
+    let line = text
+        .lines()
+        .find(|l| l.contains("error:"))
+        .or_else(|| text.lines().next());
     line.unwrap_or("(no diagnostic)").to_string()
 }
 
@@ -132,7 +187,15 @@ mod tests {
     fn config_slash_style() {
         let t = "// [config]\n// expect_result: fail\n// glsl_version: 1.10\n//\n// [end config]\nvoid main() {}\n";
         let c = parse_config(t).unwrap();
-        assert_eq!(c, CompilerConfig { expect_pass: false, glsl_version: 110, check_link: false, require_extensions: vec![] });
+        assert_eq!(
+            c,
+            CompilerConfig {
+                expect_pass: false,
+                glsl_version: 110,
+                check_link: false,
+                require_extensions: vec![]
+            }
+        );
     }
 
     #[test]
@@ -145,8 +208,14 @@ mod tests {
     #[test]
     fn config_errors_name_the_line() {
         let t = "// [config]\n// expect_result: maybe\n// [end config]\n";
-        assert_eq!(parse_config(t).unwrap_err(), "line 2: expect_result must be pass or fail, found `maybe`");
-        assert_eq!(parse_config("void main(){}").unwrap_err(), "no [config] block");
+        assert_eq!(
+            parse_config(t).unwrap_err(),
+            "line 2: expect_result must be pass or fail, found `maybe`"
+        );
+        assert_eq!(
+            parse_config("void main(){}").unwrap_err(),
+            "no [config] block"
+        );
         let t = "// [config]\n// glsl_version: 1.10\n// [end config]\n";
         assert!(parse_config(t).unwrap_err().contains("no `expect_result`"));
     }
@@ -168,7 +237,10 @@ mod tests {
         match run_compiler_test("t.frag", Stage::Fragment, &wrong) {
             CompilerOutcome::Decided { pass, message } => {
                 assert!(!pass);
-                assert!(message.starts_with("compile failed but expect_result is pass"), "{message}");
+                assert!(
+                    message.starts_with("compile failed but expect_result is pass"),
+                    "{message}"
+                );
             }
             o => panic!("{o:?}"),
         }

@@ -15,7 +15,8 @@ const MAX_UNIFORM_COMPONENTS: u32 = 16384;
 const MAX_VARYING_FLOATS: u32 = 128;
 
 /// The passthrough vertex shader of `[vertex shader passthrough]` (FORMAT.md §1.3).
-const PASSTHROUGH_VS: &str = "attribute vec4 piglit_vertex;\nvoid main() { gl_Position = piglit_vertex; }\n";
+const PASSTHROUGH_VS: &str =
+    "attribute vec4 piglit_vertex;\nvoid main() { gl_Position = piglit_vertex; }\n";
 
 /// Result of one execution test.
 pub(crate) struct ExecResult {
@@ -26,22 +27,33 @@ pub(crate) struct ExecResult {
 }
 
 fn skip(msg: String) -> ExecResult {
-    ExecResult { status: Status::Skip, message: msg, image: None }
+    ExecResult {
+        status: Status::Skip,
+        message: msg,
+        image: None,
+    }
 }
 
 /// Checks `[require]`; `Some(reason)` when a requirement is unmet.
 pub(crate) fn unmet_requirement(t: &ShaderTest) -> Option<String> {
     for r in &t.requires {
         match r.item {
-            Require::Glsl(v) if v > 110 => return Some(format!("requires GLSL {}.{:02}", v / 100, v % 100)),
+            Require::Glsl(v) if v > 110 => {
+                return Some(format!("requires GLSL {}.{:02}", v / 100, v % 100));
+            }
             Require::Gl(v) if v > 21 => return Some(format!("requires GL {}.{}", v / 10, v % 10)),
             Require::Limit { limit, op, value } => {
                 let have = match limit {
-                    Limit::MaxFragmentUniformComponents | Limit::MaxVertexUniformComponents => MAX_UNIFORM_COMPONENTS,
+                    Limit::MaxFragmentUniformComponents | Limit::MaxVertexUniformComponents => {
+                        MAX_UNIFORM_COMPONENTS
+                    }
                     Limit::MaxVaryingComponents => MAX_VARYING_FLOATS,
                 };
                 if !op.holds(have, value) {
-                    return Some(format!("line {}: requires {limit:?} {op:?} {value}, have {have}", r.line));
+                    return Some(format!(
+                        "line {}: requires {limit:?} {op:?} {value}, have {have}",
+                        r.line
+                    ));
                 }
             }
             _ => {}
@@ -105,11 +117,19 @@ pub(crate) fn run(test: &ShaderTest, executor: Executor) -> ExecResult {
         saw_link_error: false,
     };
     if let Err(e) = r.build_program() {
-        return ExecResult { status: Status::Fail, message: e, image: None };
+        return ExecResult {
+            status: Status::Fail,
+            message: e,
+            image: None,
+        };
     }
     let Some(commands) = &test.commands else {
         // FORMAT.md §1.3: a file with no [test] section passes if its shaders compile.
-        return ExecResult { status: Status::Pass, message: String::new(), image: None };
+        return ExecResult {
+            status: Status::Pass,
+            message: String::new(),
+            image: None,
+        };
     };
     if r.linked {
         if let Err(e) = r.bind_vertex_data() {
@@ -122,7 +142,10 @@ pub(crate) fn run(test: &ShaderTest, executor: Executor) -> ExecResult {
         }
     }
     if !r.linked && !r.saw_link_error && !test.shaders.is_empty() {
-        r.failures.push(format!("link failed and the test has no `link error`: {}", first_line(&r.link_log)));
+        r.failures.push(format!(
+            "link failed and the test has no `link error`: {}",
+            first_line(&r.link_log)
+        ));
     }
     let fb = r.ctx.framebuffer();
     let image = Some((fb.width, fb.height, fb.to_rgba_top_down()));
@@ -131,16 +154,31 @@ pub(crate) fn run(test: &ShaderTest, executor: Executor) -> ExecResult {
         if r.failures.len() > 1 {
             msg.push_str(&format!(" (and {} more failures)", r.failures.len() - 1));
         }
-        ExecResult { status: Status::Fail, message: msg, image }
+        ExecResult {
+            status: Status::Fail,
+            message: msg,
+            image,
+        }
     } else if r.warned {
-        ExecResult { status: Status::Warn, message: "a `probe warn` mismatched".into(), image }
+        ExecResult {
+            status: Status::Warn,
+            message: "a `probe warn` mismatched".into(),
+            image,
+        }
     } else {
-        ExecResult { status: Status::Pass, message: String::new(), image: None }
+        ExecResult {
+            status: Status::Pass,
+            message: String::new(),
+            image: None,
+        }
     }
 }
 
 fn first_line(log: &str) -> &str {
-    log.lines().find(|l| l.contains("error")).or_else(|| log.lines().next()).unwrap_or("(empty log)")
+    log.lines()
+        .find(|l| l.contains("error"))
+        .or_else(|| log.lines().next())
+        .unwrap_or("(empty log)")
 }
 
 impl Runner<'_> {
@@ -184,13 +222,18 @@ impl Runner<'_> {
                     _ => "vertex shader",
                 };
                 // The prepended #version shifts lines by one; name the file line instead.
-                return Err(format!("{name} at line {} failed to compile: {}", s.header_line, first_line(&log)));
+                return Err(format!(
+                    "{name} at line {} failed to compile: {}",
+                    s.header_line,
+                    first_line(&log)
+                ));
             }
             self.ctx.attach_shader(prog, sh);
         }
-        if shaders.iter().any(|s| s.kind == ShaderKind::VertexPassthrough) {
-            self.ctx.bind_attrib_location(prog, 0, "piglit_vertex");
-        }
+        // shader_runner binds piglit's attribute names before every link (PIGLIT_ATTRIB_POS = 0,
+        // PIGLIT_ATTRIB_TEX = 1); binding a name the program lacks is harmless in GL.
+        self.ctx.bind_attrib_location(prog, 0, "piglit_vertex");
+        self.ctx.bind_attrib_location(prog, 1, "piglit_texcoord");
         self.ctx.link_program(prog);
         self.gl_error("building the program")?;
         self.program = prog;
@@ -205,7 +248,9 @@ impl Runner<'_> {
     }
 
     fn bind_vertex_data(&mut self) -> Result<(), String> {
-        let Some(vd) = &self.test.vertex_data else { return Ok(()) };
+        let Some(vd) = &self.test.vertex_data else {
+            return Ok(());
+        };
         let vd = &vd.item;
         let stride: u32 = vd.columns.iter().map(|c| c.components).sum();
         let flat: Vec<f32> = vd.rows.iter().flatten().copied().collect();
@@ -216,10 +261,20 @@ impl Runner<'_> {
                 None => self.ctx.get_attrib_location(self.program, &col.name),
             };
             if loc < 0 {
-                return Err(format!("vertex data column `{}` is not an active attribute", col.name));
+                return Err(format!(
+                    "vertex data column `{}` is not an active attribute",
+                    col.name
+                ));
             }
             let data: &[f32] = flat.get(offset..).unwrap_or(&[]);
-            self.ctx.vertex_attrib_pointer(loc as u32, col.components as i32, gl::FLOAT, false, (stride * 4) as i32, data);
+            self.ctx.vertex_attrib_pointer(
+                loc as u32,
+                col.components as i32,
+                gl::FLOAT,
+                false,
+                (stride * 4) as i32,
+                data,
+            );
             self.ctx.enable_vertex_attrib_array(loc as u32);
             self.gl_error(&format!("binding vertex data column `{}`", col.name))?;
             offset += col.components as usize;
@@ -229,7 +284,10 @@ impl Runner<'_> {
 
     fn need_program(&self, what: &str) -> Result<(), String> {
         if !self.test.shaders.is_empty() && !self.linked {
-            return Err(format!("{what} needs a linked program, but linking failed: {}", first_line(&self.link_log)));
+            return Err(format!(
+                "{what} needs a linked program, but linking failed: {}",
+                first_line(&self.link_log)
+            ));
         }
         Ok(())
     }
@@ -247,16 +305,24 @@ impl Runner<'_> {
             Command::Clear => self.ctx.clear(self.clear_mask),
             Command::Color(v) => self.ctx.color_4f(v[0], v[1], v[2], v[3]),
             Command::Ortho(lrbt) => {
-                let [l, r, b, t] = lrbt.unwrap_or([0.0, self.width as f64, 0.0, self.height as f64]);
+                let [l, r, b, t] =
+                    lrbt.unwrap_or([0.0, self.width as f64, 0.0, self.height as f64]);
                 self.set_projection(|ctx| ctx.ortho(l, r, b, t, -1.0, 1.0));
             }
-            Command::Frustum(v) => self.set_projection(|ctx| ctx.frustum(v[0], v[1], v[2], v[3], v[4], v[5])),
+            Command::Frustum(v) => {
+                self.set_projection(|ctx| ctx.frustum(v[0], v[1], v[2], v[3], v[4], v[5]))
+            }
             Command::DrawRect { space, rect, tex } => {
                 self.need_program("draw rect")?;
                 let [mut x, mut y, mut w, mut h] = *rect;
                 if *space == RectSpace::Pixels {
                     let (ww, wh) = (self.width as f32, self.height as f32);
-                    (x, y, w, h) = (-1.0 + 2.0 * x / ww, -1.0 + 2.0 * y / wh, 2.0 * w / ww, 2.0 * h / wh);
+                    (x, y, w, h) = (
+                        -1.0 + 2.0 * x / ww,
+                        -1.0 + 2.0 * y / wh,
+                        2.0 * w / ww,
+                        2.0 * h / wh,
+                    );
                 }
                 self.draw_rect([x, y, w, h], *tex);
             }
@@ -270,15 +336,28 @@ impl Runner<'_> {
                     Cap::VertexProgramTwoSide => gl::VERTEX_PROGRAM_TWO_SIDE,
                     Cap::ProgramPointSize => gl::VERTEX_PROGRAM_POINT_SIZE,
                     Cap::ClipPlane(i) if (i as usize) < MAX_CLIP_PLANES => gl::CLIP_PLANE0 + i,
-                    Cap::ClipPlane(i) => return Err(format!("GL_CLIP_PLANE{i}: only {MAX_CLIP_PLANES} clip planes")),
+                    Cap::ClipPlane(i) => {
+                        return Err(format!(
+                            "GL_CLIP_PLANE{i}: only {MAX_CLIP_PLANES} clip planes"
+                        ));
+                    }
                     Cap::DepthClamp => return Err("GL_DEPTH_CLAMP is not part of GL 2.1".into()),
                 };
-                if *on { self.ctx.enable(e) } else { self.ctx.disable(e) }
+                if *on {
+                    self.ctx.enable(e)
+                } else {
+                    self.ctx.disable(e)
+                }
             }
-            Command::ShadeFlat(flat) => self.ctx.shade_model(if *flat { gl::FLAT } else { gl::SMOOTH }),
+            Command::ShadeFlat(flat) => {
+                self.ctx
+                    .shade_model(if *flat { gl::FLAT } else { gl::SMOOTH })
+            }
             Command::ClipPlane { plane, equation } => {
                 if *plane as usize >= MAX_CLIP_PLANES {
-                    return Err(format!("clip plane {plane}: only {MAX_CLIP_PLANES} clip planes"));
+                    return Err(format!(
+                        "clip plane {plane}: only {MAX_CLIP_PLANES} clip planes"
+                    ));
                 }
                 self.ctx.clip_plane(gl::CLIP_PLANE0 + plane, equation);
             }
@@ -287,7 +366,9 @@ impl Runner<'_> {
                 self.need_program("uniform")?;
                 self.set_uniform(*ty, name, values)?;
             }
-            Command::Texture { unit, image } => crate::textures::create(&mut self.ctx, *unit, image),
+            Command::Texture { unit, image } => {
+                crate::textures::create(&mut self.ctx, *unit, image)
+            }
             Command::TexParameter { target, param } => {
                 let t = match target {
                     TexTarget::Tex1d => gl::TEXTURE_1D,
@@ -309,7 +390,9 @@ impl Runner<'_> {
             }
             Command::Probe(p) => {
                 let (x, y, w, h) = probe::region(p.region, self.width, self.height)?;
-                let pixels = self.ctx.read_pixels(x, y, w, h, gl::RGBA, gl::UNSIGNED_BYTE);
+                let pixels = self
+                    .ctx
+                    .read_pixels(x, y, w, h, gl::RGBA, gl::UNSIGNED_BYTE);
                 self.gl_error("glReadPixels")?;
                 if let Err(m) = probe::check(p, (x, y, w, h), &pixels, self.tolerance) {
                     if p.warn {
@@ -331,7 +414,9 @@ impl Runner<'_> {
                     .ok_or_else(|| format!("probe depth at ({x},{y}) is outside the window"))?;
                 // piglit_probe_pixel_depth: passes when |observed - expected| < 0.01.
                 if (observed - depth).abs() >= 0.01 {
-                    return Err(format!("probe depth at ({x},{y}): expected {depth}, observed {observed}"));
+                    return Err(format!(
+                        "probe depth at ({x},{y}): expected {depth}, observed {observed}"
+                    ));
                 }
             }
             Command::LinkError => {
@@ -342,7 +427,10 @@ impl Runner<'_> {
             }
             Command::LinkSuccess => {
                 if !self.linked {
-                    return Err(format!("`link success` but linking failed: {}", first_line(&self.link_log)));
+                    return Err(format!(
+                        "`link success` but linking failed: {}",
+                        first_line(&self.link_log)
+                    ));
                 }
             }
             Command::Tolerance(t) => self.tolerance = *t,
@@ -361,10 +449,32 @@ impl Runner<'_> {
     /// piglit_draw_rect(_tex): a 4-vertex strip from client arrays; positions go to
     /// `piglit_vertex` when the program has it, else to `gl_Vertex` (FORMAT.md §3).
     fn draw_rect(&mut self, [x, y, w, h]: [f32; 4], tex: Option<[f32; 4]>) {
-        let pos = [x, y, 0.0, 1.0, x + w, y, 0.0, 1.0, x, y + h, 0.0, 1.0, x + w, y + h, 0.0, 1.0];
-        let vloc = if self.linked { self.ctx.get_attrib_location(self.program, "piglit_vertex") } else { -1 };
+        let pos = [
+            x,
+            y,
+            0.0,
+            1.0,
+            x + w,
+            y,
+            0.0,
+            1.0,
+            x,
+            y + h,
+            0.0,
+            1.0,
+            x + w,
+            y + h,
+            0.0,
+            1.0,
+        ];
+        let vloc = if self.linked {
+            self.ctx.get_attrib_location(self.program, "piglit_vertex")
+        } else {
+            -1
+        };
         if vloc >= 0 {
-            self.ctx.vertex_attrib_pointer(vloc as u32, 4, gl::FLOAT, false, 0, &pos);
+            self.ctx
+                .vertex_attrib_pointer(vloc as u32, 4, gl::FLOAT, false, 0, &pos);
             self.ctx.enable_vertex_attrib_array(vloc as u32);
         } else {
             self.ctx.vertex_pointer(4, gl::FLOAT, 0, &pos);
@@ -372,10 +482,33 @@ impl Runner<'_> {
         }
         let mut tloc = -1;
         if let Some([s, t, sw, th]) = tex {
-            let tc = [s, t, 0.0, 1.0, s + sw, t, 0.0, 1.0, s, t + th, 0.0, 1.0, s + sw, t + th, 0.0, 1.0];
-            tloc = if self.linked { self.ctx.get_attrib_location(self.program, "piglit_texcoord") } else { -1 };
+            let tc = [
+                s,
+                t,
+                0.0,
+                1.0,
+                s + sw,
+                t,
+                0.0,
+                1.0,
+                s,
+                t + th,
+                0.0,
+                1.0,
+                s + sw,
+                t + th,
+                0.0,
+                1.0,
+            ];
+            tloc = if self.linked {
+                self.ctx
+                    .get_attrib_location(self.program, "piglit_texcoord")
+            } else {
+                -1
+            };
             if tloc >= 0 {
-                self.ctx.vertex_attrib_pointer(tloc as u32, 4, gl::FLOAT, false, 0, &tc);
+                self.ctx
+                    .vertex_attrib_pointer(tloc as u32, 4, gl::FLOAT, false, 0, &tc);
                 self.ctx.enable_vertex_attrib_array(tloc as u32);
             } else {
                 self.ctx.client_active_texture(gl::TEXTURE0);
@@ -398,7 +531,12 @@ impl Runner<'_> {
         }
     }
 
-    fn set_uniform(&mut self, ty: UniformType, name: &str, values: &UniformValues) -> Result<(), String> {
+    fn set_uniform(
+        &mut self,
+        ty: UniformType,
+        name: &str,
+        values: &UniformValues,
+    ) -> Result<(), String> {
         let loc = self.ctx.get_uniform_location(self.program, name);
         if loc < 0 {
             return Err(format!("uniform `{name}` not found in the program"));
@@ -422,7 +560,9 @@ impl Runner<'_> {
                 _ => self.ctx.uniform_matrix_4fv(loc, 1, false, v),
             },
             (UniformType::Mat(c, r), _) => {
-                return Err(format!("uniform mat{c}x{r}: vitrail-gl has no glUniformMatrix{c}x{r}fv"));
+                return Err(format!(
+                    "uniform mat{c}x{r}: vitrail-gl has no glUniformMatrix{c}x{r}fv"
+                ));
             }
             _ => return Err(format!("uniform `{name}`: values do not match the type")),
         }
@@ -435,7 +575,10 @@ const MAX_CLIP_PLANES: usize = 6;
 
 fn command_name(c: &Command) -> String {
     let s = format!("{c:?}");
-    s.split(['(', ' ', '{']).next().unwrap_or("command").to_string()
+    s.split(['(', ' ', '{'])
+        .next()
+        .unwrap_or("command")
+        .to_string()
 }
 
 fn prim_mode(m: PrimMode) -> u32 {

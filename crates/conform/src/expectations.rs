@@ -35,12 +35,23 @@ impl Expectations {
                 continue;
             }
             let Some((path, status)) = body.rsplit_once(',') else {
-                return Err(format!("line {line}: expected `path,Status`, found `{body}`"));
+                return Err(format!(
+                    "line {line}: expected `path,Status`, found `{body}`"
+                ));
             };
             let status = Status::from_name(status.trim())
                 .filter(|s| *s != Status::Pass)
-                .ok_or_else(|| format!("line {line}: unknown status `{}` (Fail, Crash, Timeout, Warn, Skip)", status.trim()))?;
-            let e = Expectation { status, reason: reason.to_string(), line };
+                .ok_or_else(|| {
+                    format!(
+                        "line {line}: unknown status `{}` (Fail, Crash, Timeout, Warn, Skip)",
+                        status.trim()
+                    )
+                })?;
+            let e = Expectation {
+                status,
+                reason: reason.to_string(),
+                line,
+            };
             if entries.insert(path.trim().to_string(), e).is_some() {
                 return Err(format!("line {line}: `{}` is listed twice", path.trim()));
             }
@@ -50,7 +61,9 @@ impl Expectations {
 
     /// Tests listed as `Skip`: not to be run.
     pub fn is_skipped(&self, path: &str) -> bool {
-        self.entries.get(path).is_some_and(|e| e.status == Status::Skip)
+        self.entries
+            .get(path)
+            .is_some_and(|e| e.status == Status::Skip)
     }
 
     /// Compares one result with the list.
@@ -83,8 +96,20 @@ pub fn generate(results: &[TestResult]) -> String {
     let mut sorted: Vec<&TestResult> = results.iter().filter(|r| r.status.is_failure()).collect();
     sorted.sort_by(|a, b| a.path.cmp(&b.path));
     for r in sorted {
-        let reason: String = r.message.lines().next().unwrap_or("").chars().take(200).collect();
-        out.push_str(&format!("{},{} # {}\n", r.path, r.status.name(), reason.replace('#', "no.")));
+        let reason: String = r
+            .message
+            .lines()
+            .next()
+            .unwrap_or("")
+            .chars()
+            .take(200)
+            .collect();
+        out.push_str(&format!(
+            "{},{} # {}\n",
+            r.path,
+            r.status.name(),
+            reason.replace('#', "no.")
+        ));
     }
     out
 }
@@ -108,23 +133,49 @@ mod tests {
 
     #[test]
     fn judge_all_cases() {
-        let e = Expectations::parse("# comment\na.shader_test,Fail # probe\nb.frag,Crash\nc.vert,Skip # slow\n").unwrap();
-        assert_eq!(e.judge(&result("a.shader_test", Status::Fail)), Verdict::Expected);
-        assert_eq!(e.judge(&result("a.shader_test", Status::Pass)), Verdict::UnexpectedPass);
-        assert_eq!(e.judge(&result("a.shader_test", Status::Crash)), Verdict::UnexpectedFailure);
+        let e = Expectations::parse(
+            "# comment\na.shader_test,Fail # probe\nb.frag,Crash\nc.vert,Skip # slow\n",
+        )
+        .unwrap();
+        assert_eq!(
+            e.judge(&result("a.shader_test", Status::Fail)),
+            Verdict::Expected
+        );
+        assert_eq!(
+            e.judge(&result("a.shader_test", Status::Pass)),
+            Verdict::UnexpectedPass
+        );
+        assert_eq!(
+            e.judge(&result("a.shader_test", Status::Crash)),
+            Verdict::UnexpectedFailure
+        );
         assert_eq!(e.judge(&result("b.frag", Status::Crash)), Verdict::Expected);
         assert_eq!(e.judge(&result("z.frag", Status::Pass)), Verdict::Expected);
         assert_eq!(e.judge(&result("z.frag", Status::Skip)), Verdict::Expected);
-        assert_eq!(e.judge(&result("z.frag", Status::Timeout)), Verdict::UnexpectedFailure);
+        assert_eq!(
+            e.judge(&result("z.frag", Status::Timeout)),
+            Verdict::UnexpectedFailure
+        );
         assert!(e.is_skipped("c.vert") && !e.is_skipped("a.shader_test"));
         assert_eq!(e.entries["a.shader_test"].reason, "probe");
     }
 
     #[test]
     fn parse_errors_name_the_line() {
-        assert_eq!(Expectations::parse("\nx\n").unwrap_err(), "line 2: expected `path,Status`, found `x`");
-        assert!(Expectations::parse("x,Pass\n").unwrap_err().starts_with("line 1: unknown status `Pass`"));
-        assert!(Expectations::parse("x,Fail\nx,Crash\n").unwrap_err().contains("listed twice"));
+        assert_eq!(
+            Expectations::parse("\nx\n").unwrap_err(),
+            "line 2: expected `path,Status`, found `x`"
+        );
+        assert!(
+            Expectations::parse("x,Pass\n")
+                .unwrap_err()
+                .starts_with("line 1: unknown status `Pass`")
+        );
+        assert!(
+            Expectations::parse("x,Fail\nx,Crash\n")
+                .unwrap_err()
+                .contains("listed twice")
+        );
     }
 
     #[test]
@@ -132,7 +183,13 @@ mod tests {
         let mut r = result("p/q.shader_test", Status::Fail);
         r.message = "line 3: probe at (1,2): expected (0, 1, 0)\nmore".into();
         let text = generate(&[r.clone(), result("ok.frag", Status::Pass)]);
-        assert_eq!(text, "p/q.shader_test,Fail # line 3: probe at (1,2): expected (0, 1, 0)\n");
-        assert_eq!(Expectations::parse(&text).unwrap().judge(&r), Verdict::Expected);
+        assert_eq!(
+            text,
+            "p/q.shader_test,Fail # line 3: probe at (1,2): expected (0, 1, 0)\n"
+        );
+        assert_eq!(
+            Expectations::parse(&text).unwrap().judge(&r),
+            Verdict::Expected
+        );
     }
 }

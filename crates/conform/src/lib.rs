@@ -66,7 +66,10 @@ impl Status {
 
     /// Counted as "failed" in the summary line (a `probe warn` mismatch is not a pass).
     pub fn is_failure(self) -> bool {
-        matches!(self, Status::Warn | Status::Fail | Status::Crash | Status::Timeout)
+        matches!(
+            self,
+            Status::Warn | Status::Fail | Status::Crash | Status::Timeout
+        )
     }
 }
 
@@ -113,7 +116,12 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { executor: Executor::Interp, timeout: Duration::from_secs(30), jobs: 1, keep_images: false }
+        RunOptions {
+            executor: Executor::Interp,
+            timeout: Duration::from_secs(30),
+            jobs: 1,
+            keep_images: false,
+        }
     }
 }
 
@@ -165,16 +173,32 @@ pub fn run_test_inline(root: &Path, rel: &str, opts: &RunOptions) -> TestResult 
         },
     };
     let image = if opts.keep_images { image } else { None };
-    TestResult { path: rel.to_string(), kind, status, message, duration: start.elapsed(), image }
+    TestResult {
+        path: rel.to_string(),
+        kind,
+        status,
+        message,
+        duration: start.elapsed(),
+        image,
+    }
 }
 
 type Outcome = (Status, String, Option<(u32, u32, Vec<u8>)>);
 
 fn run_compiler(rel: &str, text: &str) -> Outcome {
-    let stage = if rel.ends_with(".vert") { vitrail_glsl::Stage::Vertex } else { vitrail_glsl::Stage::Fragment };
+    let stage = if rel.ends_with(".vert") {
+        vitrail_glsl::Stage::Vertex
+    } else {
+        vitrail_glsl::Stage::Fragment
+    };
     match compiler::run_compiler_test(rel, stage, text) {
-        compiler::CompilerOutcome::Decided { pass: true, .. } => (Status::Pass, String::new(), None),
-        compiler::CompilerOutcome::Decided { pass: false, message } => (Status::Fail, message, None),
+        compiler::CompilerOutcome::Decided { pass: true, .. } => {
+            (Status::Pass, String::new(), None)
+        }
+        compiler::CompilerOutcome::Decided {
+            pass: false,
+            message,
+        } => (Status::Fail, message, None),
         compiler::CompilerOutcome::Skip(m) => (Status::Skip, m, None),
     }
 }
@@ -182,7 +206,13 @@ fn run_compiler(rel: &str, text: &str) -> Outcome {
 fn run_execution(rel: &str, text: &str, opts: &RunOptions) -> Outcome {
     let test = match parse_shader_test(text) {
         Ok(t) => t,
-        Err(e) => return (Status::Fail, format!("{rel}:{}: {}", e.line, e.message), None),
+        Err(e) => {
+            return (
+                Status::Fail,
+                format!("{rel}:{}: {}", e.line, e.message),
+                None,
+            );
+        }
     };
     #[cfg(feature = "gl")]
     {
@@ -192,7 +222,11 @@ fn run_execution(rel: &str, text: &str, opts: &RunOptions) -> Outcome {
     #[cfg(not(feature = "gl"))]
     {
         let _ = (test, opts);
-        (Status::Skip, "vitrail-conform was built without the `gl` feature".into(), None)
+        (
+            Status::Skip,
+            "vitrail-conform was built without the `gl` feature".into(),
+            None,
+        )
     }
 }
 
@@ -210,13 +244,28 @@ fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// after `opts.timeout` becomes [`Status::Timeout`] (its thread is abandoned: Rust cannot kill
 /// a thread, so a hung test keeps one core busy until the process exits).
 pub fn run_test(root: &Path, rel: &str, opts: &RunOptions) -> TestResult {
-    let (tx, rx) = mpsc::channel();
     let (root_owned, rel_owned, o) = (root.to_path_buf(), rel.to_string(), opts.clone());
+    guarded(rel, opts.timeout, move || {
+        run_test_inline(&root_owned, &rel_owned, &o)
+    })
+}
+
+/// Runs `f` in a new thread with `catch_unwind` and a timeout.
+fn guarded(
+    rel: &str,
+    timeout: Duration,
+    f: impl FnOnce() -> TestResult + Send + 'static,
+) -> TestResult {
+    let (tx, rx) = mpsc::channel();
     let start = Instant::now();
-    let spawned = std::thread::Builder::new().name(format!("test {rel}")).stack_size(64 << 20).spawn(move || {
-        let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_test_inline(&root_owned, &rel_owned, &o)));
-        let _ = tx.send(r.map_err(|p| panic_message(&*p)));
-    });
+    // Deeply nested shaders recurse in the front end and the interpreter: a big stack.
+    let spawned = std::thread::Builder::new()
+        .name(format!("test {rel}"))
+        .stack_size(64 << 20)
+        .spawn(move || {
+            let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+            let _ = tx.send(r.map_err(|p| panic_message(&*p)));
+        });
     let kind = TestKind::of(rel).unwrap_or(TestKind::Execution);
     let fail = |status, message| TestResult {
         path: rel.to_string(),
@@ -229,17 +278,27 @@ pub fn run_test(root: &Path, rel: &str, opts: &RunOptions) -> TestResult {
     if let Err(e) = spawned {
         return fail(Status::Crash, format!("cannot spawn the test thread: {e}"));
     }
-    match rx.recv_timeout(opts.timeout) {
+    match rx.recv_timeout(timeout) {
         Ok(Ok(r)) => r,
         Ok(Err(msg)) => fail(Status::Crash, format!("panicked: {msg}")),
-        Err(mpsc::RecvTimeoutError::Timeout) => fail(Status::Timeout, format!("no result after {:?}", opts.timeout)),
-        Err(mpsc::RecvTimeoutError::Disconnected) => fail(Status::Crash, "the test thread died without a result".into()),
+        Err(mpsc::RecvTimeoutError::Timeout) => {
+            fail(Status::Timeout, format!("no result after {timeout:?}"))
+        }
+        Err(mpsc::RecvTimeoutError::Disconnected) => fail(
+            Status::Crash,
+            "the test thread died without a result".into(),
+        ),
     }
 }
 
 /// Runs `tests` on `opts.jobs` worker threads; `on_result` sees each result as it arrives
 /// (in completion order). The returned results are in the order of `tests`.
-pub fn run_all(root: &Path, tests: &[String], opts: &RunOptions, mut on_result: impl FnMut(&TestResult)) -> Vec<TestResult> {
+pub fn run_all(
+    root: &Path,
+    tests: &[String],
+    opts: &RunOptions,
+    mut on_result: impl FnMut(&TestResult),
+) -> Vec<TestResult> {
     let jobs = opts.jobs.max(1).min(tests.len().max(1));
     let next = std::sync::atomic::AtomicUsize::new(0);
     let (tx, rx) = mpsc::channel::<(usize, TestResult)>();
@@ -281,7 +340,11 @@ pub fn skipped_result(rel: &str, why: &str) -> TestResult {
 
 /// Selects tests: `list` (paths relative to the root, one per line, `#` comments) or every
 /// discovered test, then those whose path contains `filter`.
-pub fn select(root: &Path, list: Option<&str>, filter: Option<&str>) -> Result<Vec<String>, String> {
+pub fn select(
+    root: &Path,
+    list: Option<&str>,
+    filter: Option<&str>,
+) -> Result<Vec<String>, String> {
     let mut tests = match list {
         Some(text) => text
             .lines()
@@ -299,3 +362,35 @@ pub fn select(root: &Path, list: Option<&str>, filter: Option<&str>) -> Result<V
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod guard_tests {
+    use super::*;
+
+    #[test]
+    fn panic_is_a_crash_of_that_test() {
+        let r = guarded("x.shader_test", Duration::from_secs(5), || {
+            panic!("boom at line 3")
+        });
+        assert_eq!(r.status, Status::Crash);
+        assert_eq!(r.message, "panicked: boom at line 3");
+    }
+
+    #[test]
+    fn hang_is_a_timeout() {
+        let r = guarded("y.frag", Duration::from_millis(50), || {
+            std::thread::sleep(Duration::from_secs(2));
+            skipped_result("y.frag", "unreachable")
+        });
+        assert_eq!((r.status, r.kind), (Status::Timeout, TestKind::Compiler));
+        assert!(r.message.starts_with("no result after"), "{}", r.message);
+    }
+
+    #[test]
+    fn result_passes_through() {
+        let r = guarded("z.vert", Duration::from_secs(5), || {
+            skipped_result("z.vert", "why")
+        });
+        assert_eq!((r.status, r.message.as_str()), (Status::Skip, "why"));
+    }
+}

@@ -45,9 +45,16 @@ pub enum Require {
     Glsl(u32),
     /// `GL >= major.minor`, as 10 * major + minor (2.1 → 21).
     Gl(u32),
-    Size { width: u32, height: u32 },
+    Size {
+        width: u32,
+        height: u32,
+    },
     DepthBuffer,
-    Limit { limit: Limit, op: CmpOp, value: u32 },
+    Limit {
+        limit: Limit,
+        op: CmpOp,
+        value: u32,
+    },
     /// `rlimit N`: an address-space cap; accepted as a no-op (FORMAT.md §1.2).
     Rlimit(u64),
 }
@@ -151,12 +158,26 @@ pub enum UniformValues {
 /// Texture images the `texture` command builds (FORMAT.md §3.2).
 #[derive(Clone, Debug, PartialEq)]
 pub enum TextureImage {
-    Rgbw2d { width: u32, height: u32 },
+    Rgbw2d {
+        width: u32,
+        height: u32,
+    },
     Rgbw1d,
     Rgbw3d,
-    Checkerboard { level: u32, width: u32, height: u32, color1: [f32; 4], color2: [f32; 4] },
-    Shadow2d { width: u32, height: u32 },
-    Shadow1d { width: u32 },
+    Checkerboard {
+        level: u32,
+        width: u32,
+        height: u32,
+        color1: [f32; 4],
+        color2: [f32; 4],
+    },
+    Shadow2d {
+        width: u32,
+        height: u32,
+    },
+    Shadow1d {
+        width: u32,
+    },
 }
 
 /// `texparameter` targets.
@@ -245,18 +266,43 @@ pub enum Command {
     /// `ortho` (`None`: 0..W, 0..H) or `ortho l r b t`.
     Ortho(Option<[f64; 4]>),
     Frustum([f64; 6]),
-    DrawRect { space: RectSpace, rect: [f32; 4], tex: Option<[f32; 4]> },
-    DrawArrays { mode: PrimMode, first: i32, count: i32 },
+    DrawRect {
+        space: RectSpace,
+        rect: [f32; 4],
+        tex: Option<[f32; 4]>,
+    },
+    DrawArrays {
+        mode: PrimMode,
+        first: i32,
+        count: i32,
+    },
     Enable(Cap, bool),
     ShadeFlat(bool),
-    ClipPlane { plane: u32, equation: [f64; 4] },
+    ClipPlane {
+        plane: u32,
+        equation: [f64; 4],
+    },
     /// A hint: accepted and ignored.
     Hint,
-    Uniform { ty: UniformType, name: String, values: UniformValues },
-    Texture { unit: u32, image: TextureImage },
-    TexParameter { target: TexTarget, param: TexParam },
+    Uniform {
+        ty: UniformType,
+        name: String,
+        values: UniformValues,
+    },
+    Texture {
+        unit: u32,
+        image: TextureImage,
+    },
+    TexParameter {
+        target: TexTarget,
+        param: TexParam,
+    },
     Probe(ColorProbe),
-    ProbeDepth { x: i32, y: i32, depth: f32 },
+    ProbeDepth {
+        x: i32,
+        y: i32,
+        depth: f32,
+    },
     LinkError,
     LinkSuccess,
     /// `tolerance r g b a`.

@@ -19,7 +19,10 @@ impl std::fmt::Display for ParseError {
 type PResult<T> = Result<T, String>;
 
 fn err<T>(line: u32, message: impl Into<String>) -> Result<T, ParseError> {
-    Err(ParseError { line, message: message.into() })
+    Err(ParseError {
+        line,
+        message: message.into(),
+    })
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -66,7 +69,12 @@ pub fn parse_shader_test(text: &str) -> Result<ShaderTest, ParseError> {
     Ok(t)
 }
 
-fn finish(t: &mut ShaderTest, section: Section, header_line: u32, body: &[(u32, &str)]) -> Result<(), ParseError> {
+fn finish(
+    t: &mut ShaderTest,
+    section: Section,
+    header_line: u32,
+    body: &[(u32, &str)],
+) -> Result<(), ParseError> {
     match section {
         Section::Comment => {}
         Section::Require => {
@@ -82,11 +90,18 @@ fn finish(t: &mut ShaderTest, section: Section, header_line: u32, body: &[(u32, 
                 source.push_str(l);
                 source.push('\n');
             }
-            t.shaders.push(ShaderSection { kind, header_line, source });
+            t.shaders.push(ShaderSection {
+                kind,
+                header_line,
+                source,
+            });
         }
         Section::VertexData => {
             let vd = parse_vertex_data(body)?;
-            t.vertex_data = Some(Located { line: header_line, item: vd });
+            t.vertex_data = Some(Located {
+                line: header_line,
+                item: vd,
+            });
         }
         Section::Test => {
             let mut cmds = Vec::new();
@@ -108,7 +123,9 @@ fn finish(t: &mut ShaderTest, section: Section, header_line: u32, body: &[(u32, 
 fn parse_require(text: &str) -> PResult<Option<Require>> {
     let w: Vec<&str> = text.split_whitespace().collect();
     let version = |v: &str, scale: u32| -> PResult<u32> {
-        let (maj, min) = v.split_once('.').ok_or_else(|| format!("bad version `{v}`"))?;
+        let (maj, min) = v
+            .split_once('.')
+            .ok_or_else(|| format!("bad version `{v}`"))?;
         let maj: u32 = maj.parse().map_err(|_| format!("bad version `{v}`"))?;
         let min: u32 = min.parse().map_err(|_| format!("bad version `{v}`"))?;
         Ok(maj * scale + min)
@@ -136,18 +153,27 @@ fn parse_require(text: &str) -> PResult<Option<Require>> {
             }
             Require::Gl(version(v, 10)?)
         }
-        ["SIZE", w, h, ..] => Require::Size { width: parse_u32(w)?, height: parse_u32(h)? },
+        ["SIZE", w, h, ..] => Require::Size {
+            width: parse_u32(w)?,
+            height: parse_u32(h)?,
+        },
         ["depthbuffer", ..] => Require::DepthBuffer,
         ["rlimit", n, ..] => Require::Rlimit(parse_int(n)? as u64),
         [name, o, v, ..] if name.starts_with("GL_MAX_") => {
             let limit = match *name {
                 "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS" => Limit::MaxFragmentUniformComponents,
                 "GL_MAX_VERTEX_UNIFORM_COMPONENTS" => Limit::MaxVertexUniformComponents,
-                "GL_MAX_VARYING_COMPONENTS" | "GL_MAX_VARYING_FLOATS" => Limit::MaxVaryingComponents,
+                "GL_MAX_VARYING_COMPONENTS" | "GL_MAX_VARYING_FLOATS" => {
+                    Limit::MaxVaryingComponents
+                }
                 other => return Err(format!("unknown limit `{other}`")),
             };
             let op = op(o).ok_or_else(|| format!("bad comparison `{o}`"))?;
-            Require::Limit { limit, op, value: parse_u32(v)? }
+            Require::Limit {
+                limit,
+                op,
+                value: parse_u32(v)?,
+            }
         }
         _ => return Ok(None),
     }))
@@ -176,13 +202,22 @@ fn parse_vertex_data(body: &[(u32, &str)]) -> Result<VertexData, ParseError> {
                     row.push(parse_float(tok).map_err(|m| ParseError { line, message: m })?);
                 }
                 if row.len() != want as usize {
-                    return err(line, format!("vertex data row has {} values, the header needs {want}", row.len()));
+                    return err(
+                        line,
+                        format!(
+                            "vertex data row has {} values, the header needs {want}",
+                            row.len()
+                        ),
+                    );
                 }
                 rows.push(row);
             }
         }
     }
-    Ok(VertexData { columns: columns.unwrap_or_default(), rows })
+    Ok(VertexData {
+        columns: columns.unwrap_or_default(),
+        rows,
+    })
 }
 
 fn parse_column(h: &str) -> PResult<Column> {
@@ -191,24 +226,40 @@ fn parse_column(h: &str) -> PResult<Column> {
         return Err(format!("vertex data column `{h}` is not NAME/TYPE/N"));
     };
     if *ty != "float" {
-        return Err(format!("vertex data column `{h}`: only type `float` is supported"));
+        return Err(format!(
+            "vertex data column `{h}`: only type `float` is supported"
+        ));
     }
     let components = match *n {
         "1" | "float" => 1,
         "2" | "vec2" => 2,
         "3" | "vec3" => 3,
         "4" | "vec4" => 4,
-        other => return Err(format!("vertex data column `{h}`: unsupported component count `{other}`")),
+        other => {
+            return Err(format!(
+                "vertex data column `{h}`: unsupported component count `{other}`"
+            ));
+        }
     };
-    let location = if name.bytes().all(|b| b.is_ascii_digit()) { name.parse().ok() } else { None };
-    Ok(Column { name: name.to_string(), location, components })
+    let location = if name.bytes().all(|b| b.is_ascii_digit()) {
+        name.parse().ok()
+    } else {
+        None
+    };
+    Ok(Column {
+        name: name.to_string(),
+        location,
+        components,
+    })
 }
 
 /// C `strtod` on a whole token, plus piglit's `0x` = raw IEEE-754 bits (FORMAT.md §1.5).
 pub(crate) fn parse_float(tok: &str) -> PResult<f32> {
     let t = tok.trim();
     if let Some(hex) = t.strip_prefix("0x").or_else(|| t.strip_prefix("0X")) {
-        return u32::from_str_radix(hex, 16).map(f32::from_bits).map_err(|_| format!("bad float `{tok}`"));
+        return u32::from_str_radix(hex, 16)
+            .map(f32::from_bits)
+            .map_err(|_| format!("bad float `{tok}`"));
     }
     if let Ok(v) = t.parse::<f32>() {
         return Ok(v);
@@ -249,7 +300,9 @@ fn parse_u32(tok: &str) -> PResult<u32> {
 
 /// Numbers of a command's argument text: parentheses and commas are separators.
 fn numbers(args: &str) -> Vec<&str> {
-    args.split(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == ',').filter(|s| !s.is_empty()).collect()
+    args.split(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == ',')
+        .filter(|s| !s.is_empty())
+        .collect()
 }
 
 /// Exactly the first `n` numbers; the rest of the line is ignored (FORMAT.md §1.5).
@@ -273,14 +326,19 @@ fn doubles<const N: usize>(cmd: &str, args: &str) -> PResult<[f64; N]> {
     let mut out = [0f64; N];
     for (o, t) in out.iter_mut().zip(&toks) {
         // Matrices are built in double like piglit's piglit_ortho_matrix; strtod precision.
-        *o = t.parse::<f64>().or_else(|_| parse_float(t).map(f64::from))?;
+        *o = t
+            .parse::<f64>()
+            .or_else(|_| parse_float(t).map(f64::from))?;
     }
     Ok(out)
 }
 
 /// One `[test]` line, trimmed, non-empty, not a comment.
 pub(crate) fn parse_command(s: &str) -> PResult<Command> {
-    let pre = |p: &str| s.strip_prefix(p).filter(|r| r.is_empty() || r.starts_with(char::is_whitespace));
+    let pre = |p: &str| {
+        s.strip_prefix(p)
+            .filter(|r| r.is_empty() || r.starts_with(char::is_whitespace))
+    };
     if let Some(a) = pre("clear color") {
         return Ok(Command::ClearColor(floats::<4>("clear color", a)?));
     }
@@ -294,7 +352,11 @@ pub(crate) fn parse_command(s: &str) -> PResult<Command> {
         return Ok(Command::Color(floats::<4>("color", a)?));
     }
     if let Some(a) = pre("ortho") {
-        return Ok(Command::Ortho(if numbers(a).is_empty() { None } else { Some(doubles::<4>("ortho", a)?) }));
+        return Ok(Command::Ortho(if numbers(a).is_empty() {
+            None
+        } else {
+            Some(doubles::<4>("ortho", a)?)
+        }));
     }
     if let Some(a) = pre("frustum") {
         return Ok(Command::Frustum(doubles::<6>("frustum", a)?));
@@ -310,9 +372,17 @@ pub(crate) fn parse_command(s: &str) -> PResult<Command> {
             });
         }
         if let Some(r) = a.strip_prefix("ortho") {
-            return Ok(Command::DrawRect { space: RectSpace::Pixels, rect: floats::<4>("draw rect ortho", r)?, tex: None });
+            return Ok(Command::DrawRect {
+                space: RectSpace::Pixels,
+                rect: floats::<4>("draw rect ortho", r)?,
+                tex: None,
+            });
         }
-        return Ok(Command::DrawRect { space: RectSpace::Object, rect: floats::<4>("draw rect", a)?, tex: None });
+        return Ok(Command::DrawRect {
+            space: RectSpace::Object,
+            rect: floats::<4>("draw rect", a)?,
+            tex: None,
+        });
     }
     if let Some(a) = pre("draw arrays") {
         let w: Vec<&str> = a.split_whitespace().collect();
@@ -320,14 +390,19 @@ pub(crate) fn parse_command(s: &str) -> PResult<Command> {
             return Err("`draw arrays` needs MODE first count".into());
         };
         let mode = prim_mode(mode).ok_or_else(|| format!("unknown primitive mode `{mode}`"))?;
-        let first = i32::try_from(parse_int(first)?).map_err(|_| format!("`{first}` out of range"))?;
-        let count = i32::try_from(parse_int(count)?).map_err(|_| format!("`{count}` out of range"))?;
+        let first =
+            i32::try_from(parse_int(first)?).map_err(|_| format!("`{first}` out of range"))?;
+        let count =
+            i32::try_from(parse_int(count)?).map_err(|_| format!("`{count}` out of range"))?;
         return Ok(Command::DrawArrays { mode, first, count });
     }
     for (word, on) in [("enable", true), ("disable", false)] {
         if let Some(a) = pre(word) {
             let name = a.trim();
-            return Ok(Command::Enable(cap(name).ok_or_else(|| format!("unknown capability `{name}`"))?, on));
+            return Ok(Command::Enable(
+                cap(name).ok_or_else(|| format!("unknown capability `{name}`"))?,
+                on,
+            ));
         }
     }
     if let Some(a) = pre("shade model") {
@@ -339,10 +414,15 @@ pub(crate) fn parse_command(s: &str) -> PResult<Command> {
     }
     if let Some(a) = pre("clip plane") {
         let toks = numbers(a);
-        let Some(first) = toks.first() else { return Err("`clip plane` needs i a b c d".into()) };
+        let Some(first) = toks.first() else {
+            return Err("`clip plane` needs i a b c d".into());
+        };
         let plane = parse_u32(first)?;
         let eq = doubles::<4>("clip plane", &toks[1..].join(" "))?;
-        return Ok(Command::ClipPlane { plane, equation: eq });
+        return Ok(Command::ClipPlane {
+            plane,
+            equation: eq,
+        });
     }
     if pre("hint").is_some() {
         return Ok(Command::Hint);
@@ -367,7 +447,11 @@ pub(crate) fn parse_command(s: &str) -> PResult<Command> {
     }
     if let Some(a) = pre("probe depth") {
         let v = floats::<3>("probe depth", a)?;
-        return Ok(Command::ProbeDepth { x: v[0] as i32, y: v[1] as i32, depth: v[2] });
+        return Ok(Command::ProbeDepth {
+            x: v[0] as i32,
+            y: v[1] as i32,
+            depth: v[2],
+        });
     }
     parse_probe(s).unwrap_or_else(|| Err(format!("unknown command `{s}`")))
 }
@@ -411,7 +495,11 @@ fn parse_probe(s: &str) -> Option<PResult<Command>> {
     let cmd = || -> PResult<Command> {
         let toks = numbers(args);
         if toks.len() < npos + nc {
-            return Err(format!("`{s}` needs {} numbers, found {}", npos + nc, toks.len()));
+            return Err(format!(
+                "`{s}` needs {} numbers, found {}",
+                npos + nc,
+                toks.len()
+            ));
         }
         let mut v = Vec::with_capacity(npos + nc);
         for t in &toks[..npos + nc] {
@@ -423,13 +511,26 @@ fn parse_probe(s: &str) -> Option<PResult<Command>> {
         let region = if all {
             ProbeRegion::All
         } else if rect {
-            ProbeRegion::Rect { x: v[0] as i32, y: v[1] as i32, w: v[2] as i32, h: v[3] as i32 }
+            ProbeRegion::Rect {
+                x: v[0] as i32,
+                y: v[1] as i32,
+                w: v[2] as i32,
+                h: v[3] as i32,
+            }
         } else if relative {
             ProbeRegion::Relative { fx: v[0], fy: v[1] }
         } else {
-            ProbeRegion::Pixel { x: v[0] as i32, y: v[1] as i32 }
+            ProbeRegion::Pixel {
+                x: v[0] as i32,
+                y: v[1] as i32,
+            }
         };
-        Ok(Command::Probe(ColorProbe { region, channels, expected, warn }))
+        Ok(Command::Probe(ColorProbe {
+            region,
+            channels,
+            expected,
+            warn,
+        }))
     };
     Some(cmd())
 }
@@ -441,7 +542,10 @@ fn parse_uniform(a: &str) -> PResult<Command> {
     };
     let uty = uniform_type(ty).ok_or_else(|| format!("unsupported uniform type `{ty}`"))?;
     let rest: Vec<&str> = w.collect();
-    let rest = numbers(&rest.join(" ")).into_iter().map(str::to_string).collect::<Vec<_>>();
+    let rest = numbers(&rest.join(" "))
+        .into_iter()
+        .map(str::to_string)
+        .collect::<Vec<_>>();
     let n = uty.count();
     if rest.is_empty() {
         return Err(format!("`uniform {ty} {name}` has no values"));
@@ -461,9 +565,18 @@ fn parse_uniform(a: &str) -> PResult<Command> {
             }
             UniformValues::Ints(v)
         }
-        _ => UniformValues::Floats(rest[..n].iter().map(|t| parse_float(t)).collect::<PResult<_>>()?),
+        _ => UniformValues::Floats(
+            rest[..n]
+                .iter()
+                .map(|t| parse_float(t))
+                .collect::<PResult<_>>()?,
+        ),
     };
-    Ok(Command::Uniform { ty: uty, name: name.to_string(), values })
+    Ok(Command::Uniform {
+        ty: uty,
+        name: name.to_string(),
+        values,
+    })
 }
 
 fn uniform_type(t: &str) -> Option<UniformType> {
@@ -497,24 +610,49 @@ fn parse_texture(a: &str) -> PResult<Command> {
     let (kind, rest) = a.split_once(char::is_whitespace).unwrap_or((a, ""));
     let toks = numbers(rest);
     let num = |i: usize| -> PResult<u32> {
-        parse_u32(toks.get(i).ok_or_else(|| format!("`texture {kind}` is missing argument {}", i + 1))?)
+        parse_u32(
+            toks.get(i)
+                .ok_or_else(|| format!("`texture {kind}` is missing argument {}", i + 1))?,
+        )
     };
     let fl = |i: usize| -> PResult<f32> {
-        parse_float(toks.get(i).ok_or_else(|| format!("`texture {kind}` is missing argument {}", i + 1))?)
+        parse_float(
+            toks.get(i)
+                .ok_or_else(|| format!("`texture {kind}` is missing argument {}", i + 1))?,
+        )
     };
     let (unit, image) = match kind {
         "rgbw" => match toks.first().copied() {
             Some("1D") => (num(1)?, TextureImage::Rgbw1d),
             Some("3D") => (num(1)?, TextureImage::Rgbw3d),
-            _ => (num(0)?, TextureImage::Rgbw2d { width: num(1)?, height: num(2)? }),
+            _ => (
+                num(0)?,
+                TextureImage::Rgbw2d {
+                    width: num(1)?,
+                    height: num(2)?,
+                },
+            ),
         },
         "checkerboard" => {
-            let c = |k: usize| -> PResult<[f32; 4]> { Ok([fl(k)?, fl(k + 1)?, fl(k + 2)?, fl(k + 3)?]) };
-            let image =
-                TextureImage::Checkerboard { level: num(1)?, width: num(2)?, height: num(3)?, color1: c(4)?, color2: c(8)? };
+            let c = |k: usize| -> PResult<[f32; 4]> {
+                Ok([fl(k)?, fl(k + 1)?, fl(k + 2)?, fl(k + 3)?])
+            };
+            let image = TextureImage::Checkerboard {
+                level: num(1)?,
+                width: num(2)?,
+                height: num(3)?,
+                color1: c(4)?,
+                color2: c(8)?,
+            };
             (num(0)?, image)
         }
-        "shadow2D" => (num(0)?, TextureImage::Shadow2d { width: num(1)?, height: num(2)? }),
+        "shadow2D" => (
+            num(0)?,
+            TextureImage::Shadow2d {
+                width: num(1)?,
+                height: num(2)?,
+            },
+        ),
         "shadow1D" => (num(0)?, TextureImage::Shadow1d { width: num(1)? }),
         other => return Err(format!("unsupported texture kind `{other}`")),
     };
@@ -577,6 +715,11 @@ fn cap(s: &str) -> Option<Cap> {
         "GL_VERTEX_PROGRAM_TWO_SIDE" => Cap::VertexProgramTwoSide,
         "GL_PROGRAM_POINT_SIZE" | "GL_VERTEX_PROGRAM_POINT_SIZE" => Cap::ProgramPointSize,
         "GL_DEPTH_CLAMP" => Cap::DepthClamp,
-        _ => Cap::ClipPlane(s.strip_prefix("GL_CLIP_PLANE")?.parse().ok().filter(|i: &u32| *i < 8)?),
+        _ => Cap::ClipPlane(
+            s.strip_prefix("GL_CLIP_PLANE")?
+                .parse()
+                .ok()
+                .filter(|i: &u32| *i < 8)?,
+        ),
     })
 }

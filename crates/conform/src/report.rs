@@ -4,8 +4,8 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::expectations::{Expectations, Verdict};
 use crate::TestResult;
+use crate::expectations::{Expectations, Verdict};
 
 /// Counts for the summary line.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -37,12 +37,18 @@ impl Summary {
 
     /// Exactly `N passed, M failed, K skipped`.
     pub fn line(&self) -> String {
-        format!("{} passed, {} failed, {} skipped", self.passed, self.failed, self.skipped)
+        format!(
+            "{} passed, {} failed, {} skipped",
+            self.passed, self.failed, self.skipped
+        )
     }
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// `results.json`: one object per test.
@@ -72,7 +78,11 @@ pub fn json(results: &[TestResult], exp: Option<&Expectations>) -> String {
 /// `junit.xml`: failures are JUnit failures; with expectations, only unexpected ones are.
 pub fn junit(results: &[TestResult], exp: Option<&Expectations>) -> String {
     let s = Summary::of(results, exp);
-    let failures = if exp.is_some() { s.unexpected_failures + s.unexpected_passes } else { s.failed };
+    let failures = if exp.is_some() {
+        s.unexpected_failures + s.unexpected_passes
+    } else {
+        s.failed
+    };
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         out,
@@ -91,10 +101,18 @@ pub fn junit(results: &[TestResult], exp: Option<&Expectations>) -> String {
         );
         let verdict = exp.map(|e| e.judge(r));
         let body = match (r.status, verdict) {
-            (crate::Status::Skip, _) => format!("<skipped message=\"{}\"/>", xml_escape(&r.message)),
+            (crate::Status::Skip, _) => {
+                format!("<skipped message=\"{}\"/>", xml_escape(&r.message))
+            }
             (_, Some(Verdict::Expected)) | (crate::Status::Pass, None) => String::new(),
-            (_, Some(Verdict::UnexpectedPass)) => "<failure message=\"unexpected pass\"/>".to_string(),
-            (st, _) => format!("<failure message=\"{}: {}\"/>", st.name(), xml_escape(&r.message)),
+            (_, Some(Verdict::UnexpectedPass)) => {
+                "<failure message=\"unexpected pass\"/>".to_string()
+            }
+            (st, _) => format!(
+                "<failure message=\"{}: {}\"/>",
+                st.name(),
+                xml_escape(&r.message)
+            ),
         };
         if body.is_empty() {
             out.push_str("/>\n");
@@ -110,7 +128,10 @@ pub fn junit(results: &[TestResult], exp: Option<&Expectations>) -> String {
 pub fn write(dir: &Path, results: &[TestResult], exp: Option<&Expectations>) -> Result<(), String> {
     let io = |p: &Path, e: std::io::Error| format!("cannot write {}: {e}", p.display());
     std::fs::create_dir_all(dir.join("img")).map_err(|e| io(dir, e))?;
-    for (name, text) in [("results.json", json(results, exp)), ("junit.xml", junit(results, exp))] {
+    for (name, text) in [
+        ("results.json", json(results, exp)),
+        ("junit.xml", junit(results, exp)),
+    ] {
         let p = dir.join(name);
         std::fs::write(&p, text).map_err(|e| io(&p, e))?;
     }

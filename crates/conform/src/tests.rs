@@ -41,13 +41,30 @@ texture checkerboard 1 0 (8, 8) (0.0, 0.0, 0.0, 0.0) (1.0, 0.0, 0.0, 0.0)
 #[test]
 fn parses_every_section() {
     let t = parse_shader_test(SAMPLE).unwrap();
-    let reqs: Vec<(u32, Require)> = t.requires.iter().map(|r| (r.line, r.item.clone())).collect();
+    let reqs: Vec<(u32, Require)> = t
+        .requires
+        .iter()
+        .map(|r| (r.line, r.item.clone()))
+        .collect();
     assert_eq!(
         reqs,
         vec![
             (3, Require::Glsl(110)),
-            (4, Require::Size { width: 20, height: 20 }),
-            (5, Require::Limit { limit: Limit::MaxVaryingComponents, op: CmpOp::Ge, value: 12 }),
+            (
+                4,
+                Require::Size {
+                    width: 20,
+                    height: 20
+                }
+            ),
+            (
+                5,
+                Require::Limit {
+                    limit: Limit::MaxVaryingComponents,
+                    op: CmpOp::Ge,
+                    value: 12
+                }
+            ),
             (6, Require::DepthBuffer),
         ]
     );
@@ -56,17 +73,37 @@ fn parses_every_section() {
     assert_eq!(t.shaders[0].kind, ShaderKind::VertexPassthrough);
     assert_eq!(t.shaders[1].kind, ShaderKind::Fragment);
     assert_eq!(t.shaders[1].header_line, 11);
-    assert_eq!(t.shaders[1].source, "void main() { gl_FragColor = vec4(0.0, 1.0, 0.0, 1.0); }\n\n");
+    assert_eq!(
+        t.shaders[1].source,
+        "void main() { gl_FragColor = vec4(0.0, 1.0, 0.0, 1.0); }\n\n"
+    );
     let vd = &t.vertex_data.as_ref().unwrap().item;
-    assert_eq!(vd.columns[0], Column { name: "vertex".into(), location: None, components: 3 });
+    assert_eq!(
+        vd.columns[0],
+        Column {
+            name: "vertex".into(),
+            location: None,
+            components: 3
+        }
+    );
     assert_eq!(vd.columns[1].components, 1);
-    assert_eq!(vd.rows, vec![vec![0.0, 0.0, 0.0, 1.0], vec![1.0, 2.0, 3.0, 4.0]]);
+    assert_eq!(
+        vd.rows,
+        vec![vec![0.0, 0.0, 0.0, 1.0], vec![1.0, 2.0, 3.0, 4.0]]
+    );
     let cmds = t.commands.unwrap();
     let lines: Vec<u32> = cmds.iter().map(|c| c.line).collect();
     assert_eq!(lines, vec![20, 22, 24, 25, 26, 27, 28, 29, 30]);
     assert_eq!(cmds[0].item, Command::ClearColor([0.0, 0.0, 1.0, 0.0]));
     assert_eq!(cmds[1].item, Command::Clear);
-    assert_eq!(cmds[2].item, Command::DrawRect { space: RectSpace::Object, rect: [-1.0, -1.0, 2.0, 2.0], tex: None });
+    assert_eq!(
+        cmds[2].item,
+        Command::DrawRect {
+            space: RectSpace::Object,
+            rect: [-1.0, -1.0, 2.0, 2.0],
+            tex: None
+        }
+    );
     assert_eq!(
         cmds[3].item,
         Command::Probe(ColorProbe {
@@ -85,14 +122,33 @@ fn parses_every_section() {
             warn: false
         })
     );
-    assert!(matches!(cmds[5].item, Command::Probe(ColorProbe { region: ProbeRegion::Rect { x: 0, y: 4, w: 4, h: 4 }, .. })));
+    assert!(matches!(
+        cmds[5].item,
+        Command::Probe(ColorProbe {
+            region: ProbeRegion::Rect {
+                x: 0,
+                y: 4,
+                w: 4,
+                h: 4
+            },
+            ..
+        })
+    ));
     assert_eq!(
         cmds[6].item,
-        Command::Uniform { ty: UniformType::Mat(2, 2), name: "m".into(), values: UniformValues::Floats(vec![1.0, 2.0, 3.0, 4.0]) }
+        Command::Uniform {
+            ty: UniformType::Mat(2, 2),
+            name: "m".into(),
+            values: UniformValues::Floats(vec![1.0, 2.0, 3.0, 4.0])
+        }
     );
     assert_eq!(
         cmds[7].item,
-        Command::Uniform { ty: UniformType::Int(2), name: "v".into(), values: UniformValues::Ints(vec![16, -8]) }
+        Command::Uniform {
+            ty: UniformType::Int(2),
+            name: "v".into(),
+            values: UniformValues::Ints(vec![16, -8])
+        }
     );
     assert_eq!(
         cmds[8].item,
@@ -112,14 +168,27 @@ fn parses_every_section() {
 #[test]
 fn located_errors() {
     let e = parse_shader_test("[require]\nGLSL >= 1.10\n[geometry shader]\n").unwrap_err();
-    assert_eq!((e.line, e.message.as_str()), (3, "unknown section `[geometry shader]`"));
+    assert_eq!(
+        (e.line, e.message.as_str()),
+        (3, "unknown section `[geometry shader]`")
+    );
     let e = parse_shader_test("[test]\nclear\nfrobnicate 1 2\n").unwrap_err();
-    assert_eq!((e.line, e.message.as_str()), (3, "unknown command `frobnicate 1 2`"));
+    assert_eq!(
+        (e.line, e.message.as_str()),
+        (3, "unknown command `frobnicate 1 2`")
+    );
     let e = parse_shader_test("[test]\nprobe rgba 1 2 0 1\n").unwrap_err();
     assert_eq!(e.line, 2);
-    assert!(e.message.contains("needs 6 numbers, found 4"), "{}", e.message);
+    assert!(
+        e.message.contains("needs 6 numbers, found 4"),
+        "{}",
+        e.message
+    );
     let e = parse_shader_test("[vertex data]\na/float/2\n1 2 3\n").unwrap_err();
-    assert_eq!((e.line, e.message.as_str()), (3, "vertex data row has 3 values, the header needs 2"));
+    assert_eq!(
+        (e.line, e.message.as_str()),
+        (3, "vertex data row has 3 values, the header needs 2")
+    );
     let e = parse_shader_test("[require]\nGLSL < 1.30\n").unwrap_err();
     assert_eq!(e.line, 2);
 }
@@ -134,7 +203,10 @@ fn no_test_section_is_none() {
 
 #[test]
 fn numbers_follow_strtod_and_strtol() {
-    assert_eq!(parse_float("0x7f000000").unwrap(), f32::from_bits(0x7f00_0000));
+    assert_eq!(
+        parse_float("0x7f000000").unwrap(),
+        f32::from_bits(0x7f00_0000)
+    );
     assert_eq!(parse_float("1.00000005e-20").unwrap(), 1.00000005e-20);
     assert_eq!(parse_float("2.").unwrap(), 2.0);
     assert_eq!(parse_float("-.5").unwrap(), -0.5);
@@ -148,43 +220,94 @@ fn numbers_follow_strtod_and_strtol() {
 #[test]
 fn commands() {
     assert_eq!(parse_command("ortho").unwrap(), Command::Ortho(None));
-    assert_eq!(parse_command("ortho 0 1 2 3").unwrap(), Command::Ortho(Some([0.0, 1.0, 2.0, 3.0])));
+    assert_eq!(
+        parse_command("ortho 0 1 2 3").unwrap(),
+        Command::Ortho(Some([0.0, 1.0, 2.0, 3.0]))
+    );
     assert_eq!(
         parse_command("draw rect ortho 4 8 4 4").unwrap(),
-        Command::DrawRect { space: RectSpace::Pixels, rect: [4.0, 8.0, 4.0, 4.0], tex: None }
+        Command::DrawRect {
+            space: RectSpace::Pixels,
+            rect: [4.0, 8.0, 4.0, 4.0],
+            tex: None
+        }
     );
     assert_eq!(
         parse_command("draw rect tex -1 -1 2 2 0 0 1 1").unwrap(),
-        Command::DrawRect { space: RectSpace::Object, rect: [-1.0, -1.0, 2.0, 2.0], tex: Some([0.0, 0.0, 1.0, 1.0]) }
+        Command::DrawRect {
+            space: RectSpace::Object,
+            rect: [-1.0, -1.0, 2.0, 2.0],
+            tex: Some([0.0, 0.0, 1.0, 1.0])
+        }
     );
     assert_eq!(
         parse_command("draw arrays GL_TRIANGLE_FAN 0 3").unwrap(),
-        Command::DrawArrays { mode: PrimMode::TriangleFan, first: 0, count: 3 }
+        Command::DrawArrays {
+            mode: PrimMode::TriangleFan,
+            first: 0,
+            count: 3
+        }
     );
-    assert_eq!(parse_command("enable GL_CLIP_PLANE3").unwrap(), Command::Enable(Cap::ClipPlane(3), true));
+    assert_eq!(
+        parse_command("enable GL_CLIP_PLANE3").unwrap(),
+        Command::Enable(Cap::ClipPlane(3), true)
+    );
     assert!(parse_command("enable GL_BLEND").is_err());
     assert_eq!(
         parse_command("clip plane 0 0.0 0.0 -1.0 -1.75").unwrap(),
-        Command::ClipPlane { plane: 0, equation: [0.0, 0.0, -1.0, -1.75] }
+        Command::ClipPlane {
+            plane: 0,
+            equation: [0.0, 0.0, -1.0, -1.75]
+        }
     );
-    assert_eq!(parse_command("shade model flat").unwrap(), Command::ShadeFlat(true));
+    assert_eq!(
+        parse_command("shade model flat").unwrap(),
+        Command::ShadeFlat(true)
+    );
     assert!(matches!(
         parse_command("probe warn all rgba 0.0 1.0 0.0 1.0").unwrap(),
-        Command::Probe(ColorProbe { region: ProbeRegion::All, warn: true, .. })
+        Command::Probe(ColorProbe {
+            region: ProbeRegion::All,
+            warn: true,
+            ..
+        })
     ));
-    assert_eq!(parse_command("probe depth 10 0 0.5").unwrap(), Command::ProbeDepth { x: 10, y: 0, depth: 0.5 });
-    assert_eq!(parse_command("texture rgbw 1D 0").unwrap(), Command::Texture { unit: 0, image: TextureImage::Rgbw1d });
+    assert_eq!(
+        parse_command("probe depth 10 0 0.5").unwrap(),
+        Command::ProbeDepth {
+            x: 10,
+            y: 0,
+            depth: 0.5
+        }
+    );
+    assert_eq!(
+        parse_command("texture rgbw 1D 0").unwrap(),
+        Command::Texture {
+            unit: 0,
+            image: TextureImage::Rgbw1d
+        }
+    );
     assert_eq!(
         parse_command("texture shadow1D 0 (32)").unwrap(),
-        Command::Texture { unit: 0, image: TextureImage::Shadow1d { width: 32 } }
+        Command::Texture {
+            unit: 0,
+            image: TextureImage::Shadow1d { width: 32 }
+        }
     );
     assert_eq!(
         parse_command("texparameter 2D depth_mode alpha").unwrap(),
-        Command::TexParameter { target: TexTarget::Tex2d, param: TexParam::DepthMode(DepthMode::Alpha) }
+        Command::TexParameter {
+            target: TexTarget::Tex2d,
+            param: TexParam::DepthMode(DepthMode::Alpha)
+        }
     );
     assert_eq!(
         parse_command("uniform uint use_discard 1").unwrap(),
-        Command::Uniform { ty: UniformType::Int(1), name: "use_discard".into(), values: UniformValues::Ints(vec![1]) }
+        Command::Uniform {
+            ty: UniformType::Int(1),
+            name: "use_discard".into(),
+            values: UniformValues::Ints(vec![1])
+        }
     );
     assert_eq!(parse_command("link error").unwrap(), Command::LinkError);
 }
@@ -193,7 +316,8 @@ fn commands() {
 /// must know every construct the set uses.
 #[test]
 fn whole_piglit_set_parses() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/conformance/piglit");
+    let root =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/conformance/piglit");
     if !root.is_dir() {
         eprintln!("skipped: no piglit directory at {}", root.display());
         return;
@@ -204,12 +328,19 @@ fn whole_piglit_set_parses() {
         let text = std::fs::read_to_string(root.join(rel)).unwrap();
         let r = match crate::TestKind::of(rel) {
             Some(crate::TestKind::Compiler) => crate::parse_config(&text).map(|_| ()),
-            _ => parse_shader_test(&text).map(|_| ()).map_err(|e| e.to_string()),
+            _ => parse_shader_test(&text)
+                .map(|_| ())
+                .map_err(|e| e.to_string()),
         };
         if let Err(e) = r {
             bad.push(format!("{rel}: {e}"));
         }
     }
     assert!(tests.len() > 1800, "found only {} tests", tests.len());
-    assert!(bad.is_empty(), "{} files do not parse:\n{}", bad.len(), bad.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "{} files do not parse:\n{}",
+        bad.len(),
+        bad.join("\n")
+    );
 }

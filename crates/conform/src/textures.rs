@@ -45,7 +45,9 @@ pub(crate) fn checkerboard_texels(w: u32, h: u32, c1: [f32; 4], c2: [f32; 4]) ->
 /// Depth ramp: the texel in column x holds x / (w - 1), for every row.
 pub(crate) fn shadow_texels(w: u32, h: u32) -> Vec<f32> {
     let denom = w.saturating_sub(1).max(1) as f32;
-    (0..h).flat_map(|_| (0..w).map(move |x| x as f32 / denom)).collect()
+    (0..h)
+        .flat_map(|_| (0..w).map(move |x| x as f32 / denom))
+        .collect()
 }
 
 fn params(ctx: &mut Context, target: u32, wrap: u32) {
@@ -60,7 +62,11 @@ fn params(ctx: &mut Context, target: u32, wrap: u32) {
 
 fn shadow_params(ctx: &mut Context, target: u32) {
     params(ctx, target, gl::CLAMP_TO_EDGE);
-    ctx.tex_parameter_i(target, gl::TEXTURE_COMPARE_MODE, gl::COMPARE_R_TO_TEXTURE as i32);
+    ctx.tex_parameter_i(
+        target,
+        gl::TEXTURE_COMPARE_MODE,
+        gl::COMPARE_R_TO_TEXTURE as i32,
+    );
     ctx.tex_parameter_i(target, gl::TEXTURE_COMPARE_FUNC, gl::GREATER as i32);
     ctx.tex_parameter_i(target, gl::DEPTH_TEXTURE_MODE, gl::LUMINANCE as i32);
 }
@@ -76,7 +82,17 @@ pub(crate) fn create(ctx: &mut Context, unit: u32, image: &TextureImage) {
         TextureImage::Rgbw2d { width, height } => {
             ctx.bind_texture(gl::TEXTURE_2D, tex);
             let d = rgbw_texels(*width, *height);
-            ctx.tex_image_2d(gl::TEXTURE_2D, 0, rgba, *width as i32, *height as i32, 0, gl::RGBA, gl::FLOAT, Some(&d));
+            ctx.tex_image_2d(
+                gl::TEXTURE_2D,
+                0,
+                rgba,
+                *width as i32,
+                *height as i32,
+                0,
+                gl::RGBA,
+                gl::FLOAT,
+                Some(&d),
+            );
             params(ctx, gl::TEXTURE_2D, gl::CLAMP_TO_EDGE);
             gl::TEXTURE_2D
         }
@@ -89,17 +105,49 @@ pub(crate) fn create(ctx: &mut Context, unit: u32, image: &TextureImage) {
         }
         TextureImage::Rgbw3d => {
             ctx.bind_texture(gl::TEXTURE_3D, tex);
-            let (y, m, c, k) = ([1.0, 1.0, 0.0, 1.0], [1.0, 0.0, 1.0, 1.0], [0.0, 1.0, 1.0, 1.0], [0.0, 0.0, 0.0, 1.0]);
+            let (y, m, c, k) = (
+                [1.0, 1.0, 0.0, 1.0],
+                [1.0, 0.0, 1.0, 1.0],
+                [0.0, 1.0, 1.0, 1.0],
+                [0.0, 0.0, 0.0, 1.0],
+            );
             let d: Vec<f32> = [RED, GREEN, BLUE, WHITE, y, m, c, k].concat();
-            ctx.tex_image_3d(gl::TEXTURE_3D, 0, rgba, 2, 2, 2, 0, gl::RGBA, gl::FLOAT, Some(&d));
+            ctx.tex_image_3d(
+                gl::TEXTURE_3D,
+                0,
+                rgba,
+                2,
+                2,
+                2,
+                0,
+                gl::RGBA,
+                gl::FLOAT,
+                Some(&d),
+            );
             params(ctx, gl::TEXTURE_3D, gl::CLAMP_TO_EDGE);
             gl::TEXTURE_3D
         }
-        TextureImage::Checkerboard { level, width, height, color1, color2 } => {
+        TextureImage::Checkerboard {
+            level,
+            width,
+            height,
+            color1,
+            color2,
+        } => {
             ctx.bind_texture(gl::TEXTURE_2D, tex);
             let d = checkerboard_texels(*width, *height, *color1, *color2);
             let (w, h) = (*width as i32, *height as i32);
-            ctx.tex_image_2d(gl::TEXTURE_2D, *level as i32, rgba, w, h, 0, gl::RGBA, gl::FLOAT, Some(&d));
+            ctx.tex_image_2d(
+                gl::TEXTURE_2D,
+                *level as i32,
+                rgba,
+                w,
+                h,
+                0,
+                gl::RGBA,
+                gl::FLOAT,
+                Some(&d),
+            );
             params(ctx, gl::TEXTURE_2D, gl::CLAMP_TO_BORDER);
             ctx.tex_parameter_fv(gl::TEXTURE_2D, gl::TEXTURE_BORDER_COLOR, &RED);
             gl::TEXTURE_2D
@@ -108,20 +156,43 @@ pub(crate) fn create(ctx: &mut Context, unit: u32, image: &TextureImage) {
             ctx.bind_texture(gl::TEXTURE_2D, tex);
             let d = shadow_texels(*width, *height);
             let (w, h) = (*width as i32, *height as i32);
-            ctx.tex_image_2d(gl::TEXTURE_2D, 0, depth, w, h, 0, gl::DEPTH_COMPONENT, gl::FLOAT, Some(&d));
+            ctx.tex_image_2d(
+                gl::TEXTURE_2D,
+                0,
+                depth,
+                w,
+                h,
+                0,
+                gl::DEPTH_COMPONENT,
+                gl::FLOAT,
+                Some(&d),
+            );
             shadow_params(ctx, gl::TEXTURE_2D);
             gl::TEXTURE_2D
         }
         TextureImage::Shadow1d { width } => {
             ctx.bind_texture(gl::TEXTURE_1D, tex);
             let d = shadow_texels(*width, 1);
-            ctx.tex_image_1d(gl::TEXTURE_1D, 0, depth, *width as i32, 0, gl::DEPTH_COMPONENT, gl::FLOAT, Some(&d));
+            ctx.tex_image_1d(
+                gl::TEXTURE_1D,
+                0,
+                depth,
+                *width as i32,
+                0,
+                gl::DEPTH_COMPONENT,
+                gl::FLOAT,
+                Some(&d),
+            );
             shadow_params(ctx, gl::TEXTURE_1D);
             gl::TEXTURE_1D
         }
     };
     // Fixed-function texturing exists on the first GL_MAX_TEXTURE_UNITS units only.
-    let units = ctx.get_integer_v(gl::MAX_TEXTURE_UNITS).first().copied().unwrap_or(0);
+    let units = ctx
+        .get_integer_v(gl::MAX_TEXTURE_UNITS)
+        .first()
+        .copied()
+        .unwrap_or(0);
     if (unit as i32) < units {
         ctx.enable(target);
     }
