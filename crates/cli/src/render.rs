@@ -228,6 +228,7 @@ fn render_once(args: &Args) -> Result<(), Failure> {
         eprintln!("{w}");
     }
     let mut sink = FrameSink::new(output, frames, fps, [w, h]);
+    let mut warned = 0;
     for k in 0..frames {
         vitrail_scene::draw(&scene, &loaded, &mut ctx, FrameTime::nth(k, fps));
         let err = ctx.get_error();
@@ -235,9 +236,11 @@ fn render_once(args: &Args) -> Result<(), Failure> {
             let msg = ctx.last_error_message().unwrap_or("").to_owned();
             eprintln!("warning: GL error {err:#06x} while drawing frame {k}: {msg}");
         }
-        for w in ctx.warnings() {
+        // The context keeps every warning; print each once.
+        for w in &ctx.warnings()[warned..] {
             eprintln!("warning: {w}");
         }
+        warned = ctx.warnings().len();
         let rows = ctx.read_pixels(
             0,
             0,
