@@ -1,6 +1,9 @@
 //! The sampler against Mesa llvmpipe: `tests/llvmpipe/llvmpipe-22.3.6.txt` holds what llvmpipe
 //! 22.3.6 returned for each lookup of `tests/llvmpipe/cases.txt` (recorded by
-//! `tests/llvmpipe/ref.c`, see the README there), an implementation independent of this crate.
+//! `tests/llvmpipe/ref.c`, see the README there), an implementation independent of this crate:
+//! 1D, 2D, 3D and cube textures, every wrap mode and filter, mip level selection with base/max
+//! level, min/max LOD and the three biases, the luminance/alpha/intensity formats' border
+//! colours, shadow compare with each depth mode.
 //! Every case must agree within 2e-3, except the divergences listed in `KNOWN` with their
 //! reason, which must still differ (an unexpected agreement fails too, so the list stays true).
 
@@ -12,7 +15,7 @@ use support::image;
 use vitrail_kernel::SamplerKind;
 use vitrail_kernel::texture::{
     BaseFormat, CompareFunc, DepthMode, Image, Lod, MagFilter, MinFilter, SamplerParams, Texture,
-    TextureTarget, TextureUnit, Wrap, sample_quad,
+    TextureTarget, TextureUnit, Wrap, expand_texel, sample_quad,
 };
 
 const RECORDED: &str = include_str!("llvmpipe/llvmpipe-22.3.6.txt");
@@ -121,6 +124,38 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
             let faces = vec![vec![Some(img)]];
             (TextureTarget::D2, BaseFormat::DepthComponent, faces, SamplerKind::Shadow2D, 2.0)
         }
+        "line8" => {
+            p.border_color = [8.0, 0.0, 0.0, 1.0];
+            let c = (0..4)
+                .map(|l| {
+                    Some(image(8 >> l, 1, 1, move |i, _, _| [(10 * l + i) as f32, 0.0, 0.0, 1.0]))
+                })
+                .collect();
+            (TextureTarget::D1, BaseFormat::Rgba, vec![c], SamplerKind::D1, 8.0)
+        }
+        "vol4" => {
+            p.border_color = [100.0, 0.0, 0.0, 1.0];
+            let img = image(4, 4, 4, |i, j, k| [(i + 4 * j + 16 * k) as f32, 0.0, 0.0, 1.0]);
+            (TextureTarget::D3, BaseFormat::Rgba, vec![vec![Some(img)]], SamplerKind::D3, 4.0)
+        }
+        "lum2" | "alpha2" | "int2" | "la2" => {
+            // Texel q = i + 2j: value 0.1 + 0.2q (and alpha 0.9 − 0.2q for la2), stored expanded
+            // per GL 2.1 table 3.20 as the GL crate stores it.
+            p.border_color = [0.1, 0.2, 0.3, 0.4];
+            let format = match f[0] {
+                "lum2" => BaseFormat::Luminance,
+                "alpha2" => BaseFormat::Alpha,
+                "int2" => BaseFormat::Intensity,
+                _ => BaseFormat::LuminanceAlpha,
+            };
+            let img = image(2, 2, 1, |i, j, _| {
+                let q = (i + 2 * j) as f32;
+                let v = 0.1 + 0.2 * q;
+                let a = if format == BaseFormat::LuminanceAlpha { 0.9 - 0.2 * q } else { v };
+                expand_texel(format, [v, v, v, a])
+            });
+            (TextureTarget::D2, format, vec![vec![Some(img)]], SamplerKind::D2, 2.0)
+        }
         "cube2" => {
             let faces = (0..6)
                 .map(|face| {
@@ -131,12 +166,27 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
         }
         other => panic!("unknown texture {other}"),
     };
+    // key=value options after r (see cases.txt).
+    let mut unit_bias = 0.0;
+    for opt in f.iter().skip(8).filter_map(|t| t.split_once('=')) {
+        let v: f32 = opt.1.parse().unwrap_or_else(|_| panic!("bad option value {}", opt.1));
+        match opt.0 {
+            "base" => p.base_level = v as u32,
+            "max" => p.max_level = v as u32,
+            "minlod" => p.min_lod = v,
+            "maxlod" => p.max_lod = v,
+            "bias" => p.lod_bias = v,
+            "ubias" => unit_bias = v,
+            other => panic!("unknown option {other}"),
+        }
+    }
     let tex = Some(Arc::new(Texture { target, format, faces, params: p }));
-    let mut unit = TextureUnit::default();
-    if kind == SamplerKind::Cube {
-        unit.tex_cube = tex;
-    } else {
-        unit.tex_2d = tex;
+    let mut unit = TextureUnit { lod_bias: unit_bias, ..TextureUnit::default() };
+    match kind {
+        SamplerKind::Cube => unit.tex_cube = tex,
+        SamplerKind::D1 => unit.tex_1d = tex,
+        SamplerKind::D3 => unit.tex_3d = tex,
+        _ => unit.tex_2d = tex,
     }
     (unit, kind, size)
 }
@@ -190,7 +240,7 @@ fn agrees_with_llvmpipe_except_known_divergences() {
         }
         checked += 1;
     }
-    assert!(checked >= 99, "only {checked} recorded cases");
+    assert!(checked >= 133, "only {checked} recorded cases");
     assert!(failures.is_empty(), "{} of {checked} cases:\n{}", failures.len(), failures.join("\n"));
     for (case, _) in KNOWN {
         assert!(RECORDED.contains(case), "known divergence {case} is not a recorded case");

@@ -63,6 +63,35 @@ static void make_tex(const char *name, GLenum *target) {
     *target = GL_TEXTURE_2D; glBindTexture(GL_TEXTURE_2D, t);
     float d[4] = {0.2f, 0.4f, 0.6f, 0.8f};
     glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, 2, 2, 0, GL_DEPTH_COMPONENT, GL_FLOAT, d);
+  } else if (!strcmp(name, "line8")) {
+    *target = GL_TEXTURE_1D; glBindTexture(GL_TEXTURE_1D, t);
+    for (int l = 0; (8 >> l) >= 1; l++) {
+      int s = 8 >> l;
+      for (int i = 0; i < s; i++) { float *p = buf + 4 * i; p[0] = 10 * l + i; p[1] = 0; p[2] = 0; p[3] = 1; }
+      glTexImage1D(GL_TEXTURE_1D, l, GL_RGBA32F, s, 0, GL_RGBA, GL_FLOAT, buf);
+    }
+    float border[4] = {8, 0, 0, 1};
+    glTexParameterfv(GL_TEXTURE_1D, GL_TEXTURE_BORDER_COLOR, border);
+  } else if (!strcmp(name, "vol4")) {
+    *target = GL_TEXTURE_3D; glBindTexture(GL_TEXTURE_3D, t);
+    for (int k = 0; k < 4; k++) for (int j = 0; j < 4; j++) for (int i = 0; i < 4; i++) {
+      float *p = buf + 4 * ((k * 4 + j) * 4 + i); p[0] = i + 4 * j + 16 * k; p[1] = 0; p[2] = 0; p[3] = 1;
+    }
+    glTexImage3D(GL_TEXTURE_3D, 0, GL_RGBA32F, 4, 4, 4, 0, GL_RGBA, GL_FLOAT, buf);
+    float border[4] = {100, 0, 0, 1};
+    glTexParameterfv(GL_TEXTURE_3D, GL_TEXTURE_BORDER_COLOR, border);
+  } else if (!strcmp(name, "lum2") || !strcmp(name, "alpha2") || !strcmp(name, "int2") || !strcmp(name, "la2")) {
+    *target = GL_TEXTURE_2D; glBindTexture(GL_TEXTURE_2D, t);
+    // Texel i + 2j has value 0.1 + 0.2 (i + 2j) in every channel the format keeps.
+    for (int q = 0; q < 4; q++) { buf[2 * q] = 0.1f + 0.2f * q; buf[2 * q + 1] = 0.9f - 0.2f * q; }
+    GLenum ifmt = name[0] == 'l' ? (name[1] == 'u' ? GL_LUMINANCE32F_ARB : GL_LUMINANCE_ALPHA32F_ARB)
+                : name[0] == 'a' ? GL_ALPHA32F_ARB : GL_INTENSITY32F_ARB;
+    GLenum efmt = name[0] == 'l' && name[1] == 'a' ? GL_LUMINANCE_ALPHA : GL_LUMINANCE;
+    if (name[0] == 'a') efmt = GL_ALPHA;
+    if (efmt != GL_LUMINANCE_ALPHA) for (int q = 0; q < 4; q++) buf[q] = 0.1f + 0.2f * q;
+    glTexImage2D(GL_TEXTURE_2D, 0, ifmt, 2, 2, 0, efmt, GL_FLOAT, buf);
+    float border[4] = {0.1f, 0.2f, 0.3f, 0.4f};
+    glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, border);
   } else if (!strcmp(name, "cube2")) {
     *target = GL_TEXTURE_CUBE_MAP; glBindTexture(GL_TEXTURE_CUBE_MAP, t);
     for (int f = 0; f < 6; f++) {
@@ -99,6 +128,12 @@ int main(int argc, char **argv) {
                         "void main(){ gl_FragColor = shadow2D(t, c); }\n");
   GLuint p2_mag = prog("#version 110\nuniform sampler2D t; uniform vec3 c; uniform float l;\n"
                        "void main(){ gl_FragColor = texture2D(t, c.xy); }\n");
+  GLuint p1_lod = prog("#version 130\nuniform sampler1D t; uniform vec3 c; uniform float l;\n"
+                       "void main(){ gl_FragColor = textureLod(t, c.x, l); }\n");
+  GLuint p1_quad = prog("#version 110\nuniform sampler1D t; uniform vec3 c; uniform float l;\n"
+                        "void main(){ gl_FragColor = texture1D(t, c.x + (gl_FragCoord.x - 0.5) * l); }\n");
+  GLuint p3_mag = prog("#version 110\nuniform sampler3D t; uniform vec3 c; uniform float l;\n"
+                       "void main(){ gl_FragColor = texture3D(t, c); }\n");
   GLuint pcube = prog("#version 110\nuniform samplerCube t; uniform vec3 c; uniform float l;\n"
                       "void main(){ gl_FragColor = textureCube(t, c); }\n");
   char line[512];
@@ -110,6 +145,21 @@ int main(int argc, char **argv) {
     if (n < 8) continue;
     GLenum target;
     make_tex(tex, &target);
+    // Optional key=value tokens after r: base, max (levels), minlod, maxlod, bias (object
+    // TEXTURE_LOD_BIAS), ubias (unit TEXTURE_LOD_BIAS).
+    glTexEnvf(GL_TEXTURE_FILTER_CONTROL, GL_TEXTURE_LOD_BIAS, 0);
+    {
+      char copy[512]; strcpy(copy, line);
+      for (char *tok = strtok(copy, " \n"); tok; tok = strtok(NULL, " \n")) {
+        float v; 
+        if (sscanf(tok, "base=%f", &v) == 1) glTexParameteri(target, GL_TEXTURE_BASE_LEVEL, (int)v);
+        if (sscanf(tok, "max=%f", &v) == 1) glTexParameteri(target, GL_TEXTURE_MAX_LEVEL, (int)v);
+        if (sscanf(tok, "minlod=%f", &v) == 1) glTexParameterf(target, GL_TEXTURE_MIN_LOD, v);
+        if (sscanf(tok, "maxlod=%f", &v) == 1) glTexParameterf(target, GL_TEXTURE_MAX_LOD, v);
+        if (sscanf(tok, "bias=%f", &v) == 1) glTexParameterf(target, GL_TEXTURE_LOD_BIAS, v);
+        if (sscanf(tok, "ubias=%f", &v) == 1) glTexEnvf(GL_TEXTURE_FILTER_CONTROL, GL_TEXTURE_LOD_BIAS, v);
+      }
+    }
     glTexParameteri(target, GL_TEXTURE_MIN_FILTER, en(mn));
     glTexParameteri(target, GL_TEXTURE_MAG_FILTER, en(mg));
     glTexParameteri(target, GL_TEXTURE_WRAP_S, en(wr));
@@ -118,7 +168,13 @@ int main(int argc, char **argv) {
     GLuint p;
     float l = 0;
     int quad = 0;
-    if (func[0]) {
+    int size = !strcmp(tex, "ramp8") || !strcmp(tex, "line8") ? 8 : 64;
+    if (!strcmp(func, "") || strchr(func, '=')) func[0] = 0;
+    if (target == GL_TEXTURE_1D) {
+      if (lod[0] == 'q') { p = p1_quad; quad = 1; l = atof(lod + 1) / size; }
+      else { p = p1_lod; l = atof(lod); }
+    } else if (target == GL_TEXTURE_3D) p = p3_mag;
+    else if (func[0]) {
       p = pshadow;
       if (strcmp(func, "NONE")) {
         glTexParameteri(target, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_R_TO_TEXTURE);
@@ -126,7 +182,7 @@ int main(int argc, char **argv) {
       }
       glTexParameteri(target, GL_DEPTH_TEXTURE_MODE, en(mode));
     } else if (target == GL_TEXTURE_CUBE_MAP) p = pcube;
-    else if (lod[0] == 'q') { p = p2_quad; quad = 1; l = atof(lod + 1) / (!strcmp(tex, "ramp8") ? 8 : 64); }
+    else if (lod[0] == 'q') { p = p2_quad; quad = 1; l = atof(lod + 1) / size; }
     else if (!strcmp(lod, "mag")) p = p2_mag;
     else { p = p2_lod; l = atof(lod); }
     glUseProgram(p);
