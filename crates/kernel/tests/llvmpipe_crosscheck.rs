@@ -31,6 +31,11 @@ const KNOWN: &[(&str, &str)] = &[
     ("chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q1.5 0.3 0.6 0", "λ approximation, as above"),
     ("chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q40 0.3 0.6 0", "λ approximation, as above"),
     (
+        "cube8 LINEAR_MIPMAP_LINEAR LINEAR CLAMP_TO_EDGE q8 -0.3 0.2 -1",
+        "a quad straddling −Z and +Y: λ of the +Y lanes is 1.69/1.72 in llvmpipe, 2 here (lane 0's \
+         face for the whole quad); GL 2.1 defines no derivatives across faces",
+    ),
+    (
         "ramp8 NEAREST_MIPMAP_NEAREST LINEAR REPEAT 0.3 0.4 0.5 0",
         "GL 2.1 §3.8.9 c = 0.5 for LINEAR mag + NEAREST_MIPMAP_*: λ 0.3 magnifies; llvmpipe c = 0",
     ),
@@ -156,6 +161,23 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
             });
             (TextureTarget::D2, format, vec![vec![Some(img)]], SamplerKind::D2, 2.0)
         }
+        "only64" => {
+            let img = image(64, 64, 1, |_, _, _| [0.5, 0.25, 0.75, 0.5]);
+            (TextureTarget::D2, BaseFormat::Rgba, vec![vec![Some(img)]], SamplerKind::D2, 64.0)
+        }
+        "cube8" => {
+            let faces = (0..6)
+                .map(|face| {
+                    (0..4)
+                        .map(|l| {
+                            let texel = move |i, j, _| [face as f32, l as f32, i as f32, j as f32];
+                            Some(image(8 >> l, 8 >> l, 1, texel))
+                        })
+                        .collect()
+                })
+                .collect();
+            (TextureTarget::Cube, BaseFormat::Rgba, faces, SamplerKind::Cube, 8.0)
+        }
         "cube2" => {
             let faces = (0..6)
                 .map(|face| {
@@ -240,7 +262,7 @@ fn agrees_with_llvmpipe_except_known_divergences() {
         }
         checked += 1;
     }
-    assert!(checked >= 133, "only {checked} recorded cases");
+    assert!(checked >= 141, "only {checked} recorded cases");
     assert!(failures.is_empty(), "{} of {checked} cases:\n{}", failures.len(), failures.join("\n"));
     for (case, _) in KNOWN {
         assert!(RECORDED.contains(case), "known divergence {case} is not a recorded case");

@@ -92,6 +92,20 @@ static void make_tex(const char *name, GLenum *target) {
     glTexImage2D(GL_TEXTURE_2D, 0, ifmt, 2, 2, 0, efmt, GL_FLOAT, buf);
     float border[4] = {0.1f, 0.2f, 0.3f, 0.4f};
     glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, border);
+  } else if (!strcmp(name, "only64")) {
+    // Only the base level: incomplete under a mipmap min filter (GL 2.1 §3.8.10).
+    *target = GL_TEXTURE_2D; glBindTexture(GL_TEXTURE_2D, t);
+    for (int q = 0; q < 64 * 64; q++) { buf[4*q] = 0.5f; buf[4*q+1] = 0.25f; buf[4*q+2] = 0.75f; buf[4*q+3] = 0.5f; }
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA32F, 64, 64, 0, GL_RGBA, GL_FLOAT, buf);
+  } else if (!strcmp(name, "cube8")) {
+    *target = GL_TEXTURE_CUBE_MAP; glBindTexture(GL_TEXTURE_CUBE_MAP, t);
+    for (int f = 0; f < 6; f++) for (int l = 0; (8 >> l) >= 1; l++) {
+      int s = 8 >> l;
+      for (int j = 0; j < s; j++) for (int i = 0; i < s; i++) {
+        float *p = buf + 4 * (j * s + i); p[0] = f; p[1] = l; p[2] = i; p[3] = j;
+      }
+      glTexImage2D(GL_TEXTURE_CUBE_MAP_POSITIVE_X + f, l, GL_RGBA32F, s, s, 0, GL_RGBA, GL_FLOAT, buf);
+    }
   } else if (!strcmp(name, "cube2")) {
     *target = GL_TEXTURE_CUBE_MAP; glBindTexture(GL_TEXTURE_CUBE_MAP, t);
     for (int f = 0; f < 6; f++) {
@@ -134,6 +148,8 @@ int main(int argc, char **argv) {
                         "void main(){ gl_FragColor = texture1D(t, c.x + (gl_FragCoord.x - 0.5) * l); }\n");
   GLuint p3_mag = prog("#version 110\nuniform sampler3D t; uniform vec3 c; uniform float l;\n"
                        "void main(){ gl_FragColor = texture3D(t, c); }\n");
+  GLuint pcube_quad = prog("#version 110\nuniform samplerCube t; uniform vec3 c; uniform float l;\n"
+                       "void main(){ gl_FragColor = textureCube(t, vec3(c.xy + (gl_FragCoord.xy - 0.5) * l, c.z)); }\n");
   GLuint pcube = prog("#version 110\nuniform samplerCube t; uniform vec3 c; uniform float l;\n"
                       "void main(){ gl_FragColor = textureCube(t, c); }\n");
   char line[512];
@@ -181,7 +197,8 @@ int main(int argc, char **argv) {
         glTexParameteri(target, GL_TEXTURE_COMPARE_FUNC, en(func));
       }
       glTexParameteri(target, GL_DEPTH_TEXTURE_MODE, en(mode));
-    } else if (target == GL_TEXTURE_CUBE_MAP) p = pcube;
+    } else if (target == GL_TEXTURE_CUBE_MAP && lod[0] == 'q') { p = pcube_quad; quad = 1; l = atof(lod + 1) / 8; }
+    else if (target == GL_TEXTURE_CUBE_MAP) p = pcube;
     else if (lod[0] == 'q') { p = p2_quad; quad = 1; l = atof(lod + 1) / size; }
     else if (!strcmp(lod, "mag")) p = p2_mag;
     else { p = p2_lod; l = atof(lod); }
