@@ -6,10 +6,21 @@ fn main() {
         text: std::fs::read_to_string(format!("{dir}{n}")).expect("course shader"),
         name: n,
     };
-    let prog = vitrail_glsl::link_program(&[unit(format!("{name}.vert"))], &[unit(format!("{name}.frag"))], &Default::default())
-        .expect("links");
+    let prog = vitrail_glsl::link_program(
+        &[unit(format!("{name}.vert"))],
+        &[unit(format!("{name}.frag"))],
+        &Default::default(),
+    )
+    .expect("links");
     for (_, f) in prog.fragment.module.functions.iter() {
-        println!("fn {:?}: {} expressions, body {:#?}", f.name, f.expressions.len(), f.body);
-        for (h, e) in f.expressions.iter() { println!("  {h:?} {e:?}"); }
+        println!(
+            "fn {:?}: {} expressions, body {:#?}",
+            f.name,
+            f.expressions.len(),
+            f.body
+        );
+        for (h, e) in f.expressions.iter() {
+            println!("  {h:?} {e:?}");
+        }
     }
 }

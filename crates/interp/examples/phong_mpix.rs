@@ -10,22 +10,42 @@ use vitrail_interp::{InterpOptions, fragment_kernel};
 use vitrail_kernel::{DEFAULT_LOOP_BUDGET, IoKind, KernelEnv, LegacyState, soa_index};
 
 fn main() {
-    let quads: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let quads: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1);
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../shaders/course/");
     let unit = |n: &str| vitrail_glsl::SourceUnit {
         name: n.into(),
         text: std::fs::read_to_string(format!("{dir}{n}")).expect("course shader"),
     };
-    let prog = vitrail_glsl::link_program(&[unit("phong.vert")], &[unit("phong.frag")], &Default::default())
-        .expect("phong links");
-    let opts = InterpOptions { quads, ..InterpOptions::default() };
-    let k = fragment_kernel(&prog.fragment.module, &prog.fragment.info, &prog.interface.bindings, &opts)
-        .expect("kernel");
+    let prog = vitrail_glsl::link_program(
+        &[unit("phong.vert")],
+        &[unit("phong.frag")],
+        &Default::default(),
+    )
+    .expect("phong links");
+    let opts = InterpOptions {
+        quads,
+        ..InterpOptions::default()
+    };
+    let k = fragment_kernel(
+        &prog.fragment.module,
+        &prog.fragment.info,
+        &prog.interface.bindings,
+        &opts,
+    )
+    .expect("kernel");
     let mut legacy = LegacyState::default();
     legacy.front_material.shininess = 20.0;
     legacy.front_material.specular = [0.5, 0.5, 0.5, 1.0];
     let uniforms = vec![0u8; prog.interface.arena_size as usize + 16];
-    let env = KernelEnv { legacy: &legacy, uniforms: &uniforms, units: &[], loop_budget: DEFAULT_LOOP_BUDGET };
+    let env = KernelEnv {
+        legacy: &legacy,
+        uniforms: &uniforms,
+        units: &[],
+        loop_budget: DEFAULT_LOOP_BUDGET,
+    };
     let lanes = 4 * quads;
     let io = k.io().clone();
     let mut inputs = vec![0f32; io.inputs.len() * 4 * lanes];
@@ -36,7 +56,9 @@ fn main() {
     let t = Instant::now();
     for call in 0..calls {
         for (s, slot) in io.inputs.iter().enumerate() {
-            let IoKind::Location(loc) = slot.kind else { continue };
+            let IoKind::Location(loc) = slot.kind else {
+                continue;
+            };
             for l in 0..lanes {
                 let p = (call * lanes + l) as f32 * 1e-5;
                 for c in 0..3 {
@@ -44,7 +66,8 @@ fn main() {
                 }
             }
         }
-        k.run(&env, &inputs, &mut outputs, u32::MAX >> (32 - lanes)).expect("run");
+        k.run(&env, &inputs, &mut outputs, u32::MAX >> (32 - lanes))
+            .expect("run");
         checksum += outputs[0] as f64;
     }
     let secs = t.elapsed().as_secs_f64();

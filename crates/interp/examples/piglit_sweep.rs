@@ -12,10 +12,13 @@ use std::path::{Path, PathBuf};
 use vitrail_interp::{InterpOptions, fragment_kernel, vertex_kernel};
 use vitrail_kernel::{DEFAULT_LOOP_BUDGET, KernelEnv, LegacyState, TextureUnit};
 
-const PASSTHROUGH: &str = "attribute vec4 piglit_vertex; void main() { gl_Position = piglit_vertex; }";
+const PASSTHROUGH: &str =
+    "attribute vec4 piglit_vertex; void main() { gl_Position = piglit_vertex; }";
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     for e in rd.flatten() {
         let p = e.path();
         if p.is_dir() {
@@ -60,7 +63,9 @@ fn sections(text: &str) -> (Vec<String>, Vec<String>) {
 }
 
 fn main() {
-    let dir = std::env::args().nth(1).unwrap_or_else(|| "../shared/conformance/piglit".into());
+    let dir = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "../shared/conformance/piglit".into());
     let mut files = Vec::new();
     walk(Path::new(&dir), &mut files);
     files.sort();
@@ -77,7 +82,10 @@ fn main() {
         if vs.is_empty() && fs.is_empty() {
             continue;
         }
-        let unit = |s: &String| vitrail_glsl::SourceUnit { name: name.clone(), text: s.clone() };
+        let unit = |s: &String| vitrail_glsl::SourceUnit {
+            name: name.clone(),
+            text: s.clone(),
+        };
         let vu: Vec<_> = vs.iter().map(unit).collect();
         let fu: Vec<_> = fs.iter().map(unit).collect();
         let Ok(prog) = vitrail_glsl::link_program(&vu, &fu, &Default::default()) else {
@@ -95,14 +103,25 @@ fn main() {
                 (Err(e), _) | (_, Err(e)) => return Err((true, e.message)),
             };
             let uniforms = vec![0u8; prog.interface.arena_size as usize];
-            let env = KernelEnv { legacy: &legacy, uniforms: &uniforms, units: &units, loop_budget: DEFAULT_LOOP_BUDGET };
-            let inputs: Vec<f32> = (0..v.io().inputs.len() * 4 * v.lanes()).map(|i| (i % 7) as f32 * 0.25).collect();
+            let env = KernelEnv {
+                legacy: &legacy,
+                uniforms: &uniforms,
+                units: &units,
+                loop_budget: DEFAULT_LOOP_BUDGET,
+            };
+            let inputs: Vec<f32> = (0..v.io().inputs.len() * 4 * v.lanes())
+                .map(|i| (i % 7) as f32 * 0.25)
+                .collect();
             let mut outputs = vec![0f32; v.io().outputs.len() * 4 * v.lanes()];
-            v.run(&env, &inputs, &mut outputs, v.lanes()).map_err(|e| (false, e.to_string()))?;
+            v.run(&env, &inputs, &mut outputs, v.lanes())
+                .map_err(|e| (false, e.to_string()))?;
             let lanes = 4 * fr.quads();
-            let inputs: Vec<f32> = (0..fr.io().inputs.len() * 4 * lanes).map(|i| (i % 5) as f32 * 0.3).collect();
+            let inputs: Vec<f32> = (0..fr.io().inputs.len() * 4 * lanes)
+                .map(|i| (i % 5) as f32 * 0.3)
+                .collect();
             let mut outputs = vec![0f32; fr.io().outputs.len() * 4 * lanes];
-            fr.run(&env, &inputs, &mut outputs, 0xF).map_err(|e| (false, e.to_string()))?;
+            fr.run(&env, &inputs, &mut outputs, 0xF)
+                .map_err(|e| (false, e.to_string()))?;
             Ok(())
         }));
         match r {
@@ -118,8 +137,14 @@ fn main() {
             Err(_) => panics.push(name),
         }
     }
-    println!("{} shader_test files: {link_fail} not linked by the front end, {linked} linked", files.len());
-    println!("  kernels built for {built}, ran without error: {ran}, panics: {}", panics.len());
+    println!(
+        "{} shader_test files: {link_fail} not linked by the front end, {linked} linked",
+        files.len()
+    );
+    println!(
+        "  kernels built for {built}, ran without error: {ran}, panics: {}",
+        panics.len()
+    );
     for (m, v) in &build_err {
         println!("  build error ({}): {m}\n      e.g. {}", v.len(), v[0]);
     }

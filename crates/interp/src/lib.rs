@@ -277,7 +277,11 @@ impl FragmentKernel for Kernel {
         let mut s = self.take();
         let stale = s.stale(env);
         let mut ex = Exec::new(&self.prog, *env, &mut s);
-        let mut r = if stale { ex.hoist().map(|_| 0u32) } else { Ok(0u32) };
+        let mut r = if stale {
+            ex.hoist().map(|_| 0u32)
+        } else {
+            Ok(0u32)
+        };
         let mut survive = 0u32;
         for q in 0..self.width / 4 {
             if r.is_err() {

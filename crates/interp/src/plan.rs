@@ -541,7 +541,8 @@ impl PlanCtx<'_> {
             }
             None => None,
         };
-        let crate::uses::Pruned { skip, hoist } = crate::uses::prune(f, &exprs, &mut self.ptrs[ptr_base..]);
+        let crate::uses::Pruned { skip, hoist } =
+            crate::uses::prune(f, &exprs, &mut self.ptrs[ptr_base..]);
         Ok(FnPlan {
             name,
             skip,

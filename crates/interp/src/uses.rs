@@ -20,11 +20,24 @@ fn operands(e: &E, mut f: impl FnMut(Handle<E>)) {
         E::Splat { value, .. } => f(value),
         E::Swizzle { vector, .. } => f(vector),
         E::Load { pointer } => f(pointer),
-        E::ImageSample { image, sampler, coordinate, array_index, offset, ref level, depth_ref, .. } => {
+        E::ImageSample {
+            image,
+            sampler,
+            coordinate,
+            array_index,
+            offset,
+            ref level,
+            depth_ref,
+            ..
+        } => {
             f(image);
             f(sampler);
             f(coordinate);
-            array_index.into_iter().chain(offset).chain(depth_ref).for_each(&mut f);
+            array_index
+                .into_iter()
+                .chain(offset)
+                .chain(depth_ref)
+                .for_each(&mut f);
             match *level {
                 SampleLevel::Exact(x) | SampleLevel::Bias(x) => f(x),
                 SampleLevel::Gradient { x, y } => {
@@ -49,12 +62,22 @@ fn operands(e: &E, mut f: impl FnMut(Handle<E>)) {
             f(left);
             f(right);
         }
-        E::Select { condition, accept, reject } => {
+        E::Select {
+            condition,
+            accept,
+            reject,
+        } => {
             f(condition);
             f(accept);
             f(reject);
         }
-        E::Math { arg, arg1, arg2, arg3, .. } => {
+        E::Math {
+            arg,
+            arg1,
+            arg2,
+            arg3,
+            ..
+        } => {
             f(arg);
             arg1.into_iter().chain(arg2).chain(arg3).for_each(f);
         }
@@ -67,18 +90,29 @@ fn statement_uses(block: &Block, used: &mut [bool]) {
         let mut mark = |h: Handle<E>| used[h.index()] = true;
         match *s {
             S::Block(ref b) => statement_uses(b, used),
-            S::If { condition, ref accept, ref reject } => {
+            S::If {
+                condition,
+                ref accept,
+                ref reject,
+            } => {
                 mark(condition);
                 statement_uses(accept, used);
                 statement_uses(reject, used);
             }
-            S::Switch { selector, ref cases } => {
+            S::Switch {
+                selector,
+                ref cases,
+            } => {
                 mark(selector);
                 for c in cases {
                     statement_uses(&c.body, used);
                 }
             }
-            S::Loop { ref body, ref continuing, break_if } => {
+            S::Loop {
+                ref body,
+                ref continuing,
+                break_if,
+            } => {
                 if let Some(b) = break_if {
                     mark(b);
                 }
@@ -141,7 +175,9 @@ pub(crate) fn prune(f: &Function, exprs: &[ExprPlan], ptrs: &mut [Place]) -> Pru
         operands(e, |o| all_inv &= invariant[o.index()]);
         match *e {
             E::Literal(_) | E::Constant(_) | E::ZeroValue(_) => invariant[i] = true,
-            E::Load { pointer } if fixed[pointer.index()] && ptrs[pointer.index()].root != Root::Mem => {
+            E::Load { pointer }
+                if fixed[pointer.index()] && ptrs[pointer.index()].root != Root::Mem =>
+            {
                 invariant[i] = true;
             }
             _ if pure_op && !exprs[i].ptr && all_inv => invariant[i] = true,
