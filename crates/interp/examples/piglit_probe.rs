@@ -11,6 +11,11 @@
 //!
 //! `cargo run -p vitrail-interp --example piglit_probe -- ../shared/conformance/piglit [-v]`
 
+#![allow(
+    clippy::needless_range_loop,
+    reason = "lane-indexed loops mirror the SoA layout"
+)]
+
 use std::path::{Path, PathBuf};
 
 use vitrail_glsl::{GlslType, Program};
