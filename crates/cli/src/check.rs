@@ -7,8 +7,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use vitrail_glsl::{
-    Diagnostic, ErrorFormat, InterfaceTable, Options, SourceUnit, Stage, StageModule, compile_stage,
-    link_program, render_diagnostics,
+    Diagnostic, ErrorFormat, InterfaceTable, Options, SourceUnit, Stage, StageModule,
+    compile_stage, link_program, render_diagnostics,
 };
 
 #[derive(Clone, Copy, Debug, clap::ValueEnum)]
@@ -68,13 +68,22 @@ fn stage_of(p: &std::path::Path) -> Option<Stage> {
 }
 
 fn read_inputs(files: &[PathBuf]) -> Result<Inputs, String> {
-    let mut i = Inputs { vertex: vec![], fragment: vec![] };
+    let mut i = Inputs {
+        vertex: vec![],
+        fragment: vec![],
+    };
     for f in files {
         let stage = stage_of(f).ok_or_else(|| {
-            format!("{}: unknown shader stage (use .vert/.vs or .frag/.fs)", f.display())
+            format!(
+                "{}: unknown shader stage (use .vert/.vs or .frag/.fs)",
+                f.display()
+            )
         })?;
         let text = std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?;
-        let unit = SourceUnit { name: f.display().to_string(), text };
+        let unit = SourceUnit {
+            name: f.display().to_string(),
+            text,
+        };
         match stage {
             Stage::Vertex => i.vertex.push(unit),
             Stage::Fragment => i.fragment.push(unit),
@@ -111,8 +120,16 @@ pub(crate) fn run(args: Args) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let opts = Options { strict: args.strict, ..Options::default() };
-    let all: Vec<SourceUnit> = inputs.vertex.iter().chain(&inputs.fragment).cloned().collect();
+    let opts = Options {
+        strict: args.strict,
+        ..Options::default()
+    };
+    let all: Vec<SourceUnit> = inputs
+        .vertex
+        .iter()
+        .chain(&inputs.fragment)
+        .cloned()
+        .collect();
     let mut diags: Vec<Diagnostic> = Vec::new();
     let mut failed = false;
     if !inputs.vertex.is_empty() && !inputs.fragment.is_empty() {
@@ -154,14 +171,23 @@ pub(crate) fn run(args: Args) -> ExitCode {
         Format::Json => print!("{text}"),
         _ => eprint!("{text}"),
     }
-    if failed { ExitCode::from(1) } else { ExitCode::SUCCESS }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
 }
 
 fn print_interface(t: &InterfaceTable) {
     println!("attributes:");
     for a in &t.attributes {
         let b = if a.builtin { " (built-in)" } else { "" };
-        println!("  location {:>2}  {:<6} {}{b}", a.location, a.ty.glsl_name(), a.name);
+        println!(
+            "  location {:>2}  {:<6} {}{b}",
+            a.location,
+            a.ty.glsl_name(),
+            a.name
+        );
     }
     println!("varyings:");
     for v in &t.varyings {
@@ -173,13 +199,26 @@ fn print_interface(t: &InterfaceTable) {
             (false, false) => "unused",
         };
         let b = if v.builtin { ", built-in" } else { "" };
-        println!("  location {:>2}  {:<6} {}{arr}  ({dir}{b})", v.location, v.ty.glsl_name(), v.name);
+        println!(
+            "  location {:>2}  {:<6} {}{arr}  ({dir}{b})",
+            v.location,
+            v.ty.glsl_name(),
+            v.name
+        );
     }
     println!("uniforms (arena {} bytes):", t.arena_size);
     for u in &t.uniforms {
-        let arr = u.array_len.map(|n| format!("[{n}] stride {}", u.stride)).unwrap_or_default();
+        let arr = u
+            .array_len
+            .map(|n| format!("[{n}] stride {}", u.stride))
+            .unwrap_or_default();
         let act = if u.active { "" } else { "  (inactive)" };
-        println!("  offset {:>4}  {:<10} {}{arr}{act}", u.offset, u.ty.glsl_name(), u.name);
+        println!(
+            "  offset {:>4}  {:<10} {}{arr}{act}",
+            u.offset,
+            u.ty.glsl_name(),
+            u.name
+        );
     }
     println!("bindings:");
     for (b, target) in &t.bindings.entries {
@@ -201,11 +240,22 @@ pub(crate) fn info(args: InfoArgs) -> ExitCode {
         eprintln!("vitrail info: needs a vertex and a fragment shader");
         return ExitCode::from(2);
     }
-    let all: Vec<SourceUnit> = inputs.vertex.iter().chain(&inputs.fragment).cloned().collect();
-    let opts = Options { strict: args.strict, ..Options::default() };
+    let all: Vec<SourceUnit> = inputs
+        .vertex
+        .iter()
+        .chain(&inputs.fragment)
+        .cloned()
+        .collect();
+    let opts = Options {
+        strict: args.strict,
+        ..Options::default()
+    };
     match link_program(&inputs.vertex, &inputs.fragment, &opts) {
         Ok(p) => {
-            eprint!("{}", render_diagnostics(&p.warnings, &all, ErrorFormat::Human));
+            eprint!(
+                "{}",
+                render_diagnostics(&p.warnings, &all, ErrorFormat::Human)
+            );
             print_interface(&p.interface);
             ExitCode::SUCCESS
         }

@@ -8,13 +8,23 @@ fn main() {
         eprintln!("usage: lower FILE");
         return;
     };
-    let stage = if path.ends_with(".vert") { Stage::Vertex } else { Stage::Fragment };
-    let unit = SourceUnit { name: path.clone(), text: std::fs::read_to_string(&path).unwrap_or_default() };
+    let stage = if path.ends_with(".vert") {
+        Stage::Vertex
+    } else {
+        Stage::Fragment
+    };
+    let unit = SourceUnit {
+        name: path.clone(),
+        text: std::fs::read_to_string(&path).unwrap_or_default(),
+    };
     match compile_stage(stage, std::slice::from_ref(&unit), &Options::default()) {
         Ok((m, w)) => {
             println!("{}", m.lowered);
             print!("{}", render_diagnostics(&w, &[unit], ErrorFormat::Gnu));
         }
-        Err(d) => print!("{}", render_diagnostics(&d.items, &[unit], ErrorFormat::Gnu)),
+        Err(d) => print!(
+            "{}",
+            render_diagnostics(&d.items, &[unit], ErrorFormat::Gnu)
+        ),
     }
 }

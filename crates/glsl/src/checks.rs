@@ -25,13 +25,31 @@ pub(crate) fn check(
         let t = &toks[i];
         crate::pp::diag_at(sev, &units[t.unit], t.start, msg)
     };
-    let port = if opts.strict { Severity::Error } else { Severity::Warning };
+    let port = if opts.strict {
+        Severity::Error
+    } else {
+        Severity::Warning
+    };
     for (i, t) in toks.iter().enumerate() {
         if t.is_ident() && RESERVED_110.contains(&t.text.as_str()) {
-            out.push(d(Severity::Error, i, format!("`{}` is a reserved word in GLSL 1.10 (§3.6)", t.text)));
+            out.push(d(
+                Severity::Error,
+                i,
+                format!("`{}` is a reserved word in GLSL 1.10 (§3.6)", t.text),
+            ));
         }
-        if opts.strict && t.is_ident() && matches!(t.text.as_str(), "uint" | "layout" | "precision" | "flat" | "smooth" | "noperspective") {
-            out.push(d(Severity::Error, i, format!("`{}` is not GLSL 1.10", t.text)));
+        if opts.strict
+            && t.is_ident()
+            && matches!(
+                t.text.as_str(),
+                "uint" | "layout" | "precision" | "flat" | "smooth" | "noperspective"
+            )
+        {
+            out.push(d(
+                Severity::Error,
+                i,
+                format!("`{}` is not GLSL 1.10", t.text),
+            ));
         }
         if t.kind == TokKind::Int && int_in_float_context(toks, i, scan) {
             out.push(d(
@@ -50,32 +68,58 @@ pub(crate) fn check(
             Item::Other(r) => r.clone(),
             Item::Func(_) => continue,
         };
-        if let Some(first) = toks.get(r.start) {
-            if matches!(first.text.as_str(), "in" | "out" | "inout") {
-                out.push(d(
+        if let Some(first) = toks.get(r.start)
+            && matches!(first.text.as_str(), "in" | "out" | "inout")
+        {
+            out.push(d(
                     Severity::Error,
                     r.start,
                     format!("`{}` is not a storage qualifier for globals in GLSL 1.10 (use `attribute`, `varying` or `uniform`)", first.text),
                 ));
-            }
         }
         if let Item::Decl(dc) = item {
             let float_types = ["float", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4"];
-            if dc.storage == Storage::Varying && !float_types.contains(&dc.ty_name.as_str()) && crate::scan::is_builtin_type(&dc.ty_name) {
-                out.push(d(Severity::Error, dc.ty.start, format!("varyings cannot have type `{}` (GLSL 1.10 §4.3.6)", dc.ty_name)));
+            if dc.storage == Storage::Varying
+                && !float_types.contains(&dc.ty_name.as_str())
+                && crate::scan::is_builtin_type(&dc.ty_name)
+            {
+                out.push(d(
+                    Severity::Error,
+                    dc.ty.start,
+                    format!(
+                        "varyings cannot have type `{}` (GLSL 1.10 §4.3.6)",
+                        dc.ty_name
+                    ),
+                ));
             }
             if dc.storage == Storage::Attribute
                 && !dc.decls.is_empty()
-                && !matches!(dc.ty_name.as_str(), "float" | "vec2" | "vec3" | "vec4" | "mat2" | "mat3" | "mat4")
+                && !matches!(
+                    dc.ty_name.as_str(),
+                    "float" | "vec2" | "vec3" | "vec4" | "mat2" | "mat3" | "mat4"
+                )
             {
-                out.push(d(Severity::Error, dc.ty.start, format!("attributes cannot have type `{}` (GLSL 1.10 §4.3.3)", dc.ty_name)));
+                out.push(d(
+                    Severity::Error,
+                    dc.ty.start,
+                    format!(
+                        "attributes cannot have type `{}` (GLSL 1.10 §4.3.3)",
+                        dc.ty_name
+                    ),
+                ));
             }
         }
     }
-    if stage == Stage::Fragment && scan.idents.contains_key("gl_FragColor") && scan.idents.contains_key("gl_FragData") {
-        if let Some(i) = toks.iter().position(|t| t.is("gl_FragData")) {
-            out.push(d(Severity::Error, i, "a shader may write `gl_FragColor` or `gl_FragData`, not both (GLSL 1.10 §7.2)".into()));
-        }
+    if stage == Stage::Fragment
+        && scan.idents.contains_key("gl_FragColor")
+        && scan.idents.contains_key("gl_FragData")
+        && let Some(i) = toks.iter().position(|t| t.is("gl_FragData"))
+    {
+        out.push(d(
+            Severity::Error,
+            i,
+            "a shader may write `gl_FragColor` or `gl_FragData`, not both (GLSL 1.10 §7.2)".into(),
+        ));
     }
     recursion(scan, &mut out, &d);
     out
@@ -86,7 +130,9 @@ pub(crate) fn check(
 fn int_in_float_context(toks: &[Tok], i: usize, scan: &StageScan) -> bool {
     let floaty = |t: Option<&Tok>, before: Option<&Tok>| match t {
         Some(t) if t.kind == TokKind::Float => true,
-        Some(t) if t.is_ident() => scan.floatish.contains(&t.text) && !before.is_some_and(|b| b.is(".")),
+        Some(t) if t.is_ident() => {
+            scan.floatish.contains(&t.text) && !before.is_some_and(|b| b.is("."))
+        }
         _ => false,
     };
     let ops = ["+", "-", "*", "/", "<", ">", "<=", ">=", "==", "!="];
@@ -97,7 +143,9 @@ fn int_in_float_context(toks: &[Tok], i: usize, scan: &StageScan) -> bool {
         if ops.contains(&op.text.as_str()) {
             let left = i.checked_sub(2).and_then(|k| toks.get(k));
             let before_left = i.checked_sub(3).and_then(|k| toks.get(k));
-            if floaty(left, before_left) && !next.is_some_and(|n| n.is("[") || n.is(".") || n.is("(")) {
+            if floaty(left, before_left)
+                && !next.is_some_and(|n| n.is("[") || n.is(".") || n.is("("))
+            {
                 return true;
             }
         }
@@ -105,29 +153,43 @@ fn int_in_float_context(toks: &[Tok], i: usize, scan: &StageScan) -> bool {
         if op.is("=") && next.is_some_and(|n| n.is(";") || n.is(",")) {
             let left = i.checked_sub(2).and_then(|k| toks.get(k));
             let ty = i.checked_sub(3).and_then(|k| toks.get(k));
-            if left.is_some_and(|l| l.is_ident()) && ty.is_some_and(|t| crate::scan::FLOATISH.contains(&t.text.as_str())) {
+            if left.is_some_and(|l| l.is_ident())
+                && ty.is_some_and(|t| crate::scan::FLOATISH.contains(&t.text.as_str()))
+            {
                 return true;
             }
         }
     }
     // `INT op x`.
-    if let Some(op) = next {
-        if ops.contains(&op.text.as_str()) {
-            let right = toks.get(i + 2);
-            let after = toks.get(i + 3);
-            let prev_is_operand_end = prev.is_some_and(|p| p.is_ident() || p.is(")") || p.is("]") || p.kind != TokKind::Punct);
-            if !prev_is_operand_end && floaty(right, Some(op)) && !after.is_some_and(|a| a.is("(") || a.is("[") || a.is(".")) {
-                return true;
-            }
+    if let Some(op) = next
+        && ops.contains(&op.text.as_str())
+    {
+        let right = toks.get(i + 2);
+        let after = toks.get(i + 3);
+        let prev_is_operand_end = prev
+            .is_some_and(|p| p.is_ident() || p.is(")") || p.is("]") || p.kind != TokKind::Punct);
+        if !prev_is_operand_end
+            && floaty(right, Some(op))
+            && !after.is_some_and(|a| a.is("(") || a.is("[") || a.is("."))
+        {
+            return true;
         }
     }
     false
 }
 
-fn recursion(scan: &StageScan, out: &mut Vec<Diagnostic>, d: &dyn Fn(Severity, usize, String) -> Diagnostic) {
+fn recursion(
+    scan: &StageScan,
+    out: &mut Vec<Diagnostic>,
+    d: &dyn Fn(Severity, usize, String) -> Diagnostic,
+) {
     // Overloads are told apart by parameter count (a token scan has no types).
     let mut graph: HashMap<(&str, usize), HashSet<(&str, usize)>> = HashMap::new();
-    let names: HashSet<(&str, usize)> = scan.funcs.iter().map(|f| (f.name.as_str(), f.arity)).collect();
+    let names: HashSet<(&str, usize)> = scan
+        .funcs
+        .iter()
+        .map(|f| (f.name.as_str(), f.arity))
+        .collect();
     for f in scan.funcs.iter().filter(|f| f.defined) {
         let e = graph.entry((f.name.as_str(), f.arity)).or_default();
         for (c, n, _) in &f.calls {
@@ -140,21 +202,27 @@ fn recursion(scan: &StageScan, out: &mut Vec<Diagnostic>, d: &dyn Fn(Severity, u
     for f in scan.funcs.iter().filter(|f| f.defined) {
         // Is f reachable from itself?
         let me = (f.name.as_str(), f.arity);
-        let mut stack: Vec<(&str, usize)> = graph.get(&me).map(|s| s.iter().copied().collect()).unwrap_or_default();
+        let mut stack: Vec<(&str, usize)> = graph
+            .get(&me)
+            .map(|s| s.iter().copied().collect())
+            .unwrap_or_default();
         let mut seen = HashSet::new();
         while let Some(n) = stack.pop() {
             if n == me && reported.insert(f.name.clone()) {
                 out.push(d(
                     Severity::Error,
                     f.tok,
-                    format!("function `{}` is recursive; recursion is not allowed (GLSL 1.10 §6.1)", f.name),
+                    format!(
+                        "function `{}` is recursive; recursion is not allowed (GLSL 1.10 §6.1)",
+                        f.name
+                    ),
                 ));
                 break;
             }
-            if seen.insert(n) {
-                if let Some(next) = graph.get(&n) {
-                    stack.extend(next.iter().copied());
-                }
+            if seen.insert(n)
+                && let Some(next) = graph.get(&n)
+            {
+                stack.extend(next.iter().copied());
             }
         }
     }

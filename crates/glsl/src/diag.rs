@@ -42,7 +42,11 @@ impl std::fmt::Display for Diagnostics {
                 Severity::Error => "error",
             };
             match &d.location {
-                Some(l) => writeln!(f, "{}:{}:{}: {sev}: {}", l.unit, l.line, l.column, d.message)?,
+                Some(l) => writeln!(
+                    f,
+                    "{}:{}:{}: {sev}: {}",
+                    l.unit, l.line, l.column, d.message
+                )?,
                 None => writeln!(f, "{sev}: {}", d.message)?,
             }
         }

@@ -73,8 +73,17 @@ pub(crate) enum Item {
     Other(Range<usize>),
 }
 
-pub(crate) const QUALIFIERS: &[&str] =
-    &["uniform", "varying", "attribute", "const", "centroid", "invariant", "highp", "mediump", "lowp"];
+pub(crate) const QUALIFIERS: &[&str] = &[
+    "uniform",
+    "varying",
+    "attribute",
+    "const",
+    "centroid",
+    "invariant",
+    "highp",
+    "mediump",
+    "lowp",
+];
 
 /// Split the stream into items.
 pub(crate) fn scan(toks: &[Tok]) -> Vec<Item> {
@@ -225,7 +234,15 @@ fn classify(toks: &[Tok], r: Range<usize>) -> Item {
             i += 1;
         }
     }
-    Item::Decl(Decl { storage, quals, ty, ty_name, struct_body, decls, range: r })
+    Item::Decl(Decl {
+        storage,
+        quals,
+        ty,
+        ty_name,
+        struct_body,
+        decls,
+        range: r,
+    })
 }
 
 fn func(toks: &[Tok], r: Range<usize>, ret: Range<usize>, name: usize) -> Item {
@@ -248,17 +265,39 @@ fn func(toks: &[Tok], r: Range<usize>, ret: Range<usize>, name: usize) -> Item {
             j += 1;
         }
     }
-    let body = if rparen + 1 < r.end && toks[rparen + 1].is("{") { Some(rparen + 1..r.end) } else { None };
-    Item::Func(Func { ret, name, params, lparen, rparen, body, range: r })
+    let body = if rparen + 1 < r.end && toks[rparen + 1].is("{") {
+        Some(rparen + 1..r.end)
+    } else {
+        None
+    };
+    Item::Func(Func {
+        ret,
+        name,
+        params,
+        lparen,
+        rparen,
+        body,
+        range: r,
+    })
 }
 
 fn param(toks: &[Tok], r: Range<usize>) -> Param {
     let mut i = r.start;
-    while i < r.end && matches!(toks[i].text.as_str(), "const" | "in" | "out" | "inout" | "highp" | "mediump" | "lowp") {
+    while i < r.end
+        && matches!(
+            toks[i].text.as_str(),
+            "const" | "in" | "out" | "inout" | "highp" | "mediump" | "lowp"
+        )
+    {
         i += 1;
     }
     let quals = r.start..i;
     let ty = i.min(r.end.saturating_sub(1));
     let name = (i + 1 < r.end && toks[i + 1].is_ident()).then_some(i + 1);
-    Param { quals, ty, name, range: r }
+    Param {
+        quals,
+        ty,
+        name,
+        range: r,
+    }
 }

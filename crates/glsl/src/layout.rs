@@ -45,7 +45,11 @@ pub(crate) fn size_align(m: &Module, ty: naga::Handle<naga::Type>) -> (u32, u32)
 }
 
 /// The GLSL type of a basic naga type (`bool_storage` for uniforms lowered from bool to int).
-pub(crate) fn glsl_type(m: &Module, ty: naga::Handle<naga::Type>, bool_storage: bool) -> Option<GlslType> {
+pub(crate) fn glsl_type(
+    m: &Module,
+    ty: naga::Handle<naga::Type>,
+    bool_storage: bool,
+) -> Option<GlslType> {
     use GlslType as T;
     let kind = |k: ScalarKind| if bool_storage { ScalarKind::Bool } else { k };
     Some(match &m.types[ty].inner {
@@ -69,7 +73,10 @@ pub(crate) fn glsl_type(m: &Module, ty: naga::Handle<naga::Type>, bool_storage: 
                 (_, _) => T::IVec4,
             }
         }
-        TypeInner::Matrix { columns, rows, .. } => T::Mat { columns: vsize(*columns) as u8, rows: vsize(*rows) as u8 },
+        TypeInner::Matrix { columns, rows, .. } => T::Mat {
+            columns: vsize(*columns) as u8,
+            rows: vsize(*rows) as u8,
+        },
         _ => return None,
     })
 }
@@ -102,10 +109,23 @@ pub(crate) fn leaves(
             };
             let stride = round_up(size_align(m, *base).0, 16);
             if let Some(t) = glsl_type(m, *base, bool_storage) {
-                out.push(Leaf { name: name.into(), ty: t, array_len: Some(n), offset, stride });
+                out.push(Leaf {
+                    name: name.into(),
+                    ty: t,
+                    array_len: Some(n),
+                    offset,
+                    stride,
+                });
             } else {
                 for i in 0..n {
-                    leaves(m, *base, &format!("{name}[{i}]"), offset + i * stride, bool_storage, out);
+                    leaves(
+                        m,
+                        *base,
+                        &format!("{name}[{i}]"),
+                        offset + i * stride,
+                        bool_storage,
+                        out,
+                    );
                 }
             }
         }
@@ -115,13 +135,26 @@ pub(crate) fn leaves(
                 let (s, a) = size_align(m, mem.ty);
                 off = round_up(off, a);
                 let mname = crate::names::demangle(mem.name.as_deref().unwrap_or("?"));
-                leaves(m, mem.ty, &format!("{name}.{mname}"), offset + off, bool_storage, out);
+                leaves(
+                    m,
+                    mem.ty,
+                    &format!("{name}.{mname}"),
+                    offset + off,
+                    bool_storage,
+                    out,
+                );
                 off += s;
             }
         }
         _ => {
             if let Some(t) = glsl_type(m, ty, bool_storage) {
-                out.push(Leaf { name: name.into(), ty: t, array_len: None, offset, stride: 0 });
+                out.push(Leaf {
+                    name: name.into(),
+                    ty: t,
+                    array_len: None,
+                    offset,
+                    stride: 0,
+                });
             }
         }
     }
@@ -140,10 +173,17 @@ pub(crate) fn signature(m: &Module, ty: naga::Handle<naga::Type>) -> String {
         TypeInner::Struct { members, .. } => {
             let ms: Vec<String> = members
                 .iter()
-                .map(|mem| format!("{} {}", signature(m, mem.ty), mem.name.as_deref().unwrap_or("")))
+                .map(|mem| {
+                    format!(
+                        "{} {}",
+                        signature(m, mem.ty),
+                        mem.name.as_deref().unwrap_or("")
+                    )
+                })
                 .collect();
             format!("struct {{ {} }}", ms.join("; "))
         }
-        _ => glsl_type(m, ty, false).map_or_else(|| format!("{:?}", m.types[ty].inner), |t| t.glsl_name()),
+        _ => glsl_type(m, ty, false)
+            .map_or_else(|| format!("{:?}", m.types[ty].inner), |t| t.glsl_name()),
     }
 }

@@ -20,8 +20,8 @@ mod scan;
 pub mod types;
 
 pub use diag::{Diagnostic, Diagnostics, Severity, SourceLocation};
-pub use types::GlslType;
 pub use render::{ErrorFormat, render_diagnostics};
+pub use types::GlslType;
 pub use vitrail_kernel::{BindingMap, BindingTarget, SamplerKind};
 
 /// A pipeline stage.
@@ -151,7 +151,14 @@ impl Front {
         let items = items::scan(&toks);
         let scan = scan::scan_stage(&toks, &items);
         diags.extend(checks::check(stage, &toks, &items, &scan, units, opts));
-        Front { stage, units: units.to_vec(), toks, items, scan, diags }
+        Front {
+            stage,
+            units: units.to_vec(),
+            toks,
+            items,
+            scan,
+            diags,
+        }
     }
 
     fn locate(&self, tok: usize) -> Option<SourceLocation> {
@@ -160,19 +167,43 @@ impl Front {
     }
 
     /// Lower, parse and validate with `map`. Errors include the front diagnostics.
-    fn back(&self, map: &lower::LinkMap, compile_only: bool) -> Result<(StageModule, Vec<Diagnostic>), Vec<Diagnostic>> {
+    fn back(
+        &self,
+        map: &lower::LinkMap,
+        compile_only: bool,
+    ) -> Result<(StageModule, Vec<Diagnostic>), Vec<Diagnostic>> {
         let mut diags = self.diags.clone();
-        let lowered =
-            lower::lower(self.stage, &self.units, &self.toks, &self.items, &self.scan, map, compile_only);
+        let lowered = lower::lower(
+            self.stage,
+            &self.units,
+            &self.toks,
+            &self.items,
+            &self.scan,
+            map,
+            compile_only,
+        );
         diags.extend(lowered.diags.iter().cloned());
         if diags.iter().any(|d| d.severity == Severity::Error) {
             return Err(diags);
         }
-        let m = naga_run::Mapper { lowered: &lowered, toks: &self.toks, units: &self.units };
+        let m = naga_run::Mapper {
+            lowered: &lowered,
+            toks: &self.toks,
+            units: &self.units,
+        };
         match naga_run::parse_validate(self.stage, &m) {
             Ok((module, info)) => {
                 let prelude_len = lowered.prelude_len;
-                Ok((StageModule { stage: self.stage, module, info, lowered: lowered.text, prelude_len }, diags))
+                Ok((
+                    StageModule {
+                        stage: self.stage,
+                        module,
+                        info,
+                        lowered: lowered.text,
+                        prelude_len,
+                    },
+                    diags,
+                ))
             }
             Err(e) => {
                 diags.extend(e);
@@ -184,12 +215,16 @@ impl Front {
 
 fn sorted(mut d: Vec<Diagnostic>) -> Diagnostics {
     // Errors first (in source order), then warnings; GL's info log lists errors first.
-    d.sort_by(|a, b| b.severity.cmp(&a.severity));
+    d.sort_by_key(|x| std::cmp::Reverse(x.severity));
     Diagnostics { items: d }
 }
 
 /// glCompileShader: compile one shader object on its own (status + info log). Warnings on Ok.
-pub fn compile_unit(stage: Stage, unit: &SourceUnit, opts: &Options) -> Result<Vec<Diagnostic>, Diagnostics> {
+pub fn compile_unit(
+    stage: Stage,
+    unit: &SourceUnit,
+    opts: &Options,
+) -> Result<Vec<Diagnostic>, Diagnostics> {
     let front = Front::new(stage, std::slice::from_ref(unit), opts);
     let map = link::assign(&[&front.scan], opts);
     match front.back(&map, true) {
@@ -200,14 +235,22 @@ pub fn compile_unit(stage: Stage, unit: &SourceUnit, opts: &Options) -> Result<V
 
 /// Lower, parse and validate one stage made of several units, as `link_program` does but
 /// without the other stage (for `vitrail check` on a single file and for `--dump`).
-pub fn compile_stage(stage: Stage, units: &[SourceUnit], opts: &Options) -> Result<(StageModule, Vec<Diagnostic>), Diagnostics> {
+pub fn compile_stage(
+    stage: Stage,
+    units: &[SourceUnit],
+    opts: &Options,
+) -> Result<(StageModule, Vec<Diagnostic>), Diagnostics> {
     let front = Front::new(stage, units, opts);
     let map = link::assign(&[&front.scan], opts);
     front.back(&map, true).map_err(sorted)
 }
 
 /// glLinkProgram: lower, parse, validate and link all units of both stages.
-pub fn link_program(vertex: &[SourceUnit], fragment: &[SourceUnit], opts: &Options) -> Result<Program, Diagnostics> {
+pub fn link_program(
+    vertex: &[SourceUnit],
+    fragment: &[SourceUnit],
+    opts: &Options,
+) -> Result<Program, Diagnostics> {
     let vs = Front::new(Stage::Vertex, vertex, opts);
     let fs = Front::new(Stage::Fragment, fragment, opts);
     let map = link::assign(&[&vs.scan, &fs.scan], opts);
@@ -215,8 +258,14 @@ pub fn link_program(vertex: &[SourceUnit], fragment: &[SourceUnit], opts: &Optio
     let vat = |t: usize| vs.locate(t);
     let fat = |t: usize| fs.locate(t);
     let link_errors = link::check(
-        &link::StageRef { scan: &vs.scan, at: &vat },
-        &link::StageRef { scan: &fs.scan, at: &fat },
+        &link::StageRef {
+            scan: &vs.scan,
+            at: &vat,
+        },
+        &link::StageRef {
+            scan: &fs.scan,
+            at: &fat,
+        },
     );
     let v = vs.back(&map, false);
     let f = fs.back(&map, false);
@@ -241,7 +290,12 @@ pub fn link_program(vertex: &[SourceUnit], fragment: &[SourceUnit], opts: &Optio
         return Err(sorted(diags));
     }
     match link::interface((&vs.scan, &v), (&fs.scan, &f), &map, &fat) {
-        Ok(interface) => Ok(Program { vertex: v, fragment: f, interface, warnings: diags }),
+        Ok(interface) => Ok(Program {
+            vertex: v,
+            fragment: f,
+            interface,
+            warnings: diags,
+        }),
         Err(e) => {
             diags.extend(e);
             Err(sorted(diags))

@@ -52,7 +52,10 @@ pub(crate) fn assign(stages: &[&StageScan], opts: &Options) -> LinkMap {
     }
     // Attributes: glBindAttribLocation requests first, then the rest from 16 (GL 2.1 §2.7).
     let mut taken: Vec<(u32, u32)> = Vec::new();
-    let attrs: Vec<&GlobalDecl> = stages.first().map(|s| s.attributes.iter().collect()).unwrap_or_default();
+    let attrs: Vec<&GlobalDecl> = stages
+        .first()
+        .map(|s| s.attributes.iter().collect())
+        .unwrap_or_default();
     for a in &attrs {
         if let Some((_, loc)) = opts.attrib_bindings.iter().find(|(n, _)| *n == a.name) {
             map.attributes.insert(a.name.clone(), *loc);
@@ -76,7 +79,12 @@ pub(crate) fn assign(stages: &[&StageScan], opts: &Options) -> LinkMap {
 }
 
 fn err(msg: String, loc: Option<crate::SourceLocation>, notes: Vec<String>) -> Diagnostic {
-    Diagnostic { severity: Severity::Error, message: msg, location: loc, notes }
+    Diagnostic {
+        severity: Severity::Error,
+        message: msg,
+        location: loc,
+        notes,
+    }
 }
 
 /// Link checks between the two stages' declarations.
@@ -84,13 +92,23 @@ pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
     let mut out = Vec::new();
     for (stage, s) in [("vertex", vs), ("fragment", fs)] {
         if !s.scan.funcs.iter().any(|f| f.name == "main" && f.defined) {
-            out.push(err(format!("the {stage} stage has no `main` function"), None, vec![]));
+            out.push(err(
+                format!("the {stage} stage has no `main` function"),
+                None,
+                vec![],
+            ));
         }
-        let defined: Vec<&str> = s.scan.funcs.iter().filter(|f| f.defined).map(|f| f.name.as_str()).collect();
+        let defined: Vec<&str> = s
+            .scan
+            .funcs
+            .iter()
+            .filter(|f| f.defined)
+            .map(|f| f.name.as_str())
+            .collect();
         for f in s.scan.funcs.iter().filter(|f| f.defined) {
             for (callee, _, tok) in &f.calls {
-                let declared_only =
-                    s.scan.funcs.iter().any(|g| g.name == *callee && !g.defined) && !defined.contains(&callee.as_str());
+                let declared_only = s.scan.funcs.iter().any(|g| g.name == *callee && !g.defined)
+                    && !defined.contains(&callee.as_str());
                 if declared_only {
                     out.push(err(
                         format!("undefined function `{callee}`: declared but defined in no {stage} shader"),
@@ -135,24 +153,33 @@ pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
 /// Find a uniform's global in a module by its user name.
 fn find_global<'m>(m: &'m naga::Module, name: &str) -> Option<(&'m naga::GlobalVariable, bool)> {
     let bool_name = format!("{name}__b");
-    m.global_variables.iter().find_map(|(_, g)| match g.name.as_deref() {
-        Some(n) if n == name => Some((g, false)),
-        Some(n) if n == bool_name => Some((g, true)),
-        _ => None,
-    })
+    m.global_variables
+        .iter()
+        .find_map(|(_, g)| match g.name.as_deref() {
+            Some(n) if n == name => Some((g, false)),
+            Some(n) if n == bool_name => Some((g, true)),
+            _ => None,
+        })
 }
 
 fn uses_global(m: &naga::Module, name: &str) -> bool {
     let hs: Vec<_> = m
         .global_variables
         .iter()
-        .filter(|(_, g)| g.name.as_deref().is_some_and(|n| n == name || n.starts_with(&format!("{name}__"))))
+        .filter(|(_, g)| {
+            g.name
+                .as_deref()
+                .is_some_and(|n| n == name || n.starts_with(&format!("{name}__")))
+        })
         .map(|(h, _)| h)
         .collect();
     let f_uses = |f: &naga::Function| {
-        f.expressions.iter().any(|(_, e)| matches!(e, naga::Expression::GlobalVariable(h) if hs.contains(h)))
+        f.expressions
+            .iter()
+            .any(|(_, e)| matches!(e, naga::Expression::GlobalVariable(h) if hs.contains(h)))
     };
-    m.functions.iter().any(|(_, f)| f_uses(f)) || m.entry_points.iter().any(|ep| f_uses(&ep.function))
+    m.functions.iter().any(|(_, f)| f_uses(f))
+        || m.entry_points.iter().any(|ep| f_uses(&ep.function))
 }
 
 /// Build the interface table; uniform type conflicts between stages are link errors.
@@ -170,14 +197,22 @@ pub(crate) fn interface(
     let mut arena = 0u32;
     let mut legacy = false;
     for (scan, sm) in [vs, fs] {
-        legacy |= sm.module.global_variables.iter().any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 0));
+        legacy |= sm
+            .module
+            .global_variables
+            .iter()
+            .any(|(_, g)| g.binding.as_ref().is_some_and(|b| b.binding == 0));
         let _ = scan;
     }
     if legacy {
         t.bindings.entries.push((0, BindingTarget::Legacy));
     }
     for (name, &binding) in order {
-        let decl = vs.0.uniforms.iter().chain(&fs.0.uniforms).find(|u| &u.name == name);
+        let decl =
+            vs.0.uniforms
+                .iter()
+                .chain(&fs.0.uniforms)
+                .find(|u| &u.name == name);
         let active = uses_global(&vs.1.module, name) || uses_global(&fs.1.module, name);
         if let Some(GlslType::Sampler(kind)) = decl.and_then(|d| d.ty) {
             let len = decl.and_then(|d| d.array_len);
@@ -185,8 +220,13 @@ pub(crate) fn interface(
             let stride = 16;
             for k in 0..len.unwrap_or(1) {
                 let unit_offset = base + k * stride;
-                t.bindings.entries.push((binding + 2 * k, BindingTarget::Texture { unit_offset, kind }));
-                t.bindings.entries.push((binding + 2 * k + 1, BindingTarget::Sampler));
+                t.bindings.entries.push((
+                    binding + 2 * k,
+                    BindingTarget::Texture { unit_offset, kind },
+                ));
+                t.bindings
+                    .entries
+                    .push((binding + 2 * k + 1, BindingTarget::Sampler));
             }
             t.uniforms.push(Uniform {
                 name: name.clone(),
@@ -205,18 +245,30 @@ pub(crate) fn interface(
         if let (Some(((a, _), ma)), Some(((b, _), mb))) = (in_vs, in_fs) {
             let (sa, sb) = (layout::signature(ma, a.ty), layout::signature(mb, b.ty));
             if sa != sb {
-                let loc = fs.0.uniforms.iter().find(|u| &u.name == name).and_then(|u| fs_at(u.tok));
+                let loc =
+                    fs.0.uniforms
+                        .iter()
+                        .find(|u| &u.name == name)
+                        .and_then(|u| fs_at(u.tok));
                 errors.push(err(
                     format!("uniform `{name}` is declared with different types in the two stages"),
                     loc,
-                    vec![format!("vertex: {}; fragment: {}", crate::names::demangle(&sa), crate::names::demangle(&sb))],
+                    vec![format!(
+                        "vertex: {}; fragment: {}",
+                        crate::names::demangle(&sa),
+                        crate::names::demangle(&sb)
+                    )],
                 ));
             }
         }
-        let Some(((g, is_bool), m)) = in_vs.or(in_fs) else { continue };
+        let Some(((g, is_bool), m)) = in_vs.or(in_fs) else {
+            continue;
+        };
         let base = round_up(arena, 16);
         let (size, _) = layout::size_align(m, g.ty);
-        t.bindings.entries.push((binding, BindingTarget::Arena { offset: base }));
+        t.bindings
+            .entries
+            .push((binding, BindingTarget::Arena { offset: base }));
         let mut leaves = Vec::new();
         layout::leaves(m, g.ty, name, base, is_bool, &mut leaves);
         for l in leaves {
@@ -237,14 +289,24 @@ pub(crate) fn interface(
     // Attributes.
     for a in &vs.0.attributes {
         if let (Some(ty), Some(&loc)) = (a.ty, map.attributes.get(&a.name)) {
-            t.attributes.push(Attribute { name: a.name.clone(), ty, location: loc, builtin: false });
+            t.attributes.push(Attribute {
+                name: a.name.clone(),
+                ty,
+                location: loc,
+                builtin: false,
+            });
         }
     }
     for &(n, ty, loc) in prelude::ATTRIBUTES {
         let ftransform = n == "gl_Vertex" && vs.0.idents.contains_key("ftransform");
         if vs.0.idents.contains_key(n) || ftransform {
             let ty = GlslType::from_name(ty).unwrap_or(GlslType::Vec4);
-            t.attributes.push(Attribute { name: n.into(), ty, location: loc, builtin: true });
+            t.attributes.push(Attribute {
+                name: n.into(),
+                ty,
+                location: loc,
+                builtin: true,
+            });
         }
     }
     // Varyings.
@@ -256,7 +318,9 @@ pub(crate) fn interface(
                 e.read_by_fragment |= !stage_vs && v.used;
                 continue;
             }
-            let (Some(ty), Some(&loc)) = (v.ty, map.varyings.get(&v.name)) else { continue };
+            let (Some(ty), Some(&loc)) = (v.ty, map.varyings.get(&v.name)) else {
+                continue;
+            };
             seen.insert(&v.name, t.varyings.len());
             t.varyings.push(Varying {
                 name: v.name.clone(),
@@ -272,7 +336,15 @@ pub(crate) fn interface(
     let mut builtin = |n: &str, ty: &str, len: u32, loc: u32, w: bool, r: bool| {
         let ty = GlslType::from_name(ty).unwrap_or(GlslType::Vec4);
         let array_len = (len > 0).then_some(len);
-        t.varyings.push(Varying { name: n.into(), ty, array_len, location: loc, builtin: true, written_by_vertex: w, read_by_fragment: r });
+        t.varyings.push(Varying {
+            name: n.into(),
+            ty,
+            array_len,
+            location: loc,
+            builtin: true,
+            written_by_vertex: w,
+            read_by_fragment: r,
+        });
     };
     for &(n, ty, len, loc) in prelude::VS_VARYINGS {
         let w = vs.0.idents.contains_key(n);
@@ -290,12 +362,20 @@ pub(crate) fn interface(
     let _ = FIRST_USER_LOCATION;
     t.vertex_builtins = builtins_used(vs.0);
     t.fragment_builtins = builtins_used(fs.0);
-    if errors.is_empty() { Ok(t) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(t)
+    } else {
+        Err(errors)
+    }
 }
 
 fn builtins_used(s: &StageScan) -> Vec<String> {
-    let mut v: Vec<String> = s.idents.keys().filter(|n| n.starts_with("gl_")).cloned().collect();
+    let mut v: Vec<String> = s
+        .idents
+        .keys()
+        .filter(|n| n.starts_with("gl_"))
+        .cloned()
+        .collect();
     v.sort();
     v
 }
-

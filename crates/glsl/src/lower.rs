@@ -121,15 +121,20 @@ pub(crate) fn lower(
     if compile_only && !has_main && !toks.is_empty() {
         // A unit without `main` compiles (another unit of the program may define it).
         let at = toks.len() - 1;
-        let pos = if l.position_missing { "gl_Position = vec4(0.0); " } else { "" };
+        let pos = if l.position_missing {
+            "gl_Position = vec4(0.0); "
+        } else {
+            ""
+        };
         l.emit(format!("void main() {{ {pos}}}"), at);
     } else {
         l.wrapper_main();
     }
-    let mut needs = prelude::Needs::default();
-    needs.idents = scan.idents.keys().cloned().collect();
-    needs.user_declared = scan.declared.clone();
-    needs.divides_by_zero = l.zero_div;
+    let needs = prelude::Needs {
+        idents: scan.idents.keys().cloned().collect(),
+        user_declared: scan.declared.clone(),
+        divides_by_zero: l.zero_div,
+    };
     let pre = prelude::prelude(stage, &needs);
     l.print(pre)
 }
@@ -142,7 +147,8 @@ impl Lowerer<'_> {
     fn error(&mut self, at: usize, msg: String) {
         let t = &self.toks[at];
         let unit = &self.units[t.unit];
-        self.diags.push(crate::pp::diag_at(Severity::Error, unit, t.start, msg));
+        self.diags
+            .push(crate::pp::diag_at(Severity::Error, unit, t.start, msg));
     }
 
     /// Emit `toks[r]` with identifier rewriting.
@@ -178,25 +184,37 @@ impl Lowerer<'_> {
                 return 1;
             }
         }
-        if in_float_ctor && arg_start && t.is_ident() && self.toks.get(i + 1).is_some_and(|n| n.is("(")) {
+        if in_float_ctor
+            && arg_start
+            && t.is_ident()
+            && self.toks.get(i + 1).is_some_and(|n| n.is("("))
+        {
             // `vec3(1.0, ivec2(…))`: naga does not convert int/bool vector arguments.
-            if let Some(n) = t.text.strip_prefix("ivec").or_else(|| t.text.strip_prefix("bvec")) {
-                if matches!(n, "2" | "3" | "4") {
-                    let close = matching(self.toks, i + 1, "(", ")");
-                    self.emit(format!("vec{n}"), i);
-                    self.emit("(", i);
-                    self.emit(t.text.clone(), i);
-                    self.after.entry(close).or_default().push(")".into());
-                    return 1;
-                }
+            if let Some(n) = t
+                .text
+                .strip_prefix("ivec")
+                .or_else(|| t.text.strip_prefix("bvec"))
+                && matches!(n, "2" | "3" | "4")
+            {
+                let close = matching(self.toks, i + 1, "(", ")");
+                self.emit(format!("vec{n}"), i);
+                self.emit("(", i);
+                self.emit(t.text.clone(), i);
+                self.after.entry(close).or_default().push(")".into());
+                return 1;
             }
         }
         if !t.is_ident() {
             // `x / 0.0` is undefined but legal GLSL (§5.9); naga's constant folding rejects it,
             // so divide by a private global holding zero instead.
-            let zero = t.kind != crate::pp::TokKind::Punct && t.text.trim_end_matches(['.', '0']).is_empty();
+            let zero = t.kind != crate::pp::TokKind::Punct
+                && t.text.trim_end_matches(['.', '0']).is_empty();
             if zero && i > 0 && self.toks[i - 1].is("/") {
-                let z = if t.kind == crate::pp::TokKind::Int { "__glx_zero_i" } else { "__glx_zero_f" };
+                let z = if t.kind == crate::pp::TokKind::Int {
+                    "__glx_zero_i"
+                } else {
+                    "__glx_zero_f"
+                };
                 self.emit(z, i);
                 self.zero_div = true;
                 return 1;
@@ -215,7 +233,11 @@ impl Lowerer<'_> {
         let call = self.toks.get(i + 1).is_some_and(|t| t.is("("));
         let after_dot = i > 0 && self.toks[i - 1].is(".");
         if after_dot {
-            let s = if naga_reserved(n) { format!("_r_{n}") } else { n.to_string() };
+            let s = if naga_reserved(n) {
+                format!("_r_{n}")
+            } else {
+                n.to_string()
+            };
             self.emit(s, i);
             return 1;
         }
@@ -223,9 +245,15 @@ impl Lowerer<'_> {
             // `texture2D(s[i], p)` with a non-literal index: a per-array helper selects the
             // element (naga GLSL has no binding arrays).
             if let Some([s, o]) = self.toks.get(i + 2..i + 4) {
-                let dynamic = self.scan.sampler(&s.text).is_some_and(|(_, len)| len.is_some())
+                let dynamic = self
+                    .scan
+                    .sampler(&s.text)
+                    .is_some_and(|(_, len)| len.is_some())
                     && o.is("[")
-                    && !(self.toks.get(i + 4).is_some_and(|k| k.kind == crate::pp::TokKind::Int)
+                    && !(self
+                        .toks
+                        .get(i + 4)
+                        .is_some_and(|k| k.kind == crate::pp::TokKind::Int)
                         && self.toks.get(i + 5).is_some_and(|c| c.is("]")));
                 if dynamic && !self.sampler_params.contains_key(&s.text) {
                     let close = matching(self.toks, i + 3, "[", "]");
@@ -252,14 +280,16 @@ impl Lowerer<'_> {
                 return 1;
             }
             let idx = self.toks.get(i + 1..i + 4);
-            if let Some([a, k, b]) = idx {
-                if a.is("[") && b.is("]") && k.kind == crate::pp::TokKind::Int {
-                    let k = k.text.clone();
-                    self.emit(format!("{n}__{k}__t"), i);
-                    self.emit(",", i);
-                    self.emit(format!("{n}__{k}__s"), i);
-                    return 4;
-                }
+            if let Some([a, k, b]) = idx
+                && a.is("[")
+                && b.is("]")
+                && k.kind == crate::pp::TokKind::Int
+            {
+                let k = k.text.clone();
+                self.emit(format!("{n}__{k}__t"), i);
+                self.emit(",", i);
+                self.emit(format!("{n}__{k}__s"), i);
+                return 4;
             }
             self.error(
                 i,
@@ -270,30 +300,38 @@ impl Lowerer<'_> {
             self.emit(format!("{n}__0__s"), i);
             return 1;
         }
-        if let Some(u) = self.scan.uniforms.iter().find(|u| u.name == n) {
-            if let Some(b @ (GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4)) = u.ty {
-                // Parenthesised so that `for (; b; )` does not start with a type name (naga
-                // would parse a condition declaration).
-                let ctor = b.glsl_name();
-                self.emit("(", i);
-                self.emit(ctor, i);
-                self.emit("(", i);
-                self.emit(format!("{n}__b"), i);
-                let mut used = 1;
-                if u.array_len.is_some() && self.toks.get(i + 1).is_some_and(|t| t.is("[")) {
-                    let close = matching(self.toks, i + 1, "[", "]").min(end.saturating_sub(1));
-                    self.range(i + 1..close + 1);
-                    used = close + 1 - i;
-                }
-                self.emit(")", i);
-                self.emit(")", i);
-                return used;
+        if let Some(u) = self.scan.uniforms.iter().find(|u| u.name == n)
+            && let Some(b @ (GlslType::Bool | GlslType::BVec2 | GlslType::BVec3 | GlslType::BVec4)) =
+                u.ty
+        {
+            // Parenthesised so that `for (; b; )` does not start with a type name (naga
+            // would parse a condition declaration).
+            let ctor = b.glsl_name();
+            self.emit("(", i);
+            self.emit(ctor, i);
+            self.emit("(", i);
+            self.emit(format!("{n}__b"), i);
+            let mut used = 1;
+            if u.array_len.is_some() && self.toks.get(i + 1).is_some_and(|t| t.is("[")) {
+                let close = matching(self.toks, i + 1, "[", "]").min(end.saturating_sub(1));
+                self.range(i + 1..close + 1);
+                used = close + 1 - i;
             }
+            self.emit(")", i);
+            self.emit(")", i);
+            return used;
         }
         if naga_reserved(n) {
             // Texture type names followed by `(` are naga constructors: keep those.
             let keep = call && n.starts_with("texture");
-            self.emit(if keep { n.to_string() } else { format!("_r_{n}") }, i);
+            self.emit(
+                if keep {
+                    n.to_string()
+                } else {
+                    format!("_r_{n}")
+                },
+                i,
+            );
             return 1;
         }
         self.emit(n.to_string(), i);
@@ -397,7 +435,11 @@ impl Lowerer<'_> {
             return;
         }
         // Split `T a[2], b;` (naga mistypes later declarators, notes §1.4).
-        let ty_name = if d.struct_body.is_some() { self.struct_def(d) } else { d.ty_name.clone() };
+        let ty_name = if d.struct_body.is_some() {
+            self.struct_def(d)
+        } else {
+            d.ty_name.clone()
+        };
         for dc in &d.decls {
             self.type_prefix(d, &ty_name, &[]);
             let end = dc.init.as_ref().map_or_else(
@@ -410,18 +452,30 @@ impl Lowerer<'_> {
     }
 
     fn uniform(&mut self, d: &Decl) {
-        let ty_name = if d.struct_body.is_some() { self.struct_def(d) } else { d.ty_name.clone() };
+        let ty_name = if d.struct_body.is_some() {
+            self.struct_def(d)
+        } else {
+            d.ty_name.clone()
+        };
         for dc in &d.decls {
             let n = self.toks[dc.name].text.clone();
             if !self.emitted.insert(format!("u:{n}")) {
                 continue; // declared again in another unit of the stage
             }
             let Some(&b) = self.map.bindings.get(&n) else {
-                self.error(dc.name, format!("internal: no binding assigned to uniform `{n}`"));
+                self.error(
+                    dc.name,
+                    format!("internal: no binding assigned to uniform `{n}`"),
+                );
                 continue;
             };
             let at = dc.name;
-            let implicit = self.scan.uniforms.iter().find(|u| u.name == n).and_then(|u| u.array_len);
+            let implicit = self
+                .scan
+                .uniforms
+                .iter()
+                .find(|u| u.name == n)
+                .and_then(|u| u.array_len);
             let arr = |l: &mut Self| {
                 if let Some(a) = dc.array.clone() {
                     l.emit("[", a.start.saturating_sub(1));
@@ -448,7 +502,10 @@ impl Lowerer<'_> {
                     self.emit(";", at);
                 }
                 if dc.array.is_some() && len.is_none() {
-                    self.error(at, format!("sampler array `{n}` needs a constant integer size"));
+                    self.error(
+                        at,
+                        format!("sampler array `{n}` needs a constant integer size"),
+                    );
                 }
                 if let Some(len) = len {
                     self.sampler_array_helpers(&n, tex, len, at);
@@ -492,13 +549,20 @@ impl Lowerer<'_> {
             if !self.emitted.insert(format!("v:{n}")) {
                 continue;
             }
-            let map = if varying { &self.map.varyings } else { &self.map.attributes };
+            let map = if varying {
+                &self.map.varyings
+            } else {
+                &self.map.attributes
+            };
             let Some(&loc) = map.get(&n) else {
                 self.error(at, format!("internal: no location assigned to `{n}`"));
                 continue;
             };
             if let Some(GlslType::Mat { columns, rows }) = GlslType::from_name(&d.ty_name) {
-                let len = dc.array.as_ref().and_then(|r| self.scan.array_len(self.toks, r));
+                let len = dc
+                    .array
+                    .as_ref()
+                    .and_then(|r| self.scan.array_len(self.toks, r));
                 if dc.array.is_some() && len.is_none() {
                     self.error(at, format!("array `{n}` needs a constant integer size"));
                 }
@@ -517,7 +581,14 @@ impl Lowerer<'_> {
                     self.emit("]", at);
                 }
                 self.emit(";", at);
-                self.mat_io.push(MatIo { name: n, cols: columns, rows, len, input, tok: at });
+                self.mat_io.push(MatIo {
+                    name: n,
+                    cols: columns,
+                    rows,
+                    len,
+                    input,
+                    tok: at,
+                });
                 continue;
             }
             self.emit(format!("layout(location={loc}) {dir}"), d.range.start);
@@ -537,7 +608,11 @@ impl Lowerer<'_> {
         self.sampler_params.clear();
         // naga rejects a prototype repeated or following the definition ("Prototype already
         // defined"); GLSL allows both (§6.1).
-        let sig: Vec<&str> = f.params.iter().map(|p| self.toks[p.ty].text.as_str()).collect();
+        let sig: Vec<&str> = f
+            .params
+            .iter()
+            .map(|p| self.toks[p.ty].text.as_str())
+            .collect();
         let key = format!("f:{name}({})", sig.join(","));
         let defined_somewhere = self.scan.funcs.iter().any(|g| g.name == name && g.defined);
         if f.body.is_none() {
@@ -549,16 +624,30 @@ impl Lowerer<'_> {
         }
         let wrap = name == "main" && (!self.mat_io.is_empty() || self.position_missing);
         self.range(f.ret.clone());
-        self.emit(if wrap { "__glx_user_main".to_string() } else { name }, f.name);
+        self.emit(
+            if wrap {
+                "__glx_user_main".to_string()
+            } else {
+                name
+            },
+            f.name,
+        );
         self.emit("(", f.lparen);
         for (k, p) in f.params.iter().enumerate() {
             if k > 0 {
                 self.emit(",", p.range.start.saturating_sub(1));
             }
-            let quals: Vec<usize> = p.quals.clone().filter(|&q| !self.toks[q].is("const")).collect();
+            let quals: Vec<usize> = p
+                .quals
+                .clone()
+                .filter(|&q| !self.toks[q].is("const"))
+                .collect();
             let ty = self.toks[p.ty].text.clone();
             if let Some((tex, kind)) = prelude::sampler_lowering(&ty) {
-                let pname = p.name.map(|i| self.toks[i].text.clone()).unwrap_or_else(|| format!("__glx_p{k}"));
+                let pname = p
+                    .name
+                    .map(|i| self.toks[i].text.clone())
+                    .unwrap_or_else(|| format!("__glx_p{k}"));
                 for &q in &quals {
                     self.tok(q, q + 1);
                 }
@@ -578,7 +667,10 @@ impl Lowerer<'_> {
             }
             self.range(p.ty..p.range.end);
             // naga drops unnamed parameters of a definition from its signature; name them.
-            if p.name.is_none() && p.range.end > p.ty && !(f.params.len() == 1 && self.toks[p.ty].is("void")) {
+            if p.name.is_none()
+                && p.range.end > p.ty
+                && !(f.params.len() == 1 && self.toks[p.ty].is("void"))
+            {
                 self.emit(format!("__glx_p{k}"), p.ty);
             }
         }
@@ -591,7 +683,11 @@ impl Lowerer<'_> {
                 // Declared, called maybe, defined in another unit: a stub lets naga validate
                 // this unit alone; linking checks the real definition exists.
                 let ret = self.ret_text(f);
-                let body = if ret == "void" { "{ }".to_string() } else { format!("{{ {ret} __glx_ret; return __glx_ret; }}") };
+                let body = if ret == "void" {
+                    "{ }".to_string()
+                } else {
+                    format!("{{ {ret} __glx_ret; return __glx_ret; }}")
+                };
                 self.emit(body, f.range.end - 1);
             }
             None => self.emit(";", f.range.end - 1),
@@ -622,8 +718,9 @@ impl Lowerer<'_> {
                 ")" => paren -= 1,
                 _ => {}
             }
-            let stmt_start =
-                paren == 0 && i > b.start && matches!(self.toks[i - 1].text.as_str(), "{" | "}" | ";");
+            let stmt_start = paren == 0
+                && i > b.start
+                && matches!(self.toks[i - 1].text.as_str(), "{" | "}" | ";");
             if stmt_start && t.is("return") && wrap_return {
                 let end = stmt_end(self.toks, i, close);
                 if end > i + 1 {
@@ -651,26 +748,35 @@ impl Lowerer<'_> {
             }
             if stmt_start && self.scan.is_type(&t.text) {
                 let w = self.toks.get(i + 1..i + 5);
-                if let Some([n, o, c, semi]) = w {
-                    if n.is_ident() && o.is("[") && c.is("]") && semi.is(";") {
-                        // Declare it with the size of its redeclaration in the same block.
-                        let redecl = self.sized_redeclaration(i, close);
-                        if redecl.as_ref().is_some_and(|(at, _)| self.skip_decl.contains(at)) {
-                            // Already declared with that size at an earlier `T a[];`.
-                        } else if let Some((at, size)) = redecl {
-                            self.range(i..i + 3);
-                            self.range(size);
-                            self.range(i + 3..i + 5);
-                            self.skip_decl.insert(at);
-                        } else {
-                            // Otherwise sized by its largest constant index (§4.1.9).
-                            self.range(i..i + 3);
-                            self.emit(crate::scan::implicit_len(self.toks, &n.text).to_string(), i + 2);
-                            self.range(i + 3..i + 5);
-                        }
-                        i += 5;
-                        continue;
+                if let Some([n, o, c, semi]) = w
+                    && n.is_ident()
+                    && o.is("[")
+                    && c.is("]")
+                    && semi.is(";")
+                {
+                    // Declare it with the size of its redeclaration in the same block.
+                    let redecl = self.sized_redeclaration(i, close);
+                    if redecl
+                        .as_ref()
+                        .is_some_and(|(at, _)| self.skip_decl.contains(at))
+                    {
+                        // Already declared with that size at an earlier `T a[];`.
+                    } else if let Some((at, size)) = redecl {
+                        self.range(i..i + 3);
+                        self.range(size);
+                        self.range(i + 3..i + 5);
+                        self.skip_decl.insert(at);
+                    } else {
+                        // Otherwise sized by its largest constant index (§4.1.9).
+                        self.range(i..i + 3);
+                        self.emit(
+                            crate::scan::implicit_len(self.toks, &n.text).to_string(),
+                            i + 2,
+                        );
+                        self.range(i + 3..i + 5);
                     }
+                    i += 5;
+                    continue;
                 }
             }
             if stmt_start && self.local_decl(i, close) {
@@ -691,8 +797,15 @@ impl Lowerer<'_> {
     /// emitted as `while (true) { T x = e; if (!x) break; S }`. Returns whether it applied;
     /// the caller continues after the `)`.
     fn while_decl(&mut self, i: usize, close: usize) -> bool {
-        let Some([o, ty, name, eq]) = self.toks.get(i + 1..i + 5) else { return false };
-        if !(o.is("(") && ty.is_ident() && self.scan.is_type(&ty.text) && name.is_ident() && eq.is("=")) {
+        let Some([o, ty, name, eq]) = self.toks.get(i + 1..i + 5) else {
+            return false;
+        };
+        if !(o.is("(")
+            && ty.is_ident()
+            && self.scan.is_type(&ty.text)
+            && name.is_ident()
+            && eq.is("="))
+        {
             return false;
         }
         let name = name.text.clone();
@@ -701,7 +814,11 @@ impl Lowerer<'_> {
         if s >= close {
             return false;
         }
-        let stmt_last = if self.toks[s].is("{") { matching(self.toks, s, "{", "}") } else { stmt_end(self.toks, s, close) };
+        let stmt_last = if self.toks[s].is("{") {
+            matching(self.toks, s, "{", "}")
+        } else {
+            stmt_end(self.toks, s, close)
+        };
         self.emit("while ( true ) {", i);
         self.range(i + 2..cond_close);
         self.emit(format!("; if ( ! {name} ) break ;"), cond_close);
@@ -712,7 +829,12 @@ impl Lowerer<'_> {
     /// `__glx_<fn>__<s>(int i, coord p[, float b])` for each texture function the stage uses
     /// on sampler type `tex`: selects element `i` of sampler array `s` with an `if` chain.
     fn sampler_array_helpers(&mut self, s: &str, tex: &str, len: u32, at: usize) {
-        let mut used: Vec<&String> = self.scan.idents.keys().filter(|n| prelude::is_texture_function(n)).collect();
+        let mut used: Vec<&String> = self
+            .scan
+            .idents
+            .keys()
+            .filter(|n| prelude::is_texture_function(n))
+            .collect();
         used.sort();
         let mut text = String::new();
         for f in used {
@@ -728,9 +850,13 @@ impl Lowerer<'_> {
                     forms.push((", float b", ", b"));
                 }
                 for (params, args) in forms {
-                    text.push_str(&format!("vec4 __glx_{f}__{s}(int i, {coord} p{params}) {{ "));
+                    text.push_str(&format!(
+                        "vec4 __glx_{f}__{s}(int i, {coord} p{params}) {{ "
+                    ));
                     for k in 0..len {
-                        text.push_str(&format!("if (i == {k}) return __glx_{f}({s}__{k}__t, {s}__{k}__s, p{args}); "));
+                        text.push_str(&format!(
+                            "if (i == {k}) return __glx_{f}({s}__{k}__t, {s}__{k}__s, p{args}); "
+                        ));
                     }
                     text.push_str("return vec4(0.0); } ");
                 }
@@ -742,7 +868,11 @@ impl Lowerer<'_> {
     }
 
     /// For `T a[];` at `i`: the later `T a[N];` in the same block (its index, `N`'s tokens).
-    fn sized_redeclaration(&self, i: usize, close: usize) -> Option<(usize, std::ops::Range<usize>)> {
+    fn sized_redeclaration(
+        &self,
+        i: usize,
+        close: usize,
+    ) -> Option<(usize, std::ops::Range<usize>)> {
         let (ty, name) = (&self.toks[i].text, &self.toks[i + 1].text);
         let mut depth = 0i32;
         let mut k = i + 5;
@@ -758,12 +888,14 @@ impl Lowerer<'_> {
                 }
                 _ => {}
             }
-            if depth == 0 && t.text == *ty && self.toks.get(k + 1).is_some_and(|n| n.text == *name) {
-                if self.toks.get(k + 2).is_some_and(|b| b.is("[")) {
-                    let e = matching(self.toks, k + 2, "[", "]");
-                    if e > k + 3 && self.toks.get(e + 1).is_some_and(|t| t.is(";")) {
-                        return Some((k, k + 3..e));
-                    }
+            if depth == 0
+                && t.text == *ty
+                && self.toks.get(k + 1).is_some_and(|n| n.text == *name)
+                && self.toks.get(k + 2).is_some_and(|b| b.is("["))
+            {
+                let e = matching(self.toks, k + 2, "[", "]");
+                if e > k + 3 && self.toks.get(e + 1).is_some_and(|t| t.is(";")) {
+                    return Some((k, k + 3..e));
                 }
             }
             k += 1;
@@ -774,10 +906,17 @@ impl Lowerer<'_> {
     /// A local `T a, b[2];` at `i`: split it into one declaration per declarator.
     fn local_decl(&mut self, i: usize, close: usize) -> bool {
         let mut j = i;
-        while j < close && matches!(self.toks[j].text.as_str(), "const" | "highp" | "mediump" | "lowp") {
+        while j < close
+            && matches!(
+                self.toks[j].text.as_str(),
+                "const" | "highp" | "mediump" | "lowp"
+            )
+        {
             j += 1;
         }
-        let Some(ty) = self.toks.get(j) else { return false };
+        let Some(ty) = self.toks.get(j) else {
+            return false;
+        };
         if !(ty.is_ident() && self.scan.is_type(&ty.text)) {
             return false;
         }
@@ -813,7 +952,12 @@ impl Lowerer<'_> {
         if self.mat_io.is_empty() && !self.position_missing {
             return;
         }
-        let Some(at) = self.mat_io.first().map(|m| m.tok).or(self.toks.len().checked_sub(1)) else {
+        let Some(at) = self
+            .mat_io
+            .first()
+            .map(|m| m.tok)
+            .or(self.toks.len().checked_sub(1))
+        else {
             return;
         };
         let mut pre = String::new();
@@ -828,17 +972,29 @@ impl Lowerer<'_> {
                     None => m.name.clone(),
                 };
                 if m.input {
-                    let cols: Vec<String> = (0..m.cols).map(|c| col_name(&m.name, m.len.map(|_| e), c)).collect();
-                    let ty = if m.cols == m.rows { format!("mat{}", m.cols) } else { format!("mat{}x{}", m.cols, m.rows) };
+                    let cols: Vec<String> = (0..m.cols)
+                        .map(|c| col_name(&m.name, m.len.map(|_| e), c))
+                        .collect();
+                    let ty = if m.cols == m.rows {
+                        format!("mat{}", m.cols)
+                    } else {
+                        format!("mat{}x{}", m.cols, m.rows)
+                    };
                     pre.push_str(&format!("{elem} = {ty}({}); ", cols.join(", ")));
                 } else {
                     for c in 0..m.cols {
-                        post.push_str(&format!("{} = {elem}[{c}]; ", col_name(&m.name, m.len.map(|_| e), c)));
+                        post.push_str(&format!(
+                            "{} = {elem}[{c}]; ",
+                            col_name(&m.name, m.len.map(|_| e), c)
+                        ));
                     }
                 }
             }
         }
-        self.emit(format!("void main() {{ {pre}__glx_user_main(); {post}}}"), at);
+        self.emit(
+            format!("void main() {{ {pre}__glx_user_main(); {post}}}"),
+            at,
+        );
     }
 
     /// Print the prelude and the tokens, each on its original line (per unit, after the lines
@@ -862,12 +1018,20 @@ impl Lowerer<'_> {
                 text.push('\n');
                 line += 1;
             }
-            segs.push(Seg { out: text.len() as u32, tok: *origin });
+            segs.push(Seg {
+                out: text.len() as u32,
+                tok: *origin,
+            });
             text.push_str(s);
             text.push(' ');
         }
         text.push('\n');
-        Lowered { text, prelude_len, segs, diags: self.diags }
+        Lowered {
+            text,
+            prelude_len,
+            segs,
+            diags: self.diags,
+        }
     }
 }
 
@@ -904,9 +1068,9 @@ fn ctor_args(toks: &[Tok]) -> Vec<Option<usize>> {
         match t.text.as_str() {
             "(" | "[" => {
                 out[i] = stack.last().copied().flatten();
-                let callee = (t.is("(") && i > 0)
-                    .then(|| i - 1)
-                    .filter(|&c| FLOATISH.contains(&toks[c].text.as_str()) && toks[c].text != "float");
+                let callee = (t.is("(") && i > 0).then(|| i - 1).filter(|&c| {
+                    FLOATISH.contains(&toks[c].text.as_str()) && toks[c].text != "float"
+                });
                 stack.push(callee);
             }
             ")" | "]" => {

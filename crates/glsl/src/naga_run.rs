@@ -31,13 +31,22 @@ impl Mapper<'_> {
     }
 
     fn diag(&self, msg: String, span: Option<naga::Span>) -> Diagnostic {
-        let loc = span.filter(|s| s.is_defined()).and_then(|s| self.locate(s.to_range()?.start as u32));
+        let loc = span
+            .filter(|s| s.is_defined())
+            .and_then(|s| self.locate(s.to_range()?.start as u32));
         let mut notes = vec![];
         let in_prelude = span.is_some_and(|s| s.is_defined()) && loc.is_none();
         if in_prelude {
-            notes.push("reported inside the built-in prelude (internal: likely a vitrail bug)".into());
+            notes.push(
+                "reported inside the built-in prelude (internal: likely a vitrail bug)".into(),
+            );
         }
-        Diagnostic { severity: Severity::Error, message: demangle(&msg), location: loc, notes }
+        Diagnostic {
+            severity: Severity::Error,
+            message: demangle(&msg),
+            location: loc,
+            notes,
+        }
     }
 }
 
@@ -88,14 +97,19 @@ pub(crate) fn parse_validate(
     let module = match parsed {
         Err(p) => return Err(vec![internal(&panic_text(&*p), "parsing")]),
         Ok(Err(errs)) => {
-            let mut out: Vec<Diagnostic> =
-                errs.errors.iter().map(|e| m.diag(parse_message(&e.kind), Some(e.meta))).collect();
+            let mut out: Vec<Diagnostic> = errs
+                .errors
+                .iter()
+                .map(|e| m.diag(parse_message(&e.kind), Some(e.meta)))
+                .collect();
             out.dedup();
             return Err(out);
         }
         Ok(Ok(module)) => module,
     };
-    let flags = ValidationFlags::all() - ValidationFlags::STRUCT_LAYOUTS - ValidationFlags::CONTROL_FLOW_UNIFORMITY;
+    let flags = ValidationFlags::all()
+        - ValidationFlags::STRUCT_LAYOUTS
+        - ValidationFlags::CONTROL_FLOW_UNIFORMITY;
     let validated = guarded(|| Validator::new(flags, Capabilities::all()).validate(&module));
     match validated {
         Err(p) => Err(vec![internal(&panic_text(&*p), "validation")]),
@@ -111,7 +125,10 @@ pub(crate) fn parse_validate(
             let span = e
                 .spans()
                 .map(|(s, _)| *s)
-                .filter(|s| s.to_range().is_some_and(|r| m.locate(r.start as u32).is_some()))
+                .filter(|s| {
+                    s.to_range()
+                        .is_some_and(|r| m.locate(r.start as u32).is_some())
+                })
                 .last()
                 .or_else(|| e.spans().next().map(|(s, _)| *s));
             let (msg, notes) = validation_message(&msg);
@@ -150,28 +167,29 @@ fn parse_message(kind: &naga::front::glsl::ErrorKind) -> String {
 fn validation_message(raw: &str) -> (String, Vec<String>) {
     let mut notes = Vec::new();
     let mut rest = raw;
-    if let Some(r) = rest.strip_prefix("Function [") {
-        if let Some((head, tail)) = r.split_once(" is invalid: ") {
-            if let Some(name) = head.split('\'').nth(1) {
-                notes.push(format!("in function `{}`", demangle(name)));
-            }
-            rest = tail;
+    if let Some(r) = rest.strip_prefix("Function [")
+        && let Some((head, tail)) = r.split_once(" is invalid: ")
+    {
+        if let Some(name) = head.split('\'').nth(1) {
+            notes.push(format!("in function `{}`", demangle(name)));
         }
+        rest = tail;
     }
     // Drop `Expression [N] is invalid: ` and similar handle-only prefixes.
-    loop {
-        let Some(pos) = rest.find("] is invalid: ") else { break };
-        if rest[..pos].contains('[') && rest[..pos].len() < 40 {
-            rest = &rest[pos + "] is invalid: ".len()..];
-        } else {
+    while let Some(pos) = rest.find("] is invalid: ") {
+        if !(rest[..pos].contains('[') && rest[..pos].len() < 40) {
             break;
         }
+        rest = &rest[pos + "] is invalid: ".len()..];
     }
     let msg = if rest.contains("doesn't match the type stored in") {
-        "type mismatch: the value does not have the type of the variable it is assigned to".to_string()
+        "type mismatch: the value does not have the type of the variable it is assigned to"
+            .to_string()
     } else if rest.contains("Initializer doesn't match the variable type") {
         "type mismatch: the initialiser does not have the declared type".to_string()
-    } else if rest.contains("does not match the declared return type") || rest.contains("The `return` value") {
+    } else if rest.contains("does not match the declared return type")
+        || rest.contains("The `return` value")
+    {
         "type mismatch: the returned value does not have the function's return type".to_string()
     } else if rest.contains("has not been processed yet") {
         notes.push("naga orders functions by first use and fails on some prototype chains (gfx-rs/naga#2225)".into());

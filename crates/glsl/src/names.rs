@@ -4,18 +4,66 @@
 
 /// Reserved for future use by GLSL 1.10 §3.6: using one is an error.
 pub(crate) const RESERVED_110: &[&str] = &[
-    "asm", "class", "union", "enum", "typedef", "template", "this", "packed", "goto", "switch",
-    "default", "inline", "noinline", "volatile", "public", "static", "extern", "external",
-    "interface", "long", "short", "double", "half", "fixed", "unsigned", "input", "output",
-    "hvec2", "hvec3", "hvec4", "dvec2", "dvec3", "dvec4", "fvec2", "fvec3", "fvec4",
-    "sampler3DRect", "sizeof", "cast", "namespace",
+    "asm",
+    "class",
+    "union",
+    "enum",
+    "typedef",
+    "template",
+    "this",
+    "packed",
+    "goto",
+    "switch",
+    "default",
+    "inline",
+    "noinline",
+    "volatile",
+    "public",
+    "static",
+    "extern",
+    "external",
+    "interface",
+    "long",
+    "short",
+    "double",
+    "half",
+    "fixed",
+    "unsigned",
+    "input",
+    "output",
+    "hvec2",
+    "hvec3",
+    "hvec4",
+    "dvec2",
+    "dvec3",
+    "dvec4",
+    "fvec2",
+    "fvec3",
+    "fvec4",
+    "sampler3DRect",
+    "sizeof",
+    "cast",
+    "namespace",
     "using",
 ];
 
 /// naga keywords that are plain identifiers in GLSL 1.10.
 const NAGA_KEYWORDS: &[&str] = &[
-    "layout", "buffer", "shared", "flat", "noperspective", "smooth", "sample", "restrict",
-    "readonly", "writeonly", "case", "precision", "highp", "mediump", "lowp",
+    "layout",
+    "buffer",
+    "shared",
+    "flat",
+    "noperspective",
+    "smooth",
+    "sample",
+    "restrict",
+    "readonly",
+    "writeonly",
+    "case",
+    "precision",
+    "highp",
+    "mediump",
+    "lowp",
 ];
 
 /// Whether naga's lexer or type parser would take `n` for something other than an identifier,
@@ -35,14 +83,25 @@ pub(crate) fn naga_reserved(n: &str) -> bool {
     ] {
         if let Some(pos) = n.find(word) {
             let (pre, rest) = (&n[..pos], &n[pos + word.len()..]);
-            if prefixes.contains(&pre) && !rest.is_empty() && rest.chars().all(|c| c.is_ascii_alphanumeric()) {
+            if prefixes.contains(&pre)
+                && !rest.is_empty()
+                && rest.chars().all(|c| c.is_ascii_alphanumeric())
+            {
                 let shape_ok = match word {
                     "vec" => matches!(rest, "2" | "3" | "4"),
                     "mat" => rest.len() == 1 || rest.len() == 3,
                     _ => matches!(
                         rest,
-                        "1D" | "1DArray" | "2D" | "2DArray" | "2DMS" | "2DMSArray" | "3D" | "Cube"
-                            | "CubeArray" | "2DRect" | "Buffer"
+                        "1D" | "1DArray"
+                            | "2D"
+                            | "2DArray"
+                            | "2DMS"
+                            | "2DMSArray"
+                            | "3D"
+                            | "Cube"
+                            | "CubeArray"
+                            | "2DRect"
+                            | "Buffer"
                     ),
                 };
                 if shape_ok {
@@ -91,10 +150,12 @@ fn demangle_ident(w: &str) -> String {
     for suf in ["__t", "__s", "__b"] {
         if let Some(base) = w.strip_suffix(suf) {
             // `s__2__t` is element 2 of a sampler array.
-            if let Some((b, k)) = base.rsplit_once("__") {
-                if !b.is_empty() && k.chars().all(|c| c.is_ascii_digit()) && !k.is_empty() {
-                    return format!("{b}[{k}]");
-                }
+            if let Some((b, k)) = base.rsplit_once("__")
+                && !b.is_empty()
+                && k.chars().all(|c| c.is_ascii_digit())
+                && !k.is_empty()
+            {
+                return format!("{b}[{k}]");
             }
             if !base.is_empty() {
                 return base.into();

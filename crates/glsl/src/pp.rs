@@ -20,7 +20,7 @@ pub(crate) enum TokKind {
     Punct,
 }
 
-/// One token after preprocessing. `start..end` are byte offsets into unit `unit`'s text (for a
+/// One token after preprocessing. `start` is its byte offset in unit `unit`'s text (for a
 /// macro-expanded token, the place in the `#define` body).
 #[derive(Clone, Debug)]
 pub(crate) struct Tok {
@@ -28,7 +28,6 @@ pub(crate) struct Tok {
     pub(crate) text: String,
     pub(crate) unit: usize,
     pub(crate) start: u32,
-    pub(crate) end: u32,
     /// 1-based line in the unit, never decreasing along the stream (macro bodies are placed on
     /// the line of their invocation).
     pub(crate) line: u32,
@@ -66,11 +65,20 @@ pub(crate) fn line_col(text: &str, at: u32) -> (u32, u32) {
 
 pub(crate) fn location(unit: &SourceUnit, at: u32) -> SourceLocation {
     let (line, column) = line_col(&unit.text, at);
-    SourceLocation { unit: unit.name.clone(), line, column }
+    SourceLocation {
+        unit: unit.name.clone(),
+        line,
+        column,
+    }
 }
 
 pub(crate) fn diag_at(sev: Severity, unit: &SourceUnit, at: u32, msg: String) -> Diagnostic {
-    Diagnostic { severity: sev, message: msg, location: Some(location(unit, at)), notes: vec![] }
+    Diagnostic {
+        severity: sev,
+        message: msg,
+        location: Some(location(unit, at)),
+        notes: vec![],
+    }
 }
 
 /// `#version` as written, found before preprocessing so `__VERSION__` can be defined
@@ -81,7 +89,11 @@ fn sniff_version(text: &str) -> u32 {
         if let Some(rest) = t.strip_prefix('#') {
             let rest = rest.trim_start();
             if let Some(v) = rest.strip_prefix("version") {
-                return v.split_whitespace().next().and_then(|n| n.parse().ok()).unwrap_or(110);
+                return v
+                    .split_whitespace()
+                    .next()
+                    .and_then(|n| n.parse().ok())
+                    .unwrap_or(110);
             }
         }
     }
@@ -188,7 +200,10 @@ fn token_spelling(t: &TokenValue) -> String {
 /// only warn), `#pragma` dropped.
 pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Preprocessed {
     let text = unit.text.as_str();
-    let mut out = Preprocessed { version: sniff_version(text), ..Default::default() };
+    let mut out = Preprocessed {
+        version: sniff_version(text),
+        ..Default::default()
+    };
     let mut pp = Preprocessor::new(text);
     let v = if out.version == 120 { "120" } else { "110" };
     // Adding a define to a fresh preprocessor cannot fail.
@@ -212,7 +227,8 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
             Ok(t) => t,
             Err((e, loc)) => {
                 errors += 1;
-                out.diags.push(diag_at(Severity::Error, unit, loc.start, pp_message(&e)));
+                out.diags
+                    .push(diag_at(Severity::Error, unit, loc.start, pp_message(&e)));
                 if errors >= MAX_ERRORS {
                     break;
                 }
@@ -253,7 +269,11 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
                 };
                 // Negative values (0xFFFFFFFF) print with a sign; naga would mis-parse `-1`
                 // after an identifier, so keep the bit pattern as an unsigned-looking decimal.
-                let s = if s.starts_with('-') { (i.value as u32).to_string() } else { s };
+                let s = if s.starts_with('-') {
+                    (i.value as u32).to_string()
+                } else {
+                    s
+                };
                 (TokKind::Int, s)
             }
             TokenValue::Float(f) => {
@@ -267,7 +287,11 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
                 }
                 let spelled = text.get(start as usize..end as usize).unwrap_or("");
                 if spelled.ends_with(['f', 'F']) {
-                    let sev = if opts.strict { Severity::Error } else { Severity::Warning };
+                    let sev = if opts.strict {
+                        Severity::Error
+                    } else {
+                        Severity::Warning
+                    };
                     out.diags.push(diag_at(
                         sev,
                         unit,
@@ -277,7 +301,11 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
                             .into(),
                     ));
                 }
-                let v = if f.value.is_finite() { f.value } else { f32::MAX };
+                let v = if f.value.is_finite() {
+                    f.value
+                } else {
+                    f32::MAX
+                };
                 let mut s = format!("{v:?}");
                 if !s.contains(['.', 'e']) {
                     s.push_str(".0");
@@ -296,7 +324,13 @@ pub(crate) fn preprocess(idx: usize, unit: &SourceUnit, opts: &Options) -> Prepr
             TokenValue::Pragma(_) => continue,
         };
         seen_code = true;
-        out.toks.push(Tok { kind, text: spelling, unit: idx, start, end, line });
+        out.toks.push(Tok {
+            kind,
+            text: spelling,
+            unit: idx,
+            start,
+            line,
+        });
     }
     out
 }
@@ -312,7 +346,12 @@ fn check_version(
     let n = match toks.next().map(|t| &t.value) {
         Some(TokenValue::Integer(i)) => i.value,
         _ => {
-            out.diags.push(diag_at(Severity::Error, unit, at, "malformed #version".into()));
+            out.diags.push(diag_at(
+                Severity::Error,
+                unit,
+                at,
+                "malformed #version".into(),
+            ));
             return;
         }
     };
@@ -337,18 +376,29 @@ fn check_version(
             Severity::Error,
             unit,
             t.location.start,
-            format!("unexpected {} after #version {n} (1.10 has no profiles)", token_spelling(&t.value)),
+            format!(
+                "unexpected {} after #version {n} (1.10 has no profiles)",
+                token_spelling(&t.value)
+            ),
         ));
     }
     out.version = n as u32;
 }
 
-fn check_extension(toks: &[pp_rs::token::Token], unit: &SourceUnit, at: u32, diags: &mut Vec<Diagnostic>) {
+fn check_extension(
+    toks: &[pp_rs::token::Token],
+    unit: &SourceUnit,
+    at: u32,
+    diags: &mut Vec<Diagnostic>,
+) {
     let ident = |i: usize| match toks.get(i).map(|t| &t.value) {
         Some(TokenValue::Ident(s)) => Some(s.as_str()),
         _ => None,
     };
-    let colon = matches!(toks.get(1).map(|t| &t.value), Some(TokenValue::Punct(Punct::Colon)));
+    let colon = matches!(
+        toks.get(1).map(|t| &t.value),
+        Some(TokenValue::Punct(Punct::Colon))
+    );
     let (Some(name), true, Some(behavior), 3) = (ident(0), colon, ident(2), toks.len()) else {
         diags.push(diag_at(
             Severity::Error,

@@ -50,7 +50,9 @@ pub(crate) const FIRST_USER_LOCATION: u32 = 16;
 
 /// Names of the uniform state members of the legacy block (GLSL 1.10 §7.5).
 pub(crate) fn is_legacy_state(name: &str) -> bool {
-    state::legacy_member_offsets().iter().any(|(n, _)| *n == name)
+    state::legacy_member_offsets()
+        .iter()
+        .any(|(n, _)| *n == name)
 }
 
 /// [`LEGACY_STATE_GLSL`] with explicit padding members where naga's std140 differs from the
@@ -82,8 +84,14 @@ pub(crate) fn constants() -> Vec<(&'static str, usize)> {
         ("gl_MaxVertexAttribs", 16),
         ("gl_MaxVertexUniformComponents", 4096),
         ("gl_MaxVaryingFloats", 64),
-        ("gl_MaxVertexTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
-        ("gl_MaxCombinedTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
+        (
+            "gl_MaxVertexTextureImageUnits",
+            state::MAX_TEXTURE_IMAGE_UNITS,
+        ),
+        (
+            "gl_MaxCombinedTextureImageUnits",
+            state::MAX_TEXTURE_IMAGE_UNITS,
+        ),
         ("gl_MaxTextureImageUnits", state::MAX_TEXTURE_IMAGE_UNITS),
         ("gl_MaxFragmentUniformComponents", 4096),
         ("gl_MaxDrawBuffers", state::MAX_DRAW_BUFFERS),
@@ -94,35 +102,123 @@ pub(crate) fn constants() -> Vec<(&'static str, usize)> {
 /// coordinate becomes naga's, naga sampler constructor). Each exists in plain, bias and (for
 /// `…Lod`) explicit-LOD forms.
 const TEX_FUNCS: &[(&str, &str, &str, &str, &str)] = &[
-    ("texture1D", "texture2D", "float", "vec2(p, 0.0)", "sampler2D"),
-    ("texture1DProj", "texture2D", "vec2", "vec2(p.x / p.y, 0.0)", "sampler2D"),
-    ("texture1DProj", "texture2D", "vec4", "vec2(p.x / p.w, 0.0)", "sampler2D"),
+    (
+        "texture1D",
+        "texture2D",
+        "float",
+        "vec2(p, 0.0)",
+        "sampler2D",
+    ),
+    (
+        "texture1DProj",
+        "texture2D",
+        "vec2",
+        "vec2(p.x / p.y, 0.0)",
+        "sampler2D",
+    ),
+    (
+        "texture1DProj",
+        "texture2D",
+        "vec4",
+        "vec2(p.x / p.w, 0.0)",
+        "sampler2D",
+    ),
     ("texture2D", "texture2D", "vec2", "p", "sampler2D"),
-    ("texture2DProj", "texture2D", "vec3", "p.xy / p.z", "sampler2D"),
-    ("texture2DProj", "texture2D", "vec4", "p.xy / p.w", "sampler2D"),
+    (
+        "texture2DProj",
+        "texture2D",
+        "vec3",
+        "p.xy / p.z",
+        "sampler2D",
+    ),
+    (
+        "texture2DProj",
+        "texture2D",
+        "vec4",
+        "p.xy / p.w",
+        "sampler2D",
+    ),
     ("texture3D", "texture3D", "vec3", "p", "sampler3D"),
-    ("texture3DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
+    (
+        "texture3DProj",
+        "texture3D",
+        "vec4",
+        "p.xyz / p.w",
+        "sampler3D",
+    ),
     ("textureCube", "textureCube", "vec3", "p", "samplerCube"),
     // GL_ARB_texture_rectangle (always exposed, as Mesa does): unnormalised coordinates,
     // divided by the level-0 size here so the executor sees an ordinary 2D texture.
-    ("texture2DRect", "texture2D", "vec2", "p / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
-    ("texture2DRectProj", "texture2D", "vec3", "(p.xy / p.z) / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
-    ("texture2DRectProj", "texture2D", "vec4", "(p.xy / p.w) / vec2(textureSize(sampler2D(t, s), 0))", "sampler2D"),
-    ("shadow2DRect", "texture3D", "vec3", "vec3(p.xy / vec2(textureSize(sampler3D(t, s), 0).xy), p.z)", "sampler3D"),
-    ("shadow2DRectProj", "texture3D", "vec4", "vec3((p.xy / p.w) / vec2(textureSize(sampler3D(t, s), 0).xy), p.z / p.w)", "sampler3D"),
+    (
+        "texture2DRect",
+        "texture2D",
+        "vec2",
+        "p / vec2(textureSize(sampler2D(t, s), 0))",
+        "sampler2D",
+    ),
+    (
+        "texture2DRectProj",
+        "texture2D",
+        "vec3",
+        "(p.xy / p.z) / vec2(textureSize(sampler2D(t, s), 0))",
+        "sampler2D",
+    ),
+    (
+        "texture2DRectProj",
+        "texture2D",
+        "vec4",
+        "(p.xy / p.w) / vec2(textureSize(sampler2D(t, s), 0))",
+        "sampler2D",
+    ),
+    (
+        "shadow2DRect",
+        "texture3D",
+        "vec3",
+        "vec3(p.xy / vec2(textureSize(sampler3D(t, s), 0).xy), p.z)",
+        "sampler3D",
+    ),
+    (
+        "shadow2DRectProj",
+        "texture3D",
+        "vec4",
+        "vec3((p.xy / p.w) / vec2(textureSize(sampler3D(t, s), 0).xy), p.z / p.w)",
+        "sampler3D",
+    ),
     // Shadow samplers are naga 3D textures with the depth reference in r (see the kernel's
     // `BindingTarget::Texture`); the executor compares and applies DEPTH_TEXTURE_MODE.
-    ("shadow1D", "texture3D", "vec3", "vec3(p.x, 0.0, p.z)", "sampler3D"),
-    ("shadow1DProj", "texture3D", "vec4", "vec3(p.x / p.w, 0.0, p.z / p.w)", "sampler3D"),
+    (
+        "shadow1D",
+        "texture3D",
+        "vec3",
+        "vec3(p.x, 0.0, p.z)",
+        "sampler3D",
+    ),
+    (
+        "shadow1DProj",
+        "texture3D",
+        "vec4",
+        "vec3(p.x / p.w, 0.0, p.z / p.w)",
+        "sampler3D",
+    ),
     ("shadow2D", "texture3D", "vec3", "p", "sampler3D"),
-    ("shadow2DProj", "texture3D", "vec4", "p.xyz / p.w", "sampler3D"),
+    (
+        "shadow2DProj",
+        "texture3D",
+        "vec4",
+        "p.xyz / p.w",
+        "sampler3D",
+    ),
 ];
 
 /// The `(lowered texture type, coordinate type)` overloads of legacy texture function `name`
 /// (plain or `Lod`).
 pub(crate) fn texture_overloads(name: &str) -> Vec<(&'static str, &'static str)> {
     let base = name.strip_suffix("Lod").unwrap_or(name);
-    TEX_FUNCS.iter().filter(|f| f.0 == base).map(|f| (f.1, f.2)).collect()
+    TEX_FUNCS
+        .iter()
+        .filter(|f| f.0 == base)
+        .map(|f| (f.1, f.2))
+        .collect()
 }
 
 /// Whether `name` is a legacy texture function (plain or `Lod`).
@@ -187,7 +283,11 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
             }
             for &(n, t, len, loc) in VS_VARYINGS {
                 if needs.uses(n) {
-                    let arr = if len > 0 { format!("[{len}]") } else { String::new() };
+                    let arr = if len > 0 {
+                        format!("[{len}]")
+                    } else {
+                        String::new()
+                    };
                     let _ = write!(p, "layout(location={loc}) out {t} {n}{arr}; ");
                 }
             }
@@ -200,7 +300,11 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
         Stage::Fragment => {
             for &(n, t, len, loc) in FS_VARYINGS {
                 if needs.uses(n) {
-                    let arr = if len > 0 { format!("[{len}]") } else { String::new() };
+                    let arr = if len > 0 {
+                        format!("[{len}]")
+                    } else {
+                        String::new()
+                    };
                     let _ = write!(p, "layout(location={loc}) in {t} {n}{arr}; ");
                 }
             }
@@ -224,7 +328,12 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
     }
     // GLSL 1.10 §8.9: noise may return 0 (the spec allows a constant result of 0 for
     // implementations without noise).
-    for (n, t) in [("noise1", "float"), ("noise2", "vec2"), ("noise3", "vec3"), ("noise4", "vec4")] {
+    for (n, t) in [
+        ("noise1", "float"),
+        ("noise2", "vec2"),
+        ("noise3", "vec3"),
+        ("noise4", "vec4"),
+    ] {
         if needs.uses(n) {
             for a in ["float", "vec2", "vec3", "vec4"] {
                 let _ = write!(p, "{t} {n}({a} x) {{ return {t}(0.0); }} ");
@@ -236,8 +345,14 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
     for (n, def) in [
         ("normalize", "float normalize(float x) { return sign(x); }"),
         ("dot", "float dot(float a, float b) { return a * b; }"),
-        ("reflect", "float reflect(float i, float n) { return i - 2.0 * n * i * n; }"),
-        ("faceforward", "float faceforward(float n, float i, float r) { return r * i < 0.0 ? n : -n; }"),
+        (
+            "reflect",
+            "float reflect(float i, float n) { return i - 2.0 * n * i * n; }",
+        ),
+        (
+            "faceforward",
+            "float faceforward(float n, float i, float r) { return r * i < 0.0 ? n : -n; }",
+        ),
         (
             "refract",
             "float refract(float i, float n, float eta) { float d = n * i; \
@@ -258,7 +373,11 @@ pub(crate) fn prelude(stage: Stage, needs: &Needs) -> String {
                 // No implicit derivatives in a vertex shader: GLSL 1.10 §8.7 uses level 0
                 // there, and the bias form is not available.
                 Stage::Vertex => {
-                    let _ = write!(p, "{}) {{ return textureLod({s}, {expr}, 0.0); }} ", head(name));
+                    let _ = write!(
+                        p,
+                        "{}) {{ return textureLod({s}, {expr}, 0.0); }} ",
+                        head(name)
+                    );
                 }
                 Stage::Fragment => {
                     let _ = write!(p, "{}) {{ return texture({s}, {expr}); }} ", head(name));
@@ -291,7 +410,10 @@ mod tests {
         let src = format!("{block}\nvoid main() {{ }}\n");
         let mut fe = naga::front::glsl::Frontend::default();
         let module = fe
-            .parse(&naga::front::glsl::Options::from(naga::ShaderStage::Vertex), &src)
+            .parse(
+                &naga::front::glsl::Options::from(naga::ShaderStage::Vertex),
+                &src,
+            )
             .unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
         let (_, g) = module
             .global_variables
@@ -312,8 +434,10 @@ mod tests {
     #[test]
     fn prelude_block_matches_legacy_state() {
         let (offs, size) = naga_layout(&super::legacy_block_glsl());
-        let rust: Vec<(String, usize)> =
-            legacy_member_offsets().into_iter().map(|(n, o)| (n.to_string(), o)).collect();
+        let rust: Vec<(String, usize)> = legacy_member_offsets()
+            .into_iter()
+            .map(|(n, o)| (n.to_string(), o))
+            .collect();
         assert_eq!(offs, rust);
         assert_eq!(size, LegacyState::SIZE);
     }
@@ -327,8 +451,16 @@ mod tests {
         let at = |n: &str| offs.iter().find(|(m, _)| m == n).map(|x| x.1);
         let rust_at = |n: &str| rust.iter().find(|(m, _)| *m == n).map(|x| x.1);
         assert_eq!(at("gl_NormalScale"), rust_at("gl_NormalScale"));
-        assert_eq!(at("gl_DepthRange").zip(rust_at("gl_DepthRange")).map(|(a, b)| b - a), Some(12));
-        assert_eq!(at("gl_Fog").zip(rust_at("gl_Fog")).map(|(a, b)| b - a), Some(16));
+        assert_eq!(
+            at("gl_DepthRange")
+                .zip(rust_at("gl_DepthRange"))
+                .map(|(a, b)| b - a),
+            Some(12)
+        );
+        assert_eq!(
+            at("gl_Fog").zip(rust_at("gl_Fog")).map(|(a, b)| b - a),
+            Some(16)
+        );
         assert_eq!(LegacyState::SIZE - size, 16);
     }
 }

@@ -5,8 +5,8 @@ use codespan_reporting::diagnostic::{Diagnostic as CsDiag, Label};
 use codespan_reporting::files::SimpleFiles;
 use codespan_reporting::term;
 
-use crate::diag::{Diagnostic, Severity};
 use crate::SourceUnit;
+use crate::diag::{Diagnostic, Severity};
 
 /// How to print diagnostics.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -29,7 +29,10 @@ fn offset_of(text: &str, line: u32, col: u32) -> usize {
     let mut off = 0;
     for (k, l) in text.split_inclusive('\n').enumerate() {
         if k + 1 == line as usize {
-            let c = l.char_indices().nth(col.saturating_sub(1) as usize).map_or(l.len(), |(i, _)| i);
+            let c = l
+                .char_indices()
+                .nth(col.saturating_sub(1) as usize)
+                .map_or(l.len(), |(i, _)| i);
             return off + c;
         }
         off += l.len();
@@ -40,8 +43,16 @@ fn offset_of(text: &str, line: u32, col: u32) -> usize {
 /// Length in bytes of the identifier or token starting at `off` (at least 1 if any text).
 fn token_len(text: &str, off: usize) -> usize {
     let rest = &text[off.min(text.len())..];
-    let n = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').map(char::len_utf8).sum();
-    if n > 0 { n } else { rest.chars().next().map_or(0, char::len_utf8) }
+    let n = rest
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .map(char::len_utf8)
+        .sum();
+    if n > 0 {
+        n
+    } else {
+        rest.chars().next().map_or(0, char::len_utf8)
+    }
 }
 
 fn json_str(s: &str) -> String {
@@ -68,7 +79,14 @@ pub fn render_diagnostics(d: &[Diagnostic], sources: &[SourceUnit], format: Erro
             let mut out = String::new();
             for x in d {
                 match &x.location {
-                    Some(l) => out.push_str(&format!("{}:{}:{}: {}: {}\n", l.unit, l.line, l.column, sev_name(x.severity), x.message)),
+                    Some(l) => out.push_str(&format!(
+                        "{}:{}:{}: {}: {}\n",
+                        l.unit,
+                        l.line,
+                        l.column,
+                        sev_name(x.severity),
+                        x.message
+                    )),
                     None => out.push_str(&format!("{}: {}\n", sev_name(x.severity), x.message)),
                 }
                 for n in &x.notes {
@@ -104,8 +122,10 @@ pub fn render_diagnostics(d: &[Diagnostic], sources: &[SourceUnit], format: Erro
         }
         ErrorFormat::Human => {
             let mut files = SimpleFiles::new();
-            let ids: Vec<(String, usize)> =
-                sources.iter().map(|s| (s.name.clone(), files.add(s.name.clone(), s.text.clone()))).collect();
+            let ids: Vec<(String, usize)> = sources
+                .iter()
+                .map(|s| (s.name.clone(), files.add(s.name.clone(), s.text.clone())))
+                .collect();
             let config = term::Config::default();
             let mut out = String::new();
             for x in d {
@@ -118,18 +138,27 @@ pub fn render_diagnostics(d: &[Diagnostic], sources: &[SourceUnit], format: Erro
                 let cs = match &x.location {
                     Some(l) => match ids.iter().find(|(n, _)| *n == l.unit) {
                         Some(&(_, id)) => {
-                            let text = &sources.iter().find(|s| s.name == l.unit).map_or("", |s| s.text.as_str());
+                            let text = &sources
+                                .iter()
+                                .find(|s| s.name == l.unit)
+                                .map_or("", |s| s.text.as_str());
                             let off = offset_of(text, l.line, l.column);
                             let end = off + token_len(text, off);
                             cs.with_labels(vec![Label::primary(id, off..end)])
                         }
-                        None => cs.with_notes(vec![format!("at {}:{}:{}", l.unit, l.line, l.column)]),
+                        None => {
+                            cs.with_notes(vec![format!("at {}:{}:{}", l.unit, l.line, l.column)])
+                        }
                     },
                     None => cs,
                 };
                 match term::emit_into_string(&config, &files, &cs) {
                     Ok(s) => out.push_str(&s),
-                    Err(_) => out.push_str(&render_diagnostics(std::slice::from_ref(x), sources, ErrorFormat::Gnu)),
+                    Err(_) => out.push_str(&render_diagnostics(
+                        std::slice::from_ref(x),
+                        sources,
+                        ErrorFormat::Gnu,
+                    )),
                 }
             }
             out

@@ -55,8 +55,8 @@ pub(crate) struct StageScan {
 }
 
 pub(crate) const FLOATISH: &[&str] = &[
-    "float", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "mat2x2", "mat2x3", "mat2x4", "mat3x2",
-    "mat3x3", "mat3x4", "mat4x2", "mat4x3", "mat4x4",
+    "float", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4", "mat2x2", "mat2x3", "mat2x4",
+    "mat3x2", "mat3x3", "mat3x4", "mat4x2", "mat4x3", "mat4x4",
 ];
 
 pub(crate) fn is_builtin_type(n: &str) -> bool {
@@ -65,10 +65,13 @@ pub(crate) fn is_builtin_type(n: &str) -> bool {
 
 impl StageScan {
     pub(crate) fn sampler(&self, name: &str) -> Option<(SamplerKind, Option<u32>)> {
-        self.uniforms.iter().find(|u| u.name == name).and_then(|u| match u.ty {
-            Some(GlslType::Sampler(k)) => Some((k, u.array_len)),
-            _ => None,
-        })
+        self.uniforms
+            .iter()
+            .find(|u| u.name == name)
+            .and_then(|u| match u.ty {
+                Some(GlslType::Sampler(k)) => Some((k, u.array_len)),
+                _ => None,
+            })
     }
     pub(crate) fn is_type(&self, n: &str) -> bool {
         is_builtin_type(n) || self.struct_names.contains(n)
@@ -81,7 +84,11 @@ impl StageScan {
             [a] if a.is_ident() => *self.consts.get(&a.text)?,
             [a, op, b] => {
                 let val = |t: &Tok| {
-                    if t.kind == TokKind::Int { t.text.parse::<i64>().ok() } else { self.consts.get(&t.text).copied() }
+                    if t.kind == TokKind::Int {
+                        t.text.parse::<i64>().ok()
+                    } else {
+                        self.consts.get(&t.text).copied()
+                    }
                 };
                 let (a, b) = (val(a)?, val(b)?);
                 match op.text.as_str() {
@@ -118,7 +125,11 @@ pub(crate) fn scan_stage(toks: &[Tok], items: &[Item]) -> StageScan {
             s.struct_names.insert(t[1].text.clone());
             s.declared.insert(t[1].text.clone());
         }
-        if t[0].is_ident() && t[1].is_ident() && s.is_type(&t[0].text) && !t[1].text.starts_with("gl_") {
+        if t[0].is_ident()
+            && t[1].is_ident()
+            && s.is_type(&t[0].text)
+            && !t[1].text.starts_with("gl_")
+        {
             s.declared.insert(t[1].text.clone());
         }
     }
@@ -137,7 +148,13 @@ pub(crate) fn scan_stage(toks: &[Tok], items: &[Item]) -> StageScan {
                     }
                 }
                 let arity = f.params.len();
-                s.funcs.push(FuncDecl { name, tok: f.name, defined: f.body.is_some(), arity, calls });
+                s.funcs.push(FuncDecl {
+                    name,
+                    tok: f.name,
+                    defined: f.body.is_some(),
+                    arity,
+                    calls,
+                });
             }
             Item::Other(_) => {}
         }
@@ -169,14 +186,15 @@ fn scan_decl(toks: &[Tok], d: &Decl, s: &mut StageScan) {
             Some(r) => s.array_len(toks, r),
             None => None,
         };
-        if d.storage == Storage::Const && d.ty_name == "int" && dc.array.is_none() {
-            if let Some(init) = &dc.init {
-                if init.len() == 1 && toks[init.start].kind == TokKind::Int {
-                    if let Ok(v) = toks[init.start].text.parse() {
-                        s.consts.insert(name.clone(), v);
-                    }
-                }
-            }
+        if d.storage == Storage::Const
+            && d.ty_name == "int"
+            && dc.array.is_none()
+            && let Some(init) = &dc.init
+            && init.len() == 1
+            && toks[init.start].kind == TokKind::Int
+            && let Ok(v) = toks[init.start].text.parse()
+        {
+            s.consts.insert(name.clone(), v);
         }
         if FLOATISH.contains(&d.ty_name.as_str()) {
             s.floatish.insert(name.clone());
@@ -221,10 +239,13 @@ fn call_arity(toks: &[Tok], open: usize) -> usize {
 pub(crate) fn implicit_len(toks: &[Tok], name: &str) -> u32 {
     let mut n = 1;
     for w in toks.windows(4) {
-        if w[0].text == name && w[1].is("[") && w[2].kind == TokKind::Int && w[3].is("]") {
-            if let Ok(k) = w[2].text.parse::<u32>() {
-                n = n.max(k.saturating_add(1)).min(1 << 16);
-            }
+        if w[0].text == name
+            && w[1].is("[")
+            && w[2].kind == TokKind::Int
+            && w[3].is("]")
+            && let Ok(k) = w[2].text.parse::<u32>()
+        {
+            n = n.max(k.saturating_add(1)).min(1 << 16);
         }
     }
     n

@@ -18,7 +18,10 @@ pub enum GlslType {
     BVec3,
     BVec4,
     /// `matCxR`: `columns` columns of `rows` components (mat2 = 2x2, GLSL 1.20 adds mat2x3 …).
-    Mat { columns: u8, rows: u8 },
+    Mat {
+        columns: u8,
+        rows: u8,
+    },
     Sampler(SamplerKind),
 }
 
@@ -92,7 +95,10 @@ impl GlslType {
                 if !(2..=4).contains(&c) || !(2..=4).contains(&r) {
                     return None;
                 }
-                T::Mat { columns: c, rows: r }
+                T::Mat {
+                    columns: c,
+                    rows: r,
+                }
             }
         })
     }

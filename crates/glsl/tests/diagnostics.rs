@@ -4,12 +4,18 @@
 use std::path::PathBuf;
 
 use vitrail_glsl::{
-    Diagnostic, ErrorFormat, Options, Severity, SourceUnit, Stage, compile_unit, link_program, render_diagnostics,
+    Diagnostic, ErrorFormat, Options, Severity, SourceUnit, Stage, compile_unit, link_program,
+    render_diagnostics,
 };
 
 fn unit(name: &str) -> SourceUnit {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/broken").join(name);
-    SourceUnit { name: name.into(), text: std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())) }
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/broken")
+        .join(name);
+    SourceUnit {
+        name: name.into(),
+        text: std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())),
+    }
 }
 
 fn errors(d: &[Diagnostic]) -> Vec<&Diagnostic> {
@@ -17,12 +23,18 @@ fn errors(d: &[Diagnostic]) -> Vec<&Diagnostic> {
 }
 
 fn at(d: &Diagnostic) -> Option<(&str, u32, u32)> {
-    d.location.as_ref().map(|l| (l.unit.as_str(), l.line, l.column))
+    d.location
+        .as_ref()
+        .map(|l| (l.unit.as_str(), l.line, l.column))
 }
 
 fn compile_err(name: &str) -> (Vec<Diagnostic>, SourceUnit) {
     let u = unit(name);
-    let stage = if name.ends_with(".vert") { Stage::Vertex } else { Stage::Fragment };
+    let stage = if name.ends_with(".vert") {
+        Stage::Vertex
+    } else {
+        Stage::Fragment
+    };
     match compile_unit(stage, &u, &Options::default()) {
         Ok(w) => panic!("{name} compiled (warnings {w:?})"),
         Err(d) => (d.items, u),
@@ -31,7 +43,11 @@ fn compile_err(name: &str) -> (Vec<Diagnostic>, SourceUnit) {
 
 fn link_err(base: &str) -> (Vec<Diagnostic>, Vec<SourceUnit>) {
     let (v, f) = (unit(&format!("{base}.vert")), unit(&format!("{base}.frag")));
-    match link_program(&[v.clone()], &[f.clone()], &Options::default()) {
+    match link_program(
+        std::slice::from_ref(&v),
+        std::slice::from_ref(&f),
+        &Options::default(),
+    ) {
         Ok(_) => panic!("{base} linked"),
         Err(d) => (d.items, vec![v, f]),
     }
@@ -81,8 +97,16 @@ fn wrong_varying_type_across_stages() {
     let e = errors(&d);
     assert_eq!(e.len(), 1, "{d:?}");
     assert_eq!(at(e[0]), Some(("varying_type.frag", 3, 14)));
-    assert!(e[0].message.contains("`couleur`") && e[0].message.contains("vec3"), "{}", e[0].message);
-    assert!(e[0].notes[0].contains("varying_type.vert:3:14"), "{:?}", e[0].notes);
+    assert!(
+        e[0].message.contains("`couleur`") && e[0].message.contains("vec3"),
+        "{}",
+        e[0].message
+    );
+    assert!(
+        e[0].notes[0].contains("varying_type.vert:3:14"),
+        "{:?}",
+        e[0].notes
+    );
     insta::assert_snapshot!(rendered(&d, &src));
 }
 
@@ -114,7 +138,8 @@ fn messages_never_show_lowered_names() {
         name: "s.frag".into(),
         text: "uniform sampler2D tex;\nuniform bool b;\nvoid main() { gl_FragColor = texture2D(tex, 1.0) + vec4(b); }\n".into(),
     };
-    let d = compile_unit(Stage::Fragment, &bad, &Options::default()).expect_err("bad coordinate type");
+    let d =
+        compile_unit(Stage::Fragment, &bad, &Options::default()).expect_err("bad coordinate type");
     for x in &d.items {
         for bad in ["__t", "__s", "__b", "__glx", "_r_"] {
             assert!(!x.message.contains(bad), "{}", x.message);
@@ -130,7 +155,11 @@ fn all_errors_of_a_unit_are_reported() {
         text: "#version 330\nvoid main() { gl_FragColor = vec4(0.5f); }\nfloat switch;\n".into(),
     };
     let d = compile_unit(Stage::Fragment, &bad, &Options::default()).expect_err("three problems");
-    let lines: Vec<(Severity, u32)> = d.items.iter().map(|d| (d.severity, at(d).map_or(0, |l| l.1))).collect();
+    let lines: Vec<(Severity, u32)> = d
+        .items
+        .iter()
+        .map(|d| (d.severity, at(d).map_or(0, |l| l.1)))
+        .collect();
     assert!(lines.contains(&(Severity::Error, 1)), "{lines:?}");
     assert!(lines.contains(&(Severity::Error, 3)), "{lines:?}");
     assert!(lines.contains(&(Severity::Warning, 2)), "{lines:?}");

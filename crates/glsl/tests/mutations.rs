@@ -13,7 +13,12 @@ fn sources() -> Vec<(String, String)> {
             rd.filter_map(|e| e.ok())
                 .map(|e| e.path())
                 .filter(|p| p.extension().is_some_and(|x| x == "vert" || x == "frag"))
-                .map(|p| (p.display().to_string(), std::fs::read_to_string(&p).unwrap_or_default()))
+                .map(|p| {
+                    (
+                        p.display().to_string(),
+                        std::fs::read_to_string(&p).unwrap_or_default(),
+                    )
+                })
                 .collect()
         })
         .unwrap_or_default();
@@ -27,8 +32,17 @@ fn tokens(s: &str) -> Vec<String> {
     for c in s.chars() {
         let word = c.is_alphanumeric() || c == '_' || c == '.';
         match out.last_mut() {
-            Some(last) if word && last.chars().all(|d| d.is_alphanumeric() || d == '_' || d == '.') => last.push(c),
-            Some(last) if c.is_whitespace() && last.chars().all(char::is_whitespace) => last.push(c),
+            Some(last)
+                if word
+                    && last
+                        .chars()
+                        .all(|d| d.is_alphanumeric() || d == '_' || d == '.') =>
+            {
+                last.push(c)
+            }
+            Some(last) if c.is_whitespace() && last.chars().all(char::is_whitespace) => {
+                last.push(c)
+            }
             _ => out.push(c.to_string()),
         }
     }
@@ -87,11 +101,10 @@ proptest! {
             prop_assert!(!d.items.is_empty(), "a failed compile must say why");
         }
         let partner = name.replace(".vert", ".frag");
-        if stage == Stage::Vertex {
-            if let Some((_, f)) = srcs.iter().find(|(n, _)| *n == partner) {
+        if stage == Stage::Vertex
+            && let Some((_, f)) = srcs.iter().find(|(n, _)| *n == partner) {
                 let fs = SourceUnit { name: partner.clone(), text: f.clone() };
                 let _ = link_program(&[unit], &[fs], &Options::default());
             }
-        }
     }
 }

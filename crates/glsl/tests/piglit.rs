@@ -13,7 +13,9 @@ fn piglit_dir() -> Option<PathBuf> {
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
     entries.sort();
     for p in entries {
@@ -28,7 +30,9 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
 /// `expect_result` of a compiler test's `[config]` block.
 fn expect_pass(text: &str) -> Option<bool> {
     let start = text.find("[config]")?;
-    let end = text[start..].find("[end config]").map_or(text.len(), |e| start + e);
+    let end = text[start..]
+        .find("[end config]")
+        .map_or(text.len(), |e| start + e);
     let block = &text[start..end];
     let line = block.lines().find(|l| l.contains("expect_result:"))?;
     let v = line.split("expect_result:").nth(1)?.trim();
@@ -55,8 +59,12 @@ fn compiler_tests(opts: &Options) -> Option<Tally> {
             Some("frag") => Stage::Fragment,
             _ => continue,
         };
-        let Ok(text) = std::fs::read_to_string(&f) else { continue };
-        let Some(pass) = expect_pass(&text) else { continue };
+        let Ok(text) = std::fs::read_to_string(&f) else {
+            continue;
+        };
+        let Some(pass) = expect_pass(&text) else {
+            continue;
+        };
         let name = f.strip_prefix(&dir).unwrap_or(&f).display().to_string();
         let r = compile_unit(stage, &SourceUnit { name, text }, opts);
         if pass {
@@ -99,7 +107,10 @@ fn compiler_tests_expected_to_pass_compile_in_lenient_mode() {
 
 #[test]
 fn compiler_tests_strict_mode_figures() {
-    let Some(t) = compiler_tests(&Options { strict: true, ..Options::default() }) else {
+    let Some(t) = compiler_tests(&Options {
+        strict: true,
+        ..Options::default()
+    }) else {
         println!("piglit not found next to the workspace: skipped");
         return;
     };
@@ -124,7 +135,10 @@ fn sections(text: &str) -> (Vec<String>, Vec<String>) {
             flush(&mut cur, &mut vs, &mut fs);
             let name = line.trim_end();
             if name == "[vertex shader passthrough]" {
-                vs.push("attribute vec4 piglit_vertex; void main() { gl_Position = piglit_vertex; }\n".into());
+                vs.push(
+                    "attribute vec4 piglit_vertex; void main() { gl_Position = piglit_vertex; }\n"
+                        .into(),
+                );
             } else if name == "[vertex shader]" {
                 cur = Some((true, String::new()));
             } else if name == "[fragment shader]" {
@@ -150,17 +164,36 @@ fn shader_test_programs_never_panic() {
     walk(&dir, &mut files);
     let (mut total, mut linked) = (0, 0);
     let mut failures = Vec::new();
-    for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "shader_test")) {
-        let Ok(text) = std::fs::read_to_string(f) else { continue };
+    for f in files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "shader_test"))
+    {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
         let (vs, fs) = sections(&text);
         if vs.is_empty() || fs.is_empty() {
             continue;
         }
         let name = f.strip_prefix(&dir).unwrap_or(f).display().to_string();
-        let unit = |k: usize, s: &String, st: &str| SourceUnit { name: format!("{name}[{st}{k}]"), text: s.clone() };
-        let vs: Vec<SourceUnit> = vs.iter().enumerate().map(|(k, s)| unit(k, s, "vs")).collect();
-        let fs: Vec<SourceUnit> = fs.iter().enumerate().map(|(k, s)| unit(k, s, "fs")).collect();
-        let opts = Options { attrib_bindings: vec![("piglit_vertex".into(), 0)], ..Options::default() };
+        let unit = |k: usize, s: &String, st: &str| SourceUnit {
+            name: format!("{name}[{st}{k}]"),
+            text: s.clone(),
+        };
+        let vs: Vec<SourceUnit> = vs
+            .iter()
+            .enumerate()
+            .map(|(k, s)| unit(k, s, "vs"))
+            .collect();
+        let fs: Vec<SourceUnit> = fs
+            .iter()
+            .enumerate()
+            .map(|(k, s)| unit(k, s, "fs"))
+            .collect();
+        let opts = Options {
+            attrib_bindings: vec![("piglit_vertex".into(), 0)],
+            ..Options::default()
+        };
         total += 1;
         match link_program(&vs, &fs, &opts) {
             Ok(_) => linked += 1,

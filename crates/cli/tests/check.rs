@@ -1,0 +1,119 @@
+//! `vitrail check` on the course shaders (exit 0, each pair links) and on broken shaders
+//! (exit 1, located diagnostics), plus usage errors (exit 2).
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn vitrail(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_vitrail"))
+        .current_dir(root())
+        .args(args)
+        .output()
+        .expect("runs");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+const PAIRS: &[&str] = &[
+    "essai",
+    "interpolation",
+    "diffus",
+    "phong",
+    "dilatation",
+    "texture",
+    "jourNuit",
+];
+
+#[test]
+fn course_pairs_check_and_link() {
+    for p in PAIRS {
+        let (v, f) = (
+            format!("shaders/course/{p}.vert"),
+            format!("shaders/course/{p}.frag"),
+        );
+        let (code, _, err) = vitrail(&["check", &v, &f]);
+        assert_eq!(code, 0, "{p}: {err}");
+    }
+}
+
+#[test]
+fn day_night_warning_in_gnu_format() {
+    let (code, _, err) = vitrail(&[
+        "check",
+        "--error-format",
+        "gnu",
+        "shaders/course/jourNuit.vert",
+        "shaders/course/jourNuit.frag",
+    ]);
+    assert_eq!(code, 0);
+    assert!(
+        err.contains("shaders/course/jourNuit.frag:22:33: warning:"),
+        "{err}"
+    );
+    let (code, _, err) = vitrail(&[
+        "check",
+        "--strict",
+        "--error-format",
+        "gnu",
+        "shaders/course/jourNuit.frag",
+    ]);
+    assert_eq!(code, 1, "strict mode rejects the implicit conversion");
+    assert!(err.contains("jourNuit.frag:22:33: error:"), "{err}");
+}
+
+#[test]
+fn broken_shader_exit_1_with_location() {
+    let (code, out, _) = vitrail(&[
+        "check",
+        "--error-format",
+        "json",
+        "crates/glsl/tests/broken/unknown_identifier.frag",
+    ]);
+    assert_eq!(code, 1);
+    assert!(out.contains("\"line\":6,\"column\":26"), "{out}");
+    let (code, _, err) = vitrail(&[
+        "check",
+        "crates/glsl/tests/broken/varying_type.vert",
+        "crates/glsl/tests/broken/varying_type.frag",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("varying_type.frag:3:14"), "{err}");
+}
+
+#[test]
+fn usage_and_io_errors_exit_2() {
+    assert_eq!(vitrail(&["check", "does/not/exist.frag"]).0, 2);
+    assert_eq!(vitrail(&["check", "README.md"]).0, 2);
+    assert_eq!(
+        vitrail(&[
+            "check",
+            "--error-format",
+            "xml",
+            "shaders/course/essai.frag"
+        ])
+        .0,
+        2
+    );
+}
+
+#[test]
+fn dump_lowered_and_info() {
+    let (code, out, _) = vitrail(&["check", "--dump", "lowered", "shaders/course/texture.frag"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("uniform texture2D uneTexture__t"), "{out}");
+    let (code, out, _) = vitrail(&[
+        "info",
+        "shaders/course/dilatation.vert",
+        "shaders/course/dilatation.frag",
+    ]);
+    assert_eq!(code, 0);
+    assert!(out.contains("offset    0  float      facteur"), "{out}");
+    assert!(out.contains("location 16  vec4   couleurDiffus"), "{out}");
+}
