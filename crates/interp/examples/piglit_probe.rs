@@ -1,8 +1,4 @@
 //! Oracle sweep: piglit's own expected colours checked against the interpreter, without the
-#![allow(
-    clippy::needless_range_loop,
-    reason = "lane-indexed loops mirror the SoA layout"
-)]
 //! rasterizer. Only tests whose `[test]` section is made of `uniform`, `clear color`, `clear`,
 //! `draw rect` and `probe` commands are run (others are skipped); each probed pixel is shaded
 //! directly: the vertex kernel runs on the rect's 4 corners, the pixel's 2x2 quad gets
