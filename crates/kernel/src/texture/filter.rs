@@ -372,3 +372,48 @@ fn filter_linear<T: Tap>(
     let p1 = lerp4(row(j0, k1), row(j1, k1), b);
     lerp4(p0, p1, g)
 }
+
+#[cfg(test)]
+mod tests {
+    //! The libm-free floor helpers against `f32::floor` over a sweep of bit patterns.
+    use super::{floor, fract, ifloor, mirror};
+
+    /// Every 4099th bit pattern (all exponents and signs), plus the edges around integers.
+    fn samples() -> impl Iterator<Item = f32> {
+        let sweep = (0..u32::MAX / 4099).map(|i| f32::from_bits(i.wrapping_mul(4099)));
+        let edges = (-70..70).flat_map(|i| {
+            let x = i as f32 * 0.5;
+            [x, x.next_up(), x.next_down()]
+        });
+        sweep.chain(edges).filter(|x| !x.is_nan())
+    }
+
+    #[test]
+    fn floor_matches_std() {
+        for x in samples() {
+            // ±0 may come back as +0: equal as values, which is all the callers use.
+            assert_eq!(floor(x), x.floor(), "floor({x:e})");
+        }
+    }
+
+    #[test]
+    fn ifloor_matches_std_in_range_and_saturates_outside() {
+        for x in samples() {
+            let want = x.clamp(-1.0e9, 1.0e9).floor() as i32;
+            assert_eq!(ifloor(x), want, "ifloor({x:e})");
+        }
+        assert_eq!(ifloor(f32::NAN), 0);
+        assert_eq!(ifloor(f32::INFINITY), 1_000_000_000);
+    }
+
+    #[test]
+    fn fract_and_mirror_follow_gl() {
+        for x in samples().filter(|x| x.abs() < 1.0e6) {
+            let (fl, fr) = ((x as f64).floor(), x as f64 - (x as f64).floor());
+            assert!((fract(x) as f64 - fr).abs() <= 1e-6 * (1.0 + x.abs() as f64), "fract({x:e})");
+            let want = if fl.rem_euclid(2.0) == 0.0 { fr } else { 1.0 - fr };
+            let tol = 1e-6 * (1.0 + x.abs() as f64);
+            assert!((mirror(x) as f64 - want).abs() <= tol, "mirror({x:e}) = {}", mirror(x));
+        }
+    }
+}
