@@ -275,3 +275,75 @@ fn png_to_stdout() {
     let img = image::load_from_memory(&o.stdout).unwrap();
     assert_eq!((img.width(), img.height()), (8, 8));
 }
+
+/// Pixels of the middle row that differ from the top-left (clear) pixel.
+fn middle_row_coverage(png: &Path) -> usize {
+    let img = image::open(png).unwrap().to_rgba8();
+    let bg = img.get_pixel(0, 0).0;
+    (0..img.width())
+        .filter(|&x| img.get_pixel(x, img.height() / 2).0 != bg)
+        .count()
+}
+
+#[test]
+fn uniform_flag_overrides_the_scene_typed_by_the_declaration() {
+    let dir = out_dir("uniform");
+    let cover = |facteur: &str| {
+        let png = dir.join(format!("f{facteur}.png"));
+        let o = vitrail(&[
+            "render",
+            "shaders/course/dilatation_sphere.toml",
+            "--size",
+            "64x64",
+            "--uniform",
+            &format!("facteur={facteur}"),
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        check_ok(&o);
+        middle_row_coverage(&png)
+    };
+    // `facteur=0` is written as an integer and still sets the float; a bigger factor dilates.
+    let (none, some) = (cover("0"), cover("0.4"));
+    assert!(some > none + 4, "facteur 0: {none} px, 0.4: {some} px");
+    let o = vitrail(&[
+        "render",
+        "shaders/course/dilatation_sphere.toml",
+        "--size",
+        "8x8",
+        "--uniform",
+        "facteur=1,2",
+        "-o",
+        dir.join("bad.png").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("uniform float facteur") && err.contains("dilatation.vert:3"),
+        "{err}"
+    );
+}
+
+#[test]
+fn essai_is_a_green_square() {
+    let png = out_dir("essai").join("essai.png");
+    check_ok(&vitrail(&[
+        "render",
+        "shaders/course/essai.toml",
+        "--size",
+        "32x32",
+        "-o",
+        png.to_str().unwrap(),
+    ]));
+    let img = image::open(&png).unwrap().to_rgba8();
+    assert_eq!(
+        img.get_pixel(16, 16).0,
+        [0, 255, 0, 255],
+        "alpha 0 in gl_FragColor, opaque in the image"
+    );
+    assert_ne!(
+        img.get_pixel(0, 0).0,
+        [0, 255, 0, 255],
+        "scaled by 0.8: the corner is the clear colour"
+    );
+}
