@@ -81,6 +81,12 @@ impl<'a> LevelView<'a> {
         }
     }
 
+    /// Texels per row (the image's own width).
+    #[inline(always)]
+    pub(super) fn row(&self) -> usize {
+        self.row
+    }
+
     /// The texel at integer coordinates, or `None` outside the image (a border texel: the
     /// caller substitutes `TEXTURE_BORDER_COLOR`, GL 2.1 §3.8.8).
     #[inline]

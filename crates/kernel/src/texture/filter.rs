@@ -131,10 +131,39 @@ fn lanes<W: WrapChoice>(
     match refs {
         None => {
             let tap = ColorTap { border };
+            let uniform = faces == [0; 4] && picks[1..].iter().all(|pk| *pk == picks[0]);
+            // Trilinear-style picks shared by the whole quad (λ is per quad, biases usually
+            // uniform), 2D, no border reachable: two straight four-lane passes and a blend.
+            if uniform && picks[0].f != 0.0 && W::FIXED.is_some() && dims_2d(levels) {
+                let pk = picks[0];
+                let (mut lo, mut hi) = ([[0.0f32; 4]; 4], [[0.0f32; 4]; 4]);
+                for (level, dst) in [(pk.d1, &mut lo), (pk.d2, &mut hi)] {
+                    let img = levels.image(0, level);
+                    if pk.linear {
+                        quad_linear_2d(&img, stp, wraps, border, dst);
+                    } else {
+                        quad_nearest_2d(&img, stp, wraps, border, dst);
+                    }
+                }
+                for l in 0..4 {
+                    out[l] = lerp4(lo[l], hi[l], pk.f);
+                }
+                return;
+            }
             // The common case: one face, and every lane reads the same single level with the
-            // same filter (λ is per quad, biases usually uniform): one view for the quad.
-            if faces == [0; 4] && picks[1..].iter().all(|pk| *pk == picks[0]) && picks[0].f == 0.0 {
+            // same filter: one view for the quad.
+            if uniform && picks[0].f == 0.0 {
                 let img = levels.image(0, picks[0].d1);
+                // 2D with REPEAT or CLAMP_TO_EDGE on both axes never reads a border texel:
+                // the straight four-lane path.
+                if W::FIXED.is_some() && img.uses_t && !img.uses_r {
+                    if picks[0].linear {
+                        quad_linear_2d(&img, stp, wraps, border, out);
+                    } else {
+                        quad_nearest_2d(&img, stp, wraps, border, out);
+                    }
+                    return;
+                }
                 for l in 0..4 {
                     out[l] = if picks[0].linear {
                         filter_linear(&img, stp[l], wraps, &tap)
@@ -161,6 +190,60 @@ fn lanes<W: WrapChoice>(
             }
         }
     }
+}
+
+/// The four lanes' row offsets and columns, or their LINEAR taps, computed lane-parallel (the
+/// loops have no data-dependent control flow, so they compile to straight, partly vector, code).
+/// The indices are inside the image for the wrap modes this path is used with; the fetch is
+/// still bounds checked (a miss reads the border) so a bug cannot read out of bounds.
+#[inline(always)]
+fn quad_nearest_2d(
+    img: &LevelView<'_>,
+    stp: &[[f32; 3]; 4],
+    wraps: [Wrap; 3],
+    border: [f32; 4],
+    out: &mut [[f32; 4]; 4],
+) {
+    let mut idx = [0usize; 4];
+    for l in 0..4 {
+        let i = wrap_nearest(stp[l][0], img.width, wraps[0]);
+        let j = wrap_nearest(stp[l][1], img.height, wraps[1]);
+        idx[l] = j as usize * img.row() + i as usize;
+    }
+    for l in 0..4 {
+        out[l] = img.texels.get(idx[l]).copied().unwrap_or(border);
+    }
+}
+
+#[inline(always)]
+fn quad_linear_2d(
+    img: &LevelView<'_>,
+    stp: &[[f32; 3]; 4],
+    wraps: [Wrap; 3],
+    border: [f32; 4],
+    out: &mut [[f32; 4]; 4],
+) {
+    let (mut i0, mut i1, mut a) = ([0usize; 4], [0usize; 4], [0.0f32; 4]);
+    let (mut r0, mut r1, mut b) = ([0usize; 4], [0usize; 4], [0.0f32; 4]);
+    let row = img.row();
+    for l in 0..4 {
+        let (x0, x1, wa) = wrap_linear(stp[l][0], img.width, wraps[0]);
+        let (y0, y1, wb) = wrap_linear(stp[l][1], img.height, wraps[1]);
+        (i0[l], i1[l], a[l]) = (x0 as usize, x1 as usize, wa);
+        (r0[l], r1[l], b[l]) = (y0 as usize * row, y1 as usize * row, wb);
+    }
+    let t = img.texels;
+    let fetch = |k: usize| t.get(k).copied().unwrap_or(border);
+    for l in 0..4 {
+        let top = lerp4(fetch(r0[l] + i0[l]), fetch(r0[l] + i1[l]), a[l]);
+        let bottom = lerp4(fetch(r1[l] + i0[l]), fetch(r1[l] + i1[l]), a[l]);
+        out[l] = lerp4(top, bottom, b[l]);
+    }
+}
+
+#[inline(always)]
+fn dims_2d(levels: &Levels<'_>) -> bool {
+    levels.dims == 2
 }
 
 /// Which level(s) one lane reads and how (GL 2.1 §3.8.9): level `d1` with NEAREST or LINEAR,
