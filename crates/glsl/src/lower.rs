@@ -108,13 +108,26 @@ pub(crate) fn lower(
         ctor_of: ctor_args(toks),
         after: HashMap::new(),
     };
+    let defined =
+        |f: &Func| scan.funcs.iter().any(|g| g.defined && g.name == toks[f.name].text && g.arity == f.params.len());
+    // naga numbers functions at their first declaration and requires callees to come first
+    // (gfx-rs/naga#2225): with forward declarations, emit the globals first, then the
+    // definitions callees-first, without the prototypes.
+    let forward = items.iter().any(|it| matches!(it, Item::Func(f) if f.body.is_none() && defined(f)));
+    let mut funcs = Vec::new();
     for item in items {
         match item {
             Item::Decl(d) => l.decl(d),
+            Item::Func(f) if forward => funcs.push(f),
             Item::Func(f) => l.func(f),
             // A stray `;` at global scope (accepted by Mesa and GLSL 4.60).
             Item::Other(r) if r.len() == 1 && toks[r.start].is(";") => {}
             Item::Other(r) => l.range(r.clone()),
+        }
+    }
+    for f in callees_first(toks, &funcs) {
+        if f.body.is_some() || !defined(f) {
+            l.func(f);
         }
     }
     let has_main = scan.funcs.iter().any(|f| f.name == "main" && f.defined);
@@ -614,7 +627,8 @@ impl Lowerer<'_> {
             .map(|p| self.toks[p.ty].text.as_str())
             .collect();
         let key = format!("f:{name}({})", sig.join(","));
-        let defined_somewhere = self.scan.funcs.iter().any(|g| g.name == name && g.defined);
+        let defined_somewhere =
+            self.scan.funcs.iter().any(|g| g.name == name && g.defined && g.arity == f.params.len());
         if f.body.is_none() {
             if !self.emitted.insert(key) {
                 return;
@@ -1079,6 +1093,36 @@ fn ctor_args(toks: &[Tok]) -> Vec<Option<usize>> {
             }
             _ => out[i] = stack.last().copied().flatten(),
         }
+    }
+    out
+}
+
+/// Function items ordered so that every definition comes after the definitions it calls
+/// (recursion is refused earlier); prototypes of undefined functions first.
+fn callees_first<'f>(toks: &[Tok], funcs: &[&'f Func]) -> Vec<&'f Func> {
+    let mut out: Vec<&Func> = funcs.iter().copied().filter(|f| f.body.is_none()).collect();
+    let defs: Vec<&Func> = funcs.iter().copied().filter(|f| f.body.is_some()).collect();
+    let mut done = vec![false; defs.len()];
+    fn visit<'f>(k: usize, toks: &[Tok], defs: &[&'f Func], done: &mut Vec<bool>, out: &mut Vec<&'f Func>, depth: usize) {
+        if done[k] || depth > defs.len() {
+            return;
+        }
+        done[k] = true;
+        if let Some(b) = &defs[k].body {
+            for j in b.start..b.end.saturating_sub(1) {
+                if toks[j].is_ident() && toks[j + 1].is("(") {
+                    for (c, g) in defs.iter().enumerate() {
+                        if toks[g.name].text == toks[j].text {
+                            visit(c, toks, defs, done, out, depth + 1);
+                        }
+                    }
+                }
+            }
+        }
+        out.push(defs[k]);
+    }
+    for k in 0..defs.len() {
+        visit(k, toks, &defs, &mut done, &mut out, 0);
     }
     out
 }
