@@ -26,11 +26,17 @@ pub(crate) fn at(p: ExprPlan, k: usize) -> usize {
     p.reg as usize + if p.size == 1 { 0 } else { k }
 }
 
-#[inline]
-fn map4(a: L, op: impl Fn(u32) -> u32) -> L {
+/// Per-lane map and build; `inline(always)` because the crate's debug profile (opt-level 1)
+/// would otherwise leave a call per lane in every operator.
+#[inline(always)]
+pub(crate) fn m4<T: Copy, U>(a: [T; 4], op: impl Fn(T) -> U) -> [U; 4] {
     [op(a[0]), op(a[1]), op(a[2]), op(a[3])]
 }
-#[inline]
+#[inline(always)]
+pub(crate) fn l4<T>(mut op: impl FnMut(usize) -> T) -> [T; 4] {
+    [op(0), op(1), op(2), op(3)]
+}
+#[inline(always)]
 fn zip4(a: L, b: L, op: impl Fn(u32, u32) -> u32) -> L {
     [
         op(a[0], b[0]),
@@ -204,7 +210,7 @@ impl Exec<'_> {
             E::Access { base, index } => {
                 let ip = ep(index);
                 let iv = self.regs[ip.reg as usize];
-                let idx = map4(iv, |v| clamp_index(ip.shape.kind, v, out.b) * out.a);
+                let idx = m4(iv, |v| clamp_index(ip.shape.kind, v, out.b) * out.a);
                 if out.ptr {
                     let mut pl = self.ptrs[plan.ptr_base + base.index()];
                     for l in 0..4 {
@@ -214,8 +220,7 @@ impl Exec<'_> {
                 } else {
                     let b = ep(base).reg as usize;
                     for k in 0..out.size as usize {
-                        self.regs[o + k] =
-                            [0, 1, 2, 3].map(|l| self.regs[b + idx[l] as usize + k][l]);
+                        self.regs[o + k] = l4(|l| self.regs[b + idx[l] as usize + k][l]);
                     }
                 }
             }
@@ -228,11 +233,11 @@ impl Exec<'_> {
                 for k in 0..out.size as usize {
                     let v = self.regs[a.reg as usize + k];
                     self.regs[o + k] = match (op, a.shape.kind) {
-                        (U::Negate, Kind::F) => map4(v, |x| x ^ 0x8000_0000),
-                        (U::Negate, _) => map4(v, |x| (x as i32).wrapping_neg() as u32),
-                        (U::LogicalNot, _) => map4(v, |x| (x == 0) as u32),
-                        (U::BitwiseNot, Kind::B) => map4(v, |x| (x == 0) as u32),
-                        (U::BitwiseNot, _) => map4(v, |x| !x),
+                        (U::Negate, Kind::F) => m4(v, |x| x ^ 0x8000_0000),
+                        (U::Negate, _) => m4(v, |x| (x as i32).wrapping_neg() as u32),
+                        (U::LogicalNot, _) => m4(v, |x| (x == 0) as u32),
+                        (U::BitwiseNot, Kind::B) => m4(v, |x| (x == 0) as u32),
+                        (U::BitwiseNot, _) => m4(v, |x| !x),
                     };
                 }
             }
@@ -247,7 +252,7 @@ impl Exec<'_> {
                     let cv = self.regs[at(c, k)];
                     let av = self.regs[a.reg as usize + k];
                     let rv = self.regs[r.reg as usize + k];
-                    self.regs[o + k] = [0, 1, 2, 3].map(|l| if cv[l] != 0 { av[l] } else { rv[l] });
+                    self.regs[o + k] = l4(|l| if cv[l] != 0 { av[l] } else { rv[l] });
                 }
             }
             E::Relational { fun, argument } => {
@@ -274,7 +279,7 @@ impl Exec<'_> {
                     R::IsNan | R::IsInf => {
                         for k in 0..n {
                             let v = self.regs[a.reg as usize + k];
-                            self.regs[o + k] = map4(v, |x| {
+                            self.regs[o + k] = m4(v, |x| {
                                 let x = f(x);
                                 (if fun == R::IsNan {
                                     x.is_nan()
@@ -292,7 +297,7 @@ impl Exec<'_> {
                     .map_err(|e| KernelError::Unsupported(e.message))?;
                 for k in 0..out.size as usize {
                     let v = self.regs[a.reg as usize + k];
-                    self.regs[o + k] = map4(v, |x| convert(a.shape.kind, to, x));
+                    self.regs[o + k] = m4(v, |x| convert(a.shape.kind, to, x));
                 }
             }
             E::Bitcast { expr, .. } => {
@@ -303,7 +308,7 @@ impl Exec<'_> {
                 let a = ep(expr);
                 let vs = p.stage == naga::ShaderStage::Vertex;
                 for k in 0..out.size as usize {
-                    let v = self.regs[a.reg as usize + k].map(f);
+                    let v = m4(self.regs[a.reg as usize + k], f);
                     // Lanes (0,1),(2,3) are horizontal neighbours, (0,2),(1,3) vertical.
                     let dx = [v[1] - v[0], v[1] - v[0], v[3] - v[2], v[3] - v[2]];
                     let dy = [v[2] - v[0], v[3] - v[1], v[2] - v[0], v[3] - v[1]];
@@ -311,11 +316,9 @@ impl Exec<'_> {
                         _ if vs => [0.0; 4],
                         naga::DerivativeAxis::X => dx,
                         naga::DerivativeAxis::Y => dy,
-                        naga::DerivativeAxis::Width => {
-                            [0, 1, 2, 3].map(|l| dx[l].abs() + dy[l].abs())
-                        }
+                        naga::DerivativeAxis::Width => l4(|l| dx[l].abs() + dy[l].abs()),
                     };
-                    self.regs[o + k] = r.map(fb);
+                    self.regs[o + k] = m4(r, fb);
                 }
             }
             E::Math {
@@ -442,7 +445,7 @@ impl Exec<'_> {
                             acc[l] += f(a[l]) * f(b[l]);
                         }
                     }
-                    tmp[j * lr + i] = acc.map(fb);
+                    tmp[j * lr + i] = m4(acc, fb);
                 }
             }
             let n = (rc * lr).min(out.size as usize);

@@ -95,7 +95,7 @@ impl<'a> Exec<'a> {
     /// Start a new invocation group: privates back to their initial values (GLSL 1.10 §4.3:
     /// globals without initialiser are undefined; zero is a deterministic choice).
     pub(crate) fn reset(&mut self) {
-        self.mem.fill([0; 4]);
+        self.mem[..self.p.privates_size].fill([0; 4]);
         for (off, v) in &self.p.privates_init {
             for (k, &x) in v.iter().enumerate() {
                 if let Some(m) = self.mem.get_mut(*off as usize + k) {

@@ -9,7 +9,7 @@ use naga::MathFunction as M;
 use vitrail_kernel::KernelError;
 
 use crate::InterpError;
-use crate::eval::{at, f, fb};
+use crate::eval::{at, f, fb, l4, m4};
 use crate::fmath as fm;
 use crate::layout::Kind;
 use crate::plan::{ExprPlan, L};
@@ -33,14 +33,14 @@ pub(crate) fn check(fun: M) -> Result<(), InterpError> {
 fn un(regs: &mut [L], out: ExprPlan, a: ExprPlan, op: impl Fn(f32) -> f32) {
     for k in 0..out.size as usize {
         let v = regs[at(a, k)];
-        regs[out.reg as usize + k] = v.map(|x| fb(op(f(x))));
+        regs[out.reg as usize + k] = m4(v, |x| fb(op(f(x))));
     }
 }
 
 fn bin(regs: &mut [L], out: ExprPlan, a: ExprPlan, b: ExprPlan, op: impl Fn(f32, f32) -> f32) {
     for k in 0..out.size as usize {
         let (x, y) = (regs[at(a, k)], regs[at(b, k)]);
-        regs[out.reg as usize + k] = [0, 1, 2, 3].map(|l| fb(op(f(x[l]), f(y[l]))));
+        regs[out.reg as usize + k] = l4(|l| fb(op(f(x[l]), f(y[l]))));
     }
 }
 
@@ -54,14 +54,14 @@ fn tri(
 ) {
     for k in 0..out.size as usize {
         let (x, y, z) = (regs[at(a, k)], regs[at(b, k)], regs[at(c, k)]);
-        regs[out.reg as usize + k] = [0, 1, 2, 3].map(|l| fb(op(f(x[l]), f(y[l]), f(z[l]))));
+        regs[out.reg as usize + k] = l4(|l| fb(op(f(x[l]), f(y[l]), f(z[l]))));
     }
 }
 
 fn int_bin(regs: &mut [L], out: ExprPlan, a: ExprPlan, b: ExprPlan, op: impl Fn(u32, u32) -> u32) {
     for k in 0..out.size as usize {
         let (x, y) = (regs[at(a, k)], regs[at(b, k)]);
-        regs[out.reg as usize + k] = [0, 1, 2, 3].map(|l| op(x[l], y[l]));
+        regs[out.reg as usize + k] = l4(|l| op(x[l], y[l]));
     }
 }
 
@@ -69,7 +69,7 @@ fn int_bin(regs: &mut [L], out: ExprPlan, a: ExprPlan, b: ExprPlan, op: impl Fn(
 fn vec(regs: &[L], a: ExprPlan) -> [[f32; 4]; 4] {
     let mut v = [[0f32; 4]; 4];
     for k in 0..(a.size as usize).min(4) {
-        v[k] = regs[a.reg as usize + k].map(f);
+        v[k] = m4(regs[a.reg as usize + k], f);
     }
     v
 }
@@ -195,7 +195,7 @@ pub(crate) fn eval(
                 let (lo, hi) = (b()?, c()?);
                 for k in 0..out.size as usize {
                     let (x, l0, h0) = (regs[at(a, k)], regs[at(lo, k)], regs[at(hi, k)]);
-                    regs[o + k] = [0, 1, 2, 3].map(|l| x[l].max(l0[l]).min(h0[l]));
+                    regs[o + k] = l4(|l| x[l].max(l0[l]).min(h0[l]));
                 }
             }
         },
@@ -224,7 +224,7 @@ pub(crate) fn eval(
             let e = b()?;
             for k in 0..out.size as usize {
                 let (x, y) = (regs[at(a, k)], regs[at(e, k)]);
-                regs[o + k] = [0, 1, 2, 3].map(|l| {
+                regs[o + k] = l4(|l| {
                     let p = (y[l] as i32).clamp(-300, 300);
                     fb((f(x[l]) as f64 * 2f64.powi(p)) as f32)
                 });
@@ -250,7 +250,7 @@ pub(crate) fn eval(
             match kind {
                 Kind::F => {
                     let n = a.size as usize;
-                    regs[o] = dot_lanes(&vec(regs, a), &vec(regs, bb), n).map(fb);
+                    regs[o] = m4(dot_lanes(&vec(regs, a), &vec(regs, bb), n), fb);
                 }
                 _ => {
                     let mut acc = [0u32; 4];
@@ -282,14 +282,14 @@ pub(crate) fn eval(
             let v = vec(regs, a);
             let len = dot_lanes(&v, &v, a.size as usize).map(fm::sqrt);
             for k in 0..a.size as usize {
-                regs[o + k] = [0, 1, 2, 3].map(|l| fb(v[k][l] / len[l]));
+                regs[o + k] = l4(|l| fb(v[k][l] / len[l]));
             }
         }
         M::Cross => {
             let (x, y) = (vec(regs, a), vec(regs, b()?));
             for k in 0..3 {
                 let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-                regs[o + k] = [0, 1, 2, 3].map(|l| fb(x[i][l] * y[j][l] - y[i][l] * x[j][l]));
+                regs[o + k] = l4(|l| fb(x[i][l] * y[j][l] - y[i][l] * x[j][l]));
             }
         }
         // GLSL 1.10 §8.4: faceforward(N, I, Nref) = dot(Nref, I) < 0 ? N : −N.
@@ -297,8 +297,7 @@ pub(crate) fn eval(
             let (nn, i, nref) = (vec(regs, a), vec(regs, b()?), vec(regs, c()?));
             let d = dot_lanes(&nref, &i, a.size as usize);
             for k in 0..a.size as usize {
-                regs[o + k] =
-                    [0, 1, 2, 3].map(|l| fb(if d[l] < 0.0 { nn[k][l] } else { -nn[k][l] }));
+                regs[o + k] = l4(|l| fb(if d[l] < 0.0 { nn[k][l] } else { -nn[k][l] }));
             }
         }
         // reflect(I, N) = I − 2·dot(N, I)·N.
@@ -306,17 +305,17 @@ pub(crate) fn eval(
             let (i, nn) = (vec(regs, a), vec(regs, b()?));
             let d = dot_lanes(&nn, &i, a.size as usize);
             for k in 0..a.size as usize {
-                regs[o + k] = [0, 1, 2, 3].map(|l| fb(i[k][l] - 2.0 * d[l] * nn[k][l]));
+                regs[o + k] = l4(|l| fb(i[k][l] - 2.0 * d[l] * nn[k][l]));
             }
         }
         // refract(I, N, eta): k = 1 − eta²(1 − dot(N, I)²); 0 if k < 0, else
         // eta·I − (eta·dot(N, I) + √k)·N.
         M::Refract => {
             let (i, nn) = (vec(regs, a), vec(regs, b()?));
-            let eta = regs[c()?.reg as usize].map(f);
+            let eta = m4(regs[c()?.reg as usize], f);
             let d = dot_lanes(&nn, &i, a.size as usize);
             for k in 0..a.size as usize {
-                regs[o + k] = [0, 1, 2, 3].map(|l| {
+                regs[o + k] = l4(|l| {
                     let kk = 1.0 - eta[l] * eta[l] * (1.0 - d[l] * d[l]);
                     if kk < 0.0 {
                         fb(0.0)
@@ -332,7 +331,7 @@ pub(crate) fn eval(
             for j in 0..y.size as usize {
                 for i in 0..rows {
                     let (p, q) = (regs[x.reg as usize + i], regs[y.reg as usize + j]);
-                    regs[o + j * rows + i] = [0, 1, 2, 3].map(|l| fb(f(p[l]) * f(q[l])));
+                    regs[o + j * rows + i] = l4(|l| fb(f(p[l]) * f(q[l])));
                 }
             }
         }

@@ -105,6 +105,8 @@ pub(crate) struct Program {
     pub(crate) regs_init: Vec<L>,
     pub(crate) ptrs_init: Vec<Place>,
     pub(crate) mem_size: usize,
+    /// Private globals occupy `mem[..privates_size]` (locals follow, set at each call).
+    pub(crate) privates_size: usize,
     pub(crate) privates_init: Vec<(u32, Vec<u32>)>,
     pub(crate) uniforms: Vec<Option<UniformPlan>>,
     /// Per global: the texture half of a sampler, `(unit_offset, kind)`.
@@ -241,6 +243,7 @@ pub(crate) fn build(
         textures.push(tex);
     }
 
+    let privates_size = mem_size;
     let mut regs_init: Vec<L> = Vec::new();
     let mut ptrs_init: Vec<Place> = Vec::new();
     let mut fns = Vec::with_capacity(nfn + 1);
@@ -290,6 +293,7 @@ pub(crate) fn build(
         regs_init,
         ptrs_init,
         mem_size,
+        privates_size,
         privates_init,
         uniforms,
         textures,

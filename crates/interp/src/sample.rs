@@ -7,7 +7,7 @@
 use vitrail_kernel::texture::{Lod, sample_quad};
 use vitrail_kernel::{KernelError, SamplerKind, TextureUnit};
 
-use crate::eval::{f, fb};
+use crate::eval::{f, fb, l4, m4};
 use crate::exec::Exec;
 use crate::plan::ExprPlan;
 
@@ -44,13 +44,13 @@ pub(crate) fn sample(
     if let Some((u, kind)) = unit(ex, img) {
         let c = |k: usize| -> [f32; 4] {
             if k < coord.size as usize {
-                ex.regs[coord.reg as usize + k].map(f)
+                m4(ex.regs[coord.reg as usize + k], f)
             } else {
                 [0.0; 4]
             }
         };
         let (c0, c1, c2) = (c(0), c(1), c(2));
-        let r = depth_ref.map(|d| ex.regs[d.reg as usize].map(f));
+        let r = depth_ref.map(|d| m4(ex.regs[d.reg as usize], f));
         let mut coords = [[0f32; 4]; 4];
         for l in 0..4 {
             coords[l] = match kind {
@@ -64,7 +64,7 @@ pub(crate) fn sample(
                 },
             };
         }
-        let lane = |e: ExprPlan| ex.regs[e.reg as usize].map(f);
+        let lane = |e: ExprPlan| m4(ex.regs[e.reg as usize], f);
         let fragment = ex.p.stage == naga::ShaderStage::Fragment;
         // GLSL 1.10 §8.7: implicit LOD only in fragment shaders; the vertex stage reads
         // level 0 plus an explicit LOD.
@@ -81,7 +81,7 @@ pub(crate) fn sample(
         .iter_mut()
         .enumerate()
     {
-        *r = [0, 1, 2, 3].map(|l| fb(res[l][k]));
+        *r = l4(|l| fb(res[l][k]));
     }
 }
 
