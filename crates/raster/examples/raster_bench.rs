@@ -193,7 +193,7 @@ fn main() {
         ..call
     };
     let mut dt = f64::MAX;
-    for _ in 0..frames.min(5) {
+    for _ in 0..frames.min(5) * usize::from(std::env::var("NO1M").is_err()) {
         fb.clear_depth(1.0, None);
         let t = Instant::now();
         stats = renderer.draw(&mut fb, &call).unwrap();

@@ -71,12 +71,15 @@ pub(crate) struct Band<'a> {
     pub(crate) depth: &'a mut [f32],
 }
 
+/// A primitive and the attribute arena its `attrs` offset points into.
+type PrimRef<'a> = (&'a Prim, &'a [f32]);
+
 #[derive(Clone, Copy)]
-struct QuadRef {
+struct QuadRef<'a> {
     x: i32,
     y: i32,
     live: u32,
-    prim: u32,
+    prim: PrimRef<'a>,
 }
 
 /// Lane offsets inside a quad: lane i is pixel (x0 + (i & 1), y0 + (i >> 1)).
@@ -104,7 +107,7 @@ pub(crate) struct Worker<'a> {
     fs_in: Vec<f32>,
     fs_out: Vec<f32>,
     z: Vec<f32>,
-    batch: Vec<QuadRef>,
+    batch: Vec<QuadRef<'a>>,
     /// `stamp[q] == generation`: quad q of the current tile is in the batch.
     stamp: Vec<u32>,
     generation: u32,
@@ -153,21 +156,22 @@ impl<'a> Worker<'a> {
         self.tile = tile;
         self.next_generation();
         for &i in bin {
-            let (prim, _) = self.job.prims.get(i);
+            let pr = self.job.prims.get(i);
+            let prim = pr.0;
             let r = prim.bbox.intersect(tile);
             if r.is_empty() {
                 continue;
             }
             match &prim.kind {
-                PrimKind::Tri(t) => self.triangle(band, i, t, r)?,
+                PrimKind::Tri(t) => self.triangle(band, pr, t, r)?,
                 PrimKind::Point(_) => {
                     for qy in (r.y0 & !1..r.y1).step_by(2) {
                         for qx in (r.x0 & !1..r.x1).step_by(2) {
-                            self.emit(band, i, qx, qy, rect_mask(r, qx, qy))?;
+                            self.emit(band, pr, qx, qy, rect_mask(r, qx, qy))?;
                         }
                     }
                 }
-                PrimKind::Line(l) => self.line(band, i, l, r)?,
+                PrimKind::Line(l) => self.line(band, pr, l, r)?,
             }
         }
         self.flush(band)
@@ -176,7 +180,7 @@ impl<'a> Worker<'a> {
     fn triangle(
         &mut self,
         band: &mut Band<'_>,
-        prim: u32,
+        prim: PrimRef<'a>,
         t: &TriSetup,
         r: PixRect,
     ) -> Result<(), KernelError> {
@@ -229,7 +233,7 @@ impl<'a> Worker<'a> {
     fn line(
         &mut self,
         band: &mut Band<'_>,
-        prim: u32,
+        prim: PrimRef<'a>,
         l: &LineSetup,
         r: PixRect,
     ) -> Result<(), KernelError> {
@@ -272,7 +276,7 @@ impl<'a> Worker<'a> {
     fn emit(
         &mut self,
         band: &mut Band<'_>,
-        prim: u32,
+        prim: PrimRef<'a>,
         qx: i32,
         qy: i32,
         mut live: u32,
@@ -288,7 +292,7 @@ impl<'a> Worker<'a> {
         }
         let job = self.job;
         if job.early_z {
-            let z = quad_depth(job.prims.get(prim).0, qx, qy);
+            let z = quad_depth(prim.0, qx, qy);
             for (i, &z) in z.iter().enumerate() {
                 if live & (1 << i) != 0 {
                     let idx = (qy + (i as i32 >> 1) - band.y0) as usize * job.fb_width
@@ -325,7 +329,7 @@ impl<'a> Worker<'a> {
         let mut live_mask = 0u32;
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
-            let (prim, arena) = job.prims.get(quad.prim);
+            let (prim, arena) = quad.prim;
             let w = quad_weights(prim, quad.x, quad.y);
             self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
