@@ -396,7 +396,7 @@ impl<'a> Worker<'a> {
                 out[at..at + 4].try_into().expect("4 lanes")
             };
             let color = match job.plan.fs_color {
-                Some(s) => std::array::from_fn(|c| lane4(s, c)),
+                Some(s) => [lane4(s, 0), lane4(s, 1), lane4(s, 2), lane4(s, 3)],
                 // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
                 None => [[0.0; 4], [0.0; 4], [0.0; 4], [1.0; 4]],
             };
