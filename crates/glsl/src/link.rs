@@ -153,8 +153,15 @@ pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
 /// Find a uniform's global in a module by its user name.
 fn find_global<'m>(m: &'m naga::Module, name: &str) -> Option<(&'m naga::GlobalVariable, bool)> {
     let bool_name = format!("{name}__b");
+    let uniform = |g: &naga::GlobalVariable| {
+        matches!(
+            g.space,
+            naga::AddressSpace::Uniform | naga::AddressSpace::Handle
+        )
+    };
     m.global_variables
         .iter()
+        .filter(|(_, g)| uniform(g))
         .find_map(|(_, g)| match g.name.as_deref() {
             Some(n) if n == name => Some((g, false)),
             Some(n) if n == bool_name => Some((g, true)),

@@ -77,6 +77,8 @@ struct Lowerer<'a> {
     ctor_of: Vec<Option<usize>>,
     /// Text to emit right after token `i` (closing what a rewrite opened).
     after: HashMap<usize, Vec<String>>,
+    /// Unit of the first declaration of each plain global (`g:name`).
+    global_units: HashMap<String, usize>,
 }
 
 /// Lower one stage (all its units' tokens, concatenated).
@@ -107,13 +109,19 @@ pub(crate) fn lower(
         skip_decl: HashSet::new(),
         ctor_of: ctor_args(toks),
         after: HashMap::new(),
+        global_units: HashMap::new(),
     };
-    let defined =
-        |f: &Func| scan.funcs.iter().any(|g| g.defined && g.name == toks[f.name].text && g.arity == f.params.len());
+    let defined = |f: &Func| {
+        scan.funcs
+            .iter()
+            .any(|g| g.defined && g.name == toks[f.name].text && g.arity == f.params.len())
+    };
     // naga numbers functions at their first declaration and requires callees to come first
     // (gfx-rs/naga#2225): with forward declarations, emit the globals first, then the
     // definitions callees-first, without the prototypes.
-    let forward = items.iter().any(|it| matches!(it, Item::Func(f) if f.body.is_none() && defined(f)));
+    let forward = items
+        .iter()
+        .any(|it| matches!(it, Item::Func(f) if f.body.is_none() && defined(f)));
     let mut funcs = Vec::new();
     for item in items {
         match item {
@@ -443,6 +451,19 @@ impl Lowerer<'_> {
     }
 
     fn plain_decl(&mut self, d: &Decl) {
+        // The same global declared in several units of a stage is one variable (GLSL 1.10
+        // §4.3: globals are shared across units); keep the first, sized declaration.
+        if let [dc] = d.decls.as_slice() {
+            let n = &self.toks[dc.name];
+            let key = format!("g:{}", n.text);
+            let unit = n.unit;
+            if let Some(&first) = self.global_units.get(&key) {
+                if first != unit {
+                    return;
+                }
+            }
+            self.global_units.insert(key, unit);
+        }
         if d.decls.len() <= 1 && !d.ty_name.is_empty() && d.struct_body.is_none() {
             self.range(d.range.clone());
             return;
@@ -627,8 +648,11 @@ impl Lowerer<'_> {
             .map(|p| self.toks[p.ty].text.as_str())
             .collect();
         let key = format!("f:{name}({})", sig.join(","));
-        let defined_somewhere =
-            self.scan.funcs.iter().any(|g| g.name == name && g.defined && g.arity == f.params.len());
+        let defined_somewhere = self
+            .scan
+            .funcs
+            .iter()
+            .any(|g| g.name == name && g.defined && g.arity == f.params.len());
         if f.body.is_none() {
             if !self.emitted.insert(key) {
                 return;
@@ -1103,7 +1127,14 @@ fn callees_first<'f>(toks: &[Tok], funcs: &[&'f Func]) -> Vec<&'f Func> {
     let mut out: Vec<&Func> = funcs.iter().copied().filter(|f| f.body.is_none()).collect();
     let defs: Vec<&Func> = funcs.iter().copied().filter(|f| f.body.is_some()).collect();
     let mut done = vec![false; defs.len()];
-    fn visit<'f>(k: usize, toks: &[Tok], defs: &[&'f Func], done: &mut Vec<bool>, out: &mut Vec<&'f Func>, depth: usize) {
+    fn visit<'f>(
+        k: usize,
+        toks: &[Tok],
+        defs: &[&'f Func],
+        done: &mut Vec<bool>,
+        out: &mut Vec<&'f Func>,
+        depth: usize,
+    ) {
         if done[k] || depth > defs.len() {
             return;
         }
