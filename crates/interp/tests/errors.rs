@@ -184,3 +184,62 @@ void main() { gl_Position = a; s = a.x + a.y; }";
         1
     );
 }
+
+#[test]
+fn kernels_are_shared_between_threads() {
+    // Each caller gets its own scratch (and its own cache of uniform-only values), so two
+    // threads with different uniform data do not see each other's values.
+    let src = "#version 450
+layout(binding=1) uniform float facteur;
+layout(location=16) in vec4 v;
+layout(location=0) out vec4 o;
+void main() { o = v * (facteur * 2.0); }";
+    let k = fs(src, &arena(&[(1, 0)]));
+    std::thread::scope(|s| {
+        for t in 0..4 {
+            let k = k.clone();
+            s.spawn(move || {
+                let mut env = Env::default();
+                env.put_f32(0, &[t as f32]);
+                for i in 0..200 {
+                    let v: Vec<[f32; 4]> =
+                        (0..4).map(|l| [(i + l) as f32, 1.0, 0.0, 0.0]).collect();
+                    let (out, _) = run_fs(&*k, &env, &[(IoKind::Location(16), v)], 0xF).unwrap();
+                    let o = out.get(IoKind::Location(0));
+                    assert_eq!(
+                        o[3],
+                        [(i + 3) as f32 * 2.0 * t as f32, 2.0 * t as f32, 0.0, 0.0]
+                    );
+                }
+            });
+        }
+    });
+}
+
+#[test]
+fn uniform_only_values_follow_uniform_changes() {
+    let src = "#version 450
+layout(binding=1) uniform float facteur;
+layout(location=0) out vec4 o;
+void main() { o = vec4(facteur * facteur, gl_ModelViewMatrix[3].x, 0.0, 1.0); }";
+    let src = src.replace(
+        "#version 450\n",
+        &format!("#version 450\n{}\n", LEGACY_BLOCK),
+    );
+    let k = fs(&src, &arena(&[(1, 0)]));
+    let mut env = Env::default();
+    for (f, tx) in [(1.0f32, 0.0f32), (3.0, 0.0), (3.0, 5.0), (0.5, 5.0)] {
+        env.put_f32(0, &[f]);
+        env.legacy.model_view_matrix[3][0] = tx;
+        let (out, _) = run_fs(&*k, &env, &[], 0xF).unwrap();
+        assert_eq!(
+            out.get(IoKind::Location(0))[0],
+            [f * f, tx, 0.0, 1.0],
+            "facteur {f}, tx {tx}"
+        );
+    }
+}
+
+/// Just enough of the legacy block (binding 0, std140) to read `gl_ModelViewMatrix`.
+const LEGACY_BLOCK: &str =
+    "layout(std140, binding=0) uniform gl_LegacyState { mat4 gl_ModelViewMatrix; };";
