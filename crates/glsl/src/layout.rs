@@ -187,3 +187,75 @@ pub(crate) fn signature(m: &Module, ty: naga::Handle<naga::Type>) -> String {
             .map_or_else(|| format!("{:?}", m.types[ty].inner), |t| t.glsl_name()),
     }
 }
+
+/// The scalar components of constant expression `e`, as 32-bit words (floats as bits, bools
+/// 0/1), in naga's component order; `None` for what is not a plain constant.
+pub(crate) fn const_words(
+    m: &Module,
+    e: naga::Handle<naga::Expression>,
+    out: &mut Vec<u32>,
+) -> Option<()> {
+    use naga::{Expression as E, Literal as L};
+    match &m.global_expressions[e] {
+        E::Literal(l) => out.push(match *l {
+            L::F32(v) => v.to_bits(),
+            L::I32(v) => v as u32,
+            L::U32(v) => v,
+            L::Bool(b) => b as u32,
+            L::AbstractFloat(v) => (v as f32).to_bits(),
+            L::AbstractInt(v) => v as i32 as u32,
+            _ => return None,
+        }),
+        E::Compose { components, .. } => {
+            for &c in components {
+                const_words(m, c, out)?;
+            }
+        }
+        E::Splat { size, value } => {
+            for _ in 0..vsize(*size) {
+                const_words(m, *value, out)?;
+            }
+        }
+        E::Constant(c) => const_words(m, m.constants[*c].init, out)?,
+        _ => return None,
+    }
+    Some(())
+}
+
+/// Lay `flat` (components in order) out as the arena stores type `ty` (std140 padding as 0).
+pub(crate) fn arena_words(
+    m: &Module,
+    ty: naga::Handle<naga::Type>,
+    flat: &mut std::slice::Iter<'_, u32>,
+) -> Option<Vec<u32>> {
+    let mut out = Vec::new();
+    match &m.types[ty].inner {
+        TypeInner::Scalar(_) => out.push(*flat.next()?),
+        TypeInner::Vector { size, .. } => {
+            for _ in 0..vsize(*size) {
+                out.push(*flat.next()?);
+            }
+        }
+        TypeInner::Matrix { columns, rows, .. } => {
+            for _ in 0..vsize(*columns) {
+                for r in 0..4 {
+                    out.push(if r < vsize(*rows) { *flat.next()? } else { 0 });
+                }
+            }
+        }
+        TypeInner::Array {
+            base,
+            size: ArraySize::Constant(n),
+            ..
+        } => {
+            let stride = round_up(size_align(m, *base).0, 16) / 4;
+            for _ in 0..n.get() {
+                let mut e = arena_words(m, *base, flat)?;
+                e.resize(stride as usize, 0);
+                out.extend(e);
+            }
+        }
+        _ => return None,
+    }
+    Some(out)
+}

@@ -278,7 +278,10 @@ pub(crate) fn interface(
             .push((binding, BindingTarget::Arena { offset: base }));
         let mut leaves = Vec::new();
         layout::leaves(m, g.ty, name, base, is_bool, &mut leaves);
+        let default = default_value(vs.1, fs.1, name);
+        let single = leaves.len() == 1;
         for l in leaves {
+            let default_value = if single { default.clone() } else { None };
             t.uniforms.push(Uniform {
                 name: l.name,
                 ty: l.ty,
@@ -286,7 +289,7 @@ pub(crate) fn interface(
                 offset: l.offset,
                 stride: l.stride,
                 active,
-                default_value: None,
+                default_value,
             });
         }
         arena = base + size;
@@ -385,4 +388,23 @@ fn builtins_used(s: &StageScan) -> Vec<String> {
         .collect();
     v.sort();
     v
+}
+
+/// The default value of uniform `name` from its GLSL 1.20 initialiser (the lowering's
+/// `const __glx_init_<name>`), laid out as the arena stores it.
+fn default_value(vs: &StageModule, fs: &StageModule, name: &str) -> Option<Vec<u32>> {
+    let cname = format!("__glx_init_{name}");
+    for sm in [vs, fs] {
+        let m = &sm.module;
+        if let Some((_, c)) = m
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(&cname))
+        {
+            let mut flat = Vec::new();
+            layout::const_words(m, c.init, &mut flat)?;
+            return layout::arena_words(m, c.ty, &mut flat.iter());
+        }
+    }
+    None
 }

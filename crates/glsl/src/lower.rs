@@ -566,6 +566,17 @@ impl Lowerer<'_> {
             }
             arr(self);
             self.emit(";", at);
+            // GLSL 1.20 initialiser: naga evaluates it as a constant, which the interface
+            // table turns into the uniform's default value (the GL writes it at link).
+            if let Some(init) = dc.init.clone() {
+                self.emit("const", at);
+                self.type_prefix(d, &ty_name, &["uniform"]);
+                self.emit(format!("__glx_init_{n}"), at);
+                arr(self);
+                self.emit("=", init.start.saturating_sub(1));
+                self.range(init);
+                self.emit(";", at);
+            }
         }
     }
 

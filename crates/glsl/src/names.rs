@@ -141,6 +141,9 @@ fn demangle_ident(w: &str) -> String {
     if w == "__glx_user_main" {
         return "main".into();
     }
+    if let Some(r) = w.strip_prefix("__glx_init_") {
+        return r.into();
+    }
     if let Some(r) = w.strip_prefix("__glx_") {
         return r.into();
     }

@@ -201,3 +201,34 @@ fn interpolation_builtins() {
         .collect();
     assert_eq!(attrs, vec![("gl_Vertex", 0, true), ("gl_Color", 3, true)]);
 }
+
+#[test]
+fn uniform_initialisers_become_default_values() {
+    let v = SourceUnit {
+        name: "init.vert".into(),
+        text: "#version 120\nuniform float k = 0.5;\nuniform vec3 c = vec3(1.0, 2.0, 3.0);\nuniform bool on = true;\n\
+               uniform mat2 m = mat2(1.0, 2.0, 3.0, 4.0);\nvoid main() { gl_Position = vec4(c * k, on ? m[1][0] : 0.0); }\n"
+            .into(),
+    };
+    let f = SourceUnit {
+        name: "init.frag".into(),
+        text: "void main() { gl_FragColor = vec4(1.0); }\n".into(),
+    };
+    let p = link_program(&[v], &[f], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    let get = |n: &str| {
+        p.interface
+            .uniforms
+            .iter()
+            .find(|u| u.name == n)
+            .and_then(|u| u.default_value.clone())
+    };
+    let f32s = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+    assert_eq!(get("k"), Some(f32s(&[0.5])));
+    assert_eq!(get("c"), Some(f32s(&[1.0, 2.0, 3.0])));
+    assert_eq!(get("on"), Some(vec![1]));
+    // mat2: two columns, each padded to a vec4 in the arena.
+    assert_eq!(
+        get("m"),
+        Some(f32s(&[1.0, 2.0, 0.0, 0.0, 3.0, 4.0, 0.0, 0.0]))
+    );
+}
