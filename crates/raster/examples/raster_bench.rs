@@ -1,7 +1,8 @@
 //! Rasterizer throughput with near-free kernels (SoA copies), to see the rasterizer's own cost:
 //! `cargo run --release -p vitrail-raster --example raster_bench [threads] [frames]`.
 //! Prints the best frame of each scene. Scenes: a full-screen quad (fill rate) and a 20k-triangle sphere with depth test.
-//! Knobs: `QUADS=n` fragment batch width (default 4), `NODEPTH=1` sphere without depth test.
+//! Knobs: `QUADS=n` fragment batch width (default 4), `NODEPTH=1` sphere without depth test,
+//! `ONLY=quad,sphere,big` scenes to run.
 
 use std::sync::Arc;
 use std::time::Instant;
@@ -89,6 +90,11 @@ fn sphere(stacks: usize, slices: usize) -> (Vec<[f32; 4]>, Vec<u32>) {
     (attribs, ix)
 }
 
+/// 1 if scene `name` is selected by `ONLY` (unset: all scenes), else 0.
+fn runs(name: &str) -> usize {
+    usize::from(std::env::var("ONLY").map_or(true, |o| o.split(',').any(|n| n == name)))
+}
+
 fn main() {
     let threads: usize = std::env::args()
         .nth(1)
@@ -145,7 +151,7 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
     let t = Instant::now();
-    for _ in 0..frames {
+    for _ in 0..frames * runs("quad") {
         renderer.draw(&mut fb, &call).unwrap();
     }
     let dt = t.elapsed().as_secs_f64() / frames as f64;
@@ -172,7 +178,7 @@ fn main() {
     };
     let mut stats = Default::default();
     let mut dt = f64::MAX;
-    for _ in 0..frames {
+    for _ in 0..frames * runs("sphere") {
         fb.clear_depth(1.0, None);
         let t = Instant::now();
         stats = renderer.draw(&mut fb, &call).unwrap();
@@ -193,7 +199,7 @@ fn main() {
         ..call
     };
     let mut dt = f64::MAX;
-    for _ in 0..frames.min(5) * usize::from(std::env::var("NO1M").is_err()) {
+    for _ in 0..frames.min(5) * runs("big") {
         fb.clear_depth(1.0, None);
         let t = Instant::now();
         stats = renderer.draw(&mut fb, &call).unwrap();
