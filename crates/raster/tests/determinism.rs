@@ -61,15 +61,24 @@ fn scene() -> (Attribs, Attribs, Attribs) {
 }
 
 fn render(r: &Renderer, fs_quads: usize, vs_lanes: usize) -> Framebuffer {
+    render_with(r, fs_quads, vs_lanes, false)
+}
+
+/// `discard`: the shader may discard (drops fragments whose green input is < 0.1), which
+/// also moves the depth test after shading.
+fn render_with(r: &Renderer, fs_quads: usize, vs_lanes: usize, discard: bool) -> Framebuffer {
     let (tris, lines, points) = scene();
     let prog = program_with(
         &[IoKind::Position, IoKind::Location(0)],
         &[IoKind::Location(0), IoKind::FragCoord],
         vs_lanes,
         fs_quads,
+        discard,
         false,
-        false,
-        |i| {
+        move |i| {
+            if discard && i[0][1] < 0.1 {
+                return None;
+            }
             Some([
                 i[0][0],
                 i[0][1],
@@ -153,6 +162,24 @@ fn identical_for_any_threads_tile_size_and_batch_width() {
                 .zip(&reference.depth)
                 .all(|(a, b)| a.to_bits() == b.to_bits()),
             "depth differs with {threads} threads, tile {tile}"
+        );
+    }
+    // The discard / late depth test path, across the same configurations.
+    let reference_discard = render_with(&Renderer::new(1), 2, 4, true);
+    assert!(
+        reference_discard.color != reference.color,
+        "discard changed nothing"
+    );
+    for (threads, tile, quads, lanes) in configs {
+        let fb = render_with(
+            &Renderer::new(threads).with_tile_size(tile),
+            quads,
+            lanes,
+            true,
+        );
+        assert!(
+            fb == reference_discard,
+            "discard: {threads} threads, tile {tile}, {quads} quads"
         );
     }
     // The frame is not trivial: many distinct colours.
