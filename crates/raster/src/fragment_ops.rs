@@ -89,15 +89,7 @@ impl FragOps {
             return written;
         }
         // The common case, converted four lanes at a time.
-        let u = |c: usize| {
-            let ch = &q.color[c];
-            [
-                float_to_unorm8(ch[0]),
-                float_to_unorm8(ch[1]),
-                float_to_unorm8(ch[2]),
-                float_to_unorm8(ch[3]),
-            ]
-        };
+        let u = |c: usize| unorm8x4(q.color[c]);
         let (r, g, b, a) = (u(0), u(1), u(2), u(3));
         let lane = |i: usize, px: &mut [u8; 4], d: &mut f32| -> u64 {
             let z = clamp01(q.z[i]);
@@ -164,6 +156,16 @@ impl FragOps {
         }
         true
     }
+}
+
+/// [`float_to_unorm8`] on four lanes, written so the compiler can keep it in vector registers.
+#[inline(always)]
+fn unorm8x4(c: [f32; 4]) -> [u8; 4] {
+    let mut bits = [0u32; 4];
+    for (b, &v) in bits.iter_mut().zip(&c) {
+        *b = (clamp01(v) * 255.0 + 8_388_608.0).to_bits();
+    }
+    bits.map(|b| b as u8)
 }
 
 /// GL 2.1 tables 4.1 and 4.2.
@@ -265,6 +267,14 @@ mod tests {
         ops(rsub).apply([1.0, 0.5, 1.0, 1.0], 0.5, &mut px, &mut 1.0, false);
         // dst - src * clamp(k): 1 - 0.2 = 0.8 → 204; 1 - 0.5 * 1 = 0.5 → 128; 1 - 0 → 255.
         assert_eq!(px, [204, 128, 255, 255]);
+    }
+
+    #[test]
+    fn unorm8x4_matches_the_scalar_conversion() {
+        for k in -10..=1010 {
+            let v = [k as f32 / 1000.0, 0.5, f32::NAN, k as f32 * 0.37];
+            assert_eq!(unorm8x4(v), v.map(float_to_unorm8), "{v:?}");
+        }
     }
 
     #[test]
