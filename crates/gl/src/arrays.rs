@@ -162,7 +162,7 @@ pub(crate) struct Immediate {
 
 /// Resolved data of one array for a draw: bytes and layout, checked against the element count.
 pub(crate) struct BoundArray {
-    bytes: Arc<[u8]>,
+    bytes: Bytes,
     base: usize,
     step: usize,
     size: usize,
@@ -182,11 +182,27 @@ impl BoundArray {
         let ts = self.ty.size();
         for (k, out) in v.iter_mut().take(self.size).enumerate() {
             let o = at + k * ts;
-            if let Some(b) = self.bytes.get(o..o + ts) {
+            if let Some(b) = self.bytes.as_slice().get(o..o + ts) {
                 *out = self.ty.read(b, self.normalized);
             }
         }
         v
+    }
+}
+
+/// Shared bytes of a buffer object or of client data (no copy per draw).
+#[derive(Clone)]
+pub(crate) enum Bytes {
+    Buffer(Arc<Vec<u8>>),
+    Client(Arc<[u8]>),
+}
+
+impl Bytes {
+    pub(crate) fn as_slice(&self) -> &[u8] {
+        match self {
+            Bytes::Buffer(b) => b,
+            Bytes::Client(b) => b,
+        }
     }
 }
 
@@ -204,8 +220,8 @@ impl Context {
             let cur = self.arrays.current.get(loc).copied().unwrap_or(Vec4::W);
             return Ok(AttribFetch::Constant(cur.to_array()));
         };
-        let (bytes, base): (Arc<[u8]>, usize) = match &a.data {
-            ArrayData::Client(b) => (b.clone(), 0),
+        let (bytes, base) = match &a.data {
+            ArrayData::Client(b) => (Bytes::Client(b.clone()), 0),
             ArrayData::Buffer { name, offset } => {
                 let data = self.buffers.bytes(*name).ok_or_else(|| {
                     invalid_op(
@@ -213,7 +229,7 @@ impl Context {
                         format!("array of location {loc} reads deleted buffer {name}"),
                     )
                 })?;
-                (Arc::from(data.as_slice()), *offset)
+                (Bytes::Buffer(data), *offset)
             }
             ArrayData::None => {
                 return Err(invalid_op(
@@ -223,10 +239,11 @@ impl Context {
             }
         };
         let eb = a.elem_bytes();
-        let len = if bytes.len() < base + eb {
+        let n = bytes.as_slice().len();
+        let len = if n < base + eb {
             0
         } else {
-            (bytes.len() - base - eb) / a.step() + 1
+            (n - base - eb) / a.step() + 1
         };
         Ok(AttribFetch::Array(BoundArray {
             bytes,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 use vitrail_kernel::{DEFAULT_LOOP_BUDGET, IoKind, KernelEnv, ProgramKernels};
 use vitrail_raster::{DrawCall, PrimitiveMode, RasterState};
 
-use crate::arrays::{AttribFetch, Immediate};
+use crate::arrays::{AttribFetch, Bytes, Immediate};
 use crate::consts as c;
 use crate::data::{ArraySource, ScalarType};
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
@@ -247,8 +247,8 @@ impl Context {
             _ => return Err(invalid_enum(call, "index type", ty)),
         };
         let size = st.size();
-        let (bytes, base): (Arc<[u8]>, usize) = match src {
-            ArraySource::Client(b) => (b, 0),
+        let (bytes, base) = match src {
+            ArraySource::Client(b) => (Bytes::Client(b), 0),
             ArraySource::Offset(o) if o < 0 => {
                 return Err(invalid_value(call, format!("negative offset {o}")));
             }
@@ -260,10 +260,13 @@ impl Context {
                         "an offset needs a bound ELEMENT_ARRAY_BUFFER",
                     ));
                 }
-                let data = self.buffers.bytes(name).unwrap_or_default();
-                (Arc::from(data.as_slice()), o as usize)
+                (
+                    Bytes::Buffer(self.buffers.bytes(name).unwrap_or_default()),
+                    o as usize,
+                )
             }
         };
+        let bytes = bytes.as_slice();
         let need = count.checked_mul(size).and_then(|n| n.checked_add(base));
         if need.is_none_or(|n| n > bytes.len()) {
             return Err(invalid_op(

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 use vitrail_gl::Context;
 
 /// Size of the example images.
-pub const SIZE: u32 = 256;
+pub(crate) const SIZE: u32 = 256;
 
-pub fn run(name: &str) {
+pub(crate) fn run(name: &str) {
     let Some(&(_, draw)) = vitrail_gl::course::EXAMPLES
         .iter()
         .find(|(n, _)| *n == name)
