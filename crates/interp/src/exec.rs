@@ -22,8 +22,8 @@ pub(crate) struct Scratch {
     pub(crate) ptrs: Vec<Place>,
     pub(crate) mem: Vec<L>,
     pub(crate) active: Vec<bool>,
-    /// The uniform data the hoisted expressions were last evaluated with (legacy block, arena).
-    seen: Option<(Vec<u8>, Vec<u8>)>,
+    /// The watched uniform words ([`Program::watch`]) the hoisted values were computed from.
+    seen: Option<Vec<u32>>,
 }
 
 impl Scratch {
@@ -42,15 +42,22 @@ impl Scratch {
     }
 
     /// Whether the hoisted values are stale for `env` (and remember `env`'s data if so).
-    pub(crate) fn stale(&mut self, env: &KernelEnv<'_>) -> bool {
+    pub(crate) fn stale(&mut self, p: &Program, env: &KernelEnv<'_>) -> bool {
         let legacy = env.legacy.as_bytes();
-        if let Some((l, u)) = &self.seen
-            && l.as_slice() == legacy
-            && u.as_slice() == env.uniforms
+        // Read as `Load` does: a word past the end of the data is 0.
+        let read = |&(is_legacy, b): &(bool, u32)| {
+            let bytes = if is_legacy { legacy } else { env.uniforms };
+            bytes
+                .get(b as usize..b as usize + 4)
+                .map_or(0, |s| u32::from_le_bytes([s[0], s[1], s[2], s[3]]))
+        };
+        if let Some(seen) = &self.seen
+            && seen.len() == p.watch.len()
+            && seen.iter().zip(&p.watch).all(|(x, w)| *x == read(w))
         {
             return false;
         }
-        self.seen = Some((legacy.to_vec(), env.uniforms.to_vec()));
+        self.seen = Some(p.watch.iter().map(read).collect());
         true
     }
 }

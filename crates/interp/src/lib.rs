@@ -229,7 +229,7 @@ impl VertexKernel for Kernel {
         }
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
-        let stale = s.stale(env);
+        let stale = s.stale(&self.prog, env);
         let mut ex = Exec::new(&self.prog, *env, &mut s);
         let mut r = if stale { ex.hoist() } else { Ok(()) };
         for first in (0..count).step_by(4) {
@@ -275,7 +275,7 @@ impl FragmentKernel for Kernel {
     ) -> Result<u32, KernelError> {
         self.check_buffers(inputs, outputs)?;
         let mut s = self.take();
-        let stale = s.stale(env);
+        let stale = s.stale(&self.prog, env);
         let mut ex = Exec::new(&self.prog, *env, &mut s);
         let mut r = if stale {
             ex.hoist().map(|_| 0u32)

@@ -107,6 +107,9 @@ pub(crate) struct Program {
     pub(crate) mem_size: usize,
     /// Private globals occupy `mem[..privates_size]` (locals follow, set at each call).
     pub(crate) privates_size: usize,
+    /// The uniform words (legacy block?, byte offset) the hoisted expressions read: when
+    /// none of them changed since the last call, the hoisted values are still valid.
+    pub(crate) watch: Vec<(bool, u32)>,
     pub(crate) privates_init: Vec<(u32, Vec<u32>)>,
     pub(crate) uniforms: Vec<Option<UniformPlan>>,
     /// Per global: the texture half of a sampler, `(unit_offset, kind)`.
@@ -272,6 +275,7 @@ pub(crate) fn build(
     }
     fns.push(ctx.plan_fn(&ep.function, info.get_entry_point(entry_index))?);
 
+    let watch = watch_list(module, &ep.function, &fns, &ptrs_init, &uniforms);
     let (io, inputs, outputs) = plan_io(module, &ep.function, stage)?;
     let writes_depth = io.output(IoKind::FragDepth).is_some();
     let may_discard = info.get_entry_point(entry_index).may_kill
@@ -294,6 +298,7 @@ pub(crate) fn build(
         ptrs_init,
         mem_size,
         privates_size,
+        watch,
         privates_init,
         uniforms,
         textures,
@@ -303,6 +308,37 @@ pub(crate) fn build(
         may_discard,
         writes_depth,
     })
+}
+
+fn watch_list(
+    module: &Module,
+    entry: &Function,
+    fns: &[FnPlan],
+    ptrs: &[Place],
+    uniforms: &[Option<UniformPlan>],
+) -> Vec<(bool, u32)> {
+    let mut watch = Vec::new();
+    for (fid, fp) in fns.iter().enumerate() {
+        let f = module.functions.iter().nth(fid).map_or(entry, |(_, f)| f);
+        for &h in &fp.hoist {
+            let E::Load { pointer } = f.expressions[h] else {
+                continue;
+            };
+            let pl = ptrs[fp.ptr_base + pointer.index()];
+            let Root::Uniform(g) = pl.root else { continue };
+            let Some(up) = uniforms.get(g as usize).and_then(|u| u.as_ref()) else {
+                continue;
+            };
+            for k in 0..fp.exprs[h.index()].size {
+                if let Some(&b) = up.offsets.get((pl.off[0] + k) as usize) {
+                    watch.push((up.legacy, b));
+                }
+            }
+        }
+    }
+    watch.sort_unstable();
+    watch.dedup();
+    watch
 }
 
 fn has_kill(block: &naga::Block) -> bool {
