@@ -328,7 +328,7 @@ impl Exec<'_> {
                 arg2,
                 arg3,
             } => {
-                let args = [Some(arg), arg1, arg2, arg3].map(|a| a.map(ep));
+                let args = [Some(ep(arg)), arg1.map(ep), arg2.map(ep), arg3.map(ep)];
                 crate::math::eval(self.regs, fun, out, args)?;
             }
             E::ImageSample {
