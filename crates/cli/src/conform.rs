@@ -57,7 +57,10 @@ fn usage(msg: String) -> ExitCode {
 
 pub(crate) fn run(args: Args) -> ExitCode {
     if !args.piglit.is_dir() {
-        return usage(format!("--piglit {}: not a directory", args.piglit.display()));
+        return usage(format!(
+            "--piglit {}: not a directory",
+            args.piglit.display()
+        ));
     }
     let list = match &args.list {
         Some(p) => match std::fs::read_to_string(p) {
@@ -67,22 +70,29 @@ pub(crate) fn run(args: Args) -> ExitCode {
         None => None,
     };
     let exp = match &args.expectations {
-        Some(p) => match std::fs::read_to_string(p).map_err(|e| e.to_string()).and_then(|t| Expectations::parse(&t)) {
+        Some(p) => match std::fs::read_to_string(p)
+            .map_err(|e| e.to_string())
+            .and_then(|t| Expectations::parse(&t))
+        {
             Ok(e) => Some(e),
             Err(e) => return usage(format!("--expectations {}: {e}", p.display())),
         },
         None => None,
     };
-    let mut tests = match vitrail_conform::select(&args.piglit, list.as_deref(), args.filter.as_deref()) {
-        Ok(t) => t,
-        Err(e) => return usage(e),
-    };
+    let mut tests =
+        match vitrail_conform::select(&args.piglit, list.as_deref(), args.filter.as_deref()) {
+            Ok(t) => t,
+            Err(e) => return usage(e),
+        };
     let mut skipped: Vec<TestResult> = Vec::new();
     if let Some(e) = &exp {
         // Mesa CI: `Skip` lines are not run.
         tests.retain(|t| {
             if e.is_skipped(t) {
-                skipped.push(vitrail_conform::skipped_result(t, "listed as Skip in the expectations"));
+                skipped.push(vitrail_conform::skipped_result(
+                    t,
+                    "listed as Skip in the expectations",
+                ));
                 false
             } else {
                 true
@@ -108,7 +118,9 @@ pub(crate) fn run(args: Args) -> ExitCode {
         if show {
             let tag = match verdict {
                 Some(Verdict::UnexpectedPass) => "UNEXPECTED PASS".to_string(),
-                Some(Verdict::UnexpectedFailure) => format!("UNEXPECTED {}", r.status.name().to_uppercase()),
+                Some(Verdict::UnexpectedFailure) => {
+                    format!("UNEXPECTED {}", r.status.name().to_uppercase())
+                }
                 _ => r.status.name().to_uppercase(),
             };
             println!("{tag} {}: {}", r.path, r.message);
@@ -119,23 +131,33 @@ pub(crate) fn run(args: Args) -> ExitCode {
     let elapsed = start.elapsed();
     let s = Summary::of(&results, exp.as_ref());
     let (exec, comp) = counts(&results);
-    eprintln!("execution tests: {exec}; compiler tests: {comp}; {:.1} s", elapsed.as_secs_f64());
-    if let Some(dir) = &args.report {
-        if let Err(e) = report::write(dir, &results, exp.as_ref()) {
-            return usage(e);
-        }
+    eprintln!(
+        "execution tests: {exec}; compiler tests: {comp}; {:.1} s",
+        elapsed.as_secs_f64()
+    );
+    if let Some(dir) = &args.report
+        && let Err(e) = report::write(dir, &results, exp.as_ref())
+    {
+        return usage(e);
     }
-    if let Some(p) = &args.write_expectations {
-        if let Err(e) = std::fs::write(p, vitrail_conform::expectations::generate(&results)) {
-            return usage(format!("{}: {e}", p.display()));
-        }
+    if let Some(p) = &args.write_expectations
+        && let Err(e) = std::fs::write(p, vitrail_conform::expectations::generate(&results))
+    {
+        return usage(format!("{}: {e}", p.display()));
     }
     if exp.is_some() {
-        println!("{} unexpected failures, {} unexpected passes", s.unexpected_failures, s.unexpected_passes);
+        println!(
+            "{} unexpected failures, {} unexpected passes",
+            s.unexpected_failures, s.unexpected_passes
+        );
     }
     // The exact summary line comes last, for scripts.
     println!("{}", s.line());
-    let bad = if exp.is_some() { s.unexpected_failures + s.unexpected_passes } else { s.failed };
+    let bad = if exp.is_some() {
+        s.unexpected_failures + s.unexpected_passes
+    } else {
+        s.failed
+    };
     if bad > 0 {
         return ExitCode::from(1);
     }

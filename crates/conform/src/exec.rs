@@ -131,10 +131,10 @@ pub(crate) fn run(test: &ShaderTest, executor: Executor) -> ExecResult {
             image: None,
         };
     };
-    if r.linked {
-        if let Err(e) = r.bind_vertex_data() {
-            r.failures.push(e);
-        }
+    if r.linked
+        && let Err(e) = r.bind_vertex_data()
+    {
+        r.failures.push(e);
     }
     for c in commands {
         if let Err(e) = r.command(&c.item) {

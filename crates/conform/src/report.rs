@@ -156,7 +156,9 @@ pub fn write(dir: &Path, results: &[TestResult], exp: Option<&Expectations>) -> 
         if let Some((w, h, px)) = &r.image {
             let file = format!("img/{i}.png");
             let p = dir.join(&file);
-            image::save_buffer(&p, px, *w, *h, image::ExtendedColorType::Rgba8)
+            // Alpha forced opaque: piglit clears to alpha 0, which a browser shows as blank.
+            let rgb: Vec<u8> = px.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect();
+            image::save_buffer(&p, &rgb, *w, *h, image::ExtendedColorType::Rgb8)
                 .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             img = format!("<img src=\"{file}\" width=\"{w}\" height=\"{h}\">");
         }
