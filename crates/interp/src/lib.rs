@@ -3,8 +3,17 @@
 //! `vitrail-kernel` that the rasterizer calls.
 //!
 //! Lanes run 4 at a time in lockstep (a fragment quad, or 4 vertices) with execution masks,
-//! so derivatives read the neighbouring lanes of the quad. Kernel build ([`plan`]) resolves
-//! every value, pointer, uniform offset and interface slot once; a run only moves scalars.
+//! so derivatives read the neighbouring lanes of the quad. The modules follow the work:
+//!
+//! * `plan` (kernel build): every expression gets fixed registers, every local and private
+//!   a fixed memory slot (no recursion, so one frame per function), every uniform an offset
+//!   table (`layout`: the legacy block by the IR's std140 offsets, the arena by
+//!   `ARENA_LAYOUT`), the entry point its `StageIo`; unsupported IR is an [`InterpError`] here.
+//! * `uses`: unused expressions are skipped, fixed pointer chains resolved, and
+//!   uniform-only expressions hoisted (re-evaluated only when the words they read change).
+//! * `exec` (statements, masks, calls, loop budget), `eval` (expressions), `math`
+//!   (built-ins, scalar math from `vitrail_kernel::math` via `fmath`), `sample` (textures
+//!   through `vitrail_kernel::texture::sample_quad`).
 
 #![allow(
     clippy::needless_range_loop,
