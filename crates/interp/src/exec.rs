@@ -22,6 +22,8 @@ pub(crate) struct Scratch {
     pub(crate) ptrs: Vec<Place>,
     pub(crate) mem: Vec<L>,
     pub(crate) active: Vec<bool>,
+    /// The break/continue target stack (kept to avoid an allocation per call).
+    targets: Vec<Target>,
     /// The watched uniform words ([`Program::watch`]) the hoisted values were computed from.
     seen: Option<Vec<u32>>,
 }
@@ -33,6 +35,7 @@ impl Scratch {
             ptrs: p.ptrs_init.clone(),
             mem: vec![[0; 4]; p.mem_size],
             active: vec![false; p.fns.len()],
+            targets: Vec::with_capacity(8),
             seen: None,
         }
     }
@@ -80,7 +83,7 @@ pub(crate) struct Exec<'a> {
     pub(crate) killed: u8,
     iters: u64,
     depth: u32,
-    targets: Vec<Target>,
+    targets: &'a mut Vec<Target>,
 }
 
 impl<'a> Exec<'a> {
@@ -95,7 +98,7 @@ impl<'a> Exec<'a> {
             killed: 0,
             iters: 0,
             depth: 0,
-            targets: Vec::with_capacity(8),
+            targets: &mut s.targets,
         }
     }
 
