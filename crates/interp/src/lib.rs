@@ -252,7 +252,6 @@ impl VertexKernel for Kernel {
                 break;
             }
         }
-        drop(ex);
         if r.is_err() {
             // A failed call may leave hoisted values half evaluated.
             s.forget();
@@ -309,7 +308,6 @@ impl FragmentKernel for Kernel {
                 }
             }
         }
-        drop(ex);
         if r.is_err() {
             // A failed call may leave hoisted values half evaluated.
             s.forget();
