@@ -341,6 +341,12 @@ fn watch_list(
     watch
 }
 
+/// The variant name of an IR node (`ImageStore`, `Atomic`, …) for error messages.
+fn variant_name(x: &impl std::fmt::Debug) -> String {
+    let s = format!("{x:?}");
+    s.split([' ', '(', '{']).next().unwrap_or("?").to_string()
+}
+
 fn has_kill(block: &naga::Block) -> bool {
     block.iter().any(|s| match s {
         S::Kill => true,
@@ -408,10 +414,10 @@ fn collect_calls(block: &naga::Block, out: &mut Vec<Handle<Function>>) -> Result
             // Barriers order memory between invocations; a lockstep interpreter has nothing to do.
             S::ControlBarrier(_) | S::MemoryBarrier(_) => {}
             other => {
-                return Err(InterpError::new(
-                    format!("statement {:?}", std::mem::discriminant(other))
-                        .replace("Discriminant", "statement kind"),
-                ));
+                return Err(InterpError::new(format!(
+                    "statement {}",
+                    variant_name(other)
+                )));
             }
         }
     }
@@ -565,9 +571,10 @@ impl PlanCtx<'_> {
                 | E::ImageQuery { .. } => {}
                 E::Math { fun, .. } => crate::math::check(fun).map_err(ctx_err)?,
                 ref other => {
-                    let s = format!("{other:?}");
-                    let head = s.split([' ', '(', '{']).next().unwrap_or("?").to_string();
-                    return Err(ctx_err(InterpError::new(format!("expression {head}"))));
+                    return Err(ctx_err(InterpError::new(format!(
+                        "expression {}",
+                        variant_name(other)
+                    ))));
                 }
             }
             exprs.push(p);
