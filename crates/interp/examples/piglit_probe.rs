@@ -1,6 +1,7 @@
 //! Oracle sweep: piglit's own expected colours checked against the interpreter, without the
 //! rasterizer. Only tests whose `[test]` section is made of `uniform`, `clear color`, `clear`,
-//! `draw rect` and `probe` commands are run (others are skipped); each probed pixel is shaded
+//! `ortho`, `draw rect [ortho|tex]`, `texture`, `texparameter` and `probe` commands are run
+//! (others are skipped); each probed pixel is shaded
 //! directly: the vertex kernel runs on the rect's 4 corners, the pixel's 2x2 quad gets
 //! perspective-correct barycentric varyings of its triangle (helper lanes extrapolated), and
 //! the fragment kernel's colour is compared by the piglit rules (FORMAT.md §3.3).
@@ -14,10 +15,17 @@
 
 use std::path::{Path, PathBuf};
 
+use std::sync::Arc;
 use vitrail_glsl::{GlslType, Program};
 use vitrail_interp::{InterpOptions, fragment_kernel, vertex_kernel};
+
+use vitrail_kernel::texture::{
+    BaseFormat, CompareFunc, DepthMode, Image, MagFilter, MinFilter, SamplerParams, Texture,
+    TextureTarget, Wrap,
+};
 use vitrail_kernel::{
-    DEFAULT_LOOP_BUDGET, FragmentKernel, IoKind, KernelEnv, LegacyState, VertexKernel, soa_index,
+    DEFAULT_LOOP_BUDGET, FragmentKernel, IoKind, KernelEnv, LegacyState, TextureUnit, VertexKernel,
+    soa_index,
 };
 
 const PASSTHROUGH: &str =
@@ -178,6 +186,7 @@ fn set_uniform(prog: &Program, arena: &mut [u8], cmd: &str) -> Result<(), String
 
 struct Draw {
     arena: Vec<u8>,
+    units: Vec<TextureUnit>,
     /// VS outputs of the 4 strip corners: (kind, value) per slot.
     corners: Vec<Vec<(IoKind, [f32; 4])>>,
 }
@@ -264,7 +273,7 @@ fn shade(
     let env = KernelEnv {
         legacy,
         uniforms: &d.arena,
-        units: &[],
+        units: &d.units,
         loop_budget: DEFAULT_LOOP_BUDGET,
     };
     let lane = (px - qx) + 2 * (py - qy);
@@ -279,6 +288,124 @@ fn shade(
     };
     Ok(Some(
         [0, 1, 2, 3].map(|c| outputs[soa_index(slot, c, lane, lanes)]),
+    ))
+}
+
+/// The textures of FORMAT.md §3.2 (colour textures quantised to 8 bits, as GL_RGBA stores them).
+fn make_texture(w: &[&str], n: &[f32]) -> Result<(usize, Texture), String> {
+    let q8 = |c: [f32; 4]| c.map(|x| (x.clamp(0.0, 1.0) * 255.0).round() / 255.0);
+    let (r, g, b, wh) = (
+        [1.0, 0.0, 0.0, 1.0],
+        [0.0, 1.0, 0.0, 1.0],
+        [0.0, 0.0, 1.0, 1.0],
+        [1.0f32; 4],
+    );
+    let edge = |p: &mut SamplerParams| {
+        p.min_filter = MinFilter::Nearest;
+        p.mag_filter = MagFilter::Nearest;
+        p.wrap_s = Wrap::ClampToEdge;
+        p.wrap_t = Wrap::ClampToEdge;
+        p.wrap_r = Wrap::ClampToEdge;
+    };
+    let mut params = SamplerParams::default();
+    edge(&mut params);
+    let img = |width: u32, height: u32, depth: u32, texels: Vec<[f32; 4]>| Image {
+        width,
+        height,
+        depth,
+        texels,
+    };
+    let (unit, target, format, image) = match w {
+        ["texture", "rgbw", "1D", _] => (
+            n[0] as usize,
+            TextureTarget::D1,
+            BaseFormat::Rgba,
+            img(4, 1, 1, vec![r, g, b, wh]),
+        ),
+        ["texture", "rgbw", "3D", _] => {
+            let y = [1.0, 1.0, 0.0, 1.0];
+            let m = [1.0, 0.0, 1.0, 1.0];
+            let c = [0.0, 1.0, 1.0, 1.0];
+            (
+                n[0] as usize,
+                TextureTarget::D3,
+                BaseFormat::Rgba,
+                img(2, 2, 2, vec![r, g, b, wh, y, m, c, [0.0, 0.0, 0.0, 1.0]]),
+            )
+        }
+        ["texture", "rgbw", ..] => {
+            let (u, tw, th) = (n[0] as usize, n[1] as u32, n[2] as u32);
+            let texels = (0..tw * th)
+                .map(|i| match (i % tw < tw / 2, i / tw < th / 2) {
+                    (true, true) => r,
+                    (false, true) => g,
+                    (true, false) => b,
+                    (false, false) => wh,
+                })
+                .collect();
+            (
+                u,
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                img(tw, th, 1, texels),
+            )
+        }
+        ["texture", "checkerboard", ..] => {
+            let (u, level, tw, th) = (n[0] as usize, n[1], n[2] as u32, n[3] as u32);
+            if level != 0.0 {
+                return Err("checkerboard level".into());
+            }
+            let (c1, c2) = (q8([n[4], n[5], n[6], n[7]]), q8([n[8], n[9], n[10], n[11]]));
+            let texels = (0..tw * th)
+                .map(|i| {
+                    if (i % tw < tw / 2) == (i / tw < th / 2) {
+                        c1
+                    } else {
+                        c2
+                    }
+                })
+                .collect();
+            params.wrap_s = Wrap::ClampToBorder;
+            params.wrap_t = Wrap::ClampToBorder;
+            params.border_color = [1.0, 0.0, 0.0, 1.0];
+            (
+                u,
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                img(tw, th, 1, texels),
+            )
+        }
+        ["texture", kind @ ("shadow2D" | "shadow1D"), ..] => {
+            let (u, tw) = (n[0] as usize, n[1] as u32);
+            let th = if *kind == "shadow2D" { n[2] as u32 } else { 1 };
+            let texels = (0..tw * th)
+                .map(|i| [(i % tw) as f32 / (tw - 1).max(1) as f32, 0.0, 0.0, 1.0])
+                .collect();
+            params.compare = true;
+            params.compare_func = CompareFunc::Greater;
+            params.depth_mode = DepthMode::Luminance;
+            let target = if *kind == "shadow2D" {
+                TextureTarget::D2
+            } else {
+                TextureTarget::D1
+            };
+            (
+                u,
+                target,
+                BaseFormat::DepthComponent,
+                img(tw, th, 1, texels),
+            )
+        }
+        _ => return Err(format!("texture command {}", w.get(1).unwrap_or(&""))),
+    };
+    Ok((
+        unit,
+        Texture {
+            target,
+            format,
+            faces: vec![vec![Some(image)]],
+            params,
+        },
     ))
 }
 
@@ -315,6 +442,8 @@ fn run_test(t: &Test, name: &str) -> Result<Result<(), String>, String> {
         .find(|a| a.name == "piglit_vertex")
         .map_or(0, |a| a.location);
     let mut failures = Vec::new();
+    let mut units: Vec<TextureUnit> = Vec::new();
+    let mut active_unit = 0usize;
     for cmd in &t.cmds {
         let w: Vec<&str> = cmd.split_whitespace().collect();
         match w.as_slice() {
@@ -338,11 +467,74 @@ fn run_test(t: &Test, name: &str) -> Result<Result<(), String>, String> {
                 legacy.model_view_projection_matrix = p;
                 legacy.model_view_matrix = LegacyState::default().model_view_matrix;
             }
+            ["texture", ..] => {
+                let (unit, tex) = make_texture(&w, &nums(cmd))?;
+                if units.len() <= unit {
+                    units.resize(unit + 1, TextureUnit::default());
+                }
+                let slot = match tex.target {
+                    TextureTarget::D1 => &mut units[unit].tex_1d,
+                    TextureTarget::D2 => &mut units[unit].tex_2d,
+                    TextureTarget::D3 => &mut units[unit].tex_3d,
+                    TextureTarget::Cube => &mut units[unit].tex_cube,
+                };
+                *slot = Some(Arc::new(tex));
+                active_unit = unit;
+            }
+            ["texparameter", target, pname, value] => {
+                let u = units
+                    .get_mut(active_unit)
+                    .ok_or("texparameter without texture")?;
+                let slot = match *target {
+                    "1D" => &mut u.tex_1d,
+                    "2D" => &mut u.tex_2d,
+                    _ => return Err(format!("texparameter {target}")),
+                };
+                let tex = Arc::make_mut(slot.as_mut().ok_or("texparameter without texture")?);
+                match (*pname, *value) {
+                    ("compare_func", f) => {
+                        tex.params.compare_func = match f {
+                            "greater" => CompareFunc::Greater,
+                            "always" => CompareFunc::Always,
+                            "never" => CompareFunc::Never,
+                            "equal" => CompareFunc::Equal,
+                            "less" => CompareFunc::Less,
+                            "lequal" => CompareFunc::Lequal,
+                            "gequal" => CompareFunc::Gequal,
+                            "notequal" => CompareFunc::Notequal,
+                            _ => return Err(format!("compare_func {f}")),
+                        }
+                    }
+                    ("depth_mode", m) => {
+                        tex.params.depth_mode = match m {
+                            "luminance" => DepthMode::Luminance,
+                            "intensity" => DepthMode::Intensity,
+                            "alpha" => DepthMode::Alpha,
+                            _ => return Err(format!("depth_mode {m}")),
+                        }
+                    }
+                    (p, _) => return Err(format!("texparameter {p}")),
+                }
+            }
             ["draw", "rect", rest @ ..]
-                if rest.len() == 4 || (rest.len() == 5 && rest[0] == "ortho") =>
+                if rest.len() == 4
+                    || (rest.len() == 5 && rest[0] == "ortho")
+                    || (rest.len() == 9 && rest[0] == "tex") =>
             {
                 let ortho = rest[0] == "ortho";
                 let mut r: Vec<f32> = rest.iter().filter_map(|s| s.parse().ok()).collect();
+                let st = if rest[0] == "tex" {
+                    let q = [r[4], r[5], r[6], r[7]];
+                    r.truncate(4);
+                    Some([
+                        [q[0], q[1]],
+                        [q[0] + q[2], q[1]],
+                        [q[0], q[1] + q[3]],
+                        [q[0] + q[2], q[1] + q[3]],
+                    ])
+                } else {
+                    None
+                };
                 if ortho {
                     let (sw, sh) = (t.size.0 as f32, t.size.1 as f32);
                     r = vec![
@@ -367,6 +559,10 @@ fn run_test(t: &Test, name: &str) -> Result<Result<(), String>, String> {
                             IoKind::Location(n) if n == vertex_loc => [c[0], c[1], 0.0, 1.0],
                             IoKind::Location(2) => [0.0, 0.0, 1.0, 0.0],
                             IoKind::Location(3) => [1.0; 4],
+                            IoKind::Location(8) if st.is_some() => {
+                                let q = st.unwrap_or_default()[l];
+                                [q[0], q[1], 0.0, 1.0]
+                            }
                             _ => [0.0, 0.0, 0.0, 1.0],
                         };
                         for k in 0..4 {
@@ -378,7 +574,7 @@ fn run_test(t: &Test, name: &str) -> Result<Result<(), String>, String> {
                 let env = KernelEnv {
                     legacy: &legacy,
                     uniforms: &arena,
-                    units: &[],
+                    units: &units,
                     loop_budget: DEFAULT_LOOP_BUDGET,
                 };
                 vs.run(&env, &inputs, &mut outputs, 4)
@@ -400,6 +596,7 @@ fn run_test(t: &Test, name: &str) -> Result<Result<(), String>, String> {
                 draws.push((
                     Draw {
                         arena: arena.clone(),
+                        units: units.clone(),
                         corners,
                     },
                     legacy,
