@@ -275,3 +275,19 @@ void main() { o = texture(sampler2D(t__t, t__s), uv); }";
         );
     }
 }
+
+#[test]
+fn texture_size_query() {
+    let src = "#version 450
+layout(binding=1) uniform texture2D t__t; layout(binding=2) uniform sampler t__s;
+layout(location=0) out vec4 o;
+void main() {
+    ivec2 s0 = textureSize(sampler2D(t__t, t__s), 0);
+    ivec2 s1 = textureSize(sampler2D(t__t, t__s), 1);
+    o = vec4(s0, s1);
+}";
+    let k = fs(src, &tex_bindings(SamplerKind::D2));
+    let env = env_with(0, vec![mip_unit()]);
+    let (out, _) = run_fs(&*k, &env, &[], 0xF).unwrap();
+    assert_eq!(out.get(IoKind::Location(0))[0], [4.0, 4.0, 2.0, 2.0]);
+}
