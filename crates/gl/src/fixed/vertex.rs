@@ -165,7 +165,6 @@ fn lighting_function(s: &mut String, l: &LightingKey) {
         } else {
             "vec3(0.0, 0.0, 1.0);\n"
         });
-        s.push_str("    n = normalize(n);\n");
         for (i, lk) in l.lights.iter().enumerate() {
             let Some(lk) = lk else { continue };
             let ls = format!("gl_LightSource[{i}]");
