@@ -278,7 +278,11 @@ fn watched_files(args: &Args) -> Vec<PathBuf> {
             .map(Path::to_path_buf)
             .unwrap_or_default();
         // Generated stages (the full-screen quad's vertex shader) have no file.
-        for s in [&scene.vertex, &scene.fragment].into_iter().flatten().filter(|s| Path::new(&s.name).is_file()) {
+        for s in [&scene.vertex, &scene.fragment]
+            .into_iter()
+            .flatten()
+            .filter(|s| Path::new(&s.name).is_file())
+        {
             out.push(PathBuf::from(&s.name));
         }
         for o in &scene.objects {

@@ -347,3 +347,35 @@ fn essai_is_a_green_square() {
         "scaled by 0.8: the corner is the clear colour"
     );
 }
+
+#[test]
+fn fragment_only_scene_uses_the_fixed_function_vertex_stage() {
+    let dir = out_dir("fixed_vertex");
+    std::fs::write(
+        dir.join("teinte.frag"),
+        "uniform vec3 teinte;\nvoid main() { gl_FragColor = vec4(teinte, 1.0); }\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("s.toml"),
+        "[render]\nsize = [16, 16]\n[shaders]\nfragment = \"teinte.frag\"\n[camera]\nprojection = \"identity\"\n[uniforms]\nteinte = [1, 0, 1]\n[[object]]\nmesh = \"square\"\n",
+    )
+    .unwrap();
+    let png = dir.join("s.png");
+    let o = vitrail(&[
+        "render",
+        dir.join("s.toml").to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    check_ok(&o);
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("no active uniform"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(
+        image::open(&png).unwrap().to_rgba8().get_pixel(8, 8).0,
+        [255, 0, 255, 255]
+    );
+}

@@ -4,7 +4,7 @@
 //! exactly as a C program makes them.
 
 use vitrail_gl::{Context, consts as c};
-use vitrail_glsl::{ErrorFormat, Options, SourceUnit, render_diagnostics};
+use vitrail_glsl::{ErrorFormat, GlslType, Options, SamplerKind, SourceUnit, render_diagnostics};
 
 use crate::target::{ElementSource, GlTarget, Pointer, ProgramInfo, ShaderError};
 use crate::uniforms::UniformDecl;
@@ -95,42 +95,23 @@ impl GlTarget for Context {
         // The front end's own link, with file names, for diagnostics and the uniform table. A
         // missing stage is the fixed-function one, which the context generates; lacking it here,
         // only the given stage is compiled.
+        // The front end's own compile/link, with file names, for diagnostics; a missing stage
+        // is the fixed-function one, which the context generates at link.
         let opts = Options::default();
-        let (uniforms, warnings) = match (&vs, &fs) {
+        let render = |d: &vitrail_glsl::Diagnostics| ShaderError {
+            rendered: render_diagnostics(&d.items, &sources, ErrorFormat::Human),
+        };
+        let warnings = match (&vs, &fs) {
             (Some(v), Some(f)) => {
-                let p = vitrail_glsl::link_program(
-                    std::slice::from_ref(v),
-                    std::slice::from_ref(f),
-                    &opts,
-                )
-                .map_err(|d| ShaderError {
-                    rendered: render_diagnostics(&d.items, &sources, ErrorFormat::Human),
-                })?;
-                let uniforms = p
-                    .interface
-                    .uniforms
-                    .iter()
-                    .filter(|u| u.active)
-                    .map(|u| UniformDecl {
-                        name: u.name.clone(),
-                        ty: u.ty,
-                        array_len: u.array_len,
-                        declared_at: None,
-                    })
-                    .collect();
-                (uniforms, p.warnings)
+                vitrail_glsl::link_program(std::slice::from_ref(v), std::slice::from_ref(f), &opts)
+                    .map_err(|d| render(&d))?
+                    .warnings
             }
-            _ => {
-                let (stage, u) = match (&vs, &fs) {
-                    (Some(v), _) => (vitrail_glsl::Stage::Vertex, v),
-                    (_, Some(f)) => (vitrail_glsl::Stage::Fragment, f),
-                    _ => unreachable!("build_program is called with at least one stage"),
-                };
-                let w = vitrail_glsl::compile_unit(stage, u, &opts).map_err(|d| ShaderError {
-                    rendered: render_diagnostics(&d.items, &sources, ErrorFormat::Human),
-                })?;
-                (Vec::new(), w)
-            }
+            (Some(v), None) => vitrail_glsl::compile_unit(vitrail_glsl::Stage::Vertex, v, &opts)
+                .map_err(|d| render(&d))?,
+            (None, Some(f)) => vitrail_glsl::compile_unit(vitrail_glsl::Stage::Fragment, f, &opts)
+                .map_err(|d| render(&d))?,
+            (None, None) => Vec::new(),
         };
         let warnings = if warnings.is_empty() {
             Vec::new()
@@ -159,7 +140,7 @@ impl GlTarget for Context {
         }
         Ok(ProgramInfo {
             id: program,
-            uniforms,
+            uniforms: active_uniforms(self, program),
             warnings,
         })
     }
@@ -289,4 +270,63 @@ impl GlTarget for Context {
     fn generate_mipmap(&mut self, target: u32) {
         Context::generate_mipmap(self, target)
     }
+}
+
+/// The program's active uniforms as glGetActiveUniform lists them (GL 2.1 §2.15.3).
+fn active_uniforms(ctx: &mut Context, program: u32) -> Vec<UniformDecl> {
+    let n = ctx.get_program_iv(program, c::ACTIVE_UNIFORMS).max(0) as u32;
+    let mut out = Vec::new();
+    for i in 0..n {
+        let Some((size, ty, name)) = ctx.get_active_uniform(program, i) else {
+            continue;
+        };
+        let Some(ty) = glsl_type(ty) else { continue };
+        let (name, array_len) = match name.strip_suffix("[0]") {
+            Some(base) => (base.to_owned(), Some(size.max(1) as u32)),
+            None => (name, None),
+        };
+        if !name.starts_with("gl_") {
+            out.push(UniformDecl {
+                name,
+                ty,
+                array_len,
+                declared_at: None,
+            });
+        }
+    }
+    out
+}
+
+fn glsl_type(e: u32) -> Option<GlslType> {
+    let mat = |columns, rows| GlslType::Mat { columns, rows };
+    Some(match e {
+        c::FLOAT => GlslType::Float,
+        c::FLOAT_VEC2 => GlslType::Vec2,
+        c::FLOAT_VEC3 => GlslType::Vec3,
+        c::FLOAT_VEC4 => GlslType::Vec4,
+        c::INT => GlslType::Int,
+        c::INT_VEC2 => GlslType::IVec2,
+        c::INT_VEC3 => GlslType::IVec3,
+        c::INT_VEC4 => GlslType::IVec4,
+        c::BOOL => GlslType::Bool,
+        c::BOOL_VEC2 => GlslType::BVec2,
+        c::BOOL_VEC3 => GlslType::BVec3,
+        c::BOOL_VEC4 => GlslType::BVec4,
+        c::FLOAT_MAT2 => mat(2, 2),
+        c::FLOAT_MAT3 => mat(3, 3),
+        c::FLOAT_MAT4 => mat(4, 4),
+        c::FLOAT_MAT2X3 => mat(2, 3),
+        c::FLOAT_MAT2X4 => mat(2, 4),
+        c::FLOAT_MAT3X2 => mat(3, 2),
+        c::FLOAT_MAT3X4 => mat(3, 4),
+        c::FLOAT_MAT4X2 => mat(4, 2),
+        c::FLOAT_MAT4X3 => mat(4, 3),
+        c::SAMPLER_1D => GlslType::Sampler(SamplerKind::D1),
+        c::SAMPLER_2D => GlslType::Sampler(SamplerKind::D2),
+        c::SAMPLER_3D => GlslType::Sampler(SamplerKind::D3),
+        c::SAMPLER_CUBE => GlslType::Sampler(SamplerKind::Cube),
+        c::SAMPLER_1D_SHADOW => GlslType::Sampler(SamplerKind::Shadow1D),
+        c::SAMPLER_2D_SHADOW => GlslType::Sampler(SamplerKind::Shadow2D),
+        _ => return None,
+    })
 }
