@@ -1,0 +1,204 @@
+//! Linking rules (GL 2.1 §2.15.3, GLSL 1.10 §4.3.6): several units per stage, varyings by
+//! name, attribute bindings, matrix varyings as columns, link errors.
+
+use vitrail_glsl::{GlslType, Options, SourceUnit, link_program};
+
+fn u(name: &str, text: &str) -> SourceUnit {
+    SourceUnit {
+        name: name.into(),
+        text: text.into(),
+    }
+}
+
+const FS: &str = "void main() { gl_FragColor = vec4(1.0); }\n";
+
+#[test]
+fn function_declared_in_one_unit_defined_in_another() {
+    let a = u(
+        "a.vert",
+        "vec4 place(vec4 p);\nvoid main() { gl_Position = place(gl_Vertex); }\n",
+    );
+    let b = u(
+        "b.vert",
+        "vec4 place(vec4 p) { return gl_ModelViewProjectionMatrix * p; }\n",
+    );
+    let p = link_program(&[a, b], &[u("f.frag", FS)], &Options::default())
+        .unwrap_or_else(|d| panic!("{d}"));
+    assert!(
+        p.vertex
+            .module
+            .functions
+            .iter()
+            .any(|(_, f)| f.name.as_deref() == Some("place"))
+    );
+}
+
+#[test]
+fn missing_main_is_a_link_error() {
+    let a = u("a.vert", "vec4 place(vec4 p) { return p; }\n");
+    let d = link_program(&[a], &[u("f.frag", FS)], &Options::default()).expect_err("no main");
+    assert!(
+        d.items
+            .iter()
+            .any(|d| d.message.contains("vertex stage has no `main`") && d.location.is_none()),
+        "{d}"
+    );
+}
+
+#[test]
+fn fragment_reading_an_unwritten_varying_fails() {
+    let v = u("v.vert", "void main() { gl_Position = gl_Vertex; }\n");
+    let f = u(
+        "f.frag",
+        "varying vec3 n;\nvoid main() { gl_FragColor = vec4(n, 1.0); }\n",
+    );
+    let d = link_program(&[v.clone()], &[f], &Options::default()).expect_err("n is not written");
+    let e = &d.items[0];
+    assert!(e.message.contains("`n`"), "{d}");
+    assert_eq!(
+        e.location.as_ref().map(|l| (l.line, l.column)),
+        Some((1, 14))
+    );
+    // Declared but unused: fine.
+    let f2 = u(
+        "f.frag",
+        "varying vec3 n;\nvoid main() { gl_FragColor = vec4(1.0); }\n",
+    );
+    link_program(&[v], &[f2], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn bind_attrib_location_overrides_and_auto_locations_skip_it() {
+    let v = u(
+        "v.vert",
+        "attribute vec4 pos;\nattribute mat3 frame;\nattribute float w;\n\
+         void main() { gl_Position = vec4(frame * pos.xyz * w, 1.0); }\n",
+    );
+    let opts = Options {
+        attrib_bindings: vec![("w".into(), 17)],
+        ..Options::default()
+    };
+    let p = link_program(&[v], &[u("f.frag", FS)], &opts).unwrap_or_else(|d| panic!("{d}"));
+    let a: Vec<(&str, u32, GlslType)> = p
+        .interface
+        .attributes
+        .iter()
+        .map(|a| (a.name.as_str(), a.location, a.ty))
+        .collect();
+    // pos → 16; frame takes three columns and cannot start at 17 (taken by w) → 18..=20.
+    assert_eq!(
+        a,
+        vec![
+            ("pos", 16, GlslType::Vec4),
+            (
+                "frame",
+                18,
+                GlslType::Mat {
+                    columns: 3,
+                    rows: 3
+                }
+            ),
+            ("w", 17, GlslType::Float)
+        ]
+    );
+    // The matrix attribute arrives as three vec3 entry-point inputs at 18, 19, 20.
+    let ep = &p.vertex.module.entry_points[0];
+    let mut locs: Vec<u32> = ep
+        .function
+        .arguments
+        .iter()
+        .filter_map(|arg| match arg.binding {
+            Some(naga::Binding::Location { location, .. }) => Some(location),
+            _ => None,
+        })
+        .collect();
+    locs.sort();
+    assert_eq!(locs, vec![16, 17, 18, 19, 20]);
+}
+
+#[test]
+fn matrix_varying_travels_as_consecutive_columns() {
+    let v = u(
+        "v.vert",
+        "varying mat2 m;\nvarying float k;\nvoid main() { m = mat2(1.0); k = 2.0; gl_Position = gl_Vertex; }\n",
+    );
+    let f = u(
+        "f.frag",
+        "varying mat2 m;\nvarying float k;\nvoid main() { gl_FragColor = vec4(m[0], m[1] * k); }\n",
+    );
+    let p = link_program(&[v], &[f], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    let vs: Vec<(&str, u32)> = p
+        .interface
+        .varyings
+        .iter()
+        .map(|v| (v.name.as_str(), v.location))
+        .collect();
+    assert_eq!(vs, vec![("m", 16), ("k", 18)]);
+    let outs: Vec<u32> = p.vertex.module.entry_points[0]
+        .function
+        .result
+        .as_ref()
+        .map(|r| match &p.vertex.module.types[r.ty].inner {
+            naga::TypeInner::Struct { members, .. } => members
+                .iter()
+                .filter_map(|m| match m.binding {
+                    Some(naga::Binding::Location { location, .. }) => Some(location),
+                    _ => None,
+                })
+                .collect(),
+            _ => vec![],
+        })
+        .unwrap_or_default();
+    let mut outs = outs;
+    outs.sort();
+    assert_eq!(outs, vec![16, 17, 18]);
+}
+
+#[test]
+fn vertex_shader_without_gl_position_is_allowed() {
+    let v = u("v.vert", "varying float k;\nvoid main() { k = 1.0; }\n");
+    let f = u(
+        "f.frag",
+        "varying float k;\nvoid main() { gl_FragColor = vec4(k); }\n",
+    );
+    link_program(&[v], &[f], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+}
+
+#[test]
+fn same_uniform_in_both_stages_shares_binding_and_offset() {
+    let v = u(
+        "v.vert",
+        "uniform vec4 c;\nuniform float a[3];\nvoid main() { gl_Position = c * a[1]; }\n",
+    );
+    let f = u(
+        "f.frag",
+        "uniform float t;\nuniform vec4 c;\nvoid main() { gl_FragColor = c * t; }\n",
+    );
+    let p = link_program(&[v], &[f], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    let un: Vec<(&str, u32, u32, Option<u32>)> = p
+        .interface
+        .uniforms
+        .iter()
+        .map(|u| (u.name.as_str(), u.offset, u.stride, u.array_len))
+        .collect();
+    // std140 arena: c at 0 (16 bytes), a[3] at 16 with stride 16, t at 64.
+    assert_eq!(
+        un,
+        vec![
+            ("c", 0, 0, None),
+            ("a", 16, 16, Some(3)),
+            ("t", 64, 0, None)
+        ]
+    );
+    assert_eq!(p.interface.arena_size, 80);
+    let binding = |m: &naga::Module, n: &str| {
+        m.global_variables
+            .iter()
+            .find(|(_, g)| g.name.as_deref() == Some(n))
+            .and_then(|(_, g)| g.binding.as_ref().map(|b| b.binding))
+    };
+    assert_eq!(
+        binding(&p.vertex.module, "c"),
+        binding(&p.fragment.module, "c")
+    );
+}
