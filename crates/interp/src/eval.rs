@@ -132,6 +132,20 @@ fn bin_lanes(op: B, kind: Kind, a: L, b: L) -> Result<L, KernelError> {
     })
 }
 
+#[inline(always)]
+fn float_op(
+    regs: &mut [L],
+    lp: ExprPlan,
+    rp: ExprPlan,
+    out: ExprPlan,
+    op: impl Fn(f32, f32) -> f32,
+) {
+    for k in 0..out.size as usize {
+        let (a, b) = (regs[at(lp, k)], regs[at(rp, k)]);
+        regs[out.reg as usize + k] = l4(|l| fb(op(f(a[l]), f(b[l]))));
+    }
+}
+
 /// Convert one lane value between scalar kinds (GLSL 1.10 §5.4.1 constructors).
 fn convert(from: Kind, to: Kind, x: u32) -> u32 {
     match (from, to) {
@@ -457,6 +471,17 @@ impl Exec<'_> {
         } else {
             ls.kind
         };
+        // The float arithmetic of shading code, with the operator chosen once per expression.
+        if kind == Kind::F {
+            let regs = &mut *self.regs;
+            match op {
+                B::Add => return Ok(float_op(regs, lp, rp, out, |x, y| x + y)),
+                B::Subtract => return Ok(float_op(regs, lp, rp, out, |x, y| x - y)),
+                B::Multiply => return Ok(float_op(regs, lp, rp, out, |x, y| x * y)),
+                B::Divide => return Ok(float_op(regs, lp, rp, out, |x, y| x / y)),
+                _ => {}
+            }
+        }
         for k in 0..out.size as usize {
             let a = self.regs[at(lp, k)];
             let b = self.regs[at(rp, k)];
