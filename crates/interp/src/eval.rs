@@ -139,11 +139,12 @@ fn float_op(
     rp: ExprPlan,
     out: ExprPlan,
     op: impl Fn(f32, f32) -> f32,
-) {
+) -> bool {
     for k in 0..out.size as usize {
         let (a, b) = (regs[at(lp, k)], regs[at(rp, k)]);
         regs[out.reg as usize + k] = l4(|l| fb(op(f(a[l]), f(b[l]))));
     }
+    true
 }
 
 /// Convert one lane value between scalar kinds (GLSL 1.10 §5.4.1 constructors).
@@ -474,12 +475,15 @@ impl Exec<'_> {
         // The float arithmetic of shading code, with the operator chosen once per expression.
         if kind == Kind::F {
             let regs = &mut *self.regs;
-            match op {
-                B::Add => return Ok(float_op(regs, lp, rp, out, |x, y| x + y)),
-                B::Subtract => return Ok(float_op(regs, lp, rp, out, |x, y| x - y)),
-                B::Multiply => return Ok(float_op(regs, lp, rp, out, |x, y| x * y)),
-                B::Divide => return Ok(float_op(regs, lp, rp, out, |x, y| x / y)),
-                _ => {}
+            let done = match op {
+                B::Add => float_op(regs, lp, rp, out, |x, y| x + y),
+                B::Subtract => float_op(regs, lp, rp, out, |x, y| x - y),
+                B::Multiply => float_op(regs, lp, rp, out, |x, y| x * y),
+                B::Divide => float_op(regs, lp, rp, out, |x, y| x / y),
+                _ => false,
+            };
+            if done {
+                return Ok(());
             }
         }
         for k in 0..out.size as usize {
