@@ -399,6 +399,9 @@ pub fn draw(scene: &Scene, loaded: &Loaded, gl: &mut impl GlTarget, t: FrameTime
 
     for (obj, lo) in scene.objects.iter().zip(&loaded.objects) {
         gl.push_matrix();
+        if let Some([speed, x, y, z]) = obj.desc.spin {
+            gl.rotate_f(t.time * speed, x, y, z);
+        }
         for step in &obj.desc.transform {
             match *step {
                 Transform::Translate([x, y, z]) => gl.translate_f(x, y, z),

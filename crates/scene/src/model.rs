@@ -182,6 +182,9 @@ pub struct ObjectDesc {
     /// Successive glTranslatef/glRotatef/glScalef calls after the view matrix.
     #[serde(default)]
     pub transform: Vec<Transform>,
+    /// `[degrees per second, x, y, z]`: glRotatef(t · speed, x, y, z) before `transform`, as a
+    /// C program's idle callback that advances an angle.
+    pub spin: Option<[f32; 4]>,
     /// glColor4f, used when the mesh has no colours. GL's default is (1, 1, 1, 1).
     pub color: Option<Color>,
     pub material: Option<MaterialDesc>,

@@ -385,6 +385,7 @@ fn builtin_object(mesh: &str) -> ObjectDesc {
         minor_radius: None,
         subdivisions: None,
         transform: Vec::new(),
+        spin: None,
         color: None,
         material: None,
         back_material: None,

@@ -312,7 +312,7 @@ fn uniforms_are_typed_by_the_declaration() {
         ("u_time", GlslType::Float),
     ];
 
-    let ok = "[shaders]\nvertex = \"d.vert\"\nfragment = \"d.frag\"\n[uniforms]\nfacteur = 1\nabsent = 2\n[[object]]\nmesh = \"cube\"\n[[object.texture]]\nunit = 3\nprocedural = \"checker:4:1\"\n";
+    let ok = "[shaders]\nvertex = \"d.vert\"\nfragment = \"d.frag\"\n[uniforms]\nfacteur = 1\nabsent = 2\n[[object]]\nmesh = \"cube\"\nspin = [90, 0, 1, 0]\ntransform = [{ translate = [0, 1, 0] }]\n[[object.texture]]\nunit = 3\nprocedural = \"checker:4:1\"\n";
     let s = Scene::from_str(&path, ok).unwrap();
     let mut r = Recorder::with_uniforms(&decls);
     let loaded = vitrail_scene::render(&s, &mut r, FrameTime::nth(12, 24.0)).unwrap();
