@@ -5,6 +5,8 @@
 //! in the key, everything else (matrices, colours, planes) is read from the legacy block.
 
 mod fragment;
+#[cfg(test)]
+mod tests;
 mod vertex;
 
 use std::collections::HashMap;
