@@ -31,6 +31,28 @@ pub(crate) fn check(
         Severity::Warning
     };
     for (i, t) in toks.iter().enumerate() {
+        // GLSL 1.10 §5.1: `%`, `~`, shifts and bitwise operators are reserved.
+        let reserved_op = [
+            "%", "%=", "~", "<<", ">>", "<<=", ">>=", "&", "|", "^", "&=", "|=", "^=",
+        ];
+        if t.kind == TokKind::Punct && reserved_op.contains(&t.text.as_str()) {
+            let msg = format!("operator `{}` is reserved in GLSL 1.10 (§5.1)", t.text);
+            out.push(d(Severity::Error, i, msg));
+        }
+        // GLSL 1.10 §8.7: the `Lod` texture functions exist only in vertex shaders.
+        if stage == Stage::Fragment
+            && t.is_ident()
+            && t.text.ends_with("Lod")
+            && crate::prelude::is_texture_function(&t.text)
+            && !scan.declared.contains(&t.text)
+            && toks.get(i + 1).is_some_and(|n| n.is("("))
+        {
+            let msg = format!(
+                "`{}` is only available in vertex shaders (GLSL 1.10 §8.7)",
+                t.text
+            );
+            out.push(d(Severity::Error, i, msg));
+        }
         if t.is_ident() && RESERVED_110.contains(&t.text.as_str()) {
             out.push(d(
                 Severity::Error,
@@ -78,10 +100,25 @@ pub(crate) fn check(
                 ));
         }
         if let Item::Decl(dc) = item {
+            // GLSL 1.10 §3.7: `gl_` names are reserved; only `gl_TexCoord` may be redeclared
+            // (as a `varying vec4` array, §7.6).
+            for x in &dc.decls {
+                let n = &toks[x.name].text;
+                let texcoord_ok = n == "gl_TexCoord"
+                    && dc.storage == Storage::Varying
+                    && dc.ty_name == "vec4"
+                    && x.array.is_some();
+                if n.starts_with("gl_") && !texcoord_ok {
+                    let msg = format!(
+                        "cannot declare `{n}`: names starting with `gl_` are reserved (GLSL 1.10 §3.7)"
+                    );
+                    out.push(d(Severity::Error, x.name, msg));
+                }
+            }
             let float_types = ["float", "vec2", "vec3", "vec4", "mat2", "mat3", "mat4"];
             if dc.storage == Storage::Varying
                 && !float_types.contains(&dc.ty_name.as_str())
-                && crate::scan::is_builtin_type(&dc.ty_name)
+                && !dc.decls.is_empty()
             {
                 out.push(d(
                     Severity::Error,
@@ -107,6 +144,23 @@ pub(crate) fn check(
                         dc.ty_name
                     ),
                 ));
+            }
+        }
+    }
+    for item in items {
+        let Item::Func(f) = item else { continue };
+        // GLSL 1.10 §6.1: `void main()`.
+        let ret_void = toks.get(f.ret.start).is_some_and(|t| t.is("void"));
+        if toks[f.name].is("main") && (!ret_void || !f.params.is_empty()) {
+            let msg = "`main` must be declared `void main()` (GLSL 1.10 §6.1)".to_string();
+            out.push(d(Severity::Error, f.name, msg));
+        }
+        // GLSL 1.10 §6.1.1: `const` only qualifies `in` parameters.
+        for p in &f.params {
+            let q: Vec<&str> = p.quals.clone().map(|k| toks[k].text.as_str()).collect();
+            if q.contains(&"const") && (q.contains(&"out") || q.contains(&"inout")) {
+                let msg = "`const` cannot qualify an `out` or `inout` parameter (GLSL 1.10 §6.1.1)";
+                out.push(d(Severity::Error, p.range.start, msg.into()));
             }
         }
     }

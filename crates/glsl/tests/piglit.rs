@@ -77,6 +77,8 @@ fn compiler_tests(opts: &Options) -> Option<Tally> {
             t.fail_total += 1;
             if r.is_err() {
                 t.fail_rejected += 1;
+            } else if std::env::var_os("VITRAIL_PIGLIT_VERBOSE").is_some() {
+                println!("ACCEPTED (expect fail) {}", f.display());
             }
         }
     }
