@@ -52,7 +52,8 @@ fn fragment_reading_an_unwritten_varying_fails() {
         "f.frag",
         "varying vec3 n;\nvoid main() { gl_FragColor = vec4(n, 1.0); }\n",
     );
-    let d = link_program(&[v.clone()], &[f], &Options::default()).expect_err("n is not written");
+    let d = link_program(std::slice::from_ref(&v), &[f], &Options::default())
+        .expect_err("n is not written");
     let e = &d.items[0];
     assert!(e.message.contains("`n`"), "{d}");
     assert_eq!(
