@@ -379,3 +379,57 @@ fn fragment_only_scene_uses_the_fixed_function_vertex_stage() {
         [255, 0, 255, 255]
     );
 }
+
+#[test]
+fn mesh_and_texture_flags() {
+    let dir = out_dir("flags");
+    // A quad facing the camera, as an OBJ without normals (generated smooth).
+    let obj = dir.join("quad.obj");
+    std::fs::write(&obj, "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nf 1/1 2/2 3/3 4/4\n").unwrap();
+    let tex = dir.join("two.png");
+    let mut img = image::RgbaImage::from_pixel(2, 2, image::Rgba([0, 0, 255, 255]));
+    img.put_pixel(0, 0, image::Rgba([255, 0, 0, 255])); // the file's top-left
+    img.put_pixel(1, 0, image::Rgba([255, 0, 0, 255]));
+    img.save(&tex).unwrap();
+    let vert = dir.join("t.vert");
+    let frag = dir.join("t.frag");
+    std::fs::write(&vert, "varying vec2 st;\nvoid main() { st = gl_MultiTexCoord0.st; gl_Position = ftransform(); }\n").unwrap();
+    std::fs::write(&frag, "uniform sampler2D img;\nvarying vec2 st;\nvoid main() { gl_FragColor = texture2D(img, st); }\n").unwrap();
+    let png = dir.join("out.png");
+    let o = vitrail(&[
+        "render",
+        vert.to_str().unwrap(),
+        frag.to_str().unwrap(),
+        "--mesh",
+        obj.to_str().unwrap(),
+        "--texture",
+        &format!("img={}", tex.display()),
+        "--size",
+        "32x32",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    check_ok(&o);
+    let out = image::open(&png).unwrap().to_rgba8();
+    // The image appears upright: red on top, blue at the bottom.
+    // (Bilinear magnification of a 2x2 image: compare channels rather than expect pure colours.)
+    let (top, bottom) = (out.get_pixel(16, 8).0, out.get_pixel(16, 24).0);
+    assert!(
+        top[0] > 150 && top[0] as u32 > 2 * top[2] as u32,
+        "top {top:?}"
+    );
+    assert!(
+        bottom[2] > 150 && bottom[2] as u32 > 2 * bottom[0] as u32,
+        "bottom {bottom:?}"
+    );
+    let o = vitrail(&[
+        "render",
+        vert.to_str().unwrap(),
+        frag.to_str().unwrap(),
+        "--mesh",
+        "teacup",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
