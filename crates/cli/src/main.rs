@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod check;
 mod conform;
 mod frames;
@@ -28,6 +29,8 @@ enum Command {
     Info(check::InfoArgs),
     /// Run piglit's GLSL 1.10 tests (shader_runner and compiler tests).
     Conform(conform::Args),
+    /// Time scenes on vitrail and, with --llvmpipe, side by side on Mesa llvmpipe.
+    Bench(bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -44,5 +47,6 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(args),
         Command::Info(args) => check::info(args),
         Command::Conform(args) => conform::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }

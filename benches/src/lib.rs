@@ -1,0 +1,174 @@
+//! vitrail-benches: measuring the whole data path. Scene files go through `vitrail_scene` into
+//! both `vitrail_gl::Context` and Mesa llvmpipe (EGL surfaceless) in the same process, frames
+//! alternating ([`harness`]); the printed lines ([`lines`]) are what `vitrail bench` shows and
+//! what [`results`] turns into `benches/RESULTS.md`. The criterion benches in `benches/benches/`
+//! time the stages (front end, kernel builds, kernels, a frame) on their own.
+
+pub mod harness;
+pub mod lines;
+pub mod results;
+pub mod stats;
+
+// The GL entry points and the `GlTarget` of the reference generator, compiled from its sources:
+// `vitrail-refgen` exposes only `Mesa::render` (a fresh context per image), and a benchmark
+// needs one context over many frames. When refgen exports a session type, use it instead.
+#[allow(
+    unsafe_code,
+    dead_code,
+    reason = "refgen's GL function table, used as refgen uses it"
+)]
+#[rustfmt::skip] // refgen's file: formatted by its owner, never by `cargo fmt -p vitrail-benches`.
+#[path = "../../crates/refgen/src/glfns.rs"]
+mod glfns;
+#[allow(
+    unsafe_code,
+    reason = "refgen's GlTarget calls GL through raw function pointers"
+)]
+#[rustfmt::skip]
+#[path = "../../crates/refgen/src/target.rs"]
+mod refgen_target;
+
+#[allow(unsafe_code, reason = "EGL setup and GL calls of the llvmpipe side")]
+pub mod llvmpipe;
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+pub use harness::{Executor, Plan, Renderer, Vitrail};
+pub use lines::{Line, Side};
+pub use stats::{Summary, median};
+
+/// Set in a child's environment by [`run_child`], so it does not spawn children itself.
+pub const CHILD_ENV: &str = "VITRAIL_BENCH_CHILD";
+
+/// One in-process run.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub scenes: Vec<PathBuf>,
+    pub plan: Plan,
+    pub threads: usize,
+    pub size: Option<[u32; 2]>,
+    pub llvmpipe: bool,
+    pub executor: Executor,
+}
+
+/// The name a scene is reported under: its file stem, plus the size when `--size` overrides it.
+pub fn scene_name(path: &Path) -> String {
+    path.file_stem()
+        .map_or_else(
+            || path.display().to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        )
+        .replace(char::is_whitespace, "_")
+}
+
+/// Whether this process's environment already is what llvmpipe needs for `threads`
+/// (`LP_NUM_THREADS`, and no shader disk cache, so first-frame times include LLVM compiles).
+pub fn env_ready(threads: usize) -> bool {
+    std::env::var("LP_NUM_THREADS").ok() == Some(threads.to_string())
+        && std::env::var("MESA_SHADER_CACHE_DISABLE").ok().as_deref() == Some("true")
+}
+
+/// Runs every scene in this process, calling `emit` with each line as soon as it is known.
+/// Errors name the scene file.
+pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Vec<Line>, String> {
+    if opts.llvmpipe && !env_ready(opts.threads) {
+        return Err(format!(
+            "llvmpipe needs LP_NUM_THREADS={} and MESA_SHADER_CACHE_DISABLE=true in the environment before it starts",
+            opts.threads
+        ));
+    }
+    let mesa = if opts.llvmpipe {
+        Some(llvmpipe::Llvmpipe::open()?)
+    } else {
+        None
+    };
+    let mut all = Vec::new();
+    let mut mesa_reported = false;
+    for path in &opts.scenes {
+        let mut scene = vitrail_scene::Scene::from_file(path).map_err(|e| e.to_string())?;
+        if let Some(size) = opts.size {
+            scene.desc.render.size = size;
+        }
+        let name = scene_name(path);
+        let mut v = Vitrail::new(opts.threads);
+        let lines = match &mesa {
+            Some(m) => {
+                let mut l = m.renderer();
+                let r = harness::run_scene(
+                    &name,
+                    &scene,
+                    opts.plan,
+                    opts.threads,
+                    opts.executor,
+                    &mut [&mut v, &mut l],
+                );
+                if !mesa_reported && !l.version.is_empty() {
+                    emit(&format!("# mesa {} | {}", l.version, l.renderer));
+                    mesa_reported = true;
+                }
+                r
+            }
+            None => harness::run_scene(
+                &name,
+                &scene,
+                opts.plan,
+                opts.threads,
+                opts.executor,
+                &mut [&mut v],
+            ),
+        }
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+        for l in &lines {
+            emit(&l.to_string());
+        }
+        all.extend(lines);
+    }
+    Ok(all)
+}
+
+/// What a child run reported.
+#[derive(Clone, Debug, Default)]
+pub struct ChildRun {
+    pub threads: usize,
+    pub lines: Vec<Line>,
+    /// `GL_VERSION | GL_RENDERER` of llvmpipe, when it ran.
+    pub mesa: Option<String>,
+}
+
+/// Runs `cmd` (this program, asked for one thread count) with llvmpipe's environment set,
+/// echoing its output and parsing the lines back.
+pub fn run_child(mut cmd: Command, threads: usize) -> Result<ChildRun, String> {
+    cmd.env("LP_NUM_THREADS", threads.to_string())
+        .env("MESA_SHADER_CACHE_DISABLE", "true")
+        .env(CHILD_ENV, "1")
+        .stdout(Stdio::piped());
+    let mut child = cmd
+        .spawn()
+        .map_err(|e| format!("cannot start the benchmark child: {e}"))?;
+    let mut run = ChildRun {
+        threads,
+        ..ChildRun::default()
+    };
+    if let Some(out) = child.stdout.take() {
+        for line in BufReader::new(out).lines() {
+            let line = line.map_err(|e| format!("reading the child's output: {e}"))?;
+            println!("{line}");
+            if let Some(m) = line.strip_prefix("# mesa ") {
+                run.mesa = Some(m.to_owned());
+            } else if let Some(l) = lines::parse(&line) {
+                run.lines.push(l);
+            }
+        }
+    }
+    let status = child
+        .wait()
+        .map_err(|e| format!("waiting for the child: {e}"))?;
+    if !status.success() {
+        return Err(format!(
+            "the benchmark run with {threads} thread(s) failed ({status})"
+        ));
+    }
+    Ok(run)
+}

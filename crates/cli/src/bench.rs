@@ -1,0 +1,162 @@
+//! `vitrail bench`: scene files rendered by vitrail and, with `--llvmpipe`, by Mesa llvmpipe in
+//! the same run, frames alternating (the harness is `vitrail_benches`). llvmpipe reads
+//! `LP_NUM_THREADS` when it starts, and `std::env::set_var` is unsafe, so the command runs
+//! itself again as a child with the environment set (once per thread count with `--threads 1,2`).
+
+use std::path::PathBuf;
+use std::process::{Command, ExitCode};
+
+use vitrail_benches::{CHILD_ENV, Executor, Options, Plan, results};
+
+/// Arguments of `vitrail bench`.
+#[derive(clap::Args)]
+pub(crate) struct Args {
+    /// Scene files (.toml).
+    #[arg(required = true)]
+    scenes: Vec<PathBuf>,
+    /// Measured frames per scene and renderer (after the warm-up).
+    #[arg(long, default_value_t = 9)]
+    frames: u32,
+    /// Warm-up frames per scene and renderer (not measured).
+    #[arg(long, default_value_t = 2)]
+    warmup: u32,
+    /// Threads on both sides (`set_threads(N)`, `LP_NUM_THREADS=N`); a list like `1,2` runs the
+    /// scenes once per count. Default: all cores.
+    #[arg(long, value_delimiter = ',')]
+    threads: Vec<usize>,
+    /// Image size, overriding every scene's `[render] size`.
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    size: Option<[u32; 2]>,
+    /// Also render on Mesa llvmpipe (EGL surfaceless) and print the ratio.
+    #[arg(long)]
+    llvmpipe: bool,
+    /// Shader executor for vitrail.
+    #[arg(long, value_enum, default_value = "interp")]
+    executor: ExecutorArg,
+    /// Write the table as Markdown to this file (e.g. benches/RESULTS.md).
+    #[arg(long, value_name = "FILE")]
+    write_results: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ExecutorArg {
+    Interp,
+    Jit,
+}
+
+fn parse_size(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}`: expected WxH, e.g. 1024x768"))?;
+    let p = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|&n| (1..=16384).contains(&n))
+    };
+    match (p(w), p(h)) {
+        (Some(w), Some(h)) => Ok([w, h]),
+        _ => Err(format!(
+            "`{s}`: width and height must be integers in 1..=16384"
+        )),
+    }
+}
+
+/// The child's command line: the same arguments for one thread count, no results file.
+fn child_command(args: &Args, threads: usize) -> Result<Command, String> {
+    let exe =
+        std::env::current_exe().map_err(|e| format!("error: cannot find this program: {e}"))?;
+    let mut cmd = Command::new(exe);
+    cmd.arg("bench")
+        .args(&args.scenes)
+        .arg("--frames")
+        .arg(args.frames.to_string())
+        .arg("--warmup")
+        .arg(args.warmup.to_string())
+        .arg("--threads")
+        .arg(threads.to_string())
+        .arg("--executor")
+        .arg(match args.executor {
+            ExecutorArg::Interp => "interp",
+            ExecutorArg::Jit => "jit",
+        });
+    if let Some([w, h]) = args.size {
+        cmd.arg("--size").arg(format!("{w}x{h}"));
+    }
+    if args.llvmpipe {
+        cmd.arg("--llvmpipe");
+    }
+    Ok(cmd)
+}
+
+pub(crate) fn run(args: Args) -> ExitCode {
+    match run_inner(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{}", e.trim_end());
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn run_inner(args: &Args) -> Result<(), String> {
+    let threads = if args.threads.is_empty() {
+        vec![std::thread::available_parallelism().map_or(1, |n| n.get())]
+    } else {
+        args.threads.clone()
+    };
+    if let Some(&t) = threads.iter().find(|&&t| t == 0 || t > 64) {
+        return Err(format!("error: --threads {t}: expected 1..=64"));
+    }
+    if args.frames == 0 {
+        return Err("error: --frames 0: at least one measured frame is needed".into());
+    }
+    let executor = match args.executor {
+        ExecutorArg::Interp => Executor::Interp,
+        ExecutorArg::Jit => {
+            // vitrail_gl has no JIT executor yet; say so instead of mislabelling the numbers.
+            eprintln!("warning: vitrail_gl has no JIT executor yet; measuring the interpreter");
+            vitrail_benches::harness::effective_executor(Executor::Jit)
+        }
+    };
+    let is_child = std::env::var_os(CHILD_ENV).is_some();
+    let needs_child = args.write_results.is_some()
+        || threads.len() > 1
+        || (args.llvmpipe && !vitrail_benches::env_ready(threads[0]));
+    if is_child || !needs_child {
+        let opts = Options {
+            scenes: args.scenes.clone(),
+            plan: Plan {
+                warmup: args.warmup,
+                frames: args.frames,
+            },
+            threads: threads[0],
+            size: args.size,
+            llvmpipe: args.llvmpipe,
+            executor,
+        };
+        return run_in_process_printing(&opts);
+    }
+    let command_line = format!(
+        "vitrail {}",
+        std::env::args().skip(1).collect::<Vec<_>>().join(" ")
+    );
+    let mut machine = results::this_machine(&command_line);
+    let mut runs = Vec::new();
+    for &t in &threads {
+        runs.push(vitrail_benches::run_child(child_command(args, t)?, t)?);
+    }
+    machine.load_after = results::load_average();
+    if let Some(path) = &args.write_results {
+        let md = results::markdown(&machine, &runs, "");
+        std::fs::write(path, md).map_err(|e| format!("error: {}: {e}", path.display()))?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+fn run_in_process_printing(opts: &Options) -> Result<(), String> {
+    vitrail_benches::run_in_process(opts, &mut |l| println!("{l}"))
+        .map(|_| ())
+        .map_err(|e| format!("error: {e}"))
+}
