@@ -151,14 +151,7 @@ pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> Compile
         .map_err(|d| first_error(&d));
     let mut what = "compile";
     if result.is_ok() && cfg.check_link {
-        // Linked alone: the other stage is absent (fixed function in GL 2.1).
-        let (v, f) = match stage {
-            Stage::Vertex => (vec![unit.clone()], vec![]),
-            Stage::Fragment => (vec![], vec![unit.clone()]),
-        };
-        result = vitrail_glsl::link_program(&v, &f, &opts)
-            .map(|_| ())
-            .map_err(|d| first_error(&d));
+        result = link_alone(stage, &unit);
         what = "link";
     }
     let pass = result.is_ok() == cfg.expect_pass;
@@ -168,6 +161,39 @@ pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> Compile
         (Err(e), _) => format!("{what} failed but expect_result is pass: {e}"),
     };
     CompilerOutcome::Decided { pass, message }
+}
+
+/// Links the stage alone into a program, as glslparsertest does: through vitrail-gl, which
+/// supplies the missing stage from the fixed-function state (GL 2.1 §2.15).
+#[cfg(feature = "gl")]
+fn link_alone(stage: Stage, unit: &SourceUnit) -> Result<(), String> {
+    use vitrail_gl as gl;
+    let mut ctx = gl::Context::new(1, 1);
+    ctx.set_strict_glsl(true);
+    let ty = match stage {
+        Stage::Vertex => gl::VERTEX_SHADER,
+        Stage::Fragment => gl::FRAGMENT_SHADER,
+    };
+    let (sh, prog) = (ctx.create_shader(ty), ctx.create_program());
+    ctx.shader_source(sh, &[&unit.text], None);
+    ctx.compile_shader(sh);
+    ctx.attach_shader(prog, sh);
+    ctx.link_program(prog);
+    if ctx.get_program_iv(prog, gl::LINK_STATUS) != 0 {
+        return Ok(());
+    }
+    let log = ctx.get_program_info_log(prog);
+    Err(log
+        .lines()
+        .find(|l| l.contains("error"))
+        .unwrap_or("link failed (empty log)")
+        .to_string())
+}
+
+/// Without vitrail-gl there is no fixed-function stage to link with.
+#[cfg(not(feature = "gl"))]
+fn link_alone(_: Stage, _: &SourceUnit) -> Result<(), String> {
+    Err("check_link needs the `gl` feature (fixed-function stage)".into())
 }
 
 fn first_error(d: &vitrail_glsl::Diagnostics) -> String {
@@ -218,6 +244,23 @@ mod tests {
         );
         let t = "// [config]\n// glsl_version: 1.10\n// [end config]\n";
         assert!(parse_config(t).unwrap_err().contains("no `expect_result`"));
+    }
+
+    #[cfg(feature = "gl")]
+    #[test]
+    fn check_link_links_a_valid_stage_alone() {
+        // A valid lone stage must link (the other stage is fixed function): otherwise every
+        // `check_link` + `expect_result: fail` test would pass for the wrong reason.
+        let vs = "// [config]\n// expect_result: pass\n// glsl_version: 1.10\n// check_link: true\n// [end config]\nvoid main() { gl_Position = gl_Vertex; gl_TexCoord[1] = vec4(1.0); }\n";
+        match run_compiler_test("t.vert", Stage::Vertex, vs) {
+            CompilerOutcome::Decided { pass, message } => assert!(pass, "{message}"),
+            o => panic!("{o:?}"),
+        }
+        let fs = "// [config]\n// expect_result: pass\n// glsl_version: 1.10\n// check_link: true\n// [end config]\nvoid main() { gl_FragColor = gl_TexCoord[1]; }\n";
+        match run_compiler_test("t.frag", Stage::Fragment, fs) {
+            CompilerOutcome::Decided { pass, message } => assert!(pass, "{message}"),
+            o => panic!("{o:?}"),
+        }
     }
 
     #[test]

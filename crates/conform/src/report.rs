@@ -157,7 +157,10 @@ pub fn write(dir: &Path, results: &[TestResult], exp: Option<&Expectations>) -> 
             let file = format!("img/{i}.png");
             let p = dir.join(&file);
             // Alpha forced opaque: piglit clears to alpha 0, which a browser shows as blank.
-            let rgb: Vec<u8> = px.chunks_exact(4).flat_map(|c| [c[0], c[1], c[2]]).collect();
+            let rgb: Vec<u8> = px
+                .chunks_exact(4)
+                .flat_map(|c| [c[0], c[1], c[2]])
+                .collect();
             image::save_buffer(&p, &rgb, *w, *h, image::ExtendedColorType::Rgb8)
                 .map_err(|e| format!("cannot write {}: {e}", p.display()))?;
             img = format!("<img src=\"{file}\" width=\"{w}\" height=\"{h}\">");
@@ -174,4 +177,68 @@ pub fn write(dir: &Path, results: &[TestResult], exp: Option<&Expectations>) -> 
     html.push_str("</table>\n");
     let p = dir.join("index.html");
     std::fs::write(&p, html).map_err(|e| io(&p, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Status, TestKind};
+    use std::time::Duration;
+
+    fn r(path: &str, status: Status, message: &str) -> TestResult {
+        TestResult {
+            path: path.into(),
+            kind: TestKind::Execution,
+            status,
+            message: message.into(),
+            duration: Duration::from_millis(5),
+            image: None,
+        }
+    }
+
+    #[test]
+    fn summary_line_and_junit() {
+        let results = [
+            r("a/ok.shader_test", Status::Pass, ""),
+            r(
+                "a/bad.shader_test",
+                Status::Fail,
+                "line 3: probe at (1,2): expected (0, 1, 0) <x>",
+            ),
+            r("b/skip.vert", Status::Skip, "requires GLSL 1.30"),
+            r("b/hang.frag", Status::Timeout, "no result after 1s"),
+        ];
+        let s = Summary::of(&results, None);
+        assert_eq!(s.line(), "1 passed, 2 failed, 1 skipped");
+        let x = junit(&results, None);
+        assert!(
+            x.contains("<testsuite name=\"piglit\" tests=\"4\" failures=\"2\" skipped=\"1\">"),
+            "{x}"
+        );
+        assert!(
+            x.contains("<testcase classname=\"a\" name=\"ok.shader_test\" time=\"0.005\"/>"),
+            "{x}"
+        );
+        assert!(
+            x.contains(
+                "<failure message=\"Fail: line 3: probe at (1,2): expected (0, 1, 0) &lt;x&gt;\"/>"
+            ),
+            "{x}"
+        );
+        assert!(
+            x.contains("<skipped message=\"requires GLSL 1.30\"/>"),
+            "{x}"
+        );
+        // With expectations, listed failures are not JUnit failures; an unexpected pass is.
+        let exp = Expectations::parse(
+            "a/bad.shader_test,Fail # known\nb/hang.frag,Timeout\na/ok.shader_test,Fail\n",
+        )
+        .unwrap();
+        let s = Summary::of(&results, Some(&exp));
+        assert_eq!((s.unexpected_failures, s.unexpected_passes), (0, 1));
+        assert!(junit(&results, Some(&exp)).contains("failures=\"1\""));
+        let j: serde_json::Value = serde_json::from_str(&json(&results, Some(&exp))).unwrap();
+        assert_eq!(j["summary"]["passed"], 1);
+        assert_eq!(j["results"][0]["verdict"], "UnexpectedPass");
+    }
 }

@@ -344,3 +344,22 @@ fn whole_piglit_set_parses() {
         bad.join("\n")
     );
 }
+
+#[test]
+fn select_from_list_and_filter() {
+    let root = std::path::Path::new("/nonexistent");
+    let list = "# comment\na/x.shader_test\n\nb/y.frag  # trailing\na/z.vert\n";
+    assert_eq!(
+        crate::select(root, Some(list), None).unwrap(),
+        vec!["a/x.shader_test", "b/y.frag", "a/z.vert"]
+    );
+    assert_eq!(
+        crate::select(root, Some(list), Some("a/")).unwrap(),
+        vec!["a/x.shader_test", "a/z.vert"]
+    );
+    assert!(
+        crate::select(root, None, None)
+            .unwrap_err()
+            .starts_with("cannot list /nonexistent")
+    );
+}

@@ -33,7 +33,10 @@ fn link_error_command() {
     assert_eq!(run("link-error.shader_test").0, Status::Pass);
     let (s, m) = run("link-success-but-fails.shader_test");
     assert_eq!(s, Status::Fail);
-    assert!(m.starts_with("line 13: `link success` but linking failed"), "{m}");
+    assert!(
+        m.starts_with("line 13: `link success` but linking failed"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -45,14 +48,20 @@ fn missing_uniform_fails() {
 
 #[test]
 fn unmet_requirement_skips() {
-    assert_eq!(run("needs-glsl-130.shader_test"), (Status::Skip, "requires GLSL 1.30".to_string()));
+    assert_eq!(
+        run("needs-glsl-130.shader_test"),
+        (Status::Skip, "requires GLSL 1.30".to_string())
+    );
 }
 
 #[test]
 fn compile_error_fails_naming_the_section() {
     let (s, m) = run("compile-error.shader_test");
     assert_eq!(s, Status::Fail);
-    assert!(m.starts_with("fragment shader at line 4 failed to compile"), "{m}");
+    assert!(
+        m.starts_with("fragment shader at line 4 failed to compile"),
+        "{m}"
+    );
 }
 
 #[test]
@@ -71,5 +80,8 @@ fn compiler_tests() {
     assert_eq!(run("fail.frag").0, Status::Pass);
     let (s, m) = run("wrongly-expected-pass.frag");
     assert_eq!(s, Status::Fail);
-    assert!(m.starts_with("compile failed but expect_result is pass"), "{m}");
+    assert!(
+        m.starts_with("compile failed but expect_result is pass"),
+        "{m}"
+    );
 }
