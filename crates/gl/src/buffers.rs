@@ -24,7 +24,7 @@ pub(crate) struct BufferTable {
 }
 
 /// Largest buffer accepted; bigger requests record OUT_OF_MEMORY instead of aborting.
-const MAX_BUFFER_BYTES: usize = 1 << 30;
+const MAX_BUFFER_BYTES: usize = 1 << 28;
 
 impl BufferTable {
     pub(crate) fn bytes(&self, name: u32) -> Option<Arc<Vec<u8>>> {

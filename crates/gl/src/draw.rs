@@ -162,6 +162,20 @@ impl Context {
                 ));
             }
         }
+        // The position array bounds the draw even when the vertex stage does not read it, so
+        // an index list cannot make us allocate for vertices that do not exist.
+        if let AttribFetch::Array(a) = self.attrib_fetch(call, LOC_VERTEX)?
+            && a.len < end
+        {
+            return Err(invalid_op(
+                call,
+                format!(
+                    "vertex {} is past the end of the vertex array ({} vertices)",
+                    end - 1,
+                    a.len
+                ),
+            ));
+        }
         let ns = sources.len();
         let mut out = vec![[0.0, 0.0, 0.0, 1.0]; n * ns];
         for v in 0..n {

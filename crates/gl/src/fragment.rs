@@ -348,7 +348,7 @@ impl Context {
         if w < 0 || h < 0 {
             return Err(invalid_value(call, format!("size {w}x{h}")));
         }
-        if (w as u64) * (h as u64) > (1 << 28) {
+        if (w as u64) * (h as u64) > (1 << 24) {
             return Err(invalid_value(call, format!("size {w}x{h} too large")));
         }
         if format != c::RGBA {

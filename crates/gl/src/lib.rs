@@ -118,10 +118,10 @@ impl std::fmt::Debug for Context {
 }
 
 impl Context {
-    /// A context drawing into a new `width` × `height` framebuffer, cleared to (0, 0, 0, 0) and
+    /// A context drawing into a new `width` × `height` framebuffer (each clamped to 8192), cleared to (0, 0, 0, 0) and
     /// depth 1, viewport and scissor covering it, with every GL 2.1 initial state.
     pub fn new(width: u32, height: u32) -> Context {
-        let (width, height) = (width.min(16384), height.min(16384));
+        let (width, height) = (width.min(8192), height.min(8192));
         Context {
             err: ErrorState::default(),
             caps: Caps::default(),

@@ -717,3 +717,47 @@ fn junk_never_panics() {
     // Recorded something, never crashed.
     assert_ne!(c.get_error(), gl::NO_ERROR);
 }
+
+#[test]
+fn huge_requests_record_out_of_memory_or_invalid_operation() {
+    let mut c = ctx();
+    let t = c.gen_texture();
+    c.bind_texture(gl::TEXTURE_3D, t);
+    c.tex_image_3d(
+        gl::TEXTURE_3D,
+        0,
+        gl::RGBA as i32,
+        4096,
+        4096,
+        4096,
+        0,
+        gl::RGBA,
+        gl::UNSIGNED_BYTE,
+        None::<&[u8]>,
+    );
+    assert_eq!(c.get_error(), gl::OUT_OF_MEMORY);
+    let b = c.gen_buffer();
+    c.bind_buffer(gl::ARRAY_BUFFER, b);
+    c.buffer_data(gl::ARRAY_BUFFER, isize::MAX, None::<&[u8]>, gl::STATIC_DRAW);
+    assert_eq!(c.get_error(), gl::OUT_OF_MEMORY);
+    // A vertex stage that does not read gl_Vertex: the vertex array still bounds the draw.
+    let p = c.create_program();
+    let s = c.create_shader(gl::VERTEX_SHADER);
+    c.shader_source(
+        s,
+        &["void main() { gl_Position = vec4(0.0, 0.0, 0.0, 1.0); }"],
+        None,
+    );
+    c.compile_shader(s);
+    c.attach_shader(p, s);
+    c.link_program(p);
+    c.use_program(p);
+    c.enable_client_state(gl::VERTEX_ARRAY);
+    c.vertex_pointer(2, gl::FLOAT, 0, &[0.0f32; 6]);
+    c.draw_elements(gl::POINTS, 2, gl::UNSIGNED_INT, &[0u32, u32::MAX - 1][..]);
+    assert_eq!(c.get_error(), gl::INVALID_OPERATION);
+    c.draw_arrays(gl::POINTS, 0, i32::MAX);
+    assert_eq!(c.get_error(), gl::INVALID_OPERATION);
+    c.draw_arrays(gl::POINTS, 0, 3);
+    assert_eq!(c.get_error(), gl::NO_ERROR);
+}

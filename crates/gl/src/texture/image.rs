@@ -203,6 +203,15 @@ impl Context {
                 format!("border {border} (only 0 is supported)"),
             ));
         }
+        // Texels are stored as RGBA f32: cap one image at 2²⁴ texels (256 MiB) rather than
+        // let an allocation abort the process.
+        if (w as u64) * (h as u64) * (d as u64) > 1 << 24 {
+            return Err(crate::error::fail(
+                crate::error::GlError::OutOfMemory,
+                call,
+                format!("{w}x{h}x{d} texels"),
+            ));
+        }
         if tt == TextureTarget::Cube && w != h {
             return Err(invalid_value(
                 call,
