@@ -4,8 +4,8 @@
 use std::ffi::c_void;
 
 use vitrail_glsl::{GlslType, SamplerKind};
-use vitrail_scene::target::{ElementSource, GlTarget, Pointer, ProgramInfo, ShaderError};
 use vitrail_scene::UniformDecl;
+use vitrail_scene::target::{ElementSource, GlTarget, Pointer, ProgramInfo, ShaderError};
 
 use crate::glfns::{Gl, enums as e};
 
@@ -86,9 +86,19 @@ impl MesaGl {
             buf = vec![0u8; len.max(1) as usize];
             let mut written = 0;
             if shader {
-                (self.gl.GetShaderInfoLog)(object, buf.len() as i32, &mut written, buf.as_mut_ptr());
+                (self.gl.GetShaderInfoLog)(
+                    object,
+                    buf.len() as i32,
+                    &mut written,
+                    buf.as_mut_ptr(),
+                );
             } else {
-                (self.gl.GetProgramInfoLog)(object, buf.len() as i32, &mut written, buf.as_mut_ptr());
+                (self.gl.GetProgramInfoLog)(
+                    object,
+                    buf.len() as i32,
+                    &mut written,
+                    buf.as_mut_ptr(),
+                );
             }
             buf.truncate(written.max(0) as usize);
         }
