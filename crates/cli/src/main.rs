@@ -8,6 +8,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod check;
+mod compare;
 mod conform;
 mod frames;
 mod render;
@@ -31,6 +32,8 @@ enum Command {
     Conform(conform::Args),
     /// Time scenes on vitrail and, with --llvmpipe, side by side on Mesa llvmpipe.
     Bench(bench::Args),
+    /// Compare two PNGs with the reference tolerances (exit 0 match, 1 mismatch, 2 I/O).
+    Compare(compare::Args),
 }
 
 fn main() -> ExitCode {
@@ -48,5 +51,6 @@ fn main() -> ExitCode {
         Command::Info(args) => check::info(args),
         Command::Conform(args) => conform::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Compare(args) => compare::run(args),
     }
 }
