@@ -2,9 +2,10 @@
 //! one instruction exists, short inline sequences for the composed ones, a Rust helper for the
 //! transcendental functions (notes §3.4 item 6, phase 1).
 
-use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::types::F32X4;
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::types::{F32X4, I32X4};
 use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
+use cranelift_frontend::Variable;
 use naga::{MathFunction as Mf, TypeInner};
 
 use super::{Comp, Gen, Val};
@@ -13,15 +14,22 @@ use crate::env::{self, MathOp};
 use crate::layout::Kind;
 
 impl Gen<'_, '_> {
+    // GLSL min/max with IEEE 754 minNum/maxNum NaN handling (a NaN operand is ignored), as
+    // GPUs and `vitrail_kernel::math::clamp` do; piglit's saturate tests clamp a NaN to 0.
+    // `bitselect(fcmp lt)` becomes one minps/maxps (notes §3.5); the unordered test fixes the
+    // case where the second operand is NaN.
     fn fmin(&mut self, a: Value, b: Value) -> Value {
-        // GLSL min(x, y) = y < x ? y : x; bitselect(fcmp) becomes one minps (notes §3.5).
-        let c = self.b.ins().fcmp(FloatCC::LessThan, b, a);
-        self.blend(c, b, a)
+        let c = self.b.ins().fcmp(FloatCC::LessThan, a, b);
+        let r = self.blend(c, a, b);
+        let nan_b = self.b.ins().fcmp(FloatCC::Unordered, b, b);
+        self.blend(nan_b, a, r)
     }
 
     fn fmax(&mut self, a: Value, b: Value) -> Value {
-        let c = self.b.ins().fcmp(FloatCC::LessThan, a, b);
-        self.blend(c, b, a)
+        let c = self.b.ins().fcmp(FloatCC::LessThan, b, a);
+        let r = self.blend(c, a, b);
+        let nan_b = self.b.ins().fcmp(FloatCC::Unordered, b, b);
+        self.blend(nan_b, a, r)
     }
 
     fn call_math(&mut self, op: MathOp, a: &Comp, b: Option<&Comp>) -> Comp {
@@ -60,6 +68,114 @@ impl Gen<'_, '_> {
             kind: Kind::F,
             q: out,
         }
+    }
+
+    /// sin or cos inline (notes §3.4 item 6, phase 2): Cody–Waite reduction by π/4 in three
+    /// parts and Cephes' single-precision minimax polynomials (≈1 ULP for |x| ≤ 8192). Lanes
+    /// beyond that range (or ±∞) take the Rust helper for the whole component, so the result
+    /// never depends on a reduction that has run out of precision.
+    fn sin_cos(&mut self, x: &Comp, cos: bool) -> Comp {
+        let q: Vec<Value> = x.q.iter().map(|&v| self.sin_cos_lane(v, cos)).collect();
+        let big: Vec<Value> = x
+            .q
+            .iter()
+            .map(|&v| {
+                let a = self.b.ins().fabs(v);
+                let lim = self.f_const(8192.0);
+                self.b.ins().fcmp(FloatCC::GreaterThan, a, lim)
+            })
+            .collect();
+        let vars: Vec<Variable> = q
+            .iter()
+            .map(|&v| {
+                let var = self.b.declare_var(F32X4);
+                self.b.def_var(var, v);
+                var
+            })
+            .collect();
+        let any = self.any_lane(&big);
+        let slow = self.b.create_block();
+        let done = self.b.create_block();
+        self.b.ins().brif(any, slow, &[], done, &[]);
+        self.b.switch_to_block(slow);
+        let h = self.call_math(if cos { MathOp::Cos } else { MathOp::Sin }, x, None);
+        for (i, &var) in vars.iter().enumerate() {
+            self.b.def_var(var, h.q[i]);
+        }
+        self.b.ins().jump(done, &[]);
+        self.b.switch_to_block(done);
+        Comp { kind: Kind::F, q: vars.iter().map(|&v| self.b.use_var(v)).collect() }
+    }
+
+    fn sin_cos_lane(&mut self, x: Value, cos: bool) -> Value {
+        let xi = self.bitcast(I32X4, x);
+        let sign_mask = self.i_const(i32::MIN);
+        let mut sign = self.b.ins().band(xi, sign_mask);
+        let ax = self.b.ins().fabs(x);
+        let fopi = self.f_const(1.273_239_5 /* 4/π */);
+        let y = self.b.ins().fmul(ax, fopi);
+        let j = self.b.ins().fcvt_to_sint_sat(I32X4, y);
+        let one = self.i_const(1);
+        let j = self.b.ins().iadd(j, one);
+        let not1 = self.i_const(!1);
+        let mut j = self.b.ins().band(j, not1);
+        let yf = self.b.ins().fcvt_from_sint(F32X4, j);
+        let four = self.i_const(4);
+        let two = self.i_const(2);
+        if cos {
+            // cos(x) = sin(x + π/2): shift the octant by 2 and flip the sign rule.
+            j = self.b.ins().isub(j, two);
+            let nj = self.b.ins().bnot(j);
+            let t = self.b.ins().band(nj, four);
+            let sh = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 29);
+            sign = self.b.ins().ishl(t, sh);
+        } else {
+            let t = self.b.ins().band(j, four);
+            let sh = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 29);
+            let t = self.b.ins().ishl(t, sh);
+            sign = self.b.ins().bxor(sign, t);
+        }
+        let jm = self.b.ins().band(j, two);
+        let zero = self.i_const(0);
+        // Octants where (j & 2) != 0 use the cosine polynomial (for cos, after the shift).
+        let use_cos_poly = self.b.ins().icmp(IntCC::NotEqual, jm, zero);
+        let mut r = ax;
+        for dp in [-0.785_156_25f32, -2.418_756_5e-4, -3.774_895e-8] {
+            let c = self.f_const(dp);
+            let t = self.b.ins().fmul(yf, c);
+            r = self.b.ins().fadd(r, t);
+        }
+        let z = self.b.ins().fmul(r, r);
+        // cos polynomial: 1 - z/2 + z² (c0 z² + c1 z + c2)
+        let c0 = self.f_const(2.443_315_7e-5);
+        let c1 = self.f_const(-1.388_731_6e-3);
+        let c2 = self.f_const(4.166_664_6e-2);
+        let p = self.b.ins().fmul(c0, z);
+        let p = self.b.ins().fadd(p, c1);
+        let p = self.b.ins().fmul(p, z);
+        let p = self.b.ins().fadd(p, c2);
+        let zz = self.b.ins().fmul(z, z);
+        let p = self.b.ins().fmul(p, zz);
+        let half = self.f_const(0.5);
+        let hz = self.b.ins().fmul(z, half);
+        let p = self.b.ins().fsub(p, hz);
+        let onef = self.f_const(1.0);
+        let pc = self.b.ins().fadd(p, onef);
+        // sin polynomial: r + r z (s0 z² + s1 z + s2)
+        let s0 = self.f_const(-1.951_529_6e-4);
+        let s1 = self.f_const(8.332_161e-3);
+        let s2 = self.f_const(-1.666_665_5e-1);
+        let p = self.b.ins().fmul(s0, z);
+        let p = self.b.ins().fadd(p, s1);
+        let p = self.b.ins().fmul(p, z);
+        let p = self.b.ins().fadd(p, s2);
+        let p = self.b.ins().fmul(p, z);
+        let p = self.b.ins().fmul(p, r);
+        let ps = self.b.ins().fadd(p, r);
+        let v = self.blend(use_cos_poly, pc, ps);
+        let vi = self.bitcast(I32X4, v);
+        let vi = self.b.ins().bxor(vi, sign);
+        self.bitcast(F32X4, vi)
     }
 
     fn helper1(&mut self, op: MathOp, v: &Val) -> Val {
@@ -142,9 +258,11 @@ impl Gen<'_, '_> {
                 .ok_or_else(|| JitError::internal(format!("{fun:?} argument {i}")))
         };
         let helper = |op| Some(op);
+        if matches!(fun, Mf::Sin | Mf::Cos) {
+            let c = fun == Mf::Cos;
+            return Ok(Val(x.0.iter().map(|comp| self.sin_cos(comp, c)).collect()));
+        }
         let trans = match fun {
-            Mf::Sin => helper(MathOp::Sin),
-            Mf::Cos => helper(MathOp::Cos),
             Mf::Tan => helper(MathOp::Tan),
             Mf::Asin => helper(MathOp::Asin),
             Mf::Acos => helper(MathOp::Acos),
