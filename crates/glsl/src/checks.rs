@@ -104,6 +104,12 @@ pub(crate) fn check(
             // (as a `varying vec4` array, §7.6).
             for x in &dc.decls {
                 let n = &toks[x.name].text;
+                let v110 = crate::pp::sniff_version(&units[toks[x.name].unit].text) == 110;
+                if dc.storage == Storage::Uniform && x.init.is_some() && v110 {
+                    let msg =
+                        format!("initialising uniform `{n}` is GLSL 1.20, not 1.10 (portability)");
+                    out.push(d(port, x.name, msg));
+                }
                 let texcoord_ok = n == "gl_TexCoord"
                     && dc.storage == Storage::Varying
                     && dc.ty_name == "vec4"
@@ -147,8 +153,24 @@ pub(crate) fn check(
             }
         }
     }
+    read_only(stage, toks, scan, &mut out, &d);
     for item in items {
         let Item::Func(f) = item else { continue };
+        // `return 1;` in a float function: an implicit conversion (GLSL 1.20 §4.1.10).
+        let ret = toks.get(f.ret.start).map_or("", |t| t.text.as_str());
+        if crate::scan::FLOATISH.contains(&ret)
+            && let Some(b) = &f.body
+        {
+            for k in b.start..b.end.saturating_sub(2) {
+                if toks[k].is("return") && toks[k + 1].kind == TokKind::Int && toks[k + 2].is(";") {
+                    let msg = format!(
+                        "returning the integer literal `{}` from a `{ret}` function is an implicit conversion (GLSL 1.20, not 1.10; portability)",
+                        toks[k + 1].text
+                    );
+                    out.push(d(port, k + 1, msg));
+                }
+            }
+        }
         // GLSL 1.10 §6.1: `void main()`.
         let ret_void = toks.get(f.ret.start).is_some_and(|t| t.is("void"));
         if toks[f.name].is("main") && (!ret_void || !f.params.is_empty()) {
@@ -278,6 +300,74 @@ fn recursion(
             {
                 stack.extend(next.iter().copied());
             }
+        }
+    }
+}
+
+/// Uniforms (§4.3.5), attributes (§4.3.3) and fragment-stage varyings (§4.3.6) are read-only:
+/// an assignment, `++`/`--`, to the name itself, one of its components or elements is an error.
+fn read_only(
+    stage: Stage,
+    toks: &[Tok],
+    scan: &StageScan,
+    out: &mut Vec<Diagnostic>,
+    d: &dyn Fn(Severity, usize, String) -> Diagnostic,
+) {
+    let mut ro: HashMap<&str, &str> = HashMap::new();
+    for u in &scan.uniforms {
+        ro.insert(u.name.as_str(), "uniform");
+    }
+    for a in &scan.attributes {
+        ro.insert(a.name.as_str(), "attribute");
+    }
+    if stage == Stage::Fragment {
+        for v in &scan.varyings {
+            ro.insert(v.name.as_str(), "fragment-shader varying");
+        }
+    }
+    let assign = ["=", "+=", "-=", "*=", "/=", "++", "--"];
+    let declared_local = |n: &str, i: usize| {
+        // A local of the same name shadows it: `T n` anywhere before (scope-free approximation).
+        toks[..i]
+            .windows(2)
+            .any(|w| w[1].text == n && w[0].is_ident() && scan.is_type(&w[0].text))
+            && toks[..i].iter().filter(|t| t.text == n).count() > 1
+    };
+    let decl_toks: HashSet<usize> = scan
+        .uniforms
+        .iter()
+        .chain(&scan.attributes)
+        .chain(&scan.varyings)
+        .map(|g| g.tok)
+        .collect();
+    for (i, t) in toks.iter().enumerate() {
+        let Some(kind) = ro.get(t.text.as_str()) else {
+            continue;
+        };
+        if !t.is_ident() || (i > 0 && toks[i - 1].is(".")) || decl_toks.contains(&i) {
+            continue;
+        }
+        // Skip `.xyz` or `[ … ]` selectors after the name.
+        let mut k = i + 1;
+        while let Some(n) = toks.get(k) {
+            if n.is(".") && toks.get(k + 1).is_some_and(|x| x.is_ident()) {
+                k += 2;
+            } else if n.is("[") {
+                k = crate::items::matching(toks, k, "[", "]") + 1;
+            } else {
+                break;
+            }
+        }
+        let pre = i > 0 && (toks[i - 1].is("++") || toks[i - 1].is("--"));
+        let post = toks
+            .get(k)
+            .is_some_and(|n| assign.contains(&n.text.as_str()));
+        if (pre || post) && !declared_local(&t.text, i) {
+            let msg = format!(
+                "cannot write `{}`: a {kind} is read-only (GLSL 1.10 §4.3)",
+                t.text
+            );
+            out.push(d(Severity::Error, i, msg));
         }
     }
 }

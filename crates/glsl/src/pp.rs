@@ -83,7 +83,7 @@ pub(crate) fn diag_at(sev: Severity, unit: &SourceUnit, at: u32, msg: String) ->
 
 /// `#version` as written, found before preprocessing so `__VERSION__` can be defined
 /// (GLSL 1.10 §3.3: `__VERSION__` is the version number).
-fn sniff_version(text: &str) -> u32 {
+pub(crate) fn sniff_version(text: &str) -> u32 {
     for line in text.lines() {
         let t = line.trim_start();
         if let Some(rest) = t.strip_prefix('#') {
