@@ -449,3 +449,43 @@ void main() { o = vec4(1.0); }";
         Err(vitrail_jit::JitError::Options(_))
     ));
 }
+
+#[test]
+fn inline_sin_cos_accuracy_over_a_wide_range() {
+    // The inline polynomials (|x| ≤ 8192) and the helper beyond, against f64.
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { o = vec4(sin(a.x), cos(a.x), sin(a.y), cos(a.y)); }";
+    let k = fs(src, &BindingMap::default(), 4);
+    let io = k.io().clone();
+    let env = Env::new(Vec::new());
+    let mut worst = 0.0f64;
+    for round in 0..2000 {
+        let xs = |l: usize| {
+            let t = (round * 16 + l) as f32 / 32000.0;
+            // a.x sweeps [-8192, 8192]; a.y mixes tiny, huge and special values.
+            let y = match l % 4 {
+                0 => t * 1e-3,
+                1 => 1e5 * (t - 0.5),
+                2 => f32::from_bits(0x3f80_0000 + (round as u32) * 977),
+                _ => -t * 100.0,
+            };
+            (16384.0 * (t - 0.5), y)
+        };
+        let inp = inputs(&io, 16, |_, c, l| if c == 0 { xs(l).0 } else { xs(l).1 });
+        let mut out = vec![0.0; 64];
+        k.run(&env.kernel_env(), &inp, &mut out, 0xFFFF).unwrap();
+        for l in 0..16 {
+            let (x, y) = xs(l);
+            let want = [(x as f64).sin(), (x as f64).cos(), (y as f64).sin(), (y as f64).cos()];
+            for (c, w) in want.iter().enumerate() {
+                let got = output(&io, &out, IoKind::Location(0), c, l, 16) as f64;
+                let err = (got - w).abs();
+                worst = worst.max(err);
+                assert!(err <= 1e-6, "round {round} lane {l} comp {c}: x={} got {got} want {w}", [x, x, y, y][c]);
+            }
+        }
+    }
+    println!("worst absolute error of sin/cos: {worst:e}");
+}
