@@ -191,7 +191,7 @@ fn sub_images_and_unpack_alignment() {
     let t = c.gen_texture();
     c.bind_texture(gl::TEXTURE_2D, t);
     // 3x2 RGB, rows padded to 12 bytes by the default alignment of 4.
-    let mut img = vec![0u8; 24];
+    let mut img = [0u8; 24];
     img[12 + 3..12 + 6].copy_from_slice(&[1, 2, 3]); // texel (1, 1)
     c.tex_image_2d(
         gl::TEXTURE_2D,
@@ -218,7 +218,7 @@ fn sub_images_and_unpack_alignment() {
         &[200u8, 100, 50],
     );
     assert_eq!(c.get_error(), gl::NO_ERROR);
-    let mut probe = |c: &mut Context, s: f32, t: f32| {
+    let probe = |c: &mut Context, s: f32, t: f32| {
         let fs = format!(
             "uniform sampler2D s; void main() {{ gl_FragColor = texture2D(s, vec2({s:?}, {t:?})); }}"
         );
