@@ -319,7 +319,11 @@ mod tests {
 
     #[test]
     fn size_mismatch_is_an_error() {
-        let e = compare(&solid(2, 2, [0; 3]), &solid(2, 3, [0; 3]), &Tolerance::default());
+        let e = compare(
+            &solid(2, 2, [0; 3]),
+            &solid(2, 3, [0; 3]),
+            &Tolerance::default(),
+        );
         assert_eq!(
             e.unwrap_err().to_string(),
             "sizes differ: actual 2x2, reference 2x3"

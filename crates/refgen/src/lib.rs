@@ -58,7 +58,10 @@ pub fn scene_inputs(scene_path: &Path) -> Result<Vec<(String, PathBuf)>, String>
             out.push((rel.to_owned(), dir.join(rel)));
         }
     };
-    for s in [&desc.shaders.vertex, &desc.shaders.fragment].into_iter().flatten() {
+    for s in [&desc.shaders.vertex, &desc.shaders.fragment]
+        .into_iter()
+        .flatten()
+    {
         add(s.get_ref());
     }
     for o in &desc.object {
@@ -269,7 +272,11 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let p = dir.join("o.toml");
         std::fs::write(&p, "[tolerance.a]\nmax_delta = 6\nreason = \"\"\n").unwrap();
-        assert!(Overrides::load(&p).unwrap_err().contains("`a` needs a `reason`"));
+        assert!(
+            Overrides::load(&p)
+                .unwrap_err()
+                .contains("`a` needs a `reason`")
+        );
         std::fs::write(&p, "[tolerance.a]\nmax_delta = 6\nreason = \"λ\"\n").unwrap();
         let o = Overrides::load(&p).unwrap();
         assert_eq!(o.tolerance_for("a").max_delta, 6);

@@ -11,7 +11,10 @@ use clap::Parser;
 use vitrail_refgen::{Freshness, Sidecar, check_reference, inputs_hash, mesa, scene_inputs};
 
 #[derive(Parser)]
-#[command(name = "refgen", about = "Reference images from Mesa llvmpipe for vitrail scenes")]
+#[command(
+    name = "refgen",
+    about = "Reference images from Mesa llvmpipe for vitrail scenes"
+)]
 struct Args {
     /// Scene files (TOML); a directory means every `*.toml` in it.
     #[arg(required = true)]
@@ -97,7 +100,12 @@ fn generate(mesa: &mesa::Mesa, path: &std::path::Path, args: &Args) -> Result<St
     let json = serde_json::to_string_pretty(&side).map_err(|e| e.to_string())? + "\n";
     let jpath = args.out.join(format!("{name}.json"));
     std::fs::write(&jpath, json).map_err(|e| format!("cannot write `{}`: {e}", jpath.display()))?;
-    Ok(format!("{} ({}, {})", png.display(), side.gl_renderer, side.gl_version))
+    Ok(format!(
+        "{} ({}, {})",
+        png.display(),
+        side.gl_renderer,
+        side.gl_version
+    ))
 }
 
 fn check(scenes: &[PathBuf], args: &Args) -> ExitCode {

@@ -124,7 +124,9 @@ fn gl_string(gl: &Gl, name: u32) -> String {
         if p.is_null() {
             return String::new();
         }
-        std::ffi::CStr::from_ptr(p.cast()).to_string_lossy().into_owned()
+        std::ffi::CStr::from_ptr(p.cast())
+            .to_string_lossy()
+            .into_owned()
     }
 }
 
@@ -147,7 +149,9 @@ fn render_current(gl: Gl, scene: &Scene) -> Result<Rendered, String> {
         (gl.FramebufferRenderbuffer)(e::FRAMEBUFFER, e::DEPTH_ATTACHMENT, e::RENDERBUFFER, depth);
         let status = (gl.CheckFramebufferStatus)(e::FRAMEBUFFER);
         if status != e::FRAMEBUFFER_COMPLETE {
-            return Err(format!("framebuffer {w}x{h} incomplete: status {status:#06x}"));
+            return Err(format!(
+                "framebuffer {w}x{h} incomplete: status {status:#06x}"
+            ));
         }
         (gl.PixelStorei)(e::PACK_ALIGNMENT, 1);
         (gl.PixelStorei)(e::UNPACK_ALIGNMENT, 4);
@@ -161,7 +165,15 @@ fn render_current(gl: Gl, scene: &Scene) -> Result<Rendered, String> {
     // SAFETY: as above; `rows` holds w × h × 4 bytes and PACK_ALIGNMENT is 1.
     let err = unsafe {
         (gl.Finish)();
-        (gl.ReadPixels)(0, 0, wi, hi, e::RGBA, e::UNSIGNED_BYTE, rows.as_mut_ptr().cast());
+        (gl.ReadPixels)(
+            0,
+            0,
+            wi,
+            hi,
+            e::RGBA,
+            e::UNSIGNED_BYTE,
+            rows.as_mut_ptr().cast(),
+        );
         (gl.GetError)()
     };
     if err != 0 {

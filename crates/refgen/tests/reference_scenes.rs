@@ -45,7 +45,11 @@ fn reference_scenes_match_llvmpipe() {
     let overrides = Overrides::load(&ref_dir.join("overrides.toml")).unwrap();
     let scenes = scenes_in(&scenes_dir).unwrap();
     assert!(scenes.len() >= 28, "only {} scenes", scenes.len());
-    for name in overrides.tolerance.keys().chain(overrides.known_failure.keys()) {
+    for name in overrides
+        .tolerance
+        .keys()
+        .chain(overrides.known_failure.keys())
+    {
         assert!(
             scenes.iter().any(|s| &scene_name(s) == name),
             "overrides.toml names `{name}`, which is not a scene"
@@ -59,7 +63,9 @@ fn reference_scenes_match_llvmpipe() {
         match check_reference(path, &ref_dir) {
             Ok(Freshness::Fresh) => {}
             Ok(other) => {
-                problems.push(format!("{name}: reference not fresh: {other:?} (run refgen)"));
+                problems.push(format!(
+                    "{name}: reference not fresh: {other:?} (run refgen)"
+                ));
                 continue;
             }
             Err(e) => {
