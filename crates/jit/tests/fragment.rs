@@ -489,3 +489,16 @@ void main() { o = vec4(sin(a.x), cos(a.x), sin(a.y), cos(a.y)); }";
     }
     println!("worst absolute error of sin/cos: {worst:e}");
 }
+
+#[test]
+fn dump_clif_shows_the_soa_kernel() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { o = a * 2.0; }";
+    let (m, i) = parse(src, naga::ShaderStage::Fragment);
+    let clif = vitrail_jit::dump_clif(&m, &i, &BindingMap::default(), &Default::default()).unwrap();
+    // Q = 2 by default: 4 components x 2 quads of f32x4 multiplies.
+    assert_eq!(clif.matches("fmul").count(), 8, "{clif}");
+    assert!(clif.contains("f32x4"), "{clif}");
+}
