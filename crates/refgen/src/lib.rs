@@ -267,6 +267,53 @@ mod tests {
     }
 
     #[test]
+    fn check_reports_missing_fresh_and_stale() {
+        let dir = std::env::temp_dir().join(format!("refgen-check-{}", std::process::id()));
+        let refs = dir.join("ref");
+        std::fs::create_dir_all(&refs).unwrap();
+        let scene = dir.join("s.toml");
+        std::fs::write(&scene, "[shaders]\nfragment = \"f.frag\"\n").unwrap();
+        std::fs::write(
+            dir.join("f.frag"),
+            "void main() { gl_FragColor = vec4(1.0); }\n",
+        )
+        .unwrap();
+        assert!(matches!(
+            check_reference(&scene, &refs),
+            Ok(Freshness::Missing(_))
+        ));
+        let inputs = scene_inputs(&scene).unwrap();
+        let names: Vec<&str> = inputs.iter().map(|(r, _)| r.as_str()).collect();
+        assert_eq!(names, ["s.toml", "f.frag"]);
+        let side = Sidecar {
+            scene: "s.toml".into(),
+            size: [1, 1],
+            gl_version: String::new(),
+            gl_renderer: String::new(),
+            mesa_version: None,
+            llvm_version: None,
+            lp_num_threads: None,
+            inputs: names.iter().map(|s| s.to_string()).collect(),
+            inputs_hash: inputs_hash(&inputs).unwrap(),
+            generator: String::new(),
+        };
+        std::fs::write(refs.join("s.json"), serde_json::to_string(&side).unwrap()).unwrap();
+        std::fs::write(refs.join("s.png"), b"").unwrap();
+        assert_eq!(check_reference(&scene, &refs), Ok(Freshness::Fresh));
+        // Editing the shader (not the scene file) makes the reference stale.
+        std::fs::write(
+            dir.join("f.frag"),
+            "void main() { gl_FragColor = vec4(0.5); }\n",
+        )
+        .unwrap();
+        assert!(matches!(
+            check_reference(&scene, &refs),
+            Ok(Freshness::Stale { .. })
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn overrides_need_reasons() {
         let dir = std::env::temp_dir().join(format!("refgen-ov-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

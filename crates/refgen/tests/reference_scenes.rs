@@ -20,6 +20,14 @@ fn render_vitrail(scene: &Scene) -> Result<Image, String> {
     ctx.set_threads(2);
     ctx.set_executor(vitrail_gl::Executor::Interp);
     vitrail_scene::render(scene, &mut ctx, FrameTime::still()).map_err(|e| e.to_string())?;
+    // The loader issues only valid calls; a GL error means the context disagrees with GL 2.1.
+    let err = ctx.get_error();
+    if err != 0 {
+        return Err(format!(
+            "GL error {err:#06x} while drawing: {}",
+            ctx.last_error_message().unwrap_or("")
+        ));
+    }
     let rows = ctx.read_pixels(
         0,
         0,
