@@ -11,18 +11,28 @@ pub(crate) struct Output {
 }
 
 impl Output {
-    pub(crate) fn choose(o: &str, frames: u32, gif: Option<&Path>) -> Result<Output, String> {
-        let explicit = o != "out.png";
-        let png = if gif.is_some() && !explicit {
-            None
-        } else if frames > 1 && o == "-" {
-            return Err("error: several frames cannot go to stdout as PNG; use --gif or a pattern like frames/f_%04d.png".into());
-        } else if frames > 1 && pattern_width(o).is_none() {
-            return Err(format!(
-                "error: {frames} frames need an output pattern (e.g. -o frames/f_%04d.png) or --gif OUT.gif; `{o}` has no %d"
-            ));
-        } else {
-            Some(o.to_owned())
+    pub(crate) fn choose(
+        o: Option<&str>,
+        frames: u32,
+        gif: Option<&Path>,
+    ) -> Result<Output, String> {
+        let png = match o {
+            None if gif.is_some() => None,
+            None if frames > 1 => {
+                return Err(format!(
+                    "error: {frames} frames need an output pattern (e.g. -o frames/f_%04d.png) or --gif OUT.gif"
+                ));
+            }
+            None => Some("out.png".to_owned()),
+            Some("-") if frames > 1 => {
+                return Err("error: several frames cannot go to stdout as PNG; use --gif or a pattern like frames/f_%04d.png".into());
+            }
+            Some(o) if frames > 1 && pattern_width(o).is_none() => {
+                return Err(format!(
+                    "error: {frames} frames need an output pattern (e.g. -o frames/f_%04d.png) or --gif OUT.gif; `{o}` has no %d"
+                ));
+            }
+            Some(o) => Some(o.to_owned()),
         };
         Ok(Output {
             png,
@@ -146,13 +156,20 @@ mod tests {
         assert_eq!(frame_path("frames/f_%04d.png", 7), "frames/f_0007.png");
         assert_eq!(frame_path("a%d.png", 12), "a12.png");
         assert_eq!(frame_path("plain.png", 3), "plain.png");
-        assert!(Output::choose("x.png", 3, None).is_err());
-        assert!(Output::choose("-", 2, None).is_err());
+        assert!(Output::choose(Some("x.png"), 3, None).is_err());
+        assert!(Output::choose(None, 3, None).is_err());
+        assert!(Output::choose(Some("-"), 2, None).is_err());
+        let gif = Some(Path::new("a.gif"));
+        assert!(Output::choose(None, 3, gif).unwrap().png.is_none());
         assert!(
-            Output::choose("out.png", 3, Some(Path::new("a.gif")))
+            Output::choose(Some("f_%03d.png"), 3, gif)
                 .unwrap()
                 .png
-                .is_none()
+                .is_some()
+        );
+        assert_eq!(
+            Output::choose(None, 1, None).unwrap().png.as_deref(),
+            Some("out.png")
         );
     }
 }

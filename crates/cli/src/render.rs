@@ -18,8 +18,9 @@ pub(crate) struct Args {
     /// A scene file (.toml) and/or shader files (.vert/.vs, .frag/.fs).
     files: Vec<PathBuf>,
     /// Output PNG (`-` for stdout); with several frames a pattern like `frames/f_%04d.png`.
-    #[arg(short, long, default_value = "out.png")]
-    output: String,
+    /// Default `out.png`, or none when `--gif` is given.
+    #[arg(short, long)]
+    output: Option<String>,
     /// Image size, overriding the scene's `[render] size`.
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     size: Option<[u32; 2]>,
@@ -208,8 +209,8 @@ fn render_once(args: &Args) -> Result<(), Failure> {
             "error: fps must be a positive number, found {fps}"
         )));
     }
-    let output =
-        Output::choose(&args.output, frames, args.gif.as_deref()).map_err(Failure::Other)?;
+    let output = Output::choose(args.output.as_deref(), frames, args.gif.as_deref())
+        .map_err(Failure::Other)?;
     let [w, h] = scene.desc.render.size;
     let mut ctx = vitrail_gl::Context::new(w, h);
     ctx.set_threads(
@@ -324,7 +325,7 @@ fn watch(args: &Args) -> ExitCode {
             std::thread::sleep(std::time::Duration::from_millis(100));
             let result = render_once(args);
             if result.is_ok() {
-                eprintln!("rendered {}", args.output);
+                eprintln!("rendered {}", args.output.as_deref().unwrap_or("out.png"));
             }
             let _ = report(&result);
             files = watched_files(args);

@@ -433,3 +433,23 @@ fn mesh_and_texture_flags() {
     ]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn output_is_identical_for_any_thread_count() {
+    let dir = out_dir("threads");
+    let render = |n: &str| {
+        let png = dir.join(format!("t{n}.png"));
+        check_ok(&vitrail(&[
+            "render",
+            "shaders/course/jour_nuit.toml",
+            "--size",
+            "96x64",
+            "--threads",
+            n,
+            "-o",
+            png.to_str().unwrap(),
+        ]));
+        image::open(&png).unwrap().to_rgba8().into_raw()
+    };
+    assert!(render("1") == render("2"), "--threads 1 and 2 differ");
+}
