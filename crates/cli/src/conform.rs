@@ -135,6 +135,17 @@ pub(crate) fn run(args: Args) -> ExitCode {
         "execution tests: {exec}; compiler tests: {comp}; {:.1} s",
         elapsed.as_secs_f64()
     );
+    // The slowest tests, for keeping the CI budget in view.
+    let mut slow: Vec<&TestResult> = results.iter().collect();
+    slow.sort_by(|a, b| b.duration.cmp(&a.duration));
+    let slow: Vec<String> = slow
+        .iter()
+        .take(3)
+        .map(|r| format!("{} {:.2} s", r.path, r.duration.as_secs_f64()))
+        .collect();
+    if !slow.is_empty() {
+        eprintln!("slowest: {}", slow.join(", "));
+    }
     if let Some(dir) = &args.report
         && let Err(e) = report::write(dir, &results, exp.as_ref())
     {
