@@ -383,6 +383,7 @@ pub const POLYGON_MODE: u32 = 0x0B40;
 pub const POINT: u32 = 0x1B00;
 pub const LINE: u32 = 0x1B01;
 pub const FILL: u32 = 0x1B02;
+pub const COLOR_SUM: u32 = 0x8458;
 pub const CURRENT_COLOR: u32 = 0x0B00;
 pub const CURRENT_NORMAL: u32 = 0x0B02;
 pub const CURRENT_TEXTURE_COORDS: u32 = 0x0B03;

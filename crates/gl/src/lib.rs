@@ -75,6 +75,8 @@ pub(crate) struct Caps {
     pub(crate) normalize: bool,
     pub(crate) rescale_normal: bool,
     pub(crate) fog: bool,
+    /// `COLOR_SUM` (GL 2.1 §3.9).
+    pub(crate) color_sum: bool,
     pub(crate) clip_planes: [bool; N_CLIP_PLANES],
     pub(crate) polygon_offset_fill: bool,
     pub(crate) program_point_size: bool,
@@ -225,6 +227,7 @@ impl Context {
             c::NORMALIZE => &mut caps.normalize,
             c::RESCALE_NORMAL => &mut caps.rescale_normal,
             c::FOG => &mut caps.fog,
+            c::COLOR_SUM => &mut caps.color_sum,
             c::CLIP_PLANE0..=c::CLIP_PLANE5 => {
                 &mut caps.clip_planes[(cap - c::CLIP_PLANE0) as usize]
             }

@@ -332,3 +332,27 @@ fn program_with_only_one_stage() {
     quad(&mut d);
     assert_eq!(centre(&d), [128, 128, 0, 128]);
 }
+
+#[test]
+fn separate_specular_and_color_sum() {
+    let mut c = lit();
+    c.material_fv(gl::FRONT, gl::AMBIENT, &[0.0, 0.0, 0.0, 1.0]);
+    c.material_fv(gl::FRONT, gl::DIFFUSE, &[0.25, 0.0, 0.0, 1.0]);
+    c.material_fv(gl::FRONT, gl::SPECULAR, &[0.0, 0.5, 0.0, 1.0]);
+    c.light_model_i(
+        gl::LIGHT_MODEL_COLOR_CONTROL,
+        gl::SEPARATE_SPECULAR_COLOR as i32,
+    );
+    quad(&mut c);
+    // Primary (0.25, 0, 0) and secondary (0, 0.5, 0) are summed after texturing.
+    assert_eq!(centre(&c), [unorm(0.25), unorm(0.5), 0, 255]);
+    // Lighting off: COLOR_SUM adds gl_SecondaryColor.
+    let mut d = Context::new(16, 16);
+    d.color_3f(0.5, 0.0, 0.0);
+    d.secondary_color_3f(0.0, 0.0, 0.5);
+    quad(&mut d);
+    assert_eq!(centre(&d), [unorm(0.5), 0, 0, 255]);
+    d.enable(gl::COLOR_SUM);
+    quad(&mut d);
+    assert_eq!(centre(&d), [unorm(0.5), 0, unorm(0.5), 255]);
+}

@@ -158,7 +158,8 @@ impl Context {
                 };
                 tex.map(|tex| (t, self.lighting.env_mode[i], tex.format))
             }),
-            color_sum: caps.lighting && self.lighting.separate_specular,
+            // GL 2.1 §3.9: COLOR_SUM, and always with lighting in SEPARATE_SPECULAR_COLOR mode.
+            color_sum: caps.color_sum || (caps.lighting && self.lighting.separate_specular),
             fog: caps.fog.then_some(self.lighting.fog_mode),
         }
     }
@@ -301,7 +302,10 @@ impl Context {
                 let len = size
                     .min(l.arena.len().saturating_sub(s))
                     .min(arena.len().saturating_sub(d));
-                arena[d..d + len].copy_from_slice(&l.arena[s..s + len]);
+                if let (Some(dst), Some(src)) = (arena.get_mut(d..d + len), l.arena.get(s..s + len))
+                {
+                    dst.copy_from_slice(src);
+                }
             }
         }
         Ok(Resolved {
