@@ -137,7 +137,7 @@ pub(crate) fn run(args: Args) -> ExitCode {
     );
     // The slowest tests, for keeping the CI budget in view.
     let mut slow: Vec<&TestResult> = results.iter().collect();
-    slow.sort_by(|a, b| b.duration.cmp(&a.duration));
+    slow.sort_by_key(|r| std::cmp::Reverse(r.duration));
     let slow: Vec<String> = slow
         .iter()
         .take(3)
