@@ -49,7 +49,17 @@ impl Llvmpipe {
         egl.bind_api(egl::OPENGL_API)
             .map_err(|err| format!("eglBindAPI(EGL_OPENGL_API): {err}"))?;
         let config = egl
-            .choose_first_config(display, &[egl::RENDERABLE_TYPE, egl::OPENGL_BIT, egl::NONE])
+            .choose_first_config(
+                display,
+                // SURFACE_TYPE defaults to WINDOW_BIT (EGL 1.5 table 3.4), which surfaceless lacks.
+                &[
+                    egl::SURFACE_TYPE,
+                    egl::PBUFFER_BIT,
+                    egl::RENDERABLE_TYPE,
+                    egl::OPENGL_BIT,
+                    egl::NONE,
+                ],
+            )
             .map_err(|err| format!("eglChooseConfig: {err}"))?
             .ok_or("eglChooseConfig: no config renders OpenGL")?;
         Ok(Llvmpipe {

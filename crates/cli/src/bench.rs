@@ -160,3 +160,54 @@ fn run_in_process_printing(opts: &Options) -> Result<(), String> {
         .map(|_| ())
         .map_err(|e| format!("error: {e}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_bad_ones_say_why() {
+        assert_eq!(parse_size("1024x768"), Ok([1024, 768]));
+        assert_eq!(parse_size("64X32"), Ok([64, 32]));
+        assert!(parse_size("1024").unwrap_err().contains("expected WxH"));
+        assert!(parse_size("0x10").unwrap_err().contains("1..=16384"));
+    }
+
+    #[test]
+    fn child_gets_one_thread_count_and_no_results_file() {
+        let args = Args {
+            scenes: vec!["a.toml".into(), "b.toml".into()],
+            frames: 5,
+            warmup: 1,
+            threads: vec![1, 2],
+            size: Some([64, 32]),
+            llvmpipe: true,
+            executor: ExecutorArg::Interp,
+            write_results: Some("R.md".into()),
+        };
+        let cmd = child_command(&args, 2).unwrap();
+        let argv: Vec<String> = cmd
+            .get_args()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            argv,
+            [
+                "bench",
+                "a.toml",
+                "b.toml",
+                "--frames",
+                "5",
+                "--warmup",
+                "1",
+                "--threads",
+                "2",
+                "--executor",
+                "interp",
+                "--size",
+                "64x32",
+                "--llvmpipe"
+            ]
+        );
+    }
+}
