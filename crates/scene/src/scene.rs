@@ -310,10 +310,21 @@ impl Scene {
         let mut textures = Vec::new();
         for (k, t) in desc.texture.iter().enumerate() {
             let unit = t.unit.unwrap_or(k as u32);
+            let at = t
+                .file
+                .as_ref()
+                .or(t.procedural.as_ref())
+                .map_or(0..0, |s| s.span());
             if unit >= 8 {
-                return Err(SceneError::new(format!(
-                    "texture unit {unit} is past GL_MAX_TEXTURE_UNITS (8)"
-                )));
+                return Err(self.error_at(
+                    at,
+                    format!("texture unit {unit} is past GL_MAX_TEXTURE_UNITS (8)"),
+                ));
+            }
+            if textures.iter().any(|x: &SceneTexture| x.unit == unit) {
+                return Err(
+                    self.error_at(at, format!("two textures of this object on unit {unit}"))
+                );
             }
             let image = match (&t.file, &t.procedural) {
                 (Some(f), None) => {

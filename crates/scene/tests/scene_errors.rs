@@ -183,4 +183,8 @@ fn gl_range_checks() {
         assert!(!e.message.is_empty());
     }
     assert!(parse("[[light]]\nspot_cutoff = 180\n").is_ok());
+    let (line, _, msg) = err_at(
+        "[[object]]\nmesh = \"cube\"\n[[object.texture]]\nprocedural = \"solid:1,2,3\"\n[[object.texture]]\nunit = 0\nprocedural = \"solid:1,2,3\"\n",
+    );
+    assert_eq!(line, 7, "{msg}");
 }
