@@ -96,7 +96,10 @@ fn reference_scenes_match_llvmpipe() {
             });
         let known = overrides.known_failure.get(&name);
         match (outcome, known) {
-            (Ok(_), None) => passed += 1,
+            (Ok(o), None) => {
+                passed += 1;
+                println!("{name}: {o}");
+            }
             (Ok(o), Some(k)) => problems.push(format!(
                 "{name}: unexpected pass ({o}); remove its known_failure entry ({})",
                 k.reason
