@@ -156,7 +156,10 @@ pub(crate) fn run_compiler_test(name: &str, stage: Stage, text: &str) -> Compile
     }
     let pass = result.is_ok() == cfg.expect_pass;
     let message = match (&result, cfg.expect_pass) {
-        (Ok(()), true) | (Err(_), false) => String::new(),
+        (Ok(()), true) => String::new(),
+        // Kept on a pass so reports show *why* it was rejected (a rejection for an unrelated
+        // reason would pass too, as in glslparsertest).
+        (Err(e), false) => format!("{what} failed as expected: {e}"),
         (Ok(()), false) => format!("{what} succeeded but expect_result is fail"),
         (Err(e), _) => format!("{what} failed but expect_result is pass: {e}"),
     };

@@ -132,7 +132,8 @@ pub struct TestResult {
     pub path: String,
     pub kind: TestKind,
     pub status: Status,
-    /// Why it failed or was skipped (empty on a pass).
+    /// Why it failed or was skipped; on a pass empty, except for a compiler test expected to
+    /// fail, where it is the error that rejected the shader (for auditing).
     pub message: String,
     pub duration: Duration,
     /// Final framebuffer (width, height, RGBA8 top-down) of a failing execution test.
@@ -192,9 +193,10 @@ fn run_compiler(rel: &str, text: &str) -> Outcome {
         vitrail_glsl::Stage::Fragment
     };
     match compiler::run_compiler_test(rel, stage, text) {
-        compiler::CompilerOutcome::Decided { pass: true, .. } => {
-            (Status::Pass, String::new(), None)
-        }
+        compiler::CompilerOutcome::Decided {
+            pass: true,
+            message,
+        } => (Status::Pass, message, None),
         compiler::CompilerOutcome::Decided {
             pass: false,
             message,

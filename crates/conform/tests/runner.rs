@@ -77,7 +77,12 @@ fn rgbw_texture_quadrants() {
 #[test]
 fn compiler_tests() {
     assert_eq!(run("pass.vert").0, Status::Pass);
-    assert_eq!(run("fail.frag").0, Status::Pass);
+    let (s, m) = run("fail.frag");
+    assert_eq!(s, Status::Pass);
+    assert!(
+        m.starts_with("compile failed as expected: fail.frag:8:"),
+        "{m}"
+    );
     let (s, m) = run("wrongly-expected-pass.frag");
     assert_eq!(s, Status::Fail);
     assert!(
