@@ -35,6 +35,10 @@ impl BufferTable {
 impl Context {
     /// `glGenBuffers`: `n` unused names (reserved, the objects exist once bound).
     pub fn gen_buffers(&mut self, n: i32) -> Vec<u32> {
+        if let Err(e) = self.not_in_begin("glGenBuffers") {
+            self.err.record(e);
+            return Vec::new();
+        }
         if n < 0 {
             self.err
                 .record(invalid_value("glGenBuffers", format!("n = {n}")));
@@ -85,6 +89,9 @@ impl Context {
 
     /// `glDeleteBuffers`: bindings to deleted buffers (targets and vertex arrays) revert to 0.
     pub fn delete_buffers(&mut self, buffers: &[u32]) {
+        if let Err(e) = self.not_in_begin("glDeleteBuffers") {
+            return self.err.record(e);
+        }
         for &b in buffers {
             if b == 0 || self.buffers.objects.remove(&b).is_none() {
                 continue;

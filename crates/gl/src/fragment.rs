@@ -110,6 +110,9 @@ fn clamp01(v: f32) -> f32 {
 impl Context {
     /// `glViewport`: INVALID_VALUE for a negative size; sizes are clamped to 16384.
     pub fn viewport(&mut self, x: i32, y: i32, width: i32, height: i32) {
+        if let Err(e) = self.not_in_begin("glViewport") {
+            return self.err.record(e);
+        }
         if width < 0 || height < 0 {
             return self.err.record(invalid_value(
                 "glViewport",
@@ -121,11 +124,17 @@ impl Context {
 
     /// `glDepthRange` (clamped to [0, 1]).
     pub fn depth_range(&mut self, near: f64, far: f64) {
+        if let Err(e) = self.not_in_begin("glDepthRange") {
+            return self.err.record(e);
+        }
         self.frag.depth_range = (clamp01(near as f32), clamp01(far as f32));
     }
 
     /// `glScissor`.
     pub fn scissor(&mut self, x: i32, y: i32, width: i32, height: i32) {
+        if let Err(e) = self.not_in_begin("glScissor") {
+            return self.err.record(e);
+        }
         if width < 0 || height < 0 {
             return self
                 .err
@@ -136,11 +145,17 @@ impl Context {
 
     /// `glClearColor` (clamped to [0, 1], GL 2.1 §4.2.3).
     pub fn clear_color(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        if let Err(e) = self.not_in_begin("glClearColor") {
+            return self.err.record(e);
+        }
         self.frag.clear_color = [r, g, b, a].map(clamp01);
     }
 
     /// `glClearDepth`.
     pub fn clear_depth(&mut self, depth: f64) {
+        if let Err(e) = self.not_in_begin("glClearDepth") {
+            return self.err.record(e);
+        }
         self.frag.clear_depth = clamp01(depth as f32);
     }
 
@@ -169,6 +184,9 @@ impl Context {
 
     /// `glDepthFunc`.
     pub fn depth_func(&mut self, func: u32) {
+        if let Err(e) = self.not_in_begin("glDepthFunc") {
+            return self.err.record(e);
+        }
         match compare_func("glDepthFunc", func) {
             Ok(f) => self.frag.depth_func = f,
             Err(e) => self.err.record(e),
@@ -177,16 +195,25 @@ impl Context {
 
     /// `glDepthMask`.
     pub fn depth_mask(&mut self, flag: bool) {
+        if let Err(e) = self.not_in_begin("glDepthMask") {
+            return self.err.record(e);
+        }
         self.frag.depth_mask = flag;
     }
 
     /// `glColorMask`.
     pub fn color_mask(&mut self, r: bool, g: bool, b: bool, a: bool) {
+        if let Err(e) = self.not_in_begin("glColorMask") {
+            return self.err.record(e);
+        }
         self.frag.color_mask = [r, g, b, a];
     }
 
     /// `glBlendFunc`.
     pub fn blend_func(&mut self, sfactor: u32, dfactor: u32) {
+        if let Err(e) = self.not_in_begin("glBlendFunc") {
+            return self.err.record(e);
+        }
         self.blend_func_separate(sfactor, dfactor, sfactor, dfactor);
     }
 
@@ -218,11 +245,17 @@ impl Context {
 
     /// `glBlendEquation`.
     pub fn blend_equation(&mut self, mode: u32) {
+        if let Err(e) = self.not_in_begin("glBlendEquation") {
+            return self.err.record(e);
+        }
         self.blend_equation_separate(mode, mode);
     }
 
     /// `glBlendEquationSeparate`.
     pub fn blend_equation_separate(&mut self, mode_rgb: u32, mode_alpha: u32) {
+        if let Err(e) = self.not_in_begin("glBlendEquationSeparate") {
+            return self.err.record(e);
+        }
         let call = "glBlendEquationSeparate";
         match (
             blend_equation(call, mode_rgb),
@@ -235,11 +268,17 @@ impl Context {
 
     /// `glBlendColor` (clamped).
     pub fn blend_color(&mut self, r: f32, g: f32, b: f32, a: f32) {
+        if let Err(e) = self.not_in_begin("glBlendColor") {
+            return self.err.record(e);
+        }
         self.frag.blend.color = [r, g, b, a].map(clamp01);
     }
 
     /// `glAlphaFunc` (reference clamped to [0, 1]).
     pub fn alpha_func(&mut self, func: u32, reference: f32) {
+        if let Err(e) = self.not_in_begin("glAlphaFunc") {
+            return self.err.record(e);
+        }
         match compare_func("glAlphaFunc", func) {
             Ok(f) => (self.frag.alpha_func, self.frag.alpha_ref) = (f, clamp01(reference)),
             Err(e) => self.err.record(e),
@@ -248,6 +287,9 @@ impl Context {
 
     /// `glCullFace`.
     pub fn cull_face(&mut self, mode: u32) {
+        if let Err(e) = self.not_in_begin("glCullFace") {
+            return self.err.record(e);
+        }
         self.frag.cull_face = match mode {
             c::FRONT => Face::Front,
             c::BACK => Face::Back,
@@ -258,6 +300,9 @@ impl Context {
 
     /// `glFrontFace`.
     pub fn front_face(&mut self, mode: u32) {
+        if let Err(e) = self.not_in_begin("glFrontFace") {
+            return self.err.record(e);
+        }
         self.frag.front_face = match mode {
             c::CCW => FrontFace::Ccw,
             c::CW => FrontFace::Cw,
@@ -267,11 +312,17 @@ impl Context {
 
     /// `glPolygonOffset`.
     pub fn polygon_offset(&mut self, factor: f32, units: f32) {
+        if let Err(e) = self.not_in_begin("glPolygonOffset") {
+            return self.err.record(e);
+        }
         self.frag.polygon_offset = (factor, units);
     }
 
     /// `glPointSize`: INVALID_VALUE for size ≤ 0.
     pub fn point_size(&mut self, size: f32) {
+        if let Err(e) = self.not_in_begin("glPointSize") {
+            return self.err.record(e);
+        }
         if size.is_nan() || size <= 0.0 {
             return self
                 .err
@@ -282,6 +333,9 @@ impl Context {
 
     /// `glLineWidth`: INVALID_VALUE for width ≤ 0.
     pub fn line_width(&mut self, width: f32) {
+        if let Err(e) = self.not_in_begin("glLineWidth") {
+            return self.err.record(e);
+        }
         if width.is_nan() || width <= 0.0 {
             return self
                 .err
@@ -379,6 +433,9 @@ impl Context {
 
     /// `glPolygonMode`.
     pub fn polygon_mode(&mut self, face: u32, mode: u32) {
+        if let Err(e) = self.not_in_begin("glPolygonMode") {
+            return self.err.record(e);
+        }
         let m = match mode {
             c::POINT => PolygonMode::Point,
             c::LINE => PolygonMode::Line,

@@ -196,12 +196,18 @@ impl Context {
     /// `glLightfv`. `POSITION` is transformed by the current modelview, `SPOT_DIRECTION` by its
     /// upper-left 3x3 (GL 2.1 §2.14.1).
     pub fn light_fv(&mut self, light: u32, pname: u32, params: &[f32]) {
+        if let Err(e) = self.not_in_begin("glLightFv") {
+            return self.err.record(e);
+        }
         let r = self.light_impl("glLightfv", light, pname, params);
         self.check(r);
     }
 
     /// `glLightf`: only the scalar parameters.
     pub fn light_f(&mut self, light: u32, pname: u32, param: f32) {
+        if let Err(e) = self.not_in_begin("glLightF") {
+            return self.err.record(e);
+        }
         let r = match pname {
             c::SPOT_EXPONENT
             | c::SPOT_CUTOFF
@@ -324,6 +330,9 @@ impl Context {
 
     /// `glLightModelfv`: `LIGHT_MODEL_AMBIENT` (4 values) or the flags as floats.
     pub fn light_model_fv(&mut self, pname: u32, params: &[f32]) {
+        if let Err(e) = self.not_in_begin("glLightModelFv") {
+            return self.err.record(e);
+        }
         let r = match pname {
             c::LIGHT_MODEL_AMBIENT => {
                 vec4_arg("glLightModelfv", params, 4).map(|v| self.lighting.model_ambient = v)
@@ -339,12 +348,18 @@ impl Context {
     /// `glLightModeli`: `LIGHT_MODEL_LOCAL_VIEWER`, `LIGHT_MODEL_TWO_SIDE`,
     /// `LIGHT_MODEL_COLOR_CONTROL`.
     pub fn light_model_i(&mut self, pname: u32, param: i32) {
+        if let Err(e) = self.not_in_begin("glLightModelI") {
+            return self.err.record(e);
+        }
         let r = self.light_model_scalar("glLightModeli", pname, param);
         self.check(r);
     }
 
     /// `glLightModelf`.
     pub fn light_model_f(&mut self, pname: u32, param: f32) {
+        if let Err(e) = self.not_in_begin("glLightModelF") {
+            return self.err.record(e);
+        }
         let r = self.light_model_scalar("glLightModelf", pname, param as i32);
         self.check(r);
     }
@@ -365,6 +380,9 @@ impl Context {
 
     /// `glColorMaterial`.
     pub fn color_material(&mut self, face: u32, mode: u32) {
+        if let Err(e) = self.not_in_begin("glColorMaterial") {
+            return self.err.record(e);
+        }
         let call = "glColorMaterial";
         if !matches!(face, c::FRONT | c::BACK | c::FRONT_AND_BACK) {
             return self.err.record(invalid_enum(call, "face", face));
@@ -383,6 +401,9 @@ impl Context {
 
     /// `glShadeModel`: `FLAT` or `SMOOTH`.
     pub fn shade_model(&mut self, mode: u32) {
+        if let Err(e) = self.not_in_begin("glShadeModel") {
+            return self.err.record(e);
+        }
         match mode {
             c::FLAT => self.lighting.flat = true,
             c::SMOOTH => self.lighting.flat = false,
@@ -392,6 +413,9 @@ impl Context {
 
     /// `glFogfv`.
     pub fn fog_fv(&mut self, pname: u32, params: &[f32]) {
+        if let Err(e) = self.not_in_begin("glFogFv") {
+            return self.err.record(e);
+        }
         let r = if pname == c::FOG_COLOR {
             vec4_arg("glFogfv", params, 4)
                 .map(|v| self.lighting.fog_color = v.clamp(Vec4::ZERO, Vec4::ONE))
@@ -406,12 +430,18 @@ impl Context {
 
     /// `glFogf`.
     pub fn fog_f(&mut self, pname: u32, param: f32) {
+        if let Err(e) = self.not_in_begin("glFogF") {
+            return self.err.record(e);
+        }
         let r = self.fog_scalar("glFogf", pname, param);
         self.check(r);
     }
 
     /// `glFogi` (modes are passed as integers).
     pub fn fog_i(&mut self, pname: u32, param: i32) {
+        if let Err(e) = self.not_in_begin("glFogI") {
+            return self.err.record(e);
+        }
         let r = self.fog_scalar("glFogi", pname, param as f32);
         self.check(r);
     }
@@ -449,6 +479,9 @@ impl Context {
     /// `glTexEnvi`: (`TEXTURE_ENV`, `TEXTURE_ENV_MODE`, mode) or
     /// (`TEXTURE_FILTER_CONTROL`, `TEXTURE_LOD_BIAS`, bias) for the active unit.
     pub fn tex_env_i(&mut self, target: u32, pname: u32, param: i32) {
+        if let Err(e) = self.not_in_begin("glTexEnvI") {
+            return self.err.record(e);
+        }
         let r = self.tex_env_impl(
             "glTexEnvi",
             target,
@@ -461,12 +494,18 @@ impl Context {
 
     /// `glTexEnvf`.
     pub fn tex_env_f(&mut self, target: u32, pname: u32, param: f32) {
+        if let Err(e) = self.not_in_begin("glTexEnvF") {
+            return self.err.record(e);
+        }
         let r = self.tex_env_impl("glTexEnvf", target, pname, &[param], Some(param as u32));
         self.check(r);
     }
 
     /// `glTexEnvfv`: also `TEXTURE_ENV_COLOR`.
     pub fn tex_env_fv(&mut self, target: u32, pname: u32, params: &[f32]) {
+        if let Err(e) = self.not_in_begin("glTexEnvFv") {
+            return self.err.record(e);
+        }
         let e = params.first().map(|&v| v as u32);
         let r = self.tex_env_impl("glTexEnvfv", target, pname, params, e);
         self.check(r);
@@ -515,6 +554,9 @@ impl Context {
 
     /// `glTexGeni(coord, TEXTURE_GEN_MODE, mode)` for the active unit.
     pub fn tex_gen_i(&mut self, coord: u32, pname: u32, param: i32) {
+        if let Err(e) = self.not_in_begin("glTexGenI") {
+            return self.err.record(e);
+        }
         let r = self.tex_gen_impl("glTexGeni", coord, pname, &[param as f32]);
         self.check(r);
     }
@@ -522,6 +564,9 @@ impl Context {
     /// `glTexGenfv`: `OBJECT_PLANE`, `EYE_PLANE` (transformed by the inverse modelview at the
     /// call, GL 2.1 §2.11.4) or the mode.
     pub fn tex_gen_fv(&mut self, coord: u32, pname: u32, params: &[f32]) {
+        if let Err(e) = self.not_in_begin("glTexGenFv") {
+            return self.err.record(e);
+        }
         let r = self.tex_gen_impl("glTexGenfv", coord, pname, params);
         self.check(r);
     }
@@ -570,6 +615,9 @@ impl Context {
     /// `glClipPlane`: the plane is stored in eye space, p · M⁻¹ with M the modelview at the
     /// call (GL 2.1 §2.12).
     pub fn clip_plane(&mut self, plane: u32, equation: &[f64]) {
+        if let Err(e) = self.not_in_begin("glClipPlane") {
+            return self.err.record(e);
+        }
         let call = "glClipPlane";
         let Some(i) = plane
             .checked_sub(c::CLIP_PLANE0)

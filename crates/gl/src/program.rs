@@ -148,6 +148,10 @@ impl Context {
 
     /// `glCreateShader`: `VERTEX_SHADER` or `FRAGMENT_SHADER`; 0 on error.
     pub fn create_shader(&mut self, ty: u32) -> u32 {
+        if let Err(e) = self.not_in_begin("glCreateShader") {
+            self.err.record(e);
+            return 0;
+        }
         let stage = match ty {
             c::VERTEX_SHADER => Stage::Vertex,
             c::FRAGMENT_SHADER => Stage::Fragment,
@@ -172,6 +176,9 @@ impl Context {
     /// `glShaderSource`: the strings are concatenated (GL 2.1 §2.15.1). `lengths`, as in GL,
     /// limits each string (`None`, or a negative entry, = the whole string).
     pub fn shader_source(&mut self, shader: u32, strings: &[&str], lengths: Option<&[i32]>) {
+        if let Err(e) = self.not_in_begin("glShaderSource") {
+            return self.err.record(e);
+        }
         let call = "glShaderSource";
         let mut text = String::new();
         for (i, s) in strings.iter().enumerate() {
@@ -193,6 +200,9 @@ impl Context {
 
     /// `glCompileShader`: status and info log (the front end's diagnostics, gnu form).
     pub fn compile_shader(&mut self, shader: u32) {
+        if let Err(e) = self.not_in_begin("glCompileShader") {
+            return self.err.record(e);
+        }
         let call = "glCompileShader";
         let opts = self.compile_options();
         let r = self.shader_mut(call, shader).map(|s| {
@@ -253,6 +263,9 @@ impl Context {
 
     /// `glDeleteShader`: deferred while attached to a program. 0 is ignored.
     pub fn delete_shader(&mut self, shader: u32) {
+        if let Err(e) = self.not_in_begin("glDeleteShader") {
+            return self.err.record(e);
+        }
         if shader == 0 {
             return;
         }
@@ -277,6 +290,10 @@ impl Context {
 
     /// `glCreateProgram`.
     pub fn create_program(&mut self) -> u32 {
+        if let Err(e) = self.not_in_begin("glCreateProgram") {
+            self.err.record(e);
+            return 0;
+        }
         let name = self.programs.new_name();
         self.programs
             .objects
@@ -291,6 +308,9 @@ impl Context {
 
     /// `glAttachShader`: INVALID_OPERATION if already attached.
     pub fn attach_shader(&mut self, program: u32, shader: u32) {
+        if let Err(e) = self.not_in_begin("glAttachShader") {
+            return self.err.record(e);
+        }
         let call = "glAttachShader";
         let r = self.shader_mut(call, shader).map(|_| ()).and_then(|_| {
             let p = self.program_obj(call, program)?;
@@ -308,6 +328,9 @@ impl Context {
 
     /// `glDetachShader`: a shader marked for deletion goes once detached everywhere.
     pub fn detach_shader(&mut self, program: u32, shader: u32) {
+        if let Err(e) = self.not_in_begin("glDetachShader") {
+            return self.err.record(e);
+        }
         let call = "glDetachShader";
         let r = self
             .shader_mut(call, shader)
@@ -350,6 +373,9 @@ impl Context {
     /// `glBindAttribLocation`: applied at the next link. Names starting with `gl_` are
     /// INVALID_OPERATION, an index ≥ N_VERTEX_ATTRIBS INVALID_VALUE.
     pub fn bind_attrib_location(&mut self, program: u32, index: u32, name: &str) {
+        if let Err(e) = self.not_in_begin("glBindAttribLocation") {
+            return self.err.record(e);
+        }
         let call = "glBindAttribLocation";
         if index as usize >= N_VERTEX_ATTRIBS {
             return self.err.record(invalid_value(
@@ -507,6 +533,9 @@ impl Context {
 
     /// `glDeleteProgram`: deferred while in use. 0 is ignored.
     pub fn delete_program(&mut self, program: u32) {
+        if let Err(e) = self.not_in_begin("glDeleteProgram") {
+            return self.err.record(e);
+        }
         if program == 0 {
             return;
         }
@@ -520,6 +549,9 @@ impl Context {
     /// `glValidateProgram`: valid when linked and every sampler of a different type uses a
     /// different unit (GL 2.1 §2.15.4).
     pub fn validate_program(&mut self, program: u32) {
+        if let Err(e) = self.not_in_begin("glValidateProgram") {
+            return self.err.record(e);
+        }
         let r = self.program_obj("glValidateProgram", program).map(|p| {
             let ok = p.link_status && p.linked.as_ref().is_some_and(samplers_consistent);
             p.validate_status = ok;

@@ -335,7 +335,13 @@ fn operations_between_begin_and_end() {
     assert_eq!(c.get_error(), gl::INVALID_OPERATION);
     c.clear(gl::COLOR_BUFFER_BIT);
     assert_eq!(c.get_error(), gl::INVALID_OPERATION);
+    c.viewport(0, 0, 1, 1);
+    c.light_f(gl::LIGHT0, gl::SPOT_EXPONENT, 2.0);
+    assert_eq!(c.get_error(), gl::INVALID_OPERATION);
+    assert_eq!(c.create_program(), 0);
+    assert_eq!(c.get_error(), gl::INVALID_OPERATION);
     c.end();
+    assert_eq!(c.get_integer_v(gl::VIEWPORT), vec![0, 0, 16, 16]);
     assert_eq!(c.get_error(), gl::NO_ERROR);
     c.end();
     assert_eq!(c.get_error(), gl::INVALID_OPERATION);

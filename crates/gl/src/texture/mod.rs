@@ -143,6 +143,10 @@ impl Context {
 
     /// `glGenTextures`.
     pub fn gen_textures(&mut self, n: i32) -> Vec<u32> {
+        if let Err(e) = self.not_in_begin("glGenTextures") {
+            self.err.record(e);
+            return Vec::new();
+        }
         if n < 0 {
             self.err
                 .record(invalid_value("glGenTextures", format!("n = {n}")));
@@ -208,6 +212,9 @@ impl Context {
 
     /// `glDeleteTextures`: bindings of deleted names revert to texture 0.
     pub fn delete_textures(&mut self, textures: &[u32]) {
+        if let Err(e) = self.not_in_begin("glDeleteTextures") {
+            return self.err.record(e);
+        }
         for &t in textures {
             if t == 0 || self.textures.objects.remove(&t).is_none() {
                 continue;
@@ -224,6 +231,9 @@ impl Context {
 
     /// `glActiveTexture`: `TEXTURE0` … `TEXTURE15`.
     pub fn active_texture(&mut self, texture: u32) {
+        if let Err(e) = self.not_in_begin("glActiveTexture") {
+            return self.err.record(e);
+        }
         match texture
             .checked_sub(c::TEXTURE0)
             .map(|u| u as usize)
@@ -238,6 +248,9 @@ impl Context {
 
     /// `glPixelStorei`: `UNPACK_ALIGNMENT` and `PACK_ALIGNMENT` (1, 2, 4, 8).
     pub fn pixel_store_i(&mut self, pname: u32, param: i32) {
+        if let Err(e) = self.not_in_begin("glPixelStoreI") {
+            return self.err.record(e);
+        }
         let call = "glPixelStorei";
         if !matches!(param, 1 | 2 | 4 | 8)
             && matches!(pname, c::UNPACK_ALIGNMENT | c::PACK_ALIGNMENT)
