@@ -90,3 +90,24 @@ fn compiler_tests() {
         "{m}"
     );
 }
+
+#[test]
+fn shadow_texture_compare_and_depth_mode() {
+    assert_eq!(run("shadow.shader_test"), (Status::Pass, String::new()));
+}
+
+#[test]
+fn checkerboard_blocks_and_border() {
+    assert_eq!(
+        run("checkerboard-border.shader_test"),
+        (Status::Pass, String::new())
+    );
+}
+
+#[test]
+fn missing_fragment_stage_is_fixed_function() {
+    assert_eq!(
+        run("fixed-function-fs.shader_test"),
+        (Status::Pass, String::new())
+    );
+}
