@@ -96,24 +96,44 @@ pub fn builtin(name: &str, p: &MeshParams) -> Result<Option<Mesh>, String> {
         "square" => square(),
         "cube8" => cube8(),
         "cube" => cube(),
-        "sphere" => sphere(
-            check("stacks", p.stacks.unwrap_or(32), 2)?,
-            check("slices", p.slices.unwrap_or(64), 3)?,
-        ),
+        "sphere" => {
+            let (s, l) = (
+                check("stacks", p.stacks.unwrap_or(32), 2)?,
+                check("slices", p.slices.unwrap_or(64), 3)?,
+            );
+            grid_budget(name, s, l)?;
+            sphere(s, l)
+        }
         "torus" => {
             if !(p.major_radius.is_finite() && p.minor_radius.is_finite()) {
                 return Err("torus radii must be finite numbers".into());
             }
-            torus(
+            let (s, l) = (
                 check("stacks", p.stacks.unwrap_or(32), 3)?,
                 check("slices", p.slices.unwrap_or(16), 3)?,
-                p.major_radius,
-                p.minor_radius,
-            )
+            );
+            grid_budget(name, s, l)?;
+            torus(s, l, p.major_radius, p.minor_radius)
         }
-        "plane" => plane(check("subdivisions", p.subdivisions, 1)?),
+        "plane" => {
+            let n = check("subdivisions", p.subdivisions, 1)?;
+            grid_budget(name, n, n)?;
+            plane(n)
+        }
         _ => return Ok(None),
     }))
+}
+
+/// At most 4M vertices, so a typo cannot ask for gigabytes.
+fn grid_budget(name: &str, a: u32, b: u32) -> Result<(), String> {
+    let n = (a as u64 + 1) * (b as u64 + 1);
+    if n > 4 << 20 {
+        Err(format!(
+            "`{name}` with {a} x {b} has {n} vertices, more than 4M"
+        ))
+    } else {
+        Ok(())
+    }
 }
 
 /// The course's square: a 4-vertex TRIANGLE_STRIP, glDrawArrays(GL_TRIANGLE_STRIP, 0, 4).

@@ -212,6 +212,12 @@ fn bad_parameters_and_unknown_names() {
         .is_err()
     );
     assert_eq!(mesh::builtin("teacup", &MeshParams::default()), Ok(None));
+    let huge = MeshParams {
+        stacks: Some(4096),
+        slices: Some(4096),
+        ..Default::default()
+    };
+    assert!(mesh::builtin("sphere", &huge).unwrap_err().contains("4M"));
 }
 
 #[test]
