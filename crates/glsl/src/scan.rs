@@ -52,6 +52,8 @@ pub(crate) struct StageScan {
     /// Names whose declared type is float-valued (float, vecN, matN), for the implicit
     /// int→float portability check.
     pub(crate) floatish: HashSet<String>,
+    /// Names declared with a matrix type (scope-free).
+    pub(crate) matrices: HashSet<String>,
 }
 
 pub(crate) const FLOATISH: &[&str] = &[
@@ -118,6 +120,9 @@ pub(crate) fn scan_stage(toks: &[Tok], items: &[Item]) -> StageScan {
     for w in toks.windows(2) {
         if w[0].is_ident() && w[1].is_ident() && FLOATISH.contains(&w[0].text.as_str()) {
             s.floatish.insert(w[1].text.clone());
+            if w[0].text.starts_with("mat") {
+                s.matrices.insert(w[1].text.clone());
+            }
         }
     }
     for t in toks.windows(3) {
@@ -198,6 +203,9 @@ fn scan_decl(toks: &[Tok], d: &Decl, s: &mut StageScan) {
         }
         if FLOATISH.contains(&d.ty_name.as_str()) {
             s.floatish.insert(name.clone());
+            if d.ty_name.starts_with("mat") {
+                s.matrices.insert(name.clone());
+            }
         }
         let g = GlobalDecl {
             name,

@@ -208,6 +208,25 @@ impl Lowerer<'_> {
                 return 1;
             }
         }
+        if let Some(n) = t
+            .text
+            .strip_prefix("ivec")
+            .or_else(|| t.text.strip_prefix("bvec"))
+            && matches!(n, "2" | "3" | "4")
+            && self.toks.get(i + 1).is_some_and(|o| o.is("("))
+            && self.matrix_argument(i + 1)
+        {
+            // `ivec4(m)` with a matrix `m`: naga cannot convert a matrix to an int vector, but
+            // takes `vec4(m)` (components in column order, GLSL 1.10 §5.4.2).
+            let close = matching(self.toks, i + 1, "(", ")");
+            self.emit(t.text.clone(), i);
+            self.after
+                .entry(i + 1)
+                .or_default()
+                .extend([format!("vec{n}"), "(".into()]);
+            self.after.entry(close - 1).or_default().push(")".into());
+            return 1;
+        }
         if in_float_ctor
             && arg_start
             && t.is_ident()
@@ -364,6 +383,22 @@ impl Lowerer<'_> {
 
     /// Print the prelude and the tokens, each on its original line (per unit, after the lines
     /// of the previous units).
+    /// Whether the call whose `(` is at `open` has one argument, a matrix: a name declared
+    /// with a matrix type or a matrix constructor.
+    fn matrix_argument(&self, open: usize) -> bool {
+        let close = matching(self.toks, open, "(", ")");
+        let Some(first) = self.toks.get(open + 1) else {
+            return false;
+        };
+        if close == open + 2 {
+            return first.is_ident() && self.scan.matrices.contains(&first.text);
+        }
+        let ctor =
+            GlslType::from_name(&first.text).is_some_and(|t| matches!(t, GlslType::Mat { .. }));
+        ctor && self.toks.get(open + 2).is_some_and(|t| t.is("("))
+            && matching(self.toks, open + 2, "(", ")") + 1 == close
+    }
+
     fn print(self, prelude: String) -> Lowered {
         let mut text = prelude;
         text.push(' ');
