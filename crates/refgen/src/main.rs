@@ -63,6 +63,8 @@ fn main() -> ExitCode {
             Ok(line) => println!("{line}"),
             Err(e) => {
                 failed += 1;
+                // Scene errors already read `error: file:line:col: …`.
+                let e = e.strip_prefix("error: ").unwrap_or(&e);
                 eprintln!("error: {}: {e}", path.display());
             }
         }
