@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 
 use vitrail_kernel::{FragmentKernel, KernelEnv, LegacyState, soa_index};
 
-const HEAVY_VS: &str = "varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = ftransform(); }";
+const HEAVY_VS: &str =
+    "varying vec2 uv; void main() { uv = gl_Vertex.xy; gl_Position = ftransform(); }";
 const HEAVY_FS: &str = "varying vec2 uv;
 void main() {
     float s = 0.0;
@@ -16,7 +17,10 @@ void main() {
 }";
 
 fn unit(name: &str, text: String) -> vitrail_glsl::SourceUnit {
-    vitrail_glsl::SourceUnit { name: name.into(), text }
+    vitrail_glsl::SourceUnit {
+        name: name.into(),
+        text,
+    }
 }
 
 fn course(n: &str) -> String {
@@ -25,8 +29,12 @@ fn course(n: &str) -> String {
 }
 
 fn link(vs: String, fs: String) -> vitrail_glsl::Program {
-    vitrail_glsl::link_program(&[unit("a.vert", vs)], &[unit("a.frag", fs)], &vitrail_glsl::Options::default())
-        .unwrap_or_else(|d| panic!("{d:?}"))
+    vitrail_glsl::link_program(
+        &[unit("a.vert", vs)],
+        &[unit("a.frag", fs)],
+        &vitrail_glsl::Options::default(),
+    )
+    .unwrap_or_else(|d| panic!("{d:?}"))
 }
 
 /// Mpix/s of `k` over `pixels` pixels (inputs random-ish, all lanes live).
@@ -73,22 +81,57 @@ fn main() {
     legacy.light_source[0].specular = [1.0; 4];
     let cases = [
         ("sin/cos x64 loop", link(HEAVY_VS.into(), HEAVY_FS.into())),
-        ("Phong (course)", link(course("phong.vert"), course("phong.frag"))),
+        (
+            "Phong (course)",
+            link(course("phong.vert"), course("phong.frag")),
+        ),
     ];
     println!("single thread, 1024x768 = 786432 pixels per JIT measurement");
     for (name, prog) in &cases {
         let uniforms = vec![0u8; (prog.interface.arena_size as usize).max(16)];
-        let env = KernelEnv { legacy: &legacy, uniforms: &uniforms, units: &[], loop_budget: u64::MAX };
-        let (m, i, b) = (&prog.fragment.module, &prog.fragment.info, &prog.interface.bindings);
+        let env = KernelEnv {
+            legacy: &legacy,
+            uniforms: &uniforms,
+            units: &[],
+            loop_budget: u64::MAX,
+        };
+        let (m, i, b) = (
+            &prog.fragment.module,
+            &prog.fragment.info,
+            &prog.interface.bindings,
+        );
         for q in [1, 2, 4] {
-            let k = vitrail_jit::fragment_kernel(m, i, b, &vitrail_jit::JitOptions { quads: q, lanes: 16 }).unwrap();
+            let k = vitrail_jit::fragment_kernel(
+                m,
+                i,
+                b,
+                &vitrail_jit::JitOptions {
+                    quads: q,
+                    lanes: 16,
+                },
+            )
+            .unwrap();
             mpix(&k, &env, 1 << 16); // warm-up
-            println!("  {name:18} JIT   Q={q}: {:8.1} Mpix/s", mpix(&k, &env, 1024 * 768));
+            println!(
+                "  {name:18} JIT   Q={q}: {:8.1} Mpix/s",
+                mpix(&k, &env, 1024 * 768)
+            );
         }
         for q in [1, 2] {
-            let k = vitrail_interp::fragment_kernel(m, i, b, &vitrail_interp::InterpOptions { lanes: 16, quads: q })
-                .unwrap();
-            println!("  {name:18} interp Q={q}: {:8.2} Mpix/s", mpix(&k, &env, 1 << 16));
+            let k = vitrail_interp::fragment_kernel(
+                m,
+                i,
+                b,
+                &vitrail_interp::InterpOptions {
+                    lanes: 16,
+                    quads: q,
+                },
+            )
+            .unwrap();
+            println!(
+                "  {name:18} interp Q={q}: {:8.2} Mpix/s",
+                mpix(&k, &env, 1 << 16)
+            );
         }
     }
     println!("JIT compile time (best of 5, vertex + fragment kernels, after glsl link):");
@@ -106,10 +149,15 @@ fn main() {
         let o = vitrail_jit::JitOptions::default();
         let t = best_of(5, || {
             let v = vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &o).unwrap();
-            let f = vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &o).unwrap();
+            let f =
+                vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &o).unwrap();
             (v.lanes(), f.quads())
         });
         let link_t = best_of(5, || link(course(vs), course(fs)).interface.arena_size);
-        println!("  {vs:19} + {fs:19}: JIT {:6.2} ms   (glsl link {:5.2} ms)", t.as_secs_f64() * 1e3, link_t.as_secs_f64() * 1e3);
+        println!(
+            "  {vs:19} + {fs:19}: JIT {:6.2} ms   (glsl link {:5.2} ms)",
+            t.as_secs_f64() * 1e3,
+            link_t.as_secs_f64() * 1e3
+        );
     }
 }

@@ -478,12 +478,21 @@ void main() { o = vec4(sin(a.x), cos(a.x), sin(a.y), cos(a.y)); }";
         k.run(&env.kernel_env(), &inp, &mut out, 0xFFFF).unwrap();
         for l in 0..16 {
             let (x, y) = xs(l);
-            let want = [(x as f64).sin(), (x as f64).cos(), (y as f64).sin(), (y as f64).cos()];
+            let want = [
+                (x as f64).sin(),
+                (x as f64).cos(),
+                (y as f64).sin(),
+                (y as f64).cos(),
+            ];
             for (c, w) in want.iter().enumerate() {
                 let got = output(&io, &out, IoKind::Location(0), c, l, 16) as f64;
                 let err = (got - w).abs();
                 worst = worst.max(err);
-                assert!(err <= 1e-6, "round {round} lane {l} comp {c}: x={} got {got} want {w}", [x, x, y, y][c]);
+                assert!(
+                    err <= 1e-6,
+                    "round {round} lane {l} comp {c}: x={} got {got} want {w}",
+                    [x, x, y, y][c]
+                );
             }
         }
     }

@@ -21,7 +21,9 @@ fn piglit_dir() -> Option<PathBuf> {
 }
 
 fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
-    let Ok(rd) = std::fs::read_dir(dir) else { return };
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
     let mut entries: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
     entries.sort();
     for p in entries {
@@ -89,7 +91,9 @@ fn fill_uniforms(prog: &vitrail_glsl::Program, rng: &mut Rng) -> Vec<u8> {
             for c in 0..comps {
                 // std140: matrix columns are 16 bytes apart (ARENA_LAYOUT).
                 let off = match u.ty {
-                    GlslType::Mat { rows, .. } if is_mat => (c / rows as usize) * 16 + (c % rows as usize) * 4,
+                    GlslType::Mat { rows, .. } if is_mat => {
+                        (c / rows as usize) * 16 + (c % rows as usize) * 4
+                    }
                     _ => c * 4,
                 };
                 let o = u.offset as usize + e * u.stride as usize + off;
@@ -113,13 +117,23 @@ fn fill_uniforms(prog: &vitrail_glsl::Program, rng: &mut Rng) -> Vec<u8> {
     bytes
 }
 
-fn compare_outputs(what: &str, io: &vitrail_kernel::StageIo, oj: &[f32], or: &[f32], lanes: usize, alive: u32) -> Option<String> {
+fn compare_outputs(
+    what: &str,
+    io: &vitrail_kernel::StageIo,
+    oj: &[f32],
+    or: &[f32],
+    lanes: usize,
+    alive: u32,
+) -> Option<String> {
     for (s, slot) in io.outputs.iter().enumerate() {
         for c in 0..slot.components as usize {
             for l in (0..lanes).filter(|l| alive & (1 << l) != 0) {
                 let i = soa_index(s, c, l, lanes);
                 if !agree(oj[i], or[i]) {
-                    return Some(format!("{what}: {:?}.{c} lane {l}: jit {} interp {}", slot.kind, oj[i], or[i]));
+                    return Some(format!(
+                        "{what}: {:?}.{c} lane {l}: jit {} interp {}",
+                        slot.kind, oj[i], or[i]
+                    ));
                 }
             }
         }
@@ -129,7 +143,12 @@ fn compare_outputs(what: &str, io: &vitrail_kernel::StageIo, oj: &[f32], or: &[f
 
 fn check_program(name: &str, prog: &vitrail_glsl::Program, t: &mut Tally) {
     let b = &prog.interface.bindings;
-    let (vm, vi, fm, fi) = (&prog.vertex.module, &prog.vertex.info, &prog.fragment.module, &prog.fragment.info);
+    let (vm, vi, fm, fi) = (
+        &prog.vertex.module,
+        &prog.vertex.info,
+        &prog.fragment.module,
+        &prog.fragment.info,
+    );
     let iv = vitrail_interp::vertex_kernel(vm, vi, b, &InterpOptions { lanes: 8, quads: 1 });
     let ifr = vitrail_interp::fragment_kernel(fm, fi, b, &InterpOptions { lanes: 8, quads: 1 });
     let (Ok(iv), Ok(_)) = (iv, ifr) else { return };
@@ -141,7 +160,9 @@ fn check_program(name: &str, prog: &vitrail_glsl::Program, t: &mut Tally) {
         (Err(e), _) | (_, Err(e)) => {
             match e {
                 JitError::Unsupported(_) => t.unsupported.push(format!("{name}: {e}")),
-                other => t.mismatches.push(format!("{name}: JIT failed where the interpreter compiled: {other}")),
+                other => t.mismatches.push(format!(
+                    "{name}: JIT failed where the interpreter compiled: {other}"
+                )),
             }
             return;
         }
@@ -150,14 +171,28 @@ fn check_program(name: &str, prog: &vitrail_glsl::Program, t: &mut Tally) {
     let mut rng = Rng(name.len() as u64 * 7919 + 1);
     let uniforms = fill_uniforms(prog, &mut rng);
     let legacy = LegacyState::default();
-    let env = KernelEnv { legacy: &legacy, uniforms: &uniforms, units: &[], loop_budget: 4096 };
+    let env = KernelEnv {
+        legacy: &legacy,
+        uniforms: &uniforms,
+        units: &[],
+        loop_budget: 4096,
+    };
     // Vertex stage.
     let vio = jv.io().clone();
-    let inp: Vec<f32> = (0..vio.inputs.len() * 32).map(|_| rng.next_f32(-1.0, 1.0)).collect();
-    let (mut oj, mut or) = (vec![0.0; vio.outputs.len() * 32], vec![0.0; vio.outputs.len() * 32]);
-    let (rj, rr) = (jv.run(&env, &inp, &mut oj, 8), iv.run(&env, &inp, &mut or, 8));
+    let inp: Vec<f32> = (0..vio.inputs.len() * 32)
+        .map(|_| rng.next_f32(-1.0, 1.0))
+        .collect();
+    let (mut oj, mut or) = (
+        vec![0.0; vio.outputs.len() * 32],
+        vec![0.0; vio.outputs.len() * 32],
+    );
+    let (rj, rr) = (
+        jv.run(&env, &inp, &mut oj, 8),
+        iv.run(&env, &inp, &mut or, 8),
+    );
     if rj != rr {
-        t.mismatches.push(format!("{name} VS: jit {rj:?} interp {rr:?}"));
+        t.mismatches
+            .push(format!("{name} VS: jit {rj:?} interp {rr:?}"));
         return;
     }
     if rr.is_ok()
@@ -168,30 +203,48 @@ fn check_program(name: &str, prog: &vitrail_glsl::Program, t: &mut Tally) {
     }
     // Fragment stage, Q = 1, 2, 4.
     for q in [1, 2, 4] {
-        let jf: Arc<dyn FragmentKernel> = match vitrail_jit::fragment_kernel(fm, fi, b, &JitOptions { quads: q, lanes: 8 }) {
-            Ok(k) => k,
-            Err(e) => {
-                t.mismatches.push(format!("{name}: JIT Q={q}: {e}"));
-                return;
-            }
+        let jf: Arc<dyn FragmentKernel> =
+            match vitrail_jit::fragment_kernel(fm, fi, b, &JitOptions { quads: q, lanes: 8 }) {
+                Ok(k) => k,
+                Err(e) => {
+                    t.mismatches.push(format!("{name}: JIT Q={q}: {e}"));
+                    return;
+                }
+            };
+        let Ok(rf) =
+            vitrail_interp::fragment_kernel(fm, fi, b, &InterpOptions { lanes: 8, quads: q })
+        else {
+            return;
         };
-        let Ok(rf) = vitrail_interp::fragment_kernel(fm, fi, b, &InterpOptions { lanes: 8, quads: q }) else { return };
         let lanes = 4 * q;
         let fio = jf.io().clone();
         if fio != *rf.io() {
-            t.mismatches.push(format!("{name}: interfaces differ {fio:?} vs {:?}", rf.io()));
+            t.mismatches.push(format!(
+                "{name}: interfaces differ {fio:?} vs {:?}",
+                rf.io()
+            ));
             return;
         }
-        let inp: Vec<f32> = (0..fio.inputs.len() * 4 * lanes).map(|_| rng.next_f32(-1.0, 1.0)).collect();
-        let (mut oj, mut or) = (vec![0.0; fio.outputs.len() * 4 * lanes], vec![0.0; fio.outputs.len() * 4 * lanes]);
+        let inp: Vec<f32> = (0..fio.inputs.len() * 4 * lanes)
+            .map(|_| rng.next_f32(-1.0, 1.0))
+            .collect();
+        let (mut oj, mut or) = (
+            vec![0.0; fio.outputs.len() * 4 * lanes],
+            vec![0.0; fio.outputs.len() * 4 * lanes],
+        );
         let live = ((1u64 << lanes) - 1) as u32;
-        let (rj, rr) = (jf.run(&env, &inp, &mut oj, live), rf.run(&env, &inp, &mut or, live));
+        let (rj, rr) = (
+            jf.run(&env, &inp, &mut oj, live),
+            rf.run(&env, &inp, &mut or, live),
+        );
         if rj != rr {
-            t.mismatches.push(format!("{name} FS Q={q}: jit {rj:?} interp {rr:?}"));
+            t.mismatches
+                .push(format!("{name} FS Q={q}: jit {rj:?} interp {rr:?}"));
             return;
         }
         if let Ok(alive) = rr
-            && let Some(m) = compare_outputs(&format!("{name} FS Q={q}"), &fio, &oj, &or, lanes, alive)
+            && let Some(m) =
+                compare_outputs(&format!("{name} FS Q={q}"), &fio, &oj, &or, lanes, alive)
         {
             t.mismatches.push(m);
             return;
@@ -210,18 +263,39 @@ fn piglit_programs_jit_matches_interpreter() {
     let mut files = Vec::new();
     walk(&dir, &mut files);
     let mut t = Tally::default();
-    for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "shader_test")) {
-        let Ok(text) = std::fs::read_to_string(f) else { continue };
+    for f in files
+        .iter()
+        .filter(|f| f.extension().is_some_and(|e| e == "shader_test"))
+    {
+        let Ok(text) = std::fs::read_to_string(f) else {
+            continue;
+        };
         let (vs, fs) = sections(&text);
         if vs.is_empty() || fs.is_empty() {
             continue;
         }
         let name = f.strip_prefix(&dir).unwrap_or(f).display().to_string();
-        let unit = |k: usize, s: &String, st: &str| SourceUnit { name: format!("{name}[{st}{k}]"), text: s.clone() };
-        let vs: Vec<SourceUnit> = vs.iter().enumerate().map(|(k, s)| unit(k, s, "vs")).collect();
-        let fs: Vec<SourceUnit> = fs.iter().enumerate().map(|(k, s)| unit(k, s, "fs")).collect();
-        let opts = Options { attrib_bindings: vec![("piglit_vertex".into(), 0)], ..Options::default() };
-        let Ok(prog) = link_program(&vs, &fs, &opts) else { continue };
+        let unit = |k: usize, s: &String, st: &str| SourceUnit {
+            name: format!("{name}[{st}{k}]"),
+            text: s.clone(),
+        };
+        let vs: Vec<SourceUnit> = vs
+            .iter()
+            .enumerate()
+            .map(|(k, s)| unit(k, s, "vs"))
+            .collect();
+        let fs: Vec<SourceUnit> = fs
+            .iter()
+            .enumerate()
+            .map(|(k, s)| unit(k, s, "fs"))
+            .collect();
+        let opts = Options {
+            attrib_bindings: vec![("piglit_vertex".into(), 0)],
+            ..Options::default()
+        };
+        let Ok(prog) = link_program(&vs, &fs, &opts) else {
+            continue;
+        };
         t.linked += 1;
         check_program(&name, &prog, &mut t);
     }
@@ -241,5 +315,9 @@ fn piglit_programs_jit_matches_interpreter() {
         t.mismatches.len()
     );
     assert!(t.linked > 0);
-    assert!(t.mismatches.is_empty(), "{} JIT/interpreter mismatches (listed above)", t.mismatches.len());
+    assert!(
+        t.mismatches.is_empty(),
+        "{} JIT/interpreter mismatches (listed above)",
+        t.mismatches.len()
+    );
 }

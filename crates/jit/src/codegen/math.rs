@@ -76,15 +76,14 @@ impl Gen<'_, '_> {
     /// never depends on a reduction that has run out of precision.
     fn sin_cos(&mut self, x: &Comp, cos: bool) -> Comp {
         let q: Vec<Value> = x.q.iter().map(|&v| self.sin_cos_lane(v, cos)).collect();
-        let big: Vec<Value> = x
-            .q
-            .iter()
-            .map(|&v| {
-                let a = self.b.ins().fabs(v);
-                let lim = self.f_const(8192.0);
-                self.b.ins().fcmp(FloatCC::GreaterThan, a, lim)
-            })
-            .collect();
+        let big: Vec<Value> =
+            x.q.iter()
+                .map(|&v| {
+                    let a = self.b.ins().fabs(v);
+                    let lim = self.f_const(8192.0);
+                    self.b.ins().fcmp(FloatCC::GreaterThan, a, lim)
+                })
+                .collect();
         let vars: Vec<Variable> = q
             .iter()
             .map(|&v| {
@@ -104,7 +103,10 @@ impl Gen<'_, '_> {
         }
         self.b.ins().jump(done, &[]);
         self.b.switch_to_block(done);
-        Comp { kind: Kind::F, q: vars.iter().map(|&v| self.b.use_var(v)).collect() }
+        Comp {
+            kind: Kind::F,
+            q: vars.iter().map(|&v| self.b.use_var(v)).collect(),
+        }
     }
 
     fn sin_cos_lane(&mut self, x: Value, cos: bool) -> Value {
