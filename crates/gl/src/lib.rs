@@ -3,13 +3,20 @@
 //! It sits at the top of the data path: applications (the course examples, `vitrail-scene`,
 //! the CLI) call GL entry points under their GL names in snake_case; at each draw the context
 //! snapshots its state into the kernel contract — the legacy state block ([`legacy`]), the
-//! uniform arena, texture units, attribute values fetched per vertex ([`arrays`]) — and hands a
+//! uniform arena, texture units, attribute values fetched per vertex (`arrays`) — and hands a
 //! `DrawCall` to `vitrail-raster`. Programs are compiled by `vitrail-glsl` and executed by
 //! `vitrail-interp` (the [`Executor`] seam); missing stages are generated GLSL 1.10 from the
-//! fixed-function state ([`fixed`]) and go through the same compiler.
+//! fixed-function state (`fixed`) and go through the same compiler.
 //!
 //! Errors follow GL 2.1 §2.5: a failing call records an error (see [`Context::get_error`]) and
 //! has no other effect; no input panics.
+//!
+//! Not implemented (calls are refused with an error or accepted as no-ops, never misdrawn
+//! silently): texture borders (`border` ≠ 0 is INVALID_VALUE), `TEXTURE_ENV_MODE` `COMBINE`,
+//! stencil and accumulation buffers (their clear bits are ignored), antialiasing/dithering/
+//! multisampling enables (no-ops), `read_pixels` formats other than RGBA, depth copies in
+//! `copy_tex_image_2d`. Client-memory arrays are copied at the pointer call, not read at draw
+//! time (a Rust slice cannot outlive the call).
 
 mod arrays;
 mod buffers;
