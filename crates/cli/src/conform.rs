@@ -109,7 +109,19 @@ pub(crate) fn run(args: Args) -> ExitCode {
         keep_images: args.report.is_some(),
     };
     let start = Instant::now();
-    let mut results = vitrail_conform::run_all(&args.piglit, &tests, &opts, |r| {
+    // Progress on stderr as results arrive; the per-test lines on stdout come sorted by path
+    // after the run, so logs of runs with any --jobs compare with diff.
+    let total = tests.len();
+    let mut done = 0usize;
+    let mut results = vitrail_conform::run_all(&args.piglit, &tests, &opts, |_| {
+        done += 1;
+        if done % 250 == 0 {
+            eprintln!("{done}/{total} tests run");
+        }
+    });
+    results.extend(skipped);
+    results.sort_by(|a, b| a.path.cmp(&b.path));
+    for r in &results {
         let verdict = exp.as_ref().map(|e| e.judge(r));
         let show = match verdict {
             Some(v) => v != Verdict::Expected,
@@ -123,11 +135,14 @@ pub(crate) fn run(args: Args) -> ExitCode {
                 }
                 _ => r.status.name().to_uppercase(),
             };
-            println!("{tag} {}: {}", r.path, r.message);
+            let msg = if r.status == Status::Pass {
+                ""
+            } else {
+                r.message.as_str()
+            };
+            println!("{tag} {}: {msg}", r.path);
         }
-    });
-    results.extend(skipped);
-    results.sort_by(|a, b| a.path.cmp(&b.path));
+    }
     let elapsed = start.elapsed();
     let s = Summary::of(&results, exp.as_ref());
     let (exec, comp) = counts(&results);
