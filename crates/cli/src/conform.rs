@@ -115,7 +115,7 @@ pub(crate) fn run(args: Args) -> ExitCode {
     let mut done = 0usize;
     let mut results = vitrail_conform::run_all(&args.piglit, &tests, &opts, |_| {
         done += 1;
-        if done % 250 == 0 {
+        if done.is_multiple_of(250) {
             eprintln!("{done}/{total} tests run");
         }
     });
