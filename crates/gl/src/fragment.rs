@@ -450,6 +450,41 @@ impl Context {
         }
     }
 
+    /// `glGetFloatv` for floating-point state: clear values, depth range, blend colour,
+    /// point size, line width, polygon offset, current colour/normal/texture coordinates
+    /// (unit of `active_texture`), and the matrices (`MODELVIEW_MATRIX` …, column-major).
+    pub fn get_float_v(&mut self, pname: u32) -> Vec<f32> {
+        let f = &self.frag;
+        let cur = |loc: usize| {
+            self.arrays
+                .current
+                .get(loc)
+                .map_or(Vec::new(), |v| v.to_array().to_vec())
+        };
+        match pname {
+            c::COLOR_CLEAR_VALUE => f.clear_color.to_vec(),
+            c::DEPTH_CLEAR_VALUE => vec![f.clear_depth],
+            c::DEPTH_RANGE => vec![f.depth_range.0, f.depth_range.1],
+            c::BLEND_COLOR => f.blend.color.to_vec(),
+            c::POINT_SIZE => vec![f.point_size],
+            c::LINE_WIDTH => vec![f.line_width],
+            c::POLYGON_OFFSET_FACTOR => vec![f.polygon_offset.0],
+            c::POLYGON_OFFSET_UNITS => vec![f.polygon_offset.1],
+            c::CURRENT_COLOR => cur(crate::LOC_COLOR),
+            c::CURRENT_NORMAL => cur(crate::LOC_NORMAL)[..3].to_vec(),
+            c::CURRENT_TEXTURE_COORDS => {
+                cur(crate::LOC_TEX_COORD0 + self.textures.active_unit.min(7))
+            }
+            c::MODELVIEW_MATRIX | c::PROJECTION_MATRIX | c::TEXTURE_MATRIX => {
+                self.get_matrix(pname).map_or(Vec::new(), |m| m.to_vec())
+            }
+            _ => {
+                self.err.record(invalid_enum("glGetFloatv", "pname", pname));
+                Vec::new()
+            }
+        }
+    }
+
     /// `glFinish`: drawing is synchronous, nothing to wait for.
     pub fn finish(&mut self) {}
 

@@ -310,3 +310,27 @@ fn clip_planes_and_eye_planes_in_eye_space() {
     assert_close(&s.eye_plane_s[0], &[1., 0., 0., -2.]);
     assert_close(&s.object_plane_t[0], &[0., 1., 0., 0.]);
 }
+
+#[test]
+fn get_float_v_state() {
+    let mut c = Context::new(4, 4);
+    c.clear_color(0.25, 0.5, 2.0, -1.0);
+    assert_eq!(
+        c.get_float_v(gl::COLOR_CLEAR_VALUE),
+        vec![0.25, 0.5, 1.0, 0.0]
+    );
+    c.color_3f(0.1, 0.2, 0.3);
+    assert_eq!(c.get_float_v(gl::CURRENT_COLOR), vec![0.1, 0.2, 0.3, 1.0]);
+    assert_eq!(c.get_float_v(gl::CURRENT_NORMAL), vec![0.0, 0.0, 1.0]);
+    c.multi_tex_coord_2f(gl::TEXTURE1, 0.5, 0.25);
+    c.active_texture(gl::TEXTURE1);
+    assert_eq!(
+        c.get_float_v(gl::CURRENT_TEXTURE_COORDS),
+        vec![0.5, 0.25, 0.0, 1.0]
+    );
+    c.depth_range(0.5, 0.25);
+    assert_eq!(c.get_float_v(gl::DEPTH_RANGE), vec![0.5, 0.25]);
+    assert_close(&c.get_float_v(gl::MODELVIEW_MATRIX), &I);
+    assert!(c.get_float_v(gl::LIGHTING).is_empty());
+    assert_eq!(c.get_error(), gl::INVALID_ENUM);
+}
