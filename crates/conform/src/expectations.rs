@@ -114,6 +114,51 @@ pub fn generate(results: &[TestResult]) -> String {
     out
 }
 
+/// Rewrites an expectation list after a run (`VITRAIL_BLESS=1`): comment lines and `Skip`
+/// lines are kept, lines of tests that now pass are dropped, a test that still fails the same
+/// way keeps its reason, and a new or changed failure gets `not diagnosed: <message>` so the
+/// diff shows what a human still has to explain.
+pub fn bless(old_text: &str, results: &[TestResult]) -> String {
+    let old = Expectations::parse(old_text).unwrap_or_default();
+    let mut out: String = old_text
+        .lines()
+        .take_while(|l| l.trim().is_empty() || l.starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let mut lines: Vec<(String, String)> = Vec::new();
+    for (path, e) in &old.entries {
+        if e.status == Status::Skip {
+            lines.push((path.clone(), format!("{path},Skip # {}", e.reason)));
+        }
+    }
+    for r in results.iter().filter(|r| r.status.is_failure()) {
+        let reason = match old.entries.get(&r.path) {
+            Some(e) if e.status == r.status => e.reason.clone(),
+            _ => {
+                let m: String = r
+                    .message
+                    .lines()
+                    .next()
+                    .unwrap_or("")
+                    .chars()
+                    .take(200)
+                    .collect();
+                format!("not diagnosed: {}", m.replace('#', "no."))
+            }
+        };
+        lines.push((
+            r.path.clone(),
+            format!("{},{} # {reason}", r.path, r.status.name()),
+        ));
+    }
+    lines.sort();
+    for (_, l) in lines {
+        out.push_str(&l);
+        out.push('\n');
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,6 +220,25 @@ mod tests {
             Expectations::parse("x,Fail\nx,Crash\n")
                 .unwrap_err()
                 .contains("listed twice")
+        );
+    }
+
+    #[test]
+    fn bless_keeps_reasons_and_drops_passes() {
+        let old = "# header\n\na.shader_test,Fail # diagnosed cause\nb.frag,Fail # fixed since\nc.vert,Skip # slow\nd.vert,Fail # was a fail\n";
+        let mut d = result("d.vert", Status::Crash);
+        d.message = "panicked: boom".into();
+        let mut e = result("e.frag", Status::Fail);
+        e.message = "compile failed but expect_result is pass: x".into();
+        let results = [
+            result("a.shader_test", Status::Fail),
+            result("b.frag", Status::Pass),
+            d,
+            e,
+        ];
+        assert_eq!(
+            bless(old, &results),
+            "# header\n\na.shader_test,Fail # diagnosed cause\nc.vert,Skip # slow\nd.vert,Crash # not diagnosed: panicked: boom\ne.frag,Fail # not diagnosed: compile failed but expect_result is pass: x\n"
         );
     }
 

@@ -1,6 +1,8 @@
 //! The whole piglit GLSL 1.10 set (`../shared/conformance/piglit`) against
 //! `conformance/expectations/piglit.txt`: any unexpected failure or unexpected pass fails.
 //! Without the piglit directory (a fresh clone), the test says so and returns.
+//! `VITRAIL_BLESS=1` rewrites the list from this run instead (reasons of unchanged failures
+//! kept, fixed tests dropped, new failures marked `not diagnosed:` for a human to explain).
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -60,6 +62,16 @@ fn piglit_matches_expectations() {
         elapsed.as_secs_f64()
     );
     assert!(results.len() > 1800, "only {} tests ran", results.len());
+    if std::env::var_os("VITRAIL_BLESS").is_some_and(|v| v == "1") {
+        let blessed = vitrail_conform::expectations::bless(&text, &results);
+        std::fs::write(&exp_path, blessed).expect("write piglit.txt");
+        eprintln!(
+            "blessed {} ({} unexpected results before)",
+            exp_path.display(),
+            unexpected.len()
+        );
+        return;
+    }
     assert!(
         unexpected.is_empty(),
         "{} unexpected results:\n{}",
