@@ -511,3 +511,97 @@ void main() { o = a * 2.0; }";
     assert_eq!(clif.matches("fmul").count(), 8, "{clif}");
     assert!(clif.contains("f32x4"), "{clif}");
 }
+
+#[test]
+fn inline_exp_log_pow_accuracy_and_edge_cases() {
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { o = vec4(exp(a.x), log(a.y), pow(a.z, a.w), 0.0); }";
+    let k = fs(src, &BindingMap::default(), 4);
+    let io = k.io().clone();
+    let env = Env::new(Vec::new());
+    let run = |vals: &dyn Fn(usize, usize) -> f32| {
+        let inp = inputs(&io, 16, |_, c, l| vals(c, l));
+        let mut out = vec![0.0; 64];
+        k.run(&env.kernel_env(), &inp, &mut out, 0xFFFF).unwrap();
+        (0..16)
+            .map(|l| [0, 1, 2].map(|c| output(&io, &out, IoKind::Location(0), c, l, 16)))
+            .collect::<Vec<_>>()
+    };
+    let mut worst = [0.0f64; 3];
+    for round in 0..1000 {
+        let t = |l: usize| (round * 16 + l) as f64 / 16000.0;
+        let vals = |c: usize, l: usize| -> f32 {
+            match c {
+                0 => (-87.0 + 175.0 * t(l)) as f32,
+                1 => (10f64).powf(-37.0 + 75.0 * t(l)) as f32,
+                2 => (100.0 * t(l)) as f32,
+                _ => (-8.0 + 16.0 * ((l * 7 + round) % 97) as f64 / 96.0) as f32,
+            }
+        };
+        let got = run(&vals);
+        for (l, g) in got.iter().enumerate() {
+            let (x, y, z, w) = (
+                vals(0, l) as f64,
+                vals(1, l) as f64,
+                vals(2, l) as f64,
+                vals(3, l) as f64,
+            );
+            let want = [x.exp(), y.ln(), z.powf(w)];
+            for c in 0..3 {
+                if !want[c].is_finite() || want[c].abs() < 1e-37 || want[c].abs() > 3e38 {
+                    continue;
+                }
+                let rel = (g[c] as f64 - want[c]).abs() / want[c].abs().max(1e-30);
+                let rel = if c == 1 {
+                    (g[c] as f64 - want[c]).abs() / want[c].abs().max(1.0)
+                } else {
+                    rel
+                };
+                // pow inherits exp's error scaled by |y ln x| (as exp2(y log2 x) does on GPUs).
+                let bound = if c == 2 {
+                    3e-7 * (1.0 + (w * z.ln()).abs())
+                } else {
+                    2e-6
+                };
+                worst[c] = worst[c].max(rel / bound * 2e-6);
+                assert!(
+                    rel < bound,
+                    "round {round} lane {l} fn {c}: got {} want {}",
+                    g[c],
+                    want[c]
+                );
+            }
+        }
+    }
+    println!(
+        "worst error / bound x 2e-6: exp {:e}, log {:e}, pow {:e}",
+        worst[0], worst[1], worst[2]
+    );
+    // Edge cases of `vitrail_kernel::math`.
+    let specials: [[f32; 4]; 4] = [
+        [100.0, 0.0, -2.0, 0.0],
+        // exp(-110) is 0 in f32 (denormal results between -103.97 and -87.34 are flushed to 0).
+        [-110.0, -1.0, 0.0, 2.0],
+        [f32::INFINITY, f32::INFINITY, 0.0, -1.0],
+        [f32::NEG_INFINITY, 1.0, 1.0, f32::NAN],
+    ];
+    let got = run(&|c, l| specials[l % 4][c]);
+    for l in 0..4 {
+        let s = specials[l];
+        let want = [
+            vitrail_kernel::math::exp(s[0]),
+            vitrail_kernel::math::log(s[1]),
+            vitrail_kernel::math::pow(s[2], s[3]),
+        ];
+        for c in 0..3 {
+            let ok = (got[l][c].is_nan() && want[c].is_nan()) || got[l][c] == want[c];
+            assert!(
+                ok,
+                "special {s:?} fn {c}: got {} want {}",
+                got[l][c], want[c]
+            );
+        }
+    }
+}

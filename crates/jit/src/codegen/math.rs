@@ -275,9 +275,7 @@ impl Gen<'_, '_> {
             Mf::Asinh => helper(MathOp::Asinh),
             Mf::Acosh => helper(MathOp::Acosh),
             Mf::Atanh => helper(MathOp::Atanh),
-            Mf::Exp => helper(MathOp::Exp),
             Mf::Exp2 => helper(MathOp::Exp2),
-            Mf::Log => helper(MathOp::Log),
             Mf::Log2 => helper(MathOp::Log2),
             _ => None,
         };
@@ -286,7 +284,9 @@ impl Gen<'_, '_> {
         }
         Ok(match fun {
             Mf::Atan2 => self.helper2(MathOp::Atan2, x, arg(1)?),
-            Mf::Pow => self.helper2(MathOp::Pow, x, arg(1)?),
+            Mf::Pow => self.map2(x, arg(1)?, None, |g, _, a, b| g.pow_lane(a, b)),
+            Mf::Exp => self.map1(x, |g, _, v| g.exp_lane(v)),
+            Mf::Log => self.map1(x, |g, _, v| g.ln_lane(v)),
             Mf::Abs => self.map1(x, |g, k, v| {
                 if k == Kind::F {
                     g.b.ins().fabs(v)

@@ -13,6 +13,7 @@
     reason = "per-quad loops index several parallel per-quad vectors at once"
 )]
 
+mod explog;
 mod expr;
 mod io;
 mod math;
