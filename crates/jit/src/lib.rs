@@ -4,8 +4,8 @@
 //!
 //! Shape of the generated code (notes `naga-cranelift.md` §3.4): one native function per stage;
 //! every user function inlined; every GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call;
-//! divergent control flow under execution masks; transcendental functions and texture sampling in
-//! Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
+//! divergent control flow under execution masks; sin/cos/exp/log/pow inline as polynomials, the
+//! other transcendental functions and texture sampling in Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
 //! freed when the last `Arc` to the kernel drops (program deleted or relinked).
 #![allow(
     unsafe_code,
