@@ -62,7 +62,13 @@ fn main() -> ExitCode {
         executor: Executor::Interp,
     };
     match run_in_process(&opts, &mut |l| println!("{l}")) {
-        Ok(_) => ExitCode::SUCCESS,
+        Ok(out) if out.errors.is_empty() => ExitCode::SUCCESS,
+        Ok(out) => {
+            for e in &out.errors {
+                eprintln!("error: {e}");
+            }
+            ExitCode::FAILURE
+        }
         Err(e) => {
             eprintln!("{e}");
             ExitCode::FAILURE

@@ -63,20 +63,43 @@ pub fn scene_name(path: &Path) -> String {
         .replace(char::is_whitespace, "_")
 }
 
-/// Whether this process's environment already is what llvmpipe needs for `threads`
-/// (`LP_NUM_THREADS`, and no shader disk cache, so first-frame times include LLVM compiles).
+/// The environment llvmpipe runs with, besides `LP_NUM_THREADS`: no shader disk cache (so
+/// first-frame times include the LLVM compiles), and Mesa's driconf option that accepts the
+/// GLSL 1.20 conveniences in 1.10 shaders (the course's `1-eclaire`), as vitrail's lenient
+/// default mode and NVIDIA's compiler do.
+pub const MESA_ENV: &[(&str, &str)] = &[
+    ("MESA_SHADER_CACHE_DISABLE", "true"),
+    ("allow_glsl_120_subset_in_110", "true"),
+];
+
+/// Whether this process's environment already is what llvmpipe needs for `threads`.
 pub fn env_ready(threads: usize) -> bool {
     std::env::var("LP_NUM_THREADS").ok() == Some(threads.to_string())
-        && std::env::var("MESA_SHADER_CACHE_DISABLE").ok().as_deref() == Some("true")
+        && MESA_ENV
+            .iter()
+            .all(|(k, v)| std::env::var(k).ok().as_deref() == Some(*v))
 }
 
-/// Runs every scene in this process, calling `emit` with each line as soon as it is known.
-/// Errors name the scene file.
-pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Vec<Line>, String> {
+/// What [`run_in_process`] measured, and the scenes that failed (each message names its file).
+#[derive(Clone, Debug, Default)]
+pub struct Outcome {
+    pub lines: Vec<Line>,
+    pub errors: Vec<String>,
+}
+
+/// Runs every scene in this process, calling `emit` with each line as soon as it is known. A
+/// scene that fails (a shader one side rejects, a GL error) is reported in
+/// [`Outcome::errors`] and the run goes on; `Err` is for a run that cannot start.
+pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outcome, String> {
     if opts.llvmpipe && !env_ready(opts.threads) {
         return Err(format!(
-            "llvmpipe needs LP_NUM_THREADS={} and MESA_SHADER_CACHE_DISABLE=true in the environment before it starts",
-            opts.threads
+            "llvmpipe needs LP_NUM_THREADS={} and {} in the environment before it starts",
+            opts.threads,
+            MESA_ENV
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect::<Vec<_>>()
+                .join(" ")
         ));
     }
     let mesa = if opts.llvmpipe {
@@ -84,10 +107,16 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Vec<
     } else {
         None
     };
-    let mut all = Vec::new();
+    let mut all = Outcome::default();
     let mut mesa_reported = false;
     for path in &opts.scenes {
-        let mut scene = vitrail_scene::Scene::from_file(path).map_err(|e| e.to_string())?;
+        let mut scene = match vitrail_scene::Scene::from_file(path) {
+            Ok(s) => s,
+            Err(e) => {
+                all.errors.push(e.to_string());
+                continue;
+            }
+        };
         if let Some(size) = opts.size {
             scene.desc.render.size = size;
         }
@@ -118,12 +147,16 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Vec<
                 opts.executor,
                 &mut [&mut v],
             ),
+        };
+        match lines {
+            Ok(lines) => {
+                for l in &lines {
+                    emit(&l.to_string());
+                }
+                all.lines.extend(lines);
+            }
+            Err(e) => all.errors.push(format!("{}: {e}", path.display())),
         }
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-        for l in &lines {
-            emit(&l.to_string());
-        }
-        all.extend(lines);
     }
     Ok(all)
 }
@@ -135,13 +168,15 @@ pub struct ChildRun {
     pub lines: Vec<Line>,
     /// `GL_VERSION | GL_RENDERER` of llvmpipe, when it ran.
     pub mesa: Option<String>,
+    /// Whether the child reported failures (its stderr, shown as it ran, says which).
+    pub failed: bool,
 }
 
 /// Runs `cmd` (this program, asked for one thread count) with llvmpipe's environment set,
 /// echoing its output and parsing the lines back.
 pub fn run_child(mut cmd: Command, threads: usize) -> Result<ChildRun, String> {
     cmd.env("LP_NUM_THREADS", threads.to_string())
-        .env("MESA_SHADER_CACHE_DISABLE", "true")
+        .envs(MESA_ENV.iter().copied())
         .env(CHILD_ENV, "1")
         .stdout(Stdio::piped());
     let mut child = cmd

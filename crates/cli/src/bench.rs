@@ -152,13 +152,24 @@ fn run_inner(args: &Args) -> Result<(), String> {
         std::fs::write(path, md).map_err(|e| format!("error: {}: {e}", path.display()))?;
         eprintln!("wrote {}", path.display());
     }
+    if runs.iter().any(|r| r.failed) {
+        return Err("error: some scenes failed (see above); the others were measured".into());
+    }
     Ok(())
 }
 
 fn run_in_process_printing(opts: &Options) -> Result<(), String> {
-    vitrail_benches::run_in_process(opts, &mut |l| println!("{l}"))
-        .map(|_| ())
-        .map_err(|e| format!("error: {e}"))
+    let out = vitrail_benches::run_in_process(opts, &mut |l| println!("{l}"))
+        .map_err(|e| format!("error: {e}"))?;
+    for e in &out.errors {
+        eprintln!("error: {}", e.trim_end());
+    }
+    match out.errors.len() {
+        0 => Ok(()),
+        n => Err(format!(
+            "error: {n} scene(s) failed; the others were measured"
+        )),
+    }
 }
 
 #[cfg(test)]
