@@ -219,6 +219,9 @@ fn render_once(args: &Args) -> Result<(), Failure> {
     );
     ctx.set_executor(vitrail_gl::Executor::Interp);
 
+    for w in &scene.warnings {
+        eprintln!("{w}");
+    }
     let loaded = vitrail_scene::init(&scene, &mut ctx)?;
     if let Some(p) = &loaded.program {
         for w in &p.warnings {

@@ -51,6 +51,8 @@ pub struct Scene {
     pub fragment: Option<ShaderSource>,
     pub objects: Vec<SceneObject>,
     pub cli_uniforms: Vec<CliUniform>,
+    /// Located warnings found while loading (e.g. a mesh parameter the mesh does not take).
+    pub warnings: Vec<String>,
 }
 
 impl Scene {
@@ -79,6 +81,7 @@ impl Scene {
             fragment: None,
             objects: Vec::new(),
             cli_uniforms: Vec::new(),
+            warnings: Vec::new(),
         };
         scene.check_values()?;
         if let Some(v) = scene.desc.shaders.vertex.clone() {
@@ -88,6 +91,7 @@ impl Scene {
             scene.fragment = Some(scene.read_shader(&f)?);
         }
         for o in scene.desc.object.clone() {
+            scene.warn_unused_params(&o);
             let obj = scene.load_object(o)?;
             scene.objects.push(obj);
         }
@@ -133,6 +137,7 @@ impl Scene {
             fragment: None,
             objects: Vec::new(),
             cli_uniforms: Vec::new(),
+            warnings: Vec::new(),
         }
     }
 
@@ -303,6 +308,35 @@ impl Scene {
             )));
         }
         Ok(())
+    }
+
+    /// Parameters the object's mesh does not take are ignored; say so (students copy scenes).
+    fn warn_unused_params(&mut self, o: &ObjectDesc) {
+        let name = o.mesh.get_ref().as_str();
+        let takes = |p: &str| match name {
+            "sphere" => matches!(p, "stacks" | "slices"),
+            "torus" => matches!(p, "stacks" | "slices" | "major_radius" | "minor_radius"),
+            "plane" => p == "subdivisions",
+            _ => false,
+        };
+        let given = [
+            ("stacks", o.stacks.is_some()),
+            ("slices", o.slices.is_some()),
+            ("major_radius", o.major_radius.is_some()),
+            ("minor_radius", o.minor_radius.is_some()),
+            ("subdivisions", o.subdivisions.is_some()),
+        ];
+        for (p, set) in given {
+            if set && !takes(p) {
+                let at = self
+                    .location(o.mesh.span())
+                    .map(|l| format!("{l}: "))
+                    .unwrap_or_default();
+                self.warnings.push(format!(
+                    "{at}warning: mesh `{name}` takes no `{p}`; ignored"
+                ));
+            }
+        }
     }
 
     fn load_object(&self, desc: ObjectDesc) -> Result<SceneObject, SceneError> {

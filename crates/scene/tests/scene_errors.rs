@@ -188,3 +188,17 @@ fn gl_range_checks() {
     );
     assert_eq!(line, 7, "{msg}");
 }
+
+#[test]
+fn parameters_a_mesh_does_not_take_are_warned() {
+    let s = parse(
+        "[[object]]\nmesh = \"cube\"\nstacks = 8\n[[object]]\nmesh = \"sphere\"\nstacks = 8\n",
+    )
+    .unwrap();
+    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert!(
+        s.warnings[0].starts_with("dir/s.toml:2:8: warning:") && s.warnings[0].contains("stacks"),
+        "{}",
+        s.warnings[0]
+    );
+}
