@@ -167,6 +167,10 @@ pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
             );
         }
     }
+    let _ = writeln!(
+        s,
+        "\nWhere the time goes (callgrind) and what would close the gap: `benches/PROFILE.md`."
+    );
     if !notes.is_empty() {
         let _ = writeln!(s, "\n{notes}");
     }
