@@ -60,12 +60,15 @@ pub(crate) const LOC_TEX_COORD0: usize = 8;
 /// user attributes are placed from 16 by the front end.
 pub const N_VERTEX_ATTRIBS: usize = 32;
 
-/// Which executor runs compiled programs. Only the interpreter exists for now; the JIT will
-/// be a second variant behind the same kernel traits.
+/// Which executor runs compiled programs (both implement the same kernel traits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Executor {
+    /// `vitrail-interp`: the reference interpreter of naga IR.
     #[default]
     Interp,
+    /// `vitrail-jit`: Cranelift kernels. A stage the JIT cannot compile falls back to the
+    /// interpreter, with a warning in the program's info log and in [`Context::warnings`].
+    Jit,
 }
 
 /// `enable`/`disable` flags that are not per unit (GL 2.1 table 6.x).

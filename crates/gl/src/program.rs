@@ -90,20 +90,54 @@ impl ProgramTable {
     }
 }
 
-/// Builds both kernels of a linked front-end program with `executor`.
-pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<ProgramKernels, String> {
-    match executor {
-        Executor::Interp => {
-            let opts = vitrail_interp::InterpOptions::default();
-            let b = &p.interface.bindings;
-            let vertex = vitrail_interp::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &opts)
-                .map_err(|e| format!("vertex stage: {e}"))?;
+/// Kernels built for a program, and the fallbacks taken on the way (as warnings).
+pub(crate) struct BuiltKernels {
+    pub(crate) kernels: ProgramKernels,
+    pub(crate) warnings: Vec<String>,
+}
+
+/// Builds both kernels of a linked front-end program with `executor`; with the JIT, a stage
+/// it cannot compile runs on the interpreter instead (DESIGN.md: never a crash, a warning).
+pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKernels, String> {
+    let b = &p.interface.bindings;
+    let iopts = vitrail_interp::InterpOptions::default();
+    let interp_vs = || {
+        vitrail_interp::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &iopts)
+            .map_err(|e| format!("vertex stage: {e}"))
+    };
+    let interp_fs = || {
+        vitrail_interp::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &iopts)
+            .map_err(|e| format!("fragment stage: {e}"))
+    };
+    let mut warnings = Vec::new();
+    let kernels = match executor {
+        Executor::Interp => ProgramKernels {
+            vertex: interp_vs()?,
+            fragment: interp_fs()?,
+        },
+        Executor::Jit => {
+            let jopts = vitrail_jit::JitOptions::default();
+            let vertex =
+                match vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts) {
+                    Ok(k) => k,
+                    Err(e) => {
+                        warnings.push(format!("vertex stage runs on the interpreter: {e}"));
+                        interp_vs()?
+                    }
+                };
             let fragment =
-                vitrail_interp::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &opts)
-                    .map_err(|e| format!("fragment stage: {e}"))?;
-            Ok(ProgramKernels { vertex, fragment })
+                match vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &jopts)
+                {
+                    Ok(k) => k,
+                    Err(e) => {
+                        warnings.push(format!("fragment stage runs on the interpreter: {e}"));
+                        interp_fs()?
+                    }
+                };
+            ProgramKernels { vertex, fragment }
         }
-    }
+    };
+    Ok(BuiltKernels { kernels, warnings })
 }
 
 fn log_of(d: &Diagnostics) -> String {
@@ -459,9 +493,14 @@ impl Context {
         let mut log = log_of(&Diagnostics {
             items: linked.warnings.clone(),
         });
-        let kernels = build_kernels(self.executor, &linked);
-        let kernels = match kernels {
-            Ok(k) => Some(k),
+        let kernels = match build_kernels(self.executor, &linked) {
+            Ok(k) => {
+                for w in &k.warnings {
+                    log.push_str(&format!("warning: {w}\n"));
+                    self.warnings.push(format!("program {program}: {w}"));
+                }
+                Some(k.kernels)
+            }
             Err(e) => {
                 return Err(format!("error: {e}\n"));
             }

@@ -81,6 +81,8 @@ pub(crate) struct Built {
     pub(crate) kernels: Arc<ProgramKernels>,
     pub(crate) interface: InterfaceTable,
     pub(crate) arena: Vec<u8>,
+    /// Executor fallbacks taken when building it.
+    pub(crate) warnings: Vec<String>,
 }
 
 #[derive(Debug, Default)]
@@ -196,7 +198,7 @@ impl Context {
         let (vs, fs) = generate(key, vs, fs);
         let p = vitrail_glsl::link_program(&vs, &fs, opts)
             .map_err(|d| format!("fixed-function stage failed to compile (a vitrail bug):\n{d}"))?;
-        let kernels = build_kernels(self.executor, &p)?;
+        let built = build_kernels(self.executor, &p)?;
         let mut arena = vec![0u8; p.interface.arena_size as usize];
         for u in &p.interface.uniforms {
             if let GlslType::Sampler(_) = u.ty
@@ -207,9 +209,10 @@ impl Context {
             }
         }
         Ok(Built {
-            kernels: Arc::new(kernels),
+            kernels: Arc::new(built.kernels),
             interface: p.interface,
             arena,
+            warnings: built.warnings,
         })
     }
 
@@ -224,6 +227,11 @@ impl Context {
                     let b = Arc::new(
                         self.build(&key, &[], &[], &self.compile_options())
                             .map_err(|e| invalid_op(call, e))?,
+                    );
+                    self.warnings.extend(
+                        b.warnings
+                            .iter()
+                            .map(|w| format!("fixed-function program: {w}")),
                     );
                     self.fixed.programs.insert(key, b.clone());
                     b
@@ -262,6 +270,8 @@ impl Context {
                     self.build(&key, &l.vertex_units, &l.fragment_units, &l.options)
                         .map_err(|e| invalid_op(call, e))?,
                 );
+                self.warnings
+                    .extend(b.warnings.iter().map(|w| format!("program {current}: {w}")));
                 if let Some(l) = self
                     .programs
                     .program_mut(current)
