@@ -5,6 +5,8 @@
 //! ([`mesh`], [`obj`]) and textures ([`texture`]) loaded, and [`load`] issues the calls a course
 //! C program would make — through [`GlTarget`], which `vitrail_gl::Context` implements — so the
 //! shaders see the same `gl_*` state. The CLI (`vitrail render`) is this crate's main user.
+//! Feature `context` adds `impl GlTarget for vitrail_gl::Context`; without it the crate needs
+//! only the front end's types, so it builds and tests while the GL crate is in flux.
 
 pub mod earth;
 pub mod error;
