@@ -51,8 +51,10 @@ pub(crate) fn unmet_requirement(t: &ShaderTest) -> Option<String> {
                 };
                 if !op.holds(have, value) {
                     return Some(format!(
-                        "line {}: requires {limit:?} {op:?} {value}, have {have}",
-                        r.line
+                        "line {}: requires {} {} {value}, have {have}",
+                        r.line,
+                        limit.gl_name(),
+                        op.symbol()
                     ));
                 }
             }

@@ -19,6 +19,16 @@ pub enum CmpOp {
 }
 
 impl CmpOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            CmpOp::Ge => ">=",
+            CmpOp::Gt => ">",
+            CmpOp::Le => "<=",
+            CmpOp::Lt => "<",
+            CmpOp::Eq => "==",
+        }
+    }
+
     pub fn holds(self, have: u32, want: u32) -> bool {
         match self {
             CmpOp::Ge => have >= want,
@@ -36,6 +46,17 @@ pub enum Limit {
     MaxFragmentUniformComponents,
     MaxVertexUniformComponents,
     MaxVaryingComponents,
+}
+
+impl Limit {
+    /// The GL enum name used in `[require]`.
+    pub fn gl_name(self) -> &'static str {
+        match self {
+            Limit::MaxFragmentUniformComponents => "GL_MAX_FRAGMENT_UNIFORM_COMPONENTS",
+            Limit::MaxVertexUniformComponents => "GL_MAX_VERTEX_UNIFORM_COMPONENTS",
+            Limit::MaxVaryingComponents => "GL_MAX_VARYING_COMPONENTS",
+        }
+    }
 }
 
 /// One `[require]` line.

@@ -111,3 +111,15 @@ fn missing_fragment_stage_is_fixed_function() {
         (Status::Pass, String::new())
     );
 }
+
+#[test]
+fn limits_and_missing_glsl_requirement() {
+    let (s, m) = run("needs-many-varyings.shader_test");
+    assert_eq!(s, Status::Skip);
+    assert_eq!(
+        m,
+        "line 3: requires GL_MAX_VARYING_COMPONENTS >= 1000, have 128"
+    );
+    // FORMAT.md §1.2: GLSL shaders without a `GLSL >=` line fail.
+    assert_eq!(run("no-glsl-line.shader_test").0, Status::Fail);
+}
