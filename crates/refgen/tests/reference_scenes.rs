@@ -19,7 +19,13 @@ fn render_vitrail(scene: &Scene) -> Result<Image, String> {
     let mut ctx = vitrail_gl::Context::new(w, h);
     ctx.set_threads(2);
     ctx.set_executor(vitrail_gl::Executor::Interp);
-    vitrail_scene::render(scene, &mut ctx, FrameTime::still()).map_err(|e| e.to_string())?;
+    let loaded =
+        vitrail_scene::render(scene, &mut ctx, FrameTime::still()).map_err(|e| e.to_string())?;
+    // A loader warning (unknown uniform, unused texture, …) means the scene does not test what
+    // its comment says.
+    if let Some(w) = scene.warnings.iter().chain(&loaded.warnings).next() {
+        return Err(format!("scene warning: {w}"));
+    }
     // The loader issues only valid calls; a GL error means the context disagrees with GL 2.1.
     let err = ctx.get_error();
     if err != 0 {
