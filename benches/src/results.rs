@@ -210,6 +210,7 @@ mod tests {
         let run = ChildRun {
             threads: 2,
             mesa: Some("4.5 Mesa 22.3.6 | llvmpipe".into()),
+            failed: false,
             lines: vec![
                 Line::Scene {
                     name: "quad".into(),
