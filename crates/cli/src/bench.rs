@@ -162,7 +162,13 @@ fn run_in_process_printing(opts: &Options) -> Result<(), String> {
     let out = vitrail_benches::run_in_process(opts, &mut |l| println!("{l}"))
         .map_err(|e| format!("error: {e}"))?;
     for e in &out.errors {
-        eprintln!("error: {}", e.trim_end());
+        // Scene errors already read `file:line:col: error: …` or `error: …`.
+        let e = e.trim_end();
+        if e.contains("error:") {
+            eprintln!("{e}");
+        } else {
+            eprintln!("error: {e}");
+        }
     }
     match out.errors.len() {
         0 => Ok(()),
