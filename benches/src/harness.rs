@@ -24,6 +24,28 @@ pub trait Renderer {
     fn first_frame(&mut self, scene: &Scene) -> Result<Duration, String>;
     /// Times frame `k` (draw + finish + read-back). `first_frame` must have succeeded.
     fn frame(&mut self, scene: &Scene, k: u32) -> Result<Duration, String>;
+    /// The last frame read back (RGBA8, bottom row first).
+    fn pixels(&self) -> &[u8];
+}
+
+/// Percentage of pixels whose largest channel difference exceeds 3/255 (DESIGN.md's image
+/// tolerance, without the neighbour forgiveness): a sanity check that both sides drew the same
+/// picture, so a ratio is not the speed of drawing nothing. `None` for different sizes.
+pub fn mismatch_percent(a: &[u8], b: &[u8]) -> Option<f64> {
+    if a.len() != b.len() || a.is_empty() || a.len() % 4 != 0 {
+        return None;
+    }
+    let bad = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .filter(|(p, q)| {
+            p.iter()
+                .zip(q.iter())
+                .take(3)
+                .any(|(x, y)| x.abs_diff(*y) > 3)
+        })
+        .count();
+    Some(100.0 * bad as f64 / (a.len() / 4) as f64)
 }
 
 /// Which executor runs vitrail's shaders.
@@ -84,11 +106,6 @@ impl Vitrail {
             )),
         }
     }
-
-    /// The last frame read back (RGBA8, bottom row first).
-    pub fn pixels(&self) -> &[u8] {
-        &self.rows
-    }
 }
 
 /// The executor `vitrail_gl` will actually use for a request (it has no JIT arm yet).
@@ -124,6 +141,10 @@ impl Renderer for Vitrail {
         vitrail_scene::draw(scene, loaded, ctx, frame_time(scene, k));
         self.read_back()?;
         Ok(t0.elapsed())
+    }
+
+    fn pixels(&self) -> &[u8] {
+        &self.rows
     }
 }
 
@@ -203,6 +224,14 @@ pub fn run_scene(
             summary,
         });
     }
+    if let [a, b] = renderers
+        && let Some(pct) = mismatch_percent(a.pixels(), b.pixels())
+    {
+        out.push(Line::Mismatch {
+            name: name.to_owned(),
+            percent: pct,
+        });
+    }
     let get = |s: Side| medians.iter().find(|m| m.0 == s).map(|m| m.1);
     if let (Some(v), Some(l)) = (get(Side::Vitrail), get(Side::Llvmpipe))
         && v > 0.0
@@ -232,6 +261,12 @@ mod tests {
         }
         fn first_frame(&mut self, _: &Scene) -> Result<Duration, String> {
             Ok(Duration::from_millis(100))
+        }
+        fn pixels(&self) -> &[u8] {
+            match self.side {
+                Side::Vitrail => &[0, 0, 0, 255, 10, 10, 10, 255],
+                Side::Llvmpipe => &[0, 0, 3, 255, 10, 14, 10, 255],
+            }
         }
         fn frame(&mut self, _: &Scene, k: u32) -> Result<Duration, String> {
             self.calls.push(k);
@@ -272,6 +307,11 @@ mod tests {
             panic!("no ratio line: {lines:?}");
         };
         assert_eq!(*ratio, 9.0 / 3.0);
+        // Pixel 0 differs by 3 (within tolerance), pixel 1 by 4: half the pixels mismatch.
+        assert!(lines.contains(&Line::Mismatch {
+            name: "q".into(),
+            percent: 50.0
+        }));
         assert!(lines.contains(&Line::Scene {
             name: "q".into(),
             size: scene.desc.render.size,
@@ -293,6 +333,8 @@ mod tests {
         let mut v = Vitrail::new(1);
         v.first_frame(&scene).unwrap();
         v.frame(&scene, 1).unwrap();
+        assert_eq!(mismatch_percent(v.pixels(), v.pixels()), Some(0.0));
+        assert_eq!(mismatch_percent(v.pixels(), &[]), None);
         assert_eq!(v.pixels().len(), 8 * 6 * 4);
         assert!(v.pixels().chunks(4).all(|p| p == [255, 0, 255, 255]));
     }

@@ -9,6 +9,7 @@
 //! NAME vitrail MEDIAN ms/frame (MIN..MAX)
 //! NAME llvmpipe MEDIAN ms/frame (MIN..MAX)
 //! NAME ratio R
+//! NAME mismatch P% pixels
 //! ```
 
 use std::fmt;
@@ -63,6 +64,11 @@ pub enum Line {
         name: String,
         ratio: f64,
     },
+    /// Share of pixels of the last frames that differ by more than 3/255 between the sides.
+    Mismatch {
+        name: String,
+        percent: f64,
+    },
 }
 
 impl Line {
@@ -71,7 +77,8 @@ impl Line {
             Line::Scene { name, .. }
             | Line::FirstFrame { name, .. }
             | Line::Frame { name, .. }
-            | Line::Ratio { name, .. } => name,
+            | Line::Ratio { name, .. }
+            | Line::Mismatch { name, .. } => name,
         }
     }
 }
@@ -106,6 +113,7 @@ impl fmt::Display for Line {
                 s.max_ms
             ),
             Line::Ratio { name, ratio } => write!(f, "{name} ratio {ratio:.3}"),
+            Line::Mismatch { name, percent } => write!(f, "{name} mismatch {percent:.2}% pixels"),
         }
     }
 }
@@ -163,6 +171,10 @@ pub fn parse(line: &str) -> Option<Line> {
             name,
             ratio: num(r)?,
         }),
+        [_, "mismatch", p, "pixels"] => Some(Line::Mismatch {
+            name,
+            percent: num(p.strip_suffix('%')?)?,
+        }),
         _ => None,
     }
 }
@@ -215,6 +227,10 @@ mod tests {
             Line::Ratio {
                 name: "s".into(),
                 ratio: 0.25,
+            },
+            Line::Mismatch {
+                name: "s".into(),
+                percent: 1.5,
             },
         ];
         for l in lines {

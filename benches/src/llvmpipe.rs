@@ -201,11 +201,6 @@ impl LlvmpipeRenderer<'_> {
             e => Err(format!("llvmpipe: GL error {e:#06x}")),
         }
     }
-
-    /// The last frame read back (RGBA8, bottom row first).
-    pub fn pixels(&self) -> &[u8] {
-        &self.rows
-    }
 }
 
 impl Renderer for LlvmpipeRenderer<'_> {
@@ -232,6 +227,10 @@ impl Renderer for LlvmpipeRenderer<'_> {
         vitrail_scene::draw(scene, loaded, target, frame_time(scene, k));
         self.read_back()?;
         Ok(t0.elapsed())
+    }
+
+    fn pixels(&self) -> &[u8] {
+        &self.rows
     }
 }
 

@@ -132,9 +132,9 @@ pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
     );
     let _ = writeln!(
         s,
-        "| scene | size | triangles | threads | executor | vitrail ms | llvmpipe ms | ratio | vitrail min–max | llvmpipe min–max | first frame vitrail / llvmpipe ms |"
+        "| scene | size | triangles | threads | executor | vitrail ms | llvmpipe ms | ratio | vitrail min–max | llvmpipe min–max | first frame vitrail / llvmpipe ms | pixels differing > 3/255 |"
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|---:|---|---|---|");
+    let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|---:|---|---|---|---:|");
     for run in runs {
         for l in &run.lines {
             let Line::Scene {
@@ -157,9 +157,19 @@ pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
                     _ => None,
                 })
                 .unwrap_or_else(|| "—".into());
+            let mismatch = run
+                .lines
+                .iter()
+                .find_map(|l| match l {
+                    Line::Mismatch { name: n, percent } if n == name => {
+                        Some(format!("{percent:.2} %"))
+                    }
+                    _ => None,
+                })
+                .unwrap_or_else(|| "—".into());
             let _ = writeln!(
                 s,
-                "| {name} | {}x{} | {triangles} | {threads} | {executor} | {vm} | {lm} | {ratio} | {vr} | {lr} | {} / {} |",
+                "| {name} | {}x{} | {triangles} | {threads} | {executor} | {vm} | {lm} | {ratio} | {vr} | {lr} | {} / {} | {mismatch} |",
                 size[0],
                 size[1],
                 first_frame(&run.lines, name, Side::Vitrail),
@@ -238,7 +248,7 @@ mod tests {
         let md = markdown(&Machine::default(), &[run], "");
         assert!(md.contains("- Mesa: 4.5 Mesa 22.3.6 | llvmpipe"), "{md}");
         assert!(
-            md.contains("| quad | 64x32 | 2 | 2 | interp | 4.00 | 2.00 | 0.50 | 3.00–5.00 | 1.00–3.00 | — / — |"),
+            md.contains("| quad | 64x32 | 2 | 2 | interp | 4.00 | 2.00 | 0.50 | 3.00–5.00 | 1.00–3.00 | — / — | — |"),
             "{md}"
         );
     }
