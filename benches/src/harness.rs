@@ -32,7 +32,7 @@ pub trait Renderer {
 /// tolerance, without the neighbour forgiveness): a sanity check that both sides drew the same
 /// picture, so a ratio is not the speed of drawing nothing. `None` for different sizes.
 pub fn mismatch_percent(a: &[u8], b: &[u8]) -> Option<f64> {
-    if a.len() != b.len() || a.is_empty() || a.len() % 4 != 0 {
+    if a.len() != b.len() || a.is_empty() || !a.len().is_multiple_of(4) {
         return None;
     }
     let bad = a
