@@ -257,7 +257,7 @@ pub fn link_program(
     let mut diags = Vec::new();
     let vat = |t: usize| vs.locate(t);
     let fat = |t: usize| fs.locate(t);
-    let link_errors = link::check(
+    let mut link_errors = link::check(
         &link::StageRef {
             scan: &vs.scan,
             at: &vat,
@@ -267,6 +267,7 @@ pub fn link_program(
             at: &fat,
         },
     );
+    link_errors.extend(link::attribute_overflow(&map, &vs.scan, &vat));
     let v = vs.back(&map, false);
     let f = fs.back(&map, false);
     let (v, f) = match (v, f) {

@@ -6,7 +6,7 @@ use std::collections::HashMap;
 use crate::diag::{Diagnostic, Severity};
 use crate::layout::{self, round_up};
 use crate::lower::LinkMap;
-use crate::prelude::{self, FIRST_USER_LOCATION};
+use crate::prelude::{self, FIRST_USER_LOCATION, MAX_VERTEX_ATTRIBS};
 use crate::scan::{GlobalDecl, StageScan};
 use crate::types::GlslType;
 use crate::{Attribute, InterfaceTable, Options, StageModule, Uniform, Varying};
@@ -50,30 +50,51 @@ pub(crate) fn assign(stages: &[&StageScan], opts: &Options) -> LinkMap {
             next_var += slots(v);
         }
     }
-    // Attributes: glBindAttribLocation requests first, then the rest from 16 (GL 2.1 §2.7).
+    // Attributes (GL 2.1 §2.7, §2.15.3): glBindAttribLocation requests first, then, like Mesa,
+    // every other *active* attribute takes the lowest free generic locations 0..15, the
+    // largest (matrices: one location per column) first, in declaration order among equals.
+    // Locations of the built-in attributes the stage reads are not free: vitrail aliases
+    // generic attribute N and the conventional array at N (NVIDIA's table, notes §2.3), so
+    // without a `gl_Vertex` the first user attribute gets 0 and a `[vertex data]` draw through
+    // it enables array 0 as GL 2.1 §2.8 requires. Inactive attributes get no location (Mesa's
+    // glGetAttribLocation answers -1 for them); lowering declares them as plain globals.
     let mut taken: Vec<(u32, u32)> = Vec::new();
-    let attrs: Vec<&GlobalDecl> = stages
-        .first()
-        .map(|s| s.attributes.iter().collect())
-        .unwrap_or_default();
+    let Some(vs) = stages.first() else {
+        return map;
+    };
+    let ftransform = vs.idents.contains_key("ftransform");
+    for &(n, _, loc) in prelude::ATTRIBUTES {
+        if vs.idents.contains_key(n) || (ftransform && n == "gl_Vertex") {
+            taken.push((loc, loc + 1));
+        }
+    }
+    let mut attrs: Vec<&GlobalDecl> = vs.attributes.iter().filter(|a| a.used).collect();
     for a in &attrs {
         if let Some((_, loc)) = opts.attrib_bindings.iter().find(|(n, _)| *n == a.name) {
             map.attributes.insert(a.name.clone(), *loc);
             taken.push((*loc, *loc + slots(a)));
         }
     }
-    let mut next = FIRST_USER_LOCATION;
+    // Stable: equal sizes keep declaration order.
+    attrs.sort_by_key(|a| std::cmp::Reverse(slots(a)));
     for a in &attrs {
         if map.attributes.contains_key(&a.name) {
             continue;
         }
         let n = slots(a);
-        while taken.iter().any(|&(s, e)| next < e && s < next + n) {
-            next += 1;
+        let free = (0..=MAX_VERTEX_ATTRIBS.saturating_sub(n))
+            .find(|&l| !taken.iter().any(|&(s, e)| l < e && s < l + n));
+        match free {
+            Some(l) => {
+                map.attributes.insert(a.name.clone(), l);
+                taken.push((l, l + n));
+            }
+            None => {
+                // Still give lowering a location; `attribute_overflow` makes it a link error.
+                map.attributes.insert(a.name.clone(), MAX_VERTEX_ATTRIBS);
+                map.attribute_overflow.push(a.name.clone());
+            }
         }
-        map.attributes.insert(a.name.clone(), next);
-        taken.push((next, next + n));
-        next += n;
     }
     map
 }
@@ -85,6 +106,28 @@ fn err(msg: String, loc: Option<crate::SourceLocation>, notes: Vec<String>) -> D
         location: loc,
         notes,
     }
+}
+
+/// GL 2.1 §2.15.3: linking fails when the active attributes need more than
+/// GL_MAX_VERTEX_ATTRIBS generic locations.
+pub(crate) fn attribute_overflow(
+    map: &LinkMap,
+    vs: &StageScan,
+    at: &dyn Fn(usize) -> Option<crate::SourceLocation>,
+) -> Vec<Diagnostic> {
+    map.attribute_overflow
+        .iter()
+        .map(|n| {
+            let tok = vs.attributes.iter().find(|a| a.name == *n).map(|a| a.tok);
+            err(
+                format!(
+                    "too many vertex attributes: `{n}` finds no free location among the {MAX_VERTEX_ATTRIBS} generic attributes (GL 2.1 §2.15.3)"
+                ),
+                tok.and_then(at),
+                vec![],
+            )
+        })
+        .collect()
 }
 
 /// Link checks between the two stages' declarations.

@@ -45,8 +45,11 @@ pub(crate) const FS_VARYINGS: &[(&str, &str, u32, u32)] = &[
     ("gl_TexCoord", "vec4", 8, 6),
 ];
 
-/// First location of user varyings and user attributes.
+/// First location of user varyings.
 pub(crate) const FIRST_USER_LOCATION: u32 = 16;
+
+/// GL_MAX_VERTEX_ATTRIBS: generic attribute locations are 0..16 (GL 2.1 §2.7, table 6.37).
+pub(crate) const MAX_VERTEX_ATTRIBS: u32 = 16;
 
 /// Names of the uniform state members of the legacy block (GLSL 1.10 §7.5).
 pub(crate) fn is_legacy_state(name: &str) -> bool {
@@ -81,7 +84,7 @@ pub(crate) fn constants() -> Vec<(&'static str, usize)> {
         ("gl_MaxClipPlanes", state::MAX_CLIP_PLANES),
         ("gl_MaxTextureUnits", state::MAX_TEXTURE_UNITS),
         ("gl_MaxTextureCoords", state::MAX_TEXTURE_COORDS),
-        ("gl_MaxVertexAttribs", 16),
+        ("gl_MaxVertexAttribs", MAX_VERTEX_ATTRIBS as usize),
         ("gl_MaxVertexUniformComponents", 4096),
         ("gl_MaxVaryingFloats", 64),
         (

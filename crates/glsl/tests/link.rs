@@ -76,7 +76,7 @@ fn bind_attrib_location_overrides_and_auto_locations_skip_it() {
          void main() { gl_Position = vec4(frame * pos.xyz * w, 1.0); }\n",
     );
     let opts = Options {
-        attrib_bindings: vec![("w".into(), 17)],
+        attrib_bindings: vec![("w".into(), 1)],
         ..Options::default()
     };
     let p = link_program(&[v], &[u("f.frag", FS)], &opts).unwrap_or_else(|d| panic!("{d}"));
@@ -86,23 +86,24 @@ fn bind_attrib_location_overrides_and_auto_locations_skip_it() {
         .iter()
         .map(|a| (a.name.as_str(), a.location, a.ty))
         .collect();
-    // pos → 16; frame takes three columns and cannot start at 17 (taken by w) → 18..=20.
+    // Mesa's rule (generic locations from 0, largest first): frame takes three columns and
+    // cannot start at 0 or 1 (w is bound to 1) → 2..=4; then pos → 0, the lowest free.
     assert_eq!(
         a,
         vec![
-            ("pos", 16, GlslType::Vec4),
+            ("pos", 0, GlslType::Vec4),
             (
                 "frame",
-                18,
+                2,
                 GlslType::Mat {
                     columns: 3,
                     rows: 3
                 }
             ),
-            ("w", 17, GlslType::Float)
+            ("w", 1, GlslType::Float)
         ]
     );
-    // The matrix attribute arrives as three vec3 entry-point inputs at 18, 19, 20.
+    // The matrix attribute arrives as three vec3 entry-point inputs at 2, 3, 4.
     let ep = &p.vertex.module.entry_points[0];
     let mut locs: Vec<u32> = ep
         .function
@@ -114,7 +115,74 @@ fn bind_attrib_location_overrides_and_auto_locations_skip_it() {
         })
         .collect();
     locs.sort();
-    assert_eq!(locs, vec![16, 17, 18, 19, 20]);
+    assert_eq!(locs, vec![0, 1, 2, 3, 4]);
+}
+
+fn attribute_locations(vs: &str) -> Vec<(String, u32)> {
+    let p = link_program(&[u("v.vert", vs)], &[u("f.frag", FS)], &Options::default())
+        .unwrap_or_else(|d| panic!("{d}"));
+    p.interface
+        .attributes
+        .iter()
+        .map(|a| (a.name.clone(), a.location))
+        .collect()
+}
+
+#[test]
+fn user_attributes_skip_the_builtin_attributes_the_shader_reads() {
+    // gl_Vertex (0) and gl_Color (3) are read: generic slots 0 and 3 are those arrays.
+    let got = attribute_locations(
+        "attribute vec4 a;\nattribute vec4 b;\nattribute vec4 c;\n\
+         void main() { gl_FrontColor = gl_Color + a + b + c; gl_Position = gl_Vertex; }\n",
+    );
+    assert_eq!(
+        got,
+        vec![
+            ("a".into(), 1),
+            ("b".into(), 2),
+            ("c".into(), 4),
+            ("gl_Vertex".into(), 0),
+            ("gl_Color".into(), 3)
+        ]
+    );
+    // Without gl_Vertex the first user attribute is generic 0 (GL 2.1 §2.8 draws need it).
+    let got =
+        attribute_locations("attribute vec4 vertex;\nvoid main() { gl_Position = vertex; }\n");
+    assert_eq!(got, vec![("vertex".into(), 0)]);
+}
+
+#[test]
+fn inactive_attributes_get_no_location() {
+    let got = attribute_locations(
+        "attribute vec4 unused;\nattribute vec4 pos;\nvoid main() { gl_Position = pos; }\n",
+    );
+    assert_eq!(got, vec![("pos".into(), 0)]);
+}
+
+#[test]
+fn more_than_sixteen_attribute_slots_is_a_link_error() {
+    // Four mat4 take all 16 locations; one more vec4 does not fit.
+    let v = u(
+        "v.vert",
+        "attribute mat4 m0, m1, m2, m3;\nattribute vec4 extra;\n\
+         void main() { gl_Position = m0 * m1 * m2 * m3 * extra; }\n",
+    );
+    let d = link_program(&[v], &[u("f.frag", FS)], &Options::default())
+        .expect_err("17 attribute slots");
+    assert!(
+        d.items
+            .iter()
+            .any(|e| e.message.contains("too many vertex attributes")
+                && e.message.contains("`extra`")
+                && e.location.as_ref().map(|l| l.line) == Some(2)),
+        "{d}"
+    );
+    // Sixteen fit exactly.
+    let v = u(
+        "v.vert",
+        "attribute mat4 m0, m1, m2, m3;\nvoid main() { gl_Position = m0 * m1 * m2 * m3[0]; }\n",
+    );
+    link_program(&[v], &[u("f.frag", FS)], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
 }
 
 #[test]

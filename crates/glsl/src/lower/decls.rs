@@ -249,6 +249,19 @@ impl Lowerer<'_> {
                 &self.map.attributes
             };
             let Some(&loc) = map.get(&n) else {
+                if !varying {
+                    // An inactive attribute has no location (GL 2.1 §2.15.3): nothing reads
+                    // it, so a plain global keeps the declaration valid.
+                    self.range(d.ty.clone());
+                    self.tok(at, at + 1);
+                    if let Some(a) = dc.array.clone() {
+                        self.emit("[", at);
+                        self.range(a);
+                        self.emit("]", at);
+                    }
+                    self.emit(";", at);
+                    continue;
+                }
                 self.error(at, format!("internal: no location assigned to `{n}`"));
                 continue;
             };

@@ -25,8 +25,10 @@ pub(crate) struct LinkMap {
     pub(crate) bindings: HashMap<String, u32>,
     /// Varying name → first location.
     pub(crate) varyings: HashMap<String, u32>,
-    /// Attribute name → first location.
+    /// Active attribute name → first location (inactive attributes have none).
     pub(crate) attributes: HashMap<String, u32>,
+    /// Active attributes that found no free generic location (a link error).
+    pub(crate) attribute_overflow: Vec<String>,
 }
 
 /// A printed byte range `out..out_end` that came from token `tok`.
