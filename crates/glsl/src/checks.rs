@@ -153,6 +153,7 @@ pub(crate) fn check(
             }
         }
     }
+    strict_110(toks, items, scan, units, port, &mut out, &d);
     read_only(stage, toks, scan, &mut out, &d);
     for item in items {
         let Item::Func(f) = item else { continue };
@@ -199,6 +200,114 @@ pub(crate) fn check(
     }
     recursion(scan, &mut out, &d);
     out
+}
+
+/// GLSL 1.10 rules piglit's parser tests check that are not naga's (it parses 4.50).
+#[allow(clippy::too_many_arguments)]
+fn strict_110(
+    toks: &[Tok],
+    items: &[Item],
+    scan: &StageScan,
+    units: &[SourceUnit],
+    port: Severity,
+    out: &mut Vec<Diagnostic>,
+    d: &dyn Fn(Severity, usize, String) -> Diagnostic,
+) {
+    let v110 = |i: usize| crate::pp::sniff_version(&units[toks[i].unit].text) == 110;
+    let mut global_names = HashSet::new();
+    for item in items {
+        match item {
+            Item::Decl(dc) => {
+                for x in &dc.decls {
+                    global_names.insert(x.name);
+                    let n = &toks[x.name].text;
+                    // §4.3.3: "Attribute variables cannot be declared as arrays or structures."
+                    if dc.storage == Storage::Attribute && x.array.is_some() {
+                        let msg = format!("attribute `{n}` cannot be an array (GLSL 1.10 §4.3.3)");
+                        out.push(d(Severity::Error, x.name, msg));
+                    }
+                    // §4.3.6: varyings take their values from the vertex stage, never from an
+                    // initialiser (§4.3: only const and plain globals may be initialised).
+                    if matches!(dc.storage, Storage::Varying | Storage::Attribute)
+                        && x.init.is_some()
+                    {
+                        let msg = format!(
+                            "`{n}` cannot have an initialiser: attributes and varyings are set by GL (GLSL 1.10 §4.3.3, §4.3.6)"
+                        );
+                        out.push(d(Severity::Error, x.name, msg));
+                    }
+                }
+            }
+            Item::Func(f) => {
+                // §6.1: the return type is a type, not a qualified one.
+                for k in f.ret.clone() {
+                    let q = toks[k].text.as_str();
+                    if matches!(
+                        q,
+                        "const" | "uniform" | "varying" | "attribute" | "in" | "out" | "inout"
+                    ) {
+                        let msg = format!(
+                            "a function return type cannot be qualified with `{q}` (GLSL 1.10 §6.1)"
+                        );
+                        out.push(d(Severity::Error, k, msg));
+                    }
+                }
+            }
+            Item::Other(_) => {}
+        }
+    }
+    for (i, t) in toks.iter().enumerate() {
+        let next = toks.get(i + 1);
+        // §3.7: `gl_` names are reserved — for locals, parameters, functions and members too
+        // (globals are checked with their declaration).
+        if t.is_ident()
+            && t.text.starts_with("gl_")
+            && !global_names.contains(&i)
+            && i > 0
+            && scan.is_type(&toks[i - 1].text)
+            && next.is_some_and(|n| matches!(n.text.as_str(), ";" | "=" | "," | "[" | "(" | ")"))
+        {
+            let msg = format!(
+                "cannot declare `{}`: names starting with `gl_` are reserved (GLSL 1.10 §3.7)",
+                t.text
+            );
+            out.push(d(Severity::Error, i, msg));
+        }
+        if !t.is_ident() || !v110(i) {
+            continue;
+        }
+        // Non-square matrices (`mat2x3` …, and the `mat2x2` spellings) are GLSL 1.20 (§4.1.6
+        // of 1.20); in 1.10 they are not types.
+        let non_square = t.text.len() == 6
+            && t.text.starts_with("mat")
+            && t.text.as_bytes()[4] == b'x'
+            && matches!(t.text.as_bytes()[3], b'2'..=b'4')
+            && matches!(t.text.as_bytes()[5], b'2'..=b'4');
+        let used_as_type = next.is_some_and(|n| n.is_ident() || n.is("(") || n.is("["));
+        if non_square && used_as_type && !scan.declared.contains(&t.text) {
+            let msg = format!(
+                "`{}` is not a type in GLSL 1.10: non-square matrices are GLSL 1.20",
+                t.text
+            );
+            out.push(d(port, i, msg));
+        }
+        // §5.4.2 of 1.10 builds matrices from scalars and vectors only; a matrix argument
+        // (`mat2(m)` with `m` a matrix) is GLSL 1.20.
+        if matches!(t.text.as_str(), "mat2" | "mat3" | "mat4")
+            && next.is_some_and(|n| n.is("("))
+            && toks
+                .get(i + 2)
+                .is_some_and(|a| a.is_ident() && scan.matrices.contains(&a.text))
+            && toks.get(i + 3).is_some_and(|c| c.is(")") || c.is(","))
+        {
+            let msg = format!(
+                "constructing `{}` from the matrix `{}` is GLSL 1.20, not 1.10 (§5.4.2)",
+                t.text,
+                toks[i + 2].text
+            );
+            out.push(d(port, i, msg));
+        }
+    }
 }
 
 /// An integer literal directly beside an arithmetic or comparison operator whose other operand

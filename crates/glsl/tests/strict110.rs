@@ -1,0 +1,111 @@
+//! GLSL 1.10 rules checked on tokens (piglit's glslparsertest cases): each source here is
+//! valid GLSL 4.50 that naga would accept, and GLSL 1.10 rejects at the named place.
+
+use vitrail_glsl::{Options, Severity, SourceUnit, Stage, compile_unit};
+
+fn compile(stage: Stage, text: &str, strict: bool) -> Result<Vec<String>, Vec<(String, u32, u32)>> {
+    let u = SourceUnit {
+        name: "t".into(),
+        text: text.into(),
+    };
+    let opts = Options {
+        strict,
+        ..Options::default()
+    };
+    match compile_unit(stage, &u, &opts) {
+        Ok(w) => Ok(w.into_iter().map(|d| d.message).collect()),
+        Err(d) => Err(d
+            .items
+            .into_iter()
+            .filter(|d| d.severity == Severity::Error)
+            .map(|d| {
+                let (l, c) = d.location.map_or((0, 0), |l| (l.line, l.column));
+                (d.message, l, c)
+            })
+            .collect()),
+    }
+}
+
+/// The first error is at `line:col` and its message contains `needle`.
+fn rejects(stage: Stage, text: &str, needle: &str, line: u32, col: u32) {
+    let e = compile(stage, text, true).expect_err(text);
+    assert!(
+        e.iter()
+            .any(|(m, l, c)| m.contains(needle) && (*l, *c) == (line, col)),
+        "{text}: {e:?}"
+    );
+}
+
+#[test]
+fn attribute_arrays_and_initialised_varyings_are_errors() {
+    rejects(
+        Stage::Vertex,
+        "attribute vec4 i[10];\nvoid main() { gl_Position = vec4(1.0); }\n",
+        "cannot be an array",
+        1,
+        16,
+    );
+    rejects(
+        Stage::Fragment,
+        "varying vec4 v = gl_TexCoord[0];\nvoid main() { }\n",
+        "cannot have an initialiser",
+        1,
+        14,
+    );
+}
+
+#[test]
+fn gl_names_are_reserved_for_locals_and_functions() {
+    rejects(
+        Stage::Fragment,
+        "void main()\n{\n    int gl_int;\n}\n",
+        "`gl_int`",
+        3,
+        9,
+    );
+    rejects(
+        Stage::Vertex,
+        "float gl_Vertex(float x) { return x; }\nvoid main() { gl_Position = vec4(gl_Vertex(2.0)); }\n",
+        "reserved",
+        1,
+        7,
+    );
+    // Using built-ins is fine.
+    compile(
+        Stage::Vertex,
+        "void main() { vec4 p = gl_Vertex; gl_Position = p; }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}
+
+#[test]
+fn non_square_matrices_and_matrix_from_matrix_are_glsl_120() {
+    rejects(
+        Stage::Vertex,
+        "void main()\n{\n    mat2x4 m;\n    gl_Position = vec4(0.0);\n}\n",
+        "non-square",
+        3,
+        5,
+    );
+    let src =
+        "uniform mat3 a;\nvoid main() { mat2 m = mat2(a); gl_Position = vec4(m[0], m[1]); }\n";
+    rejects(Stage::Vertex, src, "from the matrix `a`", 2, 24);
+    // Lenient mode accepts the 1.20 form with a portability warning.
+    let w = compile(Stage::Vertex, src, false).unwrap_or_else(|e| panic!("{e:?}"));
+    assert!(w.iter().any(|m| m.contains("GLSL 1.20")), "{w:?}");
+    // With `#version 120` both are legal.
+    compile(
+        Stage::Vertex,
+        "#version 120\nuniform mat3 a;\nvoid main() { mat2x4 n = mat2x4(1.0); mat2 m = mat2(a); gl_Position = n * m[0]; }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+    // Matrices from scalars and vectors stay legal in 1.10.
+    compile(
+        Stage::Vertex,
+        "uniform vec2 c;\nvoid main() { mat2 m = mat2(c, c); gl_Position = vec4(m[0], m[1]); }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}
