@@ -271,3 +271,34 @@ fn same_uniform_in_both_stages_shares_binding_and_offset() {
         binding(&p.fragment.module, "c")
     );
 }
+
+/// The array size naga gives the private global `name`.
+fn global_array_len(m: &naga::Module, name: &str) -> Option<u32> {
+    let (_, g) = m
+        .global_variables
+        .iter()
+        .find(|(_, g)| g.name.as_deref() == Some(name))?;
+    match m.types[g.ty].inner {
+        naga::TypeInner::Array {
+            size: naga::ArraySize::Constant(n),
+            ..
+        } => Some(n.get()),
+        _ => None,
+    }
+}
+
+#[test]
+fn implicitly_sized_global_array_takes_its_largest_constant_index() {
+    // GLSL 1.10 §4.1.9: `a[]` indexed up to 3 is a 4-element array; the two units share it.
+    let f1 = u(
+        "a.frag",
+        "vec2 a[];\nvoid set() { a[3].y = 1.0; a[1] = vec2(0.0); }\n",
+    );
+    let f2 = u(
+        "b.frag",
+        "vec2 a[];\nvoid set();\nvoid main() { set(); gl_FragColor = vec4(a[3], 0.0, 1.0); }\n",
+    );
+    let v = u("v.vert", "void main() { gl_Position = gl_Vertex; }\n");
+    let p = link_program(&[v], &[f1, f2], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    assert_eq!(global_array_len(&p.fragment.module, "a"), Some(4));
+}

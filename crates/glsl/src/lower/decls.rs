@@ -113,7 +113,11 @@ impl Lowerer<'_> {
             }
             self.global_units.insert(key, unit);
         }
-        if d.decls.len() <= 1 && !d.ty_name.is_empty() && d.struct_body.is_none() {
+        let implicit = d
+            .decls
+            .iter()
+            .any(|dc| dc.array.as_ref().is_some_and(|r| r.is_empty()));
+        if d.decls.len() <= 1 && !d.ty_name.is_empty() && d.struct_body.is_none() && !implicit {
             self.range(d.range.clone());
             return;
         }
@@ -125,6 +129,20 @@ impl Lowerer<'_> {
         };
         for dc in &d.decls {
             self.type_prefix(d, &ty_name, &[]);
+            if let Some(r) = dc.array.as_ref().filter(|r| r.is_empty()) {
+                // GLSL 1.10 §4.1.9: an array declared without a size is sized by its largest
+                // constant index (naga wants a size on a private global).
+                let name = self.toks[dc.name].text.clone();
+                let len = crate::scan::implicit_len(self.toks, &name);
+                self.tok(dc.name, dc.name + 1);
+                self.emit(format!("[{len}]"), r.start);
+                if let Some(init) = dc.init.clone() {
+                    self.emit("=", init.start);
+                    self.range(init);
+                }
+                self.emit(";", dc.name);
+                continue;
+            }
             let end = dc.init.as_ref().map_or_else(
                 || dc.array.as_ref().map_or(dc.name + 1, |a| a.end + 1),
                 |r| r.end,
