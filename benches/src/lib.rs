@@ -9,24 +9,9 @@ pub mod lines;
 pub mod results;
 pub mod stats;
 
-// The GL entry points and the `GlTarget` of the reference generator, compiled from its sources:
-// `vitrail-refgen` exposes only `Mesa::render` (a fresh context per image), and a benchmark
-// needs one context over many frames. When refgen exports a session type, use it instead.
-#[allow(
-    unsafe_code,
-    dead_code,
-    reason = "refgen's GL function table, used as refgen uses it"
-)]
-#[rustfmt::skip] // refgen's file: formatted by its owner, never by `cargo fmt -p vitrail-benches`.
-#[path = "../../crates/refgen/src/glfns.rs"]
-mod glfns;
-#[allow(
-    unsafe_code,
-    reason = "refgen's GlTarget calls GL through raw function pointers"
-)]
-#[rustfmt::skip]
-#[path = "../../crates/refgen/src/target.rs"]
-mod refgen_target;
+// The reference generator's GL function table and `GlTarget`, reused for a context that
+// lives over many frames (refgen itself makes a fresh context per image).
+use vitrail_refgen::{glfns, target as refgen_target};
 
 #[allow(unsafe_code, reason = "EGL setup and GL calls of the llvmpipe side")]
 pub mod llvmpipe;

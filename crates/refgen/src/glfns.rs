@@ -8,13 +8,13 @@ macro_rules! gl_fns {
     ($($field:ident = $name:literal : fn($($arg:ty),*) $(-> $ret:ty)?;)*) => {
         /// Function pointers of one GL implementation (C signatures of the Khronos `gl.h`).
         #[allow(non_snake_case, reason = "fields are the GL entry points' names")]
-        pub(crate) struct Gl {
-            $(pub(crate) $field: unsafe extern "system" fn($($arg),*) $(-> $ret)?,)*
+        pub struct Gl {
+            $(pub $field: unsafe extern "system" fn($($arg),*) $(-> $ret)?,)*
         }
 
         impl Gl {
             /// Resolves every entry point; the error names the first one missing.
-            pub(crate) fn load(
+            pub fn load(
                 get: impl Fn(&str) -> Option<extern "system" fn()>,
             ) -> Result<Gl, String> {
                 Ok(Gl {
@@ -117,26 +117,26 @@ gl_fns! {
 }
 
 /// GL enumerants the generator itself needs (the loader's are in `vitrail_scene::target::glenum`).
-pub(crate) mod enums {
-    pub(crate) const FLOAT: u32 = 0x1406;
-    pub(crate) const UNSIGNED_INT: u32 = 0x1405;
-    pub(crate) const UNSIGNED_BYTE: u32 = 0x1401;
-    pub(crate) const RGBA: u32 = 0x1908;
-    pub(crate) const RGBA8: u32 = 0x8058;
-    pub(crate) const DEPTH_COMPONENT24: u32 = 0x81A6;
-    pub(crate) const FRAMEBUFFER: u32 = 0x8D40;
-    pub(crate) const RENDERBUFFER: u32 = 0x8D41;
-    pub(crate) const COLOR_ATTACHMENT0: u32 = 0x8CE0;
-    pub(crate) const DEPTH_ATTACHMENT: u32 = 0x8D00;
-    pub(crate) const FRAMEBUFFER_COMPLETE: u32 = 0x8CD5;
-    pub(crate) const VERTEX_SHADER: u32 = 0x8B31;
-    pub(crate) const FRAGMENT_SHADER: u32 = 0x8B30;
-    pub(crate) const COMPILE_STATUS: u32 = 0x8B81;
-    pub(crate) const LINK_STATUS: u32 = 0x8B82;
-    pub(crate) const INFO_LOG_LENGTH: u32 = 0x8B84;
-    pub(crate) const ACTIVE_UNIFORMS: u32 = 0x8B86;
-    pub(crate) const VERSION: u32 = 0x1F02;
-    pub(crate) const RENDERER: u32 = 0x1F01;
-    pub(crate) const PACK_ALIGNMENT: u32 = 0x0D05;
-    pub(crate) const UNPACK_ALIGNMENT: u32 = 0x0CF5;
+pub mod enums {
+    pub const FLOAT: u32 = 0x1406;
+    pub const UNSIGNED_INT: u32 = 0x1405;
+    pub const UNSIGNED_BYTE: u32 = 0x1401;
+    pub const RGBA: u32 = 0x1908;
+    pub const RGBA8: u32 = 0x8058;
+    pub const DEPTH_COMPONENT24: u32 = 0x81A6;
+    pub const FRAMEBUFFER: u32 = 0x8D40;
+    pub const RENDERBUFFER: u32 = 0x8D41;
+    pub const COLOR_ATTACHMENT0: u32 = 0x8CE0;
+    pub const DEPTH_ATTACHMENT: u32 = 0x8D00;
+    pub const FRAMEBUFFER_COMPLETE: u32 = 0x8CD5;
+    pub const VERTEX_SHADER: u32 = 0x8B31;
+    pub const FRAGMENT_SHADER: u32 = 0x8B30;
+    pub const COMPILE_STATUS: u32 = 0x8B81;
+    pub const LINK_STATUS: u32 = 0x8B82;
+    pub const INFO_LOG_LENGTH: u32 = 0x8B84;
+    pub const ACTIVE_UNIFORMS: u32 = 0x8B86;
+    pub const VERSION: u32 = 0x1F02;
+    pub const RENDERER: u32 = 0x1F01;
+    pub const PACK_ALIGNMENT: u32 = 0x0D05;
+    pub const UNPACK_ALIGNMENT: u32 = 0x0CF5;
 }

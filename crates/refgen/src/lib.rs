@@ -8,9 +8,9 @@
     reason = "GL entry points loaded with eglGetProcAddress are called through raw pointers"
 )]
 
-mod glfns;
+pub mod glfns;
 pub mod mesa;
-mod target;
+pub mod target;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -10,8 +10,8 @@ use vitrail_scene::target::{ElementSource, GlTarget, Pointer, ProgramInfo, Shade
 use crate::glfns::{Gl, enums as e};
 
 /// A current GL context driven by the scene loader.
-pub(crate) struct MesaGl {
-    pub(crate) gl: Gl,
+pub struct MesaGl {
+    pub gl: Gl,
 }
 
 fn ptr(p: Pointer<'_>) -> *const c_void {
