@@ -239,6 +239,7 @@ fn strict_110(
                 }
             }
             Item::Func(f) => {
+                func_rules(toks, items, f, scan, port, out, d);
                 // §6.1: the return type is a type, not a qualified one.
                 for k in f.ret.clone() {
                     let q = toks[k].text.as_str();
@@ -276,6 +277,11 @@ fn strict_110(
         if !t.is_ident() || !v110(i) {
             continue;
         }
+        // `.length()` on arrays is GLSL 1.20 (§5.9 of 1.20).
+        if t.is("length") && i > 0 && toks[i - 1].is(".") && next.is_some_and(|n| n.is("(")) {
+            let msg = "the array `.length()` method is GLSL 1.20, not 1.10".to_string();
+            out.push(d(port, i, msg));
+        }
         // Non-square matrices (`mat2x3` …, and the `mat2x2` spellings) are GLSL 1.20 (§4.1.6
         // of 1.20); in 1.10 they are not types.
         let non_square = t.text.len() == 6
@@ -306,6 +312,106 @@ fn strict_110(
                 toks[i + 2].text
             );
             out.push(d(port, i, msg));
+        }
+    }
+}
+
+/// Rules on one function definition or prototype (GLSL 1.10 §6.1).
+#[allow(clippy::too_many_arguments)]
+fn func_rules(
+    toks: &[Tok],
+    items: &[Item],
+    f: &crate::items::Func,
+    scan: &StageScan,
+    port: Severity,
+    out: &mut Vec<Diagnostic>,
+    d: &dyn Fn(Severity, usize, String) -> Diagnostic,
+) {
+    let name = &toks[f.name].text;
+    // §4.2.7 / §6.1: a function and a structure cannot share a name in one scope (a
+    // structure in a function body is in another scope).
+    let global_struct = items
+        .iter()
+        .any(|it| matches!(it, Item::Decl(dc) if dc.struct_body.is_some() && dc.ty_name == *name));
+    if global_struct {
+        let msg = format!("function `{name}` has the name of a structure (GLSL 1.10 §4.2.7)");
+        out.push(d(Severity::Error, f.name, msg));
+    }
+    let Some(body) = &f.body else { return };
+    // §6.1 / §6.4: a non-void function returns a value (Mesa rejects one with no `return`).
+    let void = toks.get(f.ret.start).is_some_and(|t| t.is("void"));
+    if !void && !toks[body.clone()].iter().any(|t| t.is("return")) {
+        let msg = format!(
+            "function `{name}` has a non-void return type but no `return` statement (GLSL 1.10 §6.1)"
+        );
+        out.push(d(port, f.name, msg));
+    }
+    let params: Vec<&str> = f
+        .params
+        .iter()
+        .filter_map(|p| p.name.map(|n| toks[n].text.as_str()))
+        .collect();
+    for p in &f.params {
+        // §6.1: in a definition every parameter is named (`f(void)` aside).
+        if p.name.is_none() && !toks[p.ty].is("void") {
+            let msg =
+                format!("a parameter of the definition of `{name}` has no name (GLSL 1.10 §6.1)");
+            out.push(d(Severity::Error, p.range.start, msg));
+        }
+    }
+    // §6.1: the parameters are in the scope of the body's outer block, so redeclaring one
+    // there is a redefinition in the same scope.
+    let mut depth = 0;
+    for k in body.clone() {
+        match toks[k].text.as_str() {
+            "{" => depth += 1,
+            "}" => depth -= 1,
+            _ => {}
+        }
+        if depth == 1
+            && toks[k].is_ident()
+            && params.contains(&toks[k].text.as_str())
+            && scan.is_type(&toks[k - 1].text)
+            && toks
+                .get(k + 1)
+                .is_some_and(|n| matches!(n.text.as_str(), ";" | "=" | "," | "["))
+        {
+            let msg = format!(
+                "`{}` redeclares a parameter of `{name}` in the same scope (GLSL 1.10 §6.1)",
+                toks[k].text
+            );
+            out.push(d(Severity::Error, k, msg));
+        }
+    }
+    // §6.1.1: a definition's parameter qualifiers match its prototype's (`in` is the default).
+    let quals = |g: &crate::items::Func| -> Vec<(String, Vec<String>)> {
+        g.params
+            .iter()
+            .map(|p| {
+                let mut q: Vec<String> = p
+                    .quals
+                    .clone()
+                    .map(|k| toks[k].text.clone())
+                    .filter(|q| q != "in")
+                    .collect();
+                q.sort();
+                (toks[p.ty].text.clone(), q)
+            })
+            .collect()
+    };
+    let mine = quals(f);
+    for item in items {
+        let Item::Func(g) = item else { continue };
+        if g.body.is_some() || toks[g.name].text != *name || g.params.len() != f.params.len() {
+            continue;
+        }
+        let theirs = quals(g);
+        let same_types = mine.iter().zip(&theirs).all(|(a, b)| a.0 == b.0);
+        if same_types && mine != theirs {
+            let msg = format!(
+                "the parameter qualifiers of `{name}` differ from its prototype's (GLSL 1.10 §6.1.1)"
+            );
+            out.push(d(Severity::Error, f.name, msg));
         }
     }
 }

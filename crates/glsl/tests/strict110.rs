@@ -109,3 +109,67 @@ fn non_square_matrices_and_matrix_from_matrix_are_glsl_120() {
     )
     .unwrap_or_else(|e| panic!("{e:?}"));
 }
+
+#[test]
+fn function_definition_rules() {
+    // No `return` in a non-void function.
+    rejects(
+        Stage::Vertex,
+        "vec4 foo(float x)\n{\n  vec4 v;\n  v.x = x;\n}\nvoid main() { gl_Position = foo(2.0); }\n",
+        "no `return`",
+        1,
+        6,
+    );
+    // A parameter of a definition without a name.
+    rejects(
+        Stage::Vertex,
+        "float a(float x, float )\n{\n  return x;\n}\nvoid main() { gl_Position = vec4(a(1.0, 2.0)); }\n",
+        "has no name",
+        1,
+        18,
+    );
+    // A parameter redeclared in the body's outer block (an inner block may hide it).
+    rejects(
+        Stage::Vertex,
+        "void a(float x, float y)\n{\n\tfloat x;\n\tx = y;\n}\nvoid main() { gl_Position = vec4(0.0); }\n",
+        "redeclares a parameter",
+        3,
+        8,
+    );
+    compile(
+        Stage::Vertex,
+        "float a(float x) { { float x = 2.0; return x; } }\nvoid main() { gl_Position = vec4(a(1.0)); }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+    // Prototype and definition disagree on `const`.
+    rejects(
+        Stage::Fragment,
+        "void f(const in int i);\nvoid main() { int i; f(i); }\nvoid f(in int i) { i = 3; }\n",
+        "differ from its prototype",
+        3,
+        6,
+    );
+}
+
+#[test]
+fn global_struct_and_function_names_clash_but_a_local_struct_does_not() {
+    let f = "vec4 foo(vec4 a, vec4 b) { return vec4(dot(a, b)); }\n";
+    let clash =
+        format!("{f}struct foo {{ float f; }};\nvoid main() {{ gl_Position = gl_Vertex; }}\n");
+    rejects(Stage::Vertex, &clash, "name of a structure", 1, 6);
+    let local =
+        format!("{f}void main() {{ struct foo {{ float f; }}; gl_Position = gl_Vertex; }}\n");
+    compile(Stage::Vertex, &local, true).unwrap_or_else(|e| panic!("{e:?}"));
+}
+
+#[test]
+fn array_length_method_is_glsl_120() {
+    rejects(
+        Stage::Fragment,
+        "void main()\n{\n   float a[5];\n   gl_FragColor = vec4(float(a.length()));\n}\n",
+        "`.length()`",
+        4,
+        32,
+    );
+}
