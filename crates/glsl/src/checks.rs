@@ -239,7 +239,7 @@ fn strict_110(
                 }
             }
             Item::Func(f) => {
-                func_rules(toks, items, f, scan, port, out, d);
+                func_rules(toks, items, f, scan, units, port, out, d);
                 // §6.1: the return type is a type, not a qualified one.
                 for k in f.ret.clone() {
                     let q = toks[k].text.as_str();
@@ -257,8 +257,82 @@ fn strict_110(
             Item::Other(_) => {}
         }
     }
+    let void_funcs: HashSet<&str> = items
+        .iter()
+        .filter_map(|it| match it {
+            Item::Func(f) if toks.get(f.ret.start).is_some_and(|t| t.is("void")) => {
+                Some(toks[f.name].text.as_str())
+            }
+            _ => None,
+        })
+        .collect();
+    let rect_disabled: HashSet<usize> = units
+        .iter()
+        .enumerate()
+        .filter(|(_, u)| extension_disabled(&u.text, "GL_ARB_texture_rectangle"))
+        .map(|(k, _)| k)
+        .collect();
+    // Inside `const T x = …;`: the index of the `;` that ends it.
+    let mut const_init_end = None;
     for (i, t) in toks.iter().enumerate() {
         let next = toks.get(i + 1);
+        if const_init_end.is_some_and(|e| i >= e) {
+            const_init_end = None;
+        }
+        if t.is("const")
+            && toks.get(i + 3).is_some_and(|e| e.is("="))
+            && let Some(end) = (i..toks.len()).find(|&k| toks[k].is(";"))
+        {
+            const_init_end = Some(end);
+        }
+        // §4.3.2 of 1.10: a const is initialised with a constant expression, and a function
+        // call (built-in or user) is not one before GLSL 1.20.
+        if const_init_end.is_some()
+            && t.is_ident()
+            && next.is_some_and(|n| n.is("("))
+            && !scan.is_type(&t.text)
+            && v110(i)
+        {
+            let msg = format!(
+                "the initialiser of a `const` calls `{}`: function calls are not constant expressions in GLSL 1.10 (§4.3.2)",
+                t.text
+            );
+            out.push(d(port, i, msg));
+        }
+        // §5.1: operators do not apply to `void`.
+        if matches!(t.text.as_str(), "+" | "-" | "!")
+            && next.is_some_and(|n| void_funcs.contains(n.text.as_str()))
+            && toks.get(i + 2).is_some_and(|n| n.is("("))
+        {
+            let msg = format!(
+                "operator `{}` applied to the void result of `{}` (GLSL 1.10 §5.1)",
+                t.text,
+                toks[i + 1].text
+            );
+            out.push(d(Severity::Error, i, msg));
+        }
+        // §4.1.9: arrays have one dimension (`T a[2][2]` is not GLSL 1.10).
+        if t.is_ident()
+            && i > 0
+            && scan.is_type(&toks[i - 1].text)
+            && next.is_some_and(|n| n.is("["))
+        {
+            let close = crate::items::matching(toks, i + 1, "[", "]");
+            if toks.get(close + 1).is_some_and(|n| n.is("[")) {
+                let msg = format!(
+                    "`{}` is declared as an array of arrays, which GLSL 1.10 does not have (§4.1.9)",
+                    t.text
+                );
+                out.push(d(Severity::Error, i, msg));
+            }
+        }
+        if rect_disabled.contains(&t.unit) && t.text.starts_with("sampler2DRect") {
+            let msg = format!(
+                "`{}` needs GL_ARB_texture_rectangle, which this shader disables (#extension)",
+                t.text
+            );
+            out.push(d(Severity::Error, i, msg));
+        }
         // §3.7: `gl_` names are reserved — for locals, parameters, functions and members too
         // (globals are checked with their declaration).
         if t.is_ident()
@@ -316,6 +390,23 @@ fn strict_110(
     }
 }
 
+/// Whether `text` has `#extension <name> : disable` (GLSL 1.10 §3.3).
+fn extension_disabled(text: &str, name: &str) -> bool {
+    text.lines().any(|l| {
+        let l = l.trim_start();
+        let Some(rest) = l.strip_prefix('#') else {
+            return false;
+        };
+        let Some(rest) = rest.trim_start().strip_prefix("extension") else {
+            return false;
+        };
+        let mut parts = rest.split(':');
+        let n = parts.next().unwrap_or("").trim();
+        let b = parts.next().unwrap_or("").trim();
+        n == name && b == "disable"
+    })
+}
+
 /// Rules on one function definition or prototype (GLSL 1.10 §6.1).
 #[allow(clippy::too_many_arguments)]
 fn func_rules(
@@ -323,6 +414,7 @@ fn func_rules(
     items: &[Item],
     f: &crate::items::Func,
     scan: &StageScan,
+    units: &[SourceUnit],
     port: Severity,
     out: &mut Vec<Diagnostic>,
     d: &dyn Fn(Severity, usize, String) -> Diagnostic,
@@ -352,6 +444,15 @@ fn func_rules(
         .filter_map(|p| p.name.map(|n| toks[n].text.as_str()))
         .collect();
     for p in &f.params {
+        // GLSL 1.10 §6.1.1: arrays are passed `in` only (out/inout arrays are GLSL 1.20).
+        let q: Vec<&str> = p.quals.clone().map(|k| toks[k].text.as_str()).collect();
+        if (q.contains(&"out") || q.contains(&"inout"))
+            && toks[p.range.clone()].iter().any(|t| t.is("["))
+            && crate::pp::sniff_version(&units[toks[p.ty].unit].text) == 110
+        {
+            let msg = "an array cannot be an `out` or `inout` parameter in GLSL 1.10".to_string();
+            out.push(d(port, p.range.start, msg));
+        }
         // §6.1: in a definition every parameter is named (`f(void)` aside).
         if p.name.is_none() && !toks[p.ty].is("void") {
             let msg =

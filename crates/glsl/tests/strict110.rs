@@ -173,3 +173,64 @@ fn array_length_method_is_glsl_120() {
         32,
     );
 }
+
+#[test]
+fn const_initialisers_cannot_call_functions_in_110() {
+    rejects(
+        Stage::Fragment,
+        "#version 110\nvoid main() {\n   const float one = abs(-1.0);\n}\n",
+        "calls `abs`",
+        3,
+        22,
+    );
+    // Constructors of literals are constant expressions.
+    compile(
+        Stage::Fragment,
+        "void main() { const vec4 c = vec4(1.0, 0.0, 0.0, 1.0); gl_FragColor = c; }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}
+
+#[test]
+fn arrays_of_arrays_out_arrays_and_void_operands_are_errors() {
+    rejects(
+        Stage::Fragment,
+        "void main()\n{\n    int array[2][2];\n}\n",
+        "array of arrays",
+        3,
+        9,
+    );
+    rejects(
+        Stage::Vertex,
+        "#version 110\nvoid f(out float x[2])\n{\n}\nvoid main() { gl_Position = vec4(0.0); }\n",
+        "`out` or `inout` parameter",
+        2,
+        8,
+    );
+    rejects(
+        Stage::Vertex,
+        "void f(void)\n{}\nvoid main()\n{\n    +f();\n    gl_Position = vec4(0.0);\n}\n",
+        "void result of `f`",
+        5,
+        5,
+    );
+    // Indexing a matrix array twice is fine.
+    compile(
+        Stage::Vertex,
+        "uniform mat2 m[2];\nvoid main() { gl_Position = vec4(m[1][0][1]); }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}
+
+#[test]
+fn disabled_texture_rectangle_extension_rejects_its_samplers() {
+    rejects(
+        Stage::Fragment,
+        "#extension GL_ARB_texture_rectangle: disable\nuniform sampler2DRect s;\nvoid main() { gl_FragColor = vec4(1.0); }\n",
+        "GL_ARB_texture_rectangle",
+        2,
+        9,
+    );
+}
