@@ -16,6 +16,7 @@ mod names;
 mod pp;
 mod prelude;
 mod render;
+mod rules110;
 mod scan;
 pub mod types;
 
