@@ -62,7 +62,25 @@ pub(crate) fn strict_110(
                     }
                 }
             }
-            Item::Other(_) => {}
+            Item::Other(r) => {
+                // `const float one() { … }`: a qualified return type (§6.1 has none).
+                let q = &toks[r.start];
+                let is_func = toks.get(r.start + 1).is_some_and(|t| scan.is_type(&t.text))
+                    && toks.get(r.start + 2).is_some_and(|t| t.is_ident())
+                    && toks.get(r.start + 3).is_some_and(|t| t.is("("));
+                if is_func
+                    && matches!(
+                        q.text.as_str(),
+                        "const" | "uniform" | "varying" | "attribute"
+                    )
+                {
+                    let msg = format!(
+                        "a function return type cannot be qualified with `{}` (GLSL 1.10 §6.1)",
+                        q.text
+                    );
+                    out.push(d(Severity::Error, r.start, msg));
+                }
+            }
         }
     }
     let void_funcs: HashSet<&str> = items
@@ -80,6 +98,33 @@ pub(crate) fn strict_110(
         .filter(|(_, u)| extension_disabled(&u.text, "GL_ARB_texture_rectangle"))
         .map(|(k, _)| k)
         .collect();
+    // Implicitly sized arrays (`T a[];`, and `gl_TexCoord` unless redeclared with a size):
+    // GLSL 1.10 §4.1.9 allows only constant integral indices into them.
+    let decl_at = |i: usize| {
+        i > 0
+            && toks[i].is_ident()
+            && scan.is_type(&toks[i - 1].text)
+            && toks.get(i + 1).is_some_and(|n| n.is("["))
+    };
+    let mut no_size: HashSet<&str> = HashSet::from(["gl_TexCoord"]);
+    let mut sized: HashSet<&str> = HashSet::new();
+    for i in 0..toks.len() {
+        if decl_at(i) {
+            if toks.get(i + 2).is_some_and(|n| n.is("]")) {
+                no_size.insert(&toks[i].text);
+            } else {
+                sized.insert(&toks[i].text);
+            }
+        }
+    }
+    no_size.retain(|n| !sized.contains(n));
+    let constant_index = |r: std::ops::Range<usize>| {
+        toks[r].iter().all(|t| {
+            t.kind == crate::pp::TokKind::Int
+                || scan.consts.contains_key(&t.text)
+                || matches!(t.text.as_str(), "+" | "-" | "*" | "/" | "(" | ")")
+        })
+    };
     // Inside `const T x = …;`: the index of the `;` that ends it.
     let mut const_init_end = None;
     for (i, t) in toks.iter().enumerate() {
@@ -106,6 +151,21 @@ pub(crate) fn strict_110(
                 t.text
             );
             out.push(d(port, i, msg));
+        }
+        if t.is_ident()
+            && no_size.contains(t.text.as_str())
+            && next.is_some_and(|n| n.is("["))
+            && !decl_at(i)
+            && !(i > 0 && toks[i - 1].is("."))
+        {
+            let close = crate::items::matching(toks, i + 1, "[", "]");
+            if close > i + 2 && close < toks.len() && !constant_index(i + 2..close) {
+                let msg = format!(
+                    "`{}` has no declared size, so it can only be indexed with a constant integral expression (GLSL 1.10 §4.1.9)",
+                    t.text
+                );
+                out.push(d(port, i, msg));
+            }
         }
         // §5.1: operators do not apply to `void`.
         if matches!(t.text.as_str(), "+" | "-" | "!")

@@ -234,3 +234,39 @@ fn disabled_texture_rectangle_extension_rejects_its_samplers() {
         9,
     );
 }
+
+#[test]
+fn qualified_return_types_are_errors() {
+    rejects(
+        Stage::Fragment,
+        "const float one()\n{\n   return 1.0;\n}\nvoid main() { gl_FragColor = vec4(one()); }\n",
+        "return type cannot be qualified with `const`",
+        1,
+        1,
+    );
+}
+
+#[test]
+fn arrays_without_a_size_take_only_constant_indices() {
+    rejects(
+        Stage::Vertex,
+        "uniform int n;\nvoid main()\n{\n\tgl_TexCoord[n] = vec4(0.5);\n\tgl_Position = vec4(0.0);\n}\n",
+        "no declared size",
+        4,
+        2,
+    );
+    rejects(
+        Stage::Vertex,
+        "uniform int i;\nvarying vec4 color;\nvoid main()\n{\n\tfloat a[];\n\ta[1] = 1.0;\n\tcolor = vec4(a[i]);\n\tgl_Position = vec4(0.0);\n}\n",
+        "`a` has no declared size",
+        7,
+        15,
+    );
+    // Redeclared with a size, gl_TexCoord takes any index; constant indices are always fine.
+    compile(
+        Stage::Vertex,
+        "uniform int n;\nvarying vec4 gl_TexCoord[4];\nvoid main() { gl_TexCoord[n] = vec4(0.5); gl_TexCoord[1 + 1] = vec4(1.0); gl_Position = vec4(0.0); }\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}
