@@ -11,6 +11,7 @@ use crate::items::{Func, Item, matching};
 
 mod body;
 mod decls;
+mod swizzle;
 use crate::names::naga_reserved;
 use crate::pp::Tok;
 use crate::prelude;
@@ -200,6 +201,11 @@ impl Lowerer<'_> {
 
     fn tok_inner(&mut self, i: usize, end: usize) -> usize {
         let t = &self.toks[i];
+        if t.is(".")
+            && let Some(n) = self.swizzle(i, end)
+        {
+            return n;
+        }
         let arg_start = i > 0 && matches!(self.toks[i - 1].text.as_str(), "(" | ",");
         let in_float_ctor = self.ctor_of.get(i).copied().flatten().is_some();
         if in_float_ctor && arg_start && t.kind == crate::pp::TokKind::Int {
