@@ -269,6 +269,12 @@ pub fn link_program(
         },
     );
     link_errors.extend(link::attribute_overflow(&map, &vs.scan, &vat));
+    link_errors.extend(link::repeated_initialisers(
+        &vs.toks, &vs.items, &vs.scan, &vat,
+    ));
+    link_errors.extend(link::repeated_initialisers(
+        &fs.toks, &fs.items, &fs.scan, &fat,
+    ));
     let v = vs.back(&map, false);
     let f = fs.back(&map, false);
     let (v, f) = match (v, f) {

@@ -130,6 +130,60 @@ pub(crate) fn attribute_overflow(
         .collect()
 }
 
+/// GLSL 1.10 §4.3 / Mesa's linker: a global initialised in several units of a stage is one
+/// variable, so the initialisers must be the same constant expression (the same tokens, and no
+/// names or calls, which could differ per unit).
+pub(crate) fn repeated_initialisers(
+    toks: &[crate::pp::Tok],
+    items: &[crate::items::Item],
+    scan: &StageScan,
+    at: &dyn Fn(usize) -> Option<crate::SourceLocation>,
+) -> Vec<Diagnostic> {
+    use crate::items::{Item, Storage};
+    let mut first: HashMap<&str, (usize, Vec<&str>)> = HashMap::new();
+    let mut out = Vec::new();
+    for item in items {
+        let Item::Decl(d) = item else { continue };
+        if !matches!(d.storage, Storage::None | Storage::Const) {
+            continue;
+        }
+        for x in &d.decls {
+            let Some(init) = &x.init else { continue };
+            let name = toks[x.name].text.as_str();
+            let text: Vec<&str> = toks[init.clone()].iter().map(|t| t.text.as_str()).collect();
+            let Some((tok0, text0)) = first.get(name) else {
+                first.insert(name, (x.name, text));
+                continue;
+            };
+            if toks[*tok0].unit == toks[x.name].unit {
+                continue; // a redefinition in one unit is the compiler's to report
+            }
+            let constant = toks[init.clone()]
+                .iter()
+                .all(|t| !t.is_ident() || scan.is_type(&t.text));
+            let why = if *text0 != text {
+                "a different initialiser"
+            } else if !constant {
+                "an initialiser that is not a constant expression"
+            } else {
+                continue;
+            };
+            let note = match at(*tok0) {
+                Some(l) => format!("first initialised at {}:{}:{}", l.unit, l.line, l.column),
+                None => "first initialised in another shader".into(),
+            };
+            out.push(err(
+                format!(
+                    "global `{name}` is initialised in several shaders of the stage with {why}"
+                ),
+                at(x.name),
+                vec![note],
+            ));
+        }
+    }
+    out
+}
+
 /// Link checks between the two stages' declarations.
 pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
     let mut out = Vec::new();
@@ -169,6 +223,13 @@ pub(crate) fn check(vs: &StageRef<'_>, fs: &StageRef<'_>) -> Vec<Diagnostic> {
         match vs.scan.varyings.iter().find(|w| w.name == v.name) {
             None if v.used => out.push(err(
                 format!("varying `{}` is read by the fragment shader but not declared by the vertex shader", v.name),
+                (fs.at)(v.tok),
+                vec![],
+            )),
+            // GL 2.1 §2.15.3 / Mesa: a varying the fragment stage reads must be written by
+            // the vertex stage; one the vertex stage only declares never is.
+            Some(w) if v.used && !w.used => out.push(err(
+                format!("varying `{}` is read by the fragment shader but never written by the vertex shader", v.name),
                 (fs.at)(v.tok),
                 vec![],
             )),

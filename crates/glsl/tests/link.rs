@@ -302,3 +302,56 @@ fn implicitly_sized_global_array_takes_its_largest_constant_index() {
     let p = link_program(&[v], &[f1, f2], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
     assert_eq!(global_array_len(&p.fragment.module, "a"), Some(4));
 }
+
+#[test]
+fn varying_declared_but_never_written_by_the_vertex_stage_fails_when_read() {
+    let v = u(
+        "v.vert",
+        "varying vec4 foo;\nvoid main() { gl_Position = ftransform(); }\n",
+    );
+    let f = u(
+        "f.frag",
+        "varying vec4 foo;\nvoid main() { gl_FragColor = foo; }\n",
+    );
+    let d = link_program(&[v], &[f], &Options::default()).expect_err("foo is never written");
+    assert!(
+        d.items
+            .iter()
+            .any(|e| e.message.contains("never written") && e.message.contains("`foo`")),
+        "{d}"
+    );
+}
+
+#[test]
+fn a_global_initialised_in_two_units_needs_the_same_constant() {
+    let main = "void main() { gl_Position = gl_Vertex * g; }\n";
+    let link = |a: &str, b: &str| {
+        link_program(
+            &[u("a.vert", a), u("b.vert", &format!("{b}{main}"))],
+            &[u("f.frag", FS)],
+            &Options::default(),
+        )
+    };
+    // Different constants.
+    let d = link("float g = 1.0;\n", "float g = 2.0;\n").expect_err("mismatch");
+    assert!(
+        d.items
+            .iter()
+            .any(|e| e.message.contains("different initialiser") && e.location.is_some()),
+        "{d}"
+    );
+    // The same non-constant expression.
+    let uni = "uniform float s;\n";
+    let d = link(
+        &format!("{uni}float g = sin(s);\n"),
+        &format!("{uni}float g = sin(s);\n"),
+    )
+    .expect_err("not constant");
+    assert!(
+        d.items.iter().any(|e| e.message.contains("not a constant")),
+        "{d}"
+    );
+    // The same constant, or a single initialiser: one variable, fine.
+    link("float g = 2.0;\n", "float g = 2.0;\n").unwrap_or_else(|d| panic!("{d}"));
+    link("float g;\n", "float g = 1.0;\n").unwrap_or_else(|d| panic!("{d}"));
+}
