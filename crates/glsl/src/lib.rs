@@ -269,6 +269,16 @@ pub fn link_program(
         },
     );
     link_errors.extend(link::attribute_overflow(&map, &vs.scan, &vat));
+    // GLSL 1.10 §7.1: "All executions of a well-formed vertex shader must write a value into"
+    // gl_Position; Mesa (strict mode's model) refuses to link one that never does.
+    if opts.strict && !vs.scan.idents.contains_key("gl_Position") {
+        link_errors.push(Diagnostic {
+            severity: Severity::Error,
+            message: "the vertex shader never writes `gl_Position` (GLSL 1.10 §7.1)".into(),
+            location: None,
+            notes: vec![],
+        });
+    }
     link_errors.extend(link::repeated_initialisers(
         &vs.toks, &vs.items, &vs.scan, &vat,
     ));

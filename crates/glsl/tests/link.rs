@@ -224,13 +224,28 @@ fn matrix_varying_travels_as_consecutive_columns() {
 }
 
 #[test]
-fn vertex_shader_without_gl_position_is_allowed() {
+fn vertex_shader_without_gl_position_is_allowed_only_when_lenient() {
     let v = u("v.vert", "varying float k;\nvoid main() { k = 1.0; }\n");
     let f = u(
         "f.frag",
         "varying float k;\nvoid main() { gl_FragColor = vec4(k); }\n",
     );
-    link_program(&[v], &[f], &Options::default()).unwrap_or_else(|d| panic!("{d}"));
+    link_program(
+        std::slice::from_ref(&v),
+        std::slice::from_ref(&f),
+        &Options::default(),
+    )
+    .unwrap_or_else(|d| panic!("{d}"));
+    // Strict mode follows Mesa: a link error (GLSL 1.10 §7.1 says gl_Position must be written).
+    let strict = Options {
+        strict: true,
+        ..Options::default()
+    };
+    let d = link_program(&[v], &[f], &strict).expect_err("no gl_Position in strict mode");
+    assert!(
+        d.items.iter().any(|e| e.message.contains("`gl_Position`")),
+        "{d}"
+    );
 }
 
 #[test]
