@@ -1,5 +1,6 @@
 //! Swizzled and matrix-column l-values (GLSL 1.10 §5.5, §5.8) reach naga in forms it can
-//! store through; the expected texts are the hand-composed swizzles.
+//! store through, and `?:` statements with void operands (§5.9) become `if`s; the expected
+//! texts are written by hand.
 
 use vitrail_glsl::{Options, SourceUnit, Stage, compile_stage};
 
@@ -59,4 +60,20 @@ fn struct_members_named_like_swizzles_are_left_alone() {
         "struct S { vec4 xy; };\nvoid main() { S s; s.xy = vec4(1.0); s.xy.x = 2.0; gl_Position = s.xy; }\n",
     );
     assert!(l.contains("s.xy.x=2.0"), "{l}");
+}
+
+#[test]
+fn void_ternary_statement_becomes_an_if() {
+    let l = lowered(
+        Stage::Fragment,
+        "uniform float f;\nvoid good(void) { gl_FragColor = vec4(0.0, 1.0, 0.0, 1.0); }\n\
+         void bad(void) { gl_FragColor = vec4(1.0); }\nvoid main() { f > 0.5 ? good() : bad(); }\n",
+    );
+    assert!(l.contains("if(f>0.5){good();}else{bad();}"), "{l}");
+    // A `?:` value in an assignment is left to naga.
+    let l = lowered(
+        Stage::Fragment,
+        "uniform float f;\nvoid main() { float x = 0.0; x = f > 0.5 ? 1.0 : 0.5; gl_FragColor = vec4(x); }\n",
+    );
+    assert!(l.contains("x=f>0.5?1.0:0.5;"), "{l}");
 }

@@ -188,6 +188,10 @@ impl Lowerer<'_> {
                     continue;
                 }
             }
+            if stmt_start && let Some(next) = self.ternary_statement(i, close) {
+                i = next;
+                continue;
+            }
             if stmt_start && self.local_decl(i, close) {
                 i = stmt_end(self.toks, i, close) + 1;
                 continue;
@@ -200,6 +204,66 @@ impl Lowerer<'_> {
             self.emit(format!("{ret} __glx_ret; return __glx_ret;"), close);
         }
         self.emit("}", close);
+    }
+
+    /// `c ? f() : g();` as a statement (legal with void operands, GLSL 1.10 §5.9), which
+    /// naga rejects: emitted as `if (c) { f(); } else { g(); }`, the same evaluation. Returns
+    /// the token after the `;` when it applied.
+    pub(super) fn ternary_statement(&mut self, i: usize, close: usize) -> Option<usize> {
+        let toks = self.toks;
+        let t = &toks[i];
+        let keyword = matches!(
+            t.text.as_str(),
+            "return" | "if" | "else" | "for" | "while" | "do" | "break" | "continue" | "discard"
+        );
+        if keyword || self.scan.is_type(&t.text) || t.is("const") {
+            return None;
+        }
+        let end = stmt_end(toks, i, close);
+        if end >= close || !toks[end].is(";") {
+            return None;
+        }
+        let mut depth = 0i32;
+        let mut question = None;
+        let mut colon = None;
+        let mut nested = 0;
+        for (k, tk) in toks.iter().enumerate().take(end).skip(i) {
+            match tk.text.as_str() {
+                "(" | "[" | "{" => depth += 1,
+                ")" | "]" | "}" => depth -= 1,
+                "=" | "+=" | "-=" | "*=" | "/=" if depth == 0 => return None,
+                "?" if depth == 0 => {
+                    if question.is_none() {
+                        question = Some(k);
+                    } else {
+                        nested += 1;
+                    }
+                }
+                ":" if depth == 0 && question.is_some() => {
+                    if nested == 0 {
+                        colon = Some(k);
+                        break;
+                    }
+                    nested -= 1;
+                }
+                _ => {}
+            }
+        }
+        let (q, c) = (question?, colon?);
+        self.emit("if", i);
+        self.emit("(", i);
+        self.range(i..q);
+        self.emit(")", q);
+        self.emit("{", q);
+        self.range(q + 1..c);
+        self.emit(";", c);
+        self.emit("}", c);
+        self.emit("else", c);
+        self.emit("{", c);
+        self.range(c + 1..end);
+        self.emit(";", end);
+        self.emit("}", end);
+        Some(end + 1)
     }
 
     /// `while (T x = e) S` (a condition declaration, GLSL 1.10 §6.3), which naga cannot parse:
