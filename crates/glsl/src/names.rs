@@ -173,3 +173,13 @@ fn demangle_ident(w: &str) -> String {
     }
     w.into()
 }
+
+/// `matCxR` with C ≠ R or the `mat2x2` spellings: GLSL 1.20 types, plain identifiers in 1.10.
+pub(crate) fn non_square_matrix(n: &str) -> bool {
+    let b = n.as_bytes();
+    b.len() == 6
+        && n.starts_with("mat")
+        && b[4] == b'x'
+        && matches!(b[3], b'2'..=b'4')
+        && matches!(b[5], b'2'..=b'4')
+}

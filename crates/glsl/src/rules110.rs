@@ -226,11 +226,7 @@ pub(crate) fn strict_110(
         }
         // Non-square matrices (`mat2x3` …, and the `mat2x2` spellings) are GLSL 1.20 (§4.1.6
         // of 1.20); in 1.10 they are not types.
-        let non_square = t.text.len() == 6
-            && t.text.starts_with("mat")
-            && t.text.as_bytes()[4] == b'x'
-            && matches!(t.text.as_bytes()[3], b'2'..=b'4')
-            && matches!(t.text.as_bytes()[5], b'2'..=b'4');
+        let non_square = crate::names::non_square_matrix(&t.text);
         let used_as_type = next.is_some_and(|n| n.is_ident() || n.is("(") || n.is("["));
         if non_square && used_as_type && !scan.declared.contains(&t.text) {
             let msg = format!(

@@ -270,3 +270,13 @@ fn arrays_without_a_size_take_only_constant_indices() {
     )
     .unwrap_or_else(|e| panic!("{e:?}"));
 }
+
+#[test]
+fn non_square_matrix_names_are_identifiers_in_110() {
+    compile(
+        Stage::Fragment,
+        "void main()\n{\n\tfloat mat4x2 = 1.0;\n\tgl_FragColor = vec4(0.0, mat4x2, 0.0, 0.0);\n}\n",
+        true,
+    )
+    .unwrap_or_else(|e| panic!("{e:?}"));
+}

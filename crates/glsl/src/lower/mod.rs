@@ -372,6 +372,11 @@ impl Lowerer<'_> {
             self.emit(")", i);
             return used;
         }
+        if crate::names::non_square_matrix(n) && self.scan.declared.contains(n) {
+            // `float mat4x2;`: an identifier in GLSL 1.10 (the type is 1.20), a type to naga.
+            self.emit(format!("_r_{n}"), i);
+            return 1;
+        }
         if naga_reserved(n) {
             // Texture type names followed by `(` are naga constructors: keep those.
             let keep = call && n.starts_with("texture");
