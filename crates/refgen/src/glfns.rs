@@ -45,6 +45,15 @@ gl_fns! {
     Enable = "glEnable": fn(u32);
     Disable = "glDisable": fn(u32);
     CullFace = "glCullFace": fn(u32);
+    BlendFunc = "glBlendFunc": fn(u32, u32);
+    BlendEquation = "glBlendEquation": fn(u32);
+    DepthFunc = "glDepthFunc": fn(u32);
+    DepthMask = "glDepthMask": fn(u8);
+    ShadeModel = "glShadeModel": fn(u32);
+    PointSize = "glPointSize": fn(f32);
+    LineWidth = "glLineWidth": fn(f32);
+    TexEnvi = "glTexEnvi": fn(u32, u32, i32);
+    TexEnvfv = "glTexEnvfv": fn(u32, u32, *const f32);
     MatrixMode = "glMatrixMode": fn(u32);
     LoadIdentity = "glLoadIdentity": fn();
     PushMatrix = "glPushMatrix": fn();

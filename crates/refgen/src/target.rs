@@ -203,6 +203,47 @@ impl GlTarget for MesaGl {
         // SAFETY: see the impl's comment.
         unsafe { (self.gl.CullFace)(mode) }
     }
+    fn blend_func(&mut self, sfactor: u32, dfactor: u32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.BlendFunc)(sfactor, dfactor) }
+    }
+    fn blend_equation(&mut self, mode: u32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.BlendEquation)(mode) }
+    }
+    fn depth_func(&mut self, func: u32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.DepthFunc)(func) }
+    }
+    fn depth_mask(&mut self, flag: bool) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.DepthMask)(flag as u8) }
+    }
+    fn shade_model(&mut self, mode: u32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.ShadeModel)(mode) }
+    }
+    fn point_size(&mut self, size: f32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.PointSize)(size) }
+    }
+    fn line_width(&mut self, width: f32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.LineWidth)(width) }
+    }
+    fn tex_env_i(&mut self, target: u32, pname: u32, param: i32) {
+        // SAFETY: see the impl's comment.
+        unsafe { (self.gl.TexEnvi)(target, pname, param) }
+    }
+    fn tex_env_fv(&mut self, target: u32, pname: u32, params: &[f32]) {
+        // glTexEnvfv reads 4 floats for GL_TEXTURE_ENV_COLOR, 1 otherwise: pad to 4.
+        let mut p = [0.0f32; 4];
+        for (d, s) in p.iter_mut().zip(params) {
+            *d = *s;
+        }
+        // SAFETY: see the impl's comment; `p` holds 4 floats.
+        unsafe { (self.gl.TexEnvfv)(target, pname, p.as_ptr()) }
+    }
     fn matrix_mode(&mut self, mode: u32) {
         // SAFETY: see the impl's comment.
         unsafe { (self.gl.MatrixMode)(mode) }

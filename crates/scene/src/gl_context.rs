@@ -28,6 +28,33 @@ impl GlTarget for Context {
     fn cull_face(&mut self, mode: u32) {
         Context::cull_face(self, mode)
     }
+    fn blend_func(&mut self, sfactor: u32, dfactor: u32) {
+        Context::blend_func(self, sfactor, dfactor)
+    }
+    fn blend_equation(&mut self, mode: u32) {
+        Context::blend_equation(self, mode)
+    }
+    fn depth_func(&mut self, func: u32) {
+        Context::depth_func(self, func)
+    }
+    fn depth_mask(&mut self, flag: bool) {
+        Context::depth_mask(self, flag)
+    }
+    fn shade_model(&mut self, mode: u32) {
+        Context::shade_model(self, mode)
+    }
+    fn point_size(&mut self, size: f32) {
+        Context::point_size(self, size)
+    }
+    fn line_width(&mut self, width: f32) {
+        Context::line_width(self, width)
+    }
+    fn tex_env_i(&mut self, target: u32, pname: u32, param: i32) {
+        Context::tex_env_i(self, target, pname, param)
+    }
+    fn tex_env_fv(&mut self, target: u32, pname: u32, params: &[f32]) {
+        Context::tex_env_fv(self, target, pname, params)
+    }
     fn matrix_mode(&mut self, mode: u32) {
         Context::matrix_mode(self, mode)
     }

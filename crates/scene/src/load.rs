@@ -6,8 +6,8 @@ use std::collections::BTreeMap;
 use crate::error::SceneError;
 use crate::mesh::{DrawStyle, Mesh, Primitive};
 use crate::model::{
-    Arrays, Color, Cull, LightDesc, MagFilter, MaterialDesc, MinFilter, Projection, Space,
-    Transform, Wrap,
+    Arrays, BlendEquation, BlendFactor, Color, Cull, DepthFunc, LightDesc, MagFilter, MaterialDesc,
+    MinFilter, PrimitiveMode, Projection, ShadeModel, Space, TexEnvMode, Transform, Wrap,
 };
 use crate::scene::Scene;
 use crate::shadertoy::{FrameTime, auto_uniforms, fit};
@@ -319,6 +319,9 @@ pub fn draw(scene: &Scene, loaded: &Loaded, gl: &mut impl GlTarget, t: FrameTime
     gl.viewport(0, 0, w as i32, h as i32);
     let c = d.render.clear_color.0;
     gl.clear_color(c[0], c[1], c[2], c[3]);
+    // glClear honours the depth write mask (GL 2.1 §4.2.3): a scene's depth_mask = false
+    // must not keep the next frame from clearing depth.
+    gl.depth_mask(true);
     gl.clear(gl::COLOR_BUFFER_BIT | gl::DEPTH_BUFFER_BIT);
     set_cap(gl, gl::DEPTH_TEST, d.render.depth_test);
     set_cap(gl, gl::LIGHTING, d.render.lighting);
@@ -333,6 +336,23 @@ pub fn draw(scene: &Scene, loaded: &Loaded, gl: &mut impl GlTarget, t: FrameTime
             });
         }
     }
+    match d.render.blend {
+        None => gl.disable(gl::BLEND),
+        Some(b) => {
+            gl.enable(gl::BLEND);
+            gl.blend_func(blend_factor(b.src), blend_factor(b.dst));
+            gl.blend_equation(blend_equation(b.equation));
+        }
+    }
+    gl.depth_func(depth_func(d.render.depth_func));
+    gl.depth_mask(d.render.depth_mask);
+    gl.shade_model(match d.render.shade_model {
+        ShadeModel::Flat => gl::FLAT,
+        ShadeModel::Smooth => gl::SMOOTH,
+    });
+    // Fixed-function fragment processing (no fragment shader) textures only from the units
+    // whose GL_TEXTURE_2D is enabled (GL 2.1 §3.8.15); a fragment shader ignores the enables.
+    let ff_texturing = scene.fragment.is_none();
 
     // Projection (GL 2.1 §2.11.2; gluPerspective, aspect from the viewport).
     let cam = &d.camera;
@@ -419,11 +439,22 @@ pub fn draw(scene: &Scene, loaded: &Loaded, gl: &mut impl GlTarget, t: FrameTime
         }
         let Color(col) = obj.desc.color.unwrap_or(Color([1.0; 4]));
         gl.color_4f(col[0], col[1], col[2], col[3]);
-        for &(unit, id) in &lo.textures {
+        for (&(unit, id), t) in lo.textures.iter().zip(&obj.textures) {
             gl.active_texture(gl::TEXTURE0 + unit);
             gl.bind_texture(gl::TEXTURE_2D, id);
+            if ff_texturing {
+                gl.enable(gl::TEXTURE_2D);
+                gl.tex_env_i(
+                    gl::TEXTURE_ENV,
+                    gl::TEXTURE_ENV_MODE,
+                    tex_env_mode(t.desc.env) as i32,
+                );
+                gl.tex_env_fv(gl::TEXTURE_ENV, gl::TEXTURE_ENV_COLOR, &t.desc.env_color.0);
+            }
         }
         gl.active_texture(gl::TEXTURE0);
+        gl.point_size(obj.desc.point_size.unwrap_or(1.0));
+        gl.line_width(obj.desc.line_width.unwrap_or(1.0));
         for (loc, v) in frame_values
             .iter()
             .filter(|(_, v)| !lo.uniforms.iter().any(|(_, u)| u.name == v.name))
@@ -431,7 +462,21 @@ pub fn draw(scene: &Scene, loaded: &Loaded, gl: &mut impl GlTarget, t: FrameTime
         {
             set_uniform(gl, *loc, v);
         }
-        draw_mesh(gl, &obj.mesh, lo.buffers, obj.desc.arrays);
+        draw_mesh(
+            gl,
+            &obj.mesh,
+            lo.buffers,
+            obj.desc.arrays,
+            obj.desc.primitive,
+        );
+        if ff_texturing && !lo.textures.is_empty() {
+            // The next object may have no texture: leave no unit enabled behind.
+            for &(unit, _) in &lo.textures {
+                gl.active_texture(gl::TEXTURE0 + unit);
+                gl.disable(gl::TEXTURE_2D);
+            }
+            gl.active_texture(gl::TEXTURE0);
+        }
         gl.pop_matrix();
     }
     gl.use_program(0);
@@ -505,7 +550,13 @@ fn set_uniform(gl: &mut impl GlTarget, loc: i32, v: &UniformValue) {
 }
 
 /// Arrays bound (VBOs or client memory), then glDrawArrays / glDrawElements.
-fn draw_mesh(gl: &mut impl GlTarget, m: &Mesh, buffers: [u32; 5], arrays: Arrays) {
+fn draw_mesh(
+    gl: &mut impl GlTarget,
+    m: &Mesh,
+    buffers: [u32; 5],
+    arrays: Arrays,
+    primitive: Option<PrimitiveMode>,
+) {
     let vbo = arrays == Arrays::Vbo;
     let normals: Vec<f32> = m.normals.iter().flatten().copied().collect();
     let positions: Vec<f32> = m.positions.iter().flatten().copied().collect();
@@ -552,9 +603,12 @@ fn draw_mesh(gl: &mut impl GlTarget, m: &Mesh, buffers: [u32; 5], arrays: Arrays
         gl.color_pointer(4, 0, p);
     }
     gl.bind_buffer(gl::ARRAY_BUFFER, 0);
-    let mode = match m.primitive {
-        Primitive::Triangles => gl::TRIANGLES,
-        Primitive::TriangleStrip => gl::TRIANGLE_STRIP,
+    // An object's `primitive` replaces the mode only: the same indices (or vertices in order)
+    // are drawn, as a C program changing the first argument of glDrawElements would.
+    let mode = match (primitive, m.primitive) {
+        (Some(p), _) => primitive_mode(p),
+        (None, Primitive::Triangles) => gl::TRIANGLES,
+        (None, Primitive::TriangleStrip) => gl::TRIANGLE_STRIP,
     };
     match m.draw {
         DrawStyle::Arrays => gl.draw_arrays(mode, 0, m.positions.len() as i32),
@@ -603,5 +657,69 @@ fn wrap(w: Wrap) -> u32 {
         Wrap::Clamp => gl::CLAMP,
         Wrap::ClampToEdge => gl::CLAMP_TO_EDGE,
         Wrap::MirroredRepeat => gl::MIRRORED_REPEAT,
+    }
+}
+
+fn primitive_mode(p: PrimitiveMode) -> u32 {
+    match p {
+        PrimitiveMode::Points => gl::POINTS,
+        PrimitiveMode::Lines => gl::LINES,
+        PrimitiveMode::LineStrip => gl::LINE_STRIP,
+        PrimitiveMode::LineLoop => gl::LINE_LOOP,
+        PrimitiveMode::Triangles => gl::TRIANGLES,
+        PrimitiveMode::TriangleStrip => gl::TRIANGLE_STRIP,
+        PrimitiveMode::TriangleFan => gl::TRIANGLE_FAN,
+        PrimitiveMode::Quads => gl::QUADS,
+        PrimitiveMode::QuadStrip => gl::QUAD_STRIP,
+        PrimitiveMode::Polygon => gl::POLYGON,
+    }
+}
+
+fn blend_factor(f: BlendFactor) -> u32 {
+    match f {
+        BlendFactor::Zero => gl::ZERO,
+        BlendFactor::One => gl::ONE,
+        BlendFactor::SrcColor => gl::SRC_COLOR,
+        BlendFactor::OneMinusSrcColor => gl::ONE_MINUS_SRC_COLOR,
+        BlendFactor::DstColor => gl::DST_COLOR,
+        BlendFactor::OneMinusDstColor => gl::ONE_MINUS_DST_COLOR,
+        BlendFactor::SrcAlpha => gl::SRC_ALPHA,
+        BlendFactor::OneMinusSrcAlpha => gl::ONE_MINUS_SRC_ALPHA,
+        BlendFactor::DstAlpha => gl::DST_ALPHA,
+        BlendFactor::OneMinusDstAlpha => gl::ONE_MINUS_DST_ALPHA,
+        BlendFactor::SrcAlphaSaturate => gl::SRC_ALPHA_SATURATE,
+    }
+}
+
+fn blend_equation(e: BlendEquation) -> u32 {
+    match e {
+        BlendEquation::Add => gl::FUNC_ADD,
+        BlendEquation::Subtract => gl::FUNC_SUBTRACT,
+        BlendEquation::ReverseSubtract => gl::FUNC_REVERSE_SUBTRACT,
+        BlendEquation::Min => gl::MIN,
+        BlendEquation::Max => gl::MAX,
+    }
+}
+
+fn depth_func(f: DepthFunc) -> u32 {
+    match f {
+        DepthFunc::Never => gl::NEVER,
+        DepthFunc::Less => gl::LESS,
+        DepthFunc::Equal => gl::EQUAL,
+        DepthFunc::Lequal => gl::LEQUAL,
+        DepthFunc::Greater => gl::GREATER,
+        DepthFunc::Notequal => gl::NOTEQUAL,
+        DepthFunc::Gequal => gl::GEQUAL,
+        DepthFunc::Always => gl::ALWAYS,
+    }
+}
+
+fn tex_env_mode(m: TexEnvMode) -> u32 {
+    match m {
+        TexEnvMode::Modulate => gl::MODULATE,
+        TexEnvMode::Replace => gl::REPLACE,
+        TexEnvMode::Decal => gl::DECAL,
+        TexEnvMode::Blend => gl::BLEND,
+        TexEnvMode::Add => gl::ADD,
     }
 }

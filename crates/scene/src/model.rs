@@ -31,6 +31,15 @@ pub struct RenderDesc {
     pub cull: Cull,
     /// glEnable(GL_LIGHTING): only the fixed-function pipeline (no shaders) looks at it.
     pub lighting: bool,
+    /// glEnable(GL_BLEND) + glBlendFunc + glBlendEquation; absent: blending off (GL's default).
+    pub blend: Option<BlendDesc>,
+    /// glDepthFunc; GL's default is `less` (GL 2.1 table 6.23).
+    pub depth_func: DepthFunc,
+    /// glDepthMask; GL's default is true (depth writes on).
+    pub depth_mask: bool,
+    /// glShadeModel; GL's default is `smooth` (GL 2.1 §2.14.7). Only the fixed-function
+    /// pipeline and varyings of a fixed-function vertex stage are affected.
+    pub shade_model: ShadeModel,
 }
 
 impl Default for RenderDesc {
@@ -41,6 +50,10 @@ impl Default for RenderDesc {
             depth_test: true,
             cull: Cull::None,
             lighting: false,
+            blend: None,
+            depth_func: DepthFunc::Less,
+            depth_mask: true,
+            shade_model: ShadeModel::Smooth,
         }
     }
 }
@@ -53,6 +66,106 @@ pub enum Cull {
     None,
     Back,
     Front,
+}
+
+/// `[render] blend = { src = …, dst = …, equation = … }` (GL 2.1 §4.1.8). Defaults are GL's:
+/// src `one`, dst `zero`, equation `add` (table 6.21).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BlendDesc {
+    pub src: BlendFactor,
+    pub dst: BlendFactor,
+    pub equation: BlendEquation,
+}
+
+impl Default for BlendDesc {
+    fn default() -> Self {
+        BlendDesc {
+            src: BlendFactor::One,
+            dst: BlendFactor::Zero,
+            equation: BlendEquation::Add,
+        }
+    }
+}
+
+/// glBlendFunc factors (GL 2.1 table 4.2), without the constant-colour ones (no glBlendColor).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BlendFactor {
+    Zero,
+    One,
+    SrcColor,
+    OneMinusSrcColor,
+    DstColor,
+    OneMinusDstColor,
+    SrcAlpha,
+    OneMinusSrcAlpha,
+    DstAlpha,
+    OneMinusDstAlpha,
+    SrcAlphaSaturate,
+}
+
+/// glBlendEquation modes (GL 2.1 table 4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BlendEquation {
+    Add,
+    Subtract,
+    ReverseSubtract,
+    Min,
+    Max,
+}
+
+/// glDepthFunc (GL 2.1 §4.1.6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DepthFunc {
+    Never,
+    #[default]
+    Less,
+    Equal,
+    Lequal,
+    Greater,
+    Notequal,
+    Gequal,
+    Always,
+}
+
+/// glShadeModel (GL 2.1 §2.14.7).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShadeModel {
+    Flat,
+    #[default]
+    Smooth,
+}
+
+/// An object's `primitive`: the glDrawArrays / glDrawElements mode (GL 2.1 §2.6.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PrimitiveMode {
+    Points,
+    Lines,
+    LineStrip,
+    LineLoop,
+    Triangles,
+    TriangleStrip,
+    TriangleFan,
+    Quads,
+    QuadStrip,
+    Polygon,
+}
+
+/// glTexEnv GL_TEXTURE_ENV_MODE (GL 2.1 §3.8.13, table 3.22).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TexEnvMode {
+    #[default]
+    Modulate,
+    Replace,
+    Decal,
+    Blend,
+    Add,
 }
 
 #[derive(Clone, Debug, Default, Deserialize)]
@@ -195,6 +308,13 @@ pub struct ObjectDesc {
     pub texture: Vec<TextureDesc>,
     #[serde(default)]
     pub arrays: Arrays,
+    /// Draws the mesh's index list (or, for a mesh without one, its vertices in order) in this
+    /// mode instead of the mesh's own (triangles or triangle strip).
+    pub primitive: Option<PrimitiveMode>,
+    /// glPointSize before the draw; GL's default is 1.
+    pub point_size: Option<f32>,
+    /// glLineWidth before the draw; GL's default is 1.
+    pub line_width: Option<f32>,
 }
 
 /// One modelview step.
@@ -249,6 +369,16 @@ pub struct TextureDesc {
     pub mag_filter: MagFilter,
     #[serde(default)]
     pub wrap: Wrap,
+    /// GL_TEXTURE_ENV_MODE of the entry's unit; used by fixed-function fragment processing only.
+    #[serde(default)]
+    pub env: TexEnvMode,
+    /// GL_TEXTURE_ENV_COLOR (the `blend` mode's C_c); GL's default is (0, 0, 0, 0).
+    #[serde(default = "default_env_color")]
+    pub env_color: Color,
+}
+
+fn default_env_color() -> Color {
+    Color([0.0; 4])
 }
 
 fn default_min_filter() -> MinFilter {

@@ -204,6 +204,8 @@ impl Scene {
                 min_filter: crate::model::MinFilter::LinearMipmapLinear,
                 mag_filter: crate::model::MagFilter::Linear,
                 wrap: crate::model::Wrap::Repeat,
+                env: crate::model::TexEnvMode::Modulate,
+                env_color: crate::model::Color([0.0; 4]),
             };
             o.textures.push(SceneTexture {
                 desc,
@@ -295,6 +297,22 @@ impl Scene {
                         o.mesh.get_ref(),
                         m.shininess
                     )));
+                }
+            }
+        }
+        // GL 2.1 §3.3, §3.4: glPointSize / glLineWidth with a size ≤ 0 is INVALID_VALUE.
+        for (i, o) in d.object.iter().enumerate() {
+            for (key, v) in [("point_size", o.point_size), ("line_width", o.line_width)] {
+                if let Some(v) = v
+                    && !(v > 0.0 && v.is_finite())
+                {
+                    return Err(self.error_at(
+                        o.mesh.span(),
+                        format!(
+                            "[[object]] {i} (mesh `{}`): {key} = {v} must be a positive number",
+                            o.mesh.get_ref()
+                        ),
+                    ));
                 }
             }
         }
@@ -437,6 +455,9 @@ fn builtin_object(mesh: &str) -> ObjectDesc {
         uniforms: Default::default(),
         texture: Vec::new(),
         arrays: Arrays::Vbo,
+        primitive: None,
+        point_size: None,
+        line_width: None,
     }
 }
 

@@ -7,8 +7,50 @@ use crate::uniforms::UniformDecl;
 /// GL enumerants used by the loader (values of the Khronos `gl.h`).
 #[allow(missing_docs)]
 pub mod glenum {
+    pub const POINTS: u32 = 0x0000;
+    pub const LINES: u32 = 0x0001;
+    pub const LINE_LOOP: u32 = 0x0002;
+    pub const LINE_STRIP: u32 = 0x0003;
     pub const TRIANGLES: u32 = 0x0004;
     pub const TRIANGLE_STRIP: u32 = 0x0005;
+    pub const TRIANGLE_FAN: u32 = 0x0006;
+    pub const QUADS: u32 = 0x0007;
+    pub const QUAD_STRIP: u32 = 0x0008;
+    pub const POLYGON: u32 = 0x0009;
+    pub const BLEND: u32 = 0x0BE2;
+    pub const ZERO: u32 = 0;
+    pub const ONE: u32 = 1;
+    pub const SRC_COLOR: u32 = 0x0300;
+    pub const ONE_MINUS_SRC_COLOR: u32 = 0x0301;
+    pub const SRC_ALPHA: u32 = 0x0302;
+    pub const ONE_MINUS_SRC_ALPHA: u32 = 0x0303;
+    pub const DST_ALPHA: u32 = 0x0304;
+    pub const ONE_MINUS_DST_ALPHA: u32 = 0x0305;
+    pub const DST_COLOR: u32 = 0x0306;
+    pub const ONE_MINUS_DST_COLOR: u32 = 0x0307;
+    pub const SRC_ALPHA_SATURATE: u32 = 0x0308;
+    pub const FUNC_ADD: u32 = 0x8006;
+    pub const MIN: u32 = 0x8007;
+    pub const MAX: u32 = 0x8008;
+    pub const FUNC_SUBTRACT: u32 = 0x800A;
+    pub const FUNC_REVERSE_SUBTRACT: u32 = 0x800B;
+    pub const NEVER: u32 = 0x0200;
+    pub const LESS: u32 = 0x0201;
+    pub const EQUAL: u32 = 0x0202;
+    pub const LEQUAL: u32 = 0x0203;
+    pub const GREATER: u32 = 0x0204;
+    pub const NOTEQUAL: u32 = 0x0205;
+    pub const GEQUAL: u32 = 0x0206;
+    pub const ALWAYS: u32 = 0x0207;
+    pub const FLAT: u32 = 0x1D00;
+    pub const SMOOTH: u32 = 0x1D01;
+    pub const TEXTURE_ENV: u32 = 0x2300;
+    pub const TEXTURE_ENV_MODE: u32 = 0x2200;
+    pub const TEXTURE_ENV_COLOR: u32 = 0x2201;
+    pub const MODULATE: u32 = 0x2100;
+    pub const DECAL: u32 = 0x2101;
+    pub const REPLACE: u32 = 0x1E01;
+    pub const ADD: u32 = 0x0104;
     pub const UNSIGNED_INT: u32 = 0x1405;
     pub const FLOAT: u32 = 0x1406;
     pub const UNSIGNED_BYTE: u32 = 0x1401;
@@ -99,6 +141,17 @@ pub trait GlTarget {
     fn enable(&mut self, cap: u32);
     fn disable(&mut self, cap: u32);
     fn cull_face(&mut self, mode: u32);
+    fn blend_func(&mut self, sfactor: u32, dfactor: u32);
+    fn blend_equation(&mut self, mode: u32);
+    fn depth_func(&mut self, func: u32);
+    fn depth_mask(&mut self, flag: bool);
+    fn shade_model(&mut self, mode: u32);
+    fn point_size(&mut self, size: f32);
+    fn line_width(&mut self, width: f32);
+    /// glTexEnvi(target, pname, param) on the active texture unit.
+    fn tex_env_i(&mut self, target: u32, pname: u32, param: i32);
+    /// glTexEnvfv(target, pname, params) on the active texture unit.
+    fn tex_env_fv(&mut self, target: u32, pname: u32, params: &[f32]);
     fn matrix_mode(&mut self, mode: u32);
     fn load_identity(&mut self);
     fn push_matrix(&mut self);

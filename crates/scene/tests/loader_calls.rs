@@ -66,6 +66,33 @@ impl GlTarget for Recorder {
     fn cull_face(&mut self, mode: u32) {
         self.log(format!("cull_face {mode:#x}"))
     }
+    fn blend_func(&mut self, s: u32, d: u32) {
+        self.log(format!("blend_func {s:#x} {d:#x}"))
+    }
+    fn blend_equation(&mut self, mode: u32) {
+        self.log(format!("blend_equation {mode:#x}"))
+    }
+    fn depth_func(&mut self, func: u32) {
+        self.log(format!("depth_func {func:#x}"))
+    }
+    fn depth_mask(&mut self, flag: bool) {
+        self.log(format!("depth_mask {flag}"))
+    }
+    fn shade_model(&mut self, mode: u32) {
+        self.log(format!("shade_model {mode:#x}"))
+    }
+    fn point_size(&mut self, size: f32) {
+        self.log(format!("point_size {size}"))
+    }
+    fn line_width(&mut self, width: f32) {
+        self.log(format!("line_width {width}"))
+    }
+    fn tex_env_i(&mut self, target: u32, pname: u32, param: i32) {
+        self.log(format!("tex_env_i {target:#x} {pname:#x} {param:#x}"))
+    }
+    fn tex_env_fv(&mut self, target: u32, pname: u32, params: &[f32]) {
+        self.log(format!("tex_env_fv {target:#x} {pname:#x} {params:?}"))
+    }
     fn matrix_mode(&mut self, mode: u32) {
         self.log(format!("matrix_mode {mode:#x}"))
     }
@@ -362,4 +389,96 @@ fn uniforms_are_typed_by_the_declaration() {
         Err(RenderError::Shader(_))
     ));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+fn frame(s: &Scene) -> Recorder {
+    let mut r = Recorder::default();
+    vitrail_scene::render(s, &mut r, FrameTime::still()).unwrap();
+    r
+}
+
+#[test]
+fn absent_state_keys_issue_gl_defaults() {
+    let r = frame(&scene("[[object]]\nmesh = \"square\"\n"));
+    // GL 2.1 tables 6.21, 6.23, §2.14.7, §3.3, §3.4.
+    for call in [
+        "disable 0xbe2",
+        "depth_func 0x201",
+        "depth_mask true",
+        "shade_model 0x1d01",
+        "point_size 1",
+        "line_width 1",
+    ] {
+        assert!(r.has(call), "no `{call}` in {:#?}", r.calls);
+    }
+    // The square's own mode: a strip of its 4 vertices.
+    assert!(r.has("draw_arrays 0x5 0 4"), "{:#?}", r.calls);
+    // No texture: no texture environment set, no unit enabled.
+    assert!(!r.calls.iter().any(|c| c.starts_with("tex_env")));
+    assert!(!r.has("enable 0xde1"));
+}
+
+#[test]
+fn render_state_keys_become_their_gl_calls() {
+    let r = frame(&scene(
+        "[render]\nblend = { src = \"src_alpha\", dst = \"one_minus_src_alpha\", equation = \"reverse_subtract\" }\n\
+         depth_func = \"lequal\"\ndepth_mask = false\nshade_model = \"flat\"\n\
+         [[object]]\nmesh = \"square\"\nprimitive = \"line_loop\"\npoint_size = 4\nline_width = 2.5\n",
+    ));
+    let blend = r.pos("enable 0xbe2");
+    assert!(r.pos("blend_func 0x302 0x303") > blend);
+    assert!(r.pos("blend_equation 0x800b") > blend);
+    assert!(r.has("depth_func 0x203"));
+    // Depth writes on for glClear (GL 2.1 §4.2.3), then the scene's mask.
+    assert!(r.pos("depth_mask true") < r.pos("clear "));
+    assert!(r.pos("depth_mask false") > r.pos("clear "));
+    assert!(r.has("shade_model 0x1d00"));
+    assert!(r.pos("point_size 4") < r.pos("draw_arrays"));
+    assert!(r.pos("line_width 2.5") < r.pos("draw_arrays"));
+    // `primitive` changes the mode only: the same 4 vertices.
+    assert!(r.has("draw_arrays 0x2 0 4"), "{:#?}", r.calls);
+}
+
+#[test]
+fn primitive_draws_an_indexed_mesh_s_indices() {
+    let r = frame(&scene(
+        "[[object]]\nmesh = \"cube\"\nprimitive = \"points\"\n",
+    ));
+    // The 24-vertex cube's 36 indices (12 triangles), as points.
+    assert!(r.has("draw_elements 0x0 36 offset 0"), "{:#?}", r.calls);
+}
+
+#[test]
+fn fixed_function_textures_enable_their_unit_with_its_environment() {
+    let text = "[[object]]\nmesh = \"square\"\n[[object.texture]]\nunit = 1\nprocedural = \"solid:1,0,0\"\n\
+                env = \"blend\"\nenv_color = [0.25, 0.5, 0.75, 1]\n[[object]]\nmesh = \"square\"\n";
+    let r = frame(&scene(text));
+    let draw = r.pos("draw_arrays");
+    let enable = r.pos("enable 0xde1");
+    assert!(enable < draw);
+    // On unit 1: the last active_texture before the enable.
+    let unit = r.calls[..enable]
+        .iter()
+        .rev()
+        .find(|c| c.starts_with("active_texture"))
+        .unwrap();
+    assert_eq!(unit, "active_texture 1");
+    assert!(r.pos("tex_env_i 0x2300 0x2200 0xbe2") < draw);
+    assert!(r.pos("tex_env_fv 0x2300 0x2201 [0.25, 0.5, 0.75, 1.0]") < draw);
+    // Disabled again after its object: the second square is untextured.
+    let disable = r.pos("disable 0xde1");
+    assert!(disable > draw);
+    let second_draw = draw
+        + 1
+        + r.calls[draw + 1..]
+            .iter()
+            .position(|c| c.starts_with("draw_arrays"))
+            .unwrap();
+    assert!(disable < second_draw);
+    // Default env is modulate (GL 2.1 table 6.20), colour (0, 0, 0, 0).
+    let r = frame(&scene(
+        "[[object]]\nmesh = \"square\"\n[[object.texture]]\nprocedural = \"solid:1,0,0\"\n",
+    ));
+    assert!(r.has("tex_env_i 0x2300 0x2200 0x2100"));
+    assert!(r.has("tex_env_fv 0x2300 0x2201 [0.0, 0.0, 0.0, 0.0]"));
 }

@@ -202,3 +202,35 @@ fn parameters_a_mesh_does_not_take_are_warned() {
         s.warnings[0]
     );
 }
+
+#[test]
+fn bad_primitive_blend_env_values_are_located() {
+    let (line, col, msg) = err_at("[[object]]\nmesh = \"square\"\nprimitive = \"quadz\"\n");
+    assert_eq!((line, col), (3, 13), "{msg}");
+    assert!(
+        msg.contains("quad_strip"),
+        "the message lists the modes: {msg}"
+    );
+    let (line, _, msg) =
+        err_at("[render]\nblend = { src = \"src_alpha\", dst = \"one_minus_alpha\" }\n");
+    assert_eq!(line, 2, "{msg}");
+    assert!(msg.contains("one_minus_alpha"), "{msg}");
+    let (line, _, msg) = err_at("[render]\nblend = { src = \"one\", eq = \"add\" }\n");
+    assert_eq!(line, 2, "{msg}");
+    assert!(msg.contains("eq"), "{msg}");
+    let (line, _, msg) = err_at(
+        "[[object]]\nmesh = \"square\"\n[[object.texture]]\nprocedural = \"solid:1,1,1\"\nenv = \"mix\"\n",
+    );
+    assert_eq!(line, 5, "{msg}");
+    assert!(msg.contains("mix"), "{msg}");
+    let (line, _, msg) = err_at("[render]\nshade_model = \"gouraud\"\n");
+    assert_eq!(line, 2, "{msg}");
+    let (line, _, msg) = err_at("[render]\ndepth_func = \"le\"\n");
+    assert_eq!(line, 2, "{msg}");
+    // GL 2.1 §3.3: a size ≤ 0 is INVALID_VALUE; said at the object's mesh.
+    let (line, _, msg) = err_at("[[object]]\nmesh = \"square\"\npoint_size = 0\n");
+    assert_eq!(line, 2, "{msg}");
+    assert!(msg.contains("point_size = 0"), "{msg}");
+    let (_, _, msg) = err_at("[[object]]\nmesh = \"square\"\nline_width = -2\n");
+    assert!(msg.contains("line_width = -2"), "{msg}");
+}
