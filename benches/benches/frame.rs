@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use vitrail_benches::{Renderer, Vitrail};
+use vitrail_benches::{Executor, Renderer, Vitrail};
 
 fn scene(file: &str) -> vitrail_scene::Scene {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -20,7 +20,7 @@ fn frames(c: &mut Criterion) {
         let mut s = scene(file);
         s.desc.render.size = [512, 512];
         for threads in [1, 2] {
-            let mut v = Vitrail::new(threads);
+            let mut v = Vitrail::new(threads, Executor::Jit);
             v.first_frame(&s).unwrap_or_else(|e| panic!("{file}: {e}"));
             let mut k = 1;
             g.bench_function(

@@ -59,7 +59,7 @@ fn main() -> ExitCode {
         threads,
         size: None,
         llvmpipe,
-        executor: Executor::Interp,
+        executor: Executor::Jit,
     };
     match run_in_process(&opts, &mut |l| println!("{l}")) {
         Ok(out) if out.errors.is_empty() => ExitCode::SUCCESS,

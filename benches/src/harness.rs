@@ -67,6 +67,7 @@ impl Executor {
 /// vitrail through `vitrail_gl::Context`, as `vitrail render` drives it.
 pub struct Vitrail {
     threads: usize,
+    executor: Executor,
     size: [u32; 2],
     ctx: Option<vitrail_gl::Context>,
     loaded: Option<Loaded>,
@@ -74,11 +75,11 @@ pub struct Vitrail {
 }
 
 impl Vitrail {
-    /// `executor` must be one `vitrail_gl` has: today only the interpreter (the caller reports
-    /// a JIT request it cannot honour; see [`effective_executor`]).
-    pub fn new(threads: usize) -> Vitrail {
+    /// A renderer on `threads` rasterizer threads with `executor` running the shaders.
+    pub fn new(threads: usize, executor: Executor) -> Vitrail {
         Vitrail {
             threads,
+            executor,
             size: [0, 0],
             ctx: None,
             loaded: None,
@@ -108,11 +109,6 @@ impl Vitrail {
     }
 }
 
-/// The executor `vitrail_gl` will actually use for a request (it has no JIT arm yet).
-pub fn effective_executor(_requested: Executor) -> Executor {
-    Executor::Interp
-}
-
 impl Renderer for Vitrail {
     fn side(&self) -> Side {
         Side::Vitrail
@@ -123,7 +119,10 @@ impl Renderer for Vitrail {
         self.size = [w, h];
         let mut ctx = vitrail_gl::Context::new(w, h);
         ctx.set_threads(self.threads);
-        ctx.set_executor(vitrail_gl::Executor::Interp);
+        ctx.set_executor(match self.executor {
+            Executor::Interp => vitrail_gl::Executor::Interp,
+            Executor::Jit => vitrail_gl::Executor::Jit,
+        });
         let t0 = Instant::now();
         let loaded = vitrail_scene::init(scene, &mut ctx).map_err(|e| e.to_string())?;
         vitrail_scene::draw(scene, &loaded, &mut ctx, FrameTime::still());
@@ -330,7 +329,7 @@ mod tests {
             name: "c.frag".into(),
             text: "void main() { gl_FragColor = vec4(1.0, 0.0, 1.0, 1.0); }".into(),
         });
-        let mut v = Vitrail::new(1);
+        let mut v = Vitrail::new(1, Executor::Interp);
         v.first_frame(&scene).unwrap();
         v.frame(&scene, 1).unwrap();
         assert_eq!(mismatch_percent(v.pixels(), v.pixels()), Some(0.0));

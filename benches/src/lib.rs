@@ -106,7 +106,7 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outc
             scene.desc.render.size = size;
         }
         let name = scene_name(path);
-        let mut v = Vitrail::new(opts.threads);
+        let mut v = Vitrail::new(opts.threads, opts.executor);
         let lines = match &mesa {
             Some(m) => {
                 let mut l = m.renderer();

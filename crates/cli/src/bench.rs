@@ -31,7 +31,7 @@ pub(crate) struct Args {
     #[arg(long)]
     llvmpipe: bool,
     /// Shader executor for vitrail.
-    #[arg(long, value_enum, default_value = "interp")]
+    #[arg(long, value_enum, default_value = "jit")]
     executor: ExecutorArg,
     /// Write the table as Markdown to this file (e.g. benches/RESULTS.md).
     #[arg(long, value_name = "FILE")]
@@ -113,11 +113,7 @@ fn run_inner(args: &Args) -> Result<(), String> {
     }
     let executor = match args.executor {
         ExecutorArg::Interp => Executor::Interp,
-        ExecutorArg::Jit => {
-            // vitrail_gl has no JIT executor yet; say so instead of mislabelling the numbers.
-            eprintln!("warning: vitrail_gl has no JIT executor yet; measuring the interpreter");
-            vitrail_benches::harness::effective_executor(Executor::Jit)
-        }
+        ExecutorArg::Jit => Executor::Jit,
     };
     let is_child = std::env::var_os(CHILD_ENV).is_some();
     let needs_child = args.write_results.is_some()

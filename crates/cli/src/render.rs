@@ -48,7 +48,7 @@ pub(crate) struct Args {
     #[arg(long)]
     threads: Option<usize>,
     /// Shader executor.
-    #[arg(long, value_enum, default_value = "interp")]
+    #[arg(long, value_enum, default_value = "jit")]
     executor: ExecutorArg,
     /// Keep the framebuffer's alpha in the PNG/GIF. By default images are opaque, as a window
     /// shows them (the course's `gl_FragColor = vec4(0.0, 1.0, 0.0, 0.0)` is a green square).
@@ -107,9 +107,6 @@ impl From<RenderError> for Failure {
 }
 
 pub(crate) fn run(args: Args) -> ExitCode {
-    if let ExecutorArg::Jit = args.executor {
-        eprintln!("warning: the JIT executor is not available yet; using the interpreter");
-    }
     let result = render_once(&args);
     let code = report(&result);
     if !args.watch {
@@ -217,7 +214,10 @@ fn render_once(args: &Args) -> Result<(), Failure> {
         args.threads
             .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
     );
-    ctx.set_executor(vitrail_gl::Executor::Interp);
+    ctx.set_executor(match args.executor {
+        ExecutorArg::Interp => vitrail_gl::Executor::Interp,
+        ExecutorArg::Jit => vitrail_gl::Executor::Jit,
+    });
 
     for w in &scene.warnings {
         eprintln!("{w}");

@@ -56,18 +56,19 @@ pub(crate) const LOC_COLOR: usize = 3;
 pub(crate) const LOC_SECONDARY_COLOR: usize = 4;
 pub(crate) const LOC_FOG_COORD: usize = 5;
 pub(crate) const LOC_TEX_COORD0: usize = 8;
-/// Generic attribute indices (`N_VERTEX_ATTRIBS`): 0..15 alias the built-in attributes,
-/// user attributes are placed from 16 by the front end.
+/// Generic attribute indices (`N_VERTEX_ATTRIBS`): 0..15 alias the built-in attributes (the
+/// front end gives user attributes the lowest of them no used built-in occupies, as Mesa does);
+/// 16..31 are accepted for `bind_attrib_location`.
 pub const N_VERTEX_ATTRIBS: usize = 32;
 
 /// Which executor runs compiled programs (both implement the same kernel traits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Executor {
-    /// `vitrail-interp`: the reference interpreter of naga IR.
-    #[default]
+    /// `vitrail-interp`: the reference interpreter of naga IR (the oracle).
     Interp,
-    /// `vitrail-jit`: Cranelift kernels. A stage the JIT cannot compile falls back to the
-    /// interpreter, with a warning in the program's info log and in [`Context::warnings`].
+    /// `vitrail-jit`: Cranelift kernels, the default. A stage the JIT cannot compile falls back
+    /// to the interpreter, with a warning in the program's info log and in [`Context::warnings`].
+    #[default]
     Jit,
 }
 
@@ -148,7 +149,7 @@ impl Context {
             fixed: Default::default(),
             fb: Framebuffer::new(width, height),
             renderer: vitrail_raster::Renderer::new(1),
-            executor: Executor::Interp,
+            executor: Executor::default(),
             stats: Default::default(),
             warnings: Vec::new(),
         }

@@ -213,7 +213,9 @@ fn active_uniforms_and_attributes() {
         "{attrs:?}"
     );
     assert!(attrs.iter().any(|a| a.2 == "gl_Vertex"), "{attrs:?}");
-    assert!(c.get_attrib_location(p, "extra") >= 16);
+    // Mesa's rule (the front end's): user attributes take the lowest generic location no used
+    // built-in occupies; this shader reads gl_Vertex (0), so `extra` gets 1.
+    assert_eq!(c.get_attrib_location(p, "extra"), 1);
     assert_eq!(c.get_attrib_location(p, "gl_Vertex"), -1);
     assert_eq!(c.get_attrib_location(p, "missing"), -1);
 }
