@@ -31,7 +31,7 @@ pub(crate) struct Args {
     #[arg(long, value_name = "PATTERN")]
     filter: Option<String>,
     /// Executor of the shaders of execution tests.
-    #[arg(long, value_enum, default_value = "interp")]
+    #[arg(long, value_enum, default_value = "jit")]
     executor: ExecutorArg,
     /// Worker threads.
     #[arg(long, default_value_t = 1)]

@@ -94,13 +94,7 @@ pub(crate) fn run(test: &ShaderTest, executor: Executor) -> ExecResult {
     let mut ctx = Context::new(w, h);
     match executor {
         Executor::Interp => ctx.set_executor(gl::Executor::Interp),
-        Executor::Jit => {
-            return ExecResult {
-                status: Status::Skip,
-                message: "vitrail-gl has no JIT executor yet (gl::Executor::Interp only)".into(),
-                image: None,
-            };
-        }
+        Executor::Jit => ctx.set_executor(gl::Executor::Jit),
     }
     // piglit runs on Mesa, whose default GLSL 1.10 compiler is strict.
     ctx.set_strict_glsl(true);

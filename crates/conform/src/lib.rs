@@ -97,8 +97,10 @@ impl TestKind {
 /// Which executor runs the shaders of execution tests.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Executor {
-    #[default]
+    /// The reference interpreter.
     Interp,
+    /// The Cranelift JIT (with the GL layer's fallback to the interpreter), vitrail's default.
+    #[default]
     Jit,
 }
 
@@ -117,7 +119,7 @@ pub struct RunOptions {
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
-            executor: Executor::Interp,
+            executor: Executor::default(),
             timeout: Duration::from_secs(30),
             jobs: 1,
             keep_images: false,

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use vitrail_conform::expectations::{Expectations, Verdict};
 use vitrail_conform::report::Summary;
-use vitrail_conform::{RunOptions, TestKind};
+use vitrail_conform::{Executor, RunOptions, TestKind};
 
 #[test]
 fn piglit_matches_expectations() {
@@ -28,40 +28,54 @@ fn piglit_matches_expectations() {
     let mut tests = vitrail_conform::discover(&root).expect("list the piglit directory");
     tests.retain(|t| !exp.is_skipped(t));
     let jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let opts = RunOptions {
-        jobs,
-        timeout: Duration::from_secs(60),
-        ..RunOptions::default()
-    };
-    let start = Instant::now();
-    let results = vitrail_conform::run_all(&root, &tests, &opts, |_| {});
-    let elapsed = start.elapsed();
+    // Both executors must give the verdicts the list records (issue 7: the JIT passes at least
+    // what the interpreter passes); the JIT, vitrail's default, runs first and is what blessing
+    // records.
     let mut unexpected = Vec::new();
-    for r in &results {
-        match exp.judge(r) {
-            Verdict::Expected => {}
-            Verdict::UnexpectedPass => unexpected.push(format!(
-                "UNEXPECTED PASS {} (remove it from piglit.txt)",
-                r.path
-            )),
-            Verdict::UnexpectedFailure => unexpected.push(format!(
-                "UNEXPECTED {} {}: {}",
-                r.status.name().to_uppercase(),
-                r.path,
-                r.message
-            )),
+    let mut jit_results = Vec::new();
+    for executor in [Executor::Jit, Executor::Interp] {
+        let opts = RunOptions {
+            jobs,
+            executor,
+            timeout: Duration::from_secs(60),
+            ..RunOptions::default()
+        };
+        let start = Instant::now();
+        let results = vitrail_conform::run_all(&root, &tests, &opts, |_| {});
+        let elapsed = start.elapsed();
+        for r in &results {
+            match exp.judge(r) {
+                Verdict::Expected => {}
+                Verdict::UnexpectedPass => unexpected.push(format!(
+                    "{executor:?}: UNEXPECTED PASS {} (remove it from piglit.txt)",
+                    r.path
+                )),
+                Verdict::UnexpectedFailure => unexpected.push(format!(
+                    "{executor:?}: UNEXPECTED {} {}: {}",
+                    r.status.name().to_uppercase(),
+                    r.path,
+                    r.message
+                )),
+            }
+        }
+        for kind in [TestKind::Execution, TestKind::Compiler] {
+            let part: Vec<_> = results.iter().filter(|r| r.kind == kind).cloned().collect();
+            eprintln!(
+                "{executor:?}: {kind:?} tests: {}",
+                Summary::of(&part, Some(&exp)).line()
+            );
+        }
+        eprintln!(
+            "{executor:?}: {} in {:.1} s on {jobs} threads",
+            Summary::of(&results, Some(&exp)).line(),
+            elapsed.as_secs_f64()
+        );
+        assert!(results.len() > 1800, "only {} tests ran", results.len());
+        if executor == Executor::Jit {
+            jit_results = results;
         }
     }
-    for kind in [TestKind::Execution, TestKind::Compiler] {
-        let part: Vec<_> = results.iter().filter(|r| r.kind == kind).cloned().collect();
-        eprintln!("{kind:?} tests: {}", Summary::of(&part, Some(&exp)).line());
-    }
-    eprintln!(
-        "{} in {:.1} s on {jobs} threads",
-        Summary::of(&results, Some(&exp)).line(),
-        elapsed.as_secs_f64()
-    );
-    assert!(results.len() > 1800, "only {} tests ran", results.len());
+    let results = jit_results;
     if std::env::var_os("VITRAIL_BLESS").is_some_and(|v| v == "1") {
         let blessed = vitrail_conform::expectations::bless(&text, &results);
         std::fs::write(&exp_path, blessed).expect("write piglit.txt");
