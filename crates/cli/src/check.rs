@@ -24,6 +24,8 @@ pub(crate) enum Dump {
     Lowered,
     /// naga's IR (debug form).
     Ir,
+    /// The Cranelift IR the JIT generates (needs both stages: bindings come from linking).
+    Clif,
 }
 
 /// Arguments of `vitrail check`.
@@ -100,7 +102,7 @@ fn format(f: Format) -> ErrorFormat {
     }
 }
 
-fn dump(m: &StageModule, d: Dump) {
+fn dump(m: &StageModule, d: Dump, bindings: Option<&vitrail_glsl::BindingMap>) {
     let name = match m.stage {
         Stage::Vertex => "vertex",
         Stage::Fragment => "fragment",
@@ -109,6 +111,22 @@ fn dump(m: &StageModule, d: Dump) {
     match d {
         Dump::Lowered => println!("{}", m.lowered),
         Dump::Ir => println!("{:#?}", m.module),
+        Dump::Clif => match bindings {
+            Some(b) => {
+                match vitrail_jit::dump_clif(
+                    &m.module,
+                    &m.info,
+                    b,
+                    &vitrail_jit::JitOptions::default(),
+                ) {
+                    Ok(clif) => println!("{clif}"),
+                    Err(e) => println!("// the JIT cannot compile this stage: {e}"),
+                }
+            }
+            None => println!(
+                "// --dump clif needs a vertex and a fragment shader: resource bindings come from linking"
+            ),
+        },
     }
 }
 
@@ -137,8 +155,8 @@ pub(crate) fn run(args: Args) -> ExitCode {
             Ok(p) => {
                 diags.extend(p.warnings);
                 if let Some(d) = args.dump {
-                    dump(&p.vertex, d);
-                    dump(&p.fragment, d);
+                    dump(&p.vertex, d, Some(&p.interface.bindings));
+                    dump(&p.fragment, d, Some(&p.interface.bindings));
                 }
             }
             Err(e) => {
@@ -156,7 +174,7 @@ pub(crate) fn run(args: Args) -> ExitCode {
             Ok((m, w)) => {
                 diags.extend(w);
                 if let Some(d) = args.dump {
-                    dump(&m, d);
+                    dump(&m, d, None);
                 }
             }
             Err(e) => {
