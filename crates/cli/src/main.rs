@@ -14,7 +14,11 @@ mod frames;
 mod render;
 
 #[derive(Parser)]
-#[command(name = "vitrail", version, about = "A software GPU for OpenGL 2.x shaders")]
+#[command(
+    name = "vitrail",
+    version,
+    about = "A software GPU for OpenGL 2.x shaders"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

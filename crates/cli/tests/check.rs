@@ -131,10 +131,16 @@ fn dump_clif_shows_the_jit_kernels() {
     // One Cranelift function per stage, working on 4-lane vectors (one lane per pixel of a quad).
     assert!(out.contains("---- vertex stage (Clif) ----"), "{out}");
     assert!(out.contains("---- fragment stage (Clif) ----"), "{out}");
-    assert_eq!(out.matches("\nfunction ").count() + usize::from(out.starts_with("function ")), 2);
+    assert_eq!(
+        out.matches("\nfunction ").count() + usize::from(out.starts_with("function ")),
+        2
+    );
     assert!(out.contains("f32x4"), "{out}");
     // A single stage has no bindings to compile against: said, not guessed.
     let (code, out, _) = vitrail(&["check", "--dump", "clif", "shaders/course/phong.frag"]);
     assert_eq!(code, 0);
-    assert!(out.contains("needs a vertex and a fragment shader"), "{out}");
+    assert!(
+        out.contains("needs a vertex and a fragment shader"),
+        "{out}"
+    );
 }

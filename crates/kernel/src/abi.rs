@@ -104,7 +104,10 @@ pub struct BindingMap {
 impl BindingMap {
     /// The target of `binding`, if the program has it.
     pub fn get(&self, binding: u32) -> Option<BindingTarget> {
-        self.entries.iter().find(|(b, _)| *b == binding).map(|&(_, t)| t)
+        self.entries
+            .iter()
+            .find(|(b, _)| *b == binding)
+            .map(|&(_, t)| t)
     }
 }
 

@@ -4,7 +4,10 @@
 //! It owns the batch shape and slot numbering ([`abi`]), the legacy GL state block
 //! ([`state`]), texture objects and sampling ([`texture`]) and the math helpers with stated
 //! accuracy ([`math`]). It knows nothing of naga or GL enums.
-#![allow(unsafe_code, reason = "the ABI types are viewed as bytes; each block has a SAFETY line")]
+#![allow(
+    unsafe_code,
+    reason = "the ABI types are viewed as bytes; each block has a SAFETY line"
+)]
 
 pub mod abi;
 pub mod math;

@@ -229,24 +229,60 @@ pub fn legacy_member_offsets() -> Vec<(&'static str, usize)> {
     vec![
         ("gl_ModelViewMatrix", offset_of!(S, model_view_matrix)),
         ("gl_ProjectionMatrix", offset_of!(S, projection_matrix)),
-        ("gl_ModelViewProjectionMatrix", offset_of!(S, model_view_projection_matrix)),
+        (
+            "gl_ModelViewProjectionMatrix",
+            offset_of!(S, model_view_projection_matrix),
+        ),
         ("gl_TextureMatrix", offset_of!(S, texture_matrix)),
         ("gl_NormalMatrix", offset_of!(S, normal_matrix)),
-        ("gl_ModelViewMatrixInverse", offset_of!(S, model_view_matrix_inverse)),
-        ("gl_ProjectionMatrixInverse", offset_of!(S, projection_matrix_inverse)),
-        ("gl_ModelViewProjectionMatrixInverse", offset_of!(S, model_view_projection_matrix_inverse)),
-        ("gl_TextureMatrixInverse", offset_of!(S, texture_matrix_inverse)),
-        ("gl_ModelViewMatrixTranspose", offset_of!(S, model_view_matrix_transpose)),
-        ("gl_ProjectionMatrixTranspose", offset_of!(S, projection_matrix_transpose)),
-        ("gl_ModelViewProjectionMatrixTranspose", offset_of!(S, model_view_projection_matrix_transpose)),
-        ("gl_TextureMatrixTranspose", offset_of!(S, texture_matrix_transpose)),
-        ("gl_ModelViewMatrixInverseTranspose", offset_of!(S, model_view_matrix_inverse_transpose)),
-        ("gl_ProjectionMatrixInverseTranspose", offset_of!(S, projection_matrix_inverse_transpose)),
+        (
+            "gl_ModelViewMatrixInverse",
+            offset_of!(S, model_view_matrix_inverse),
+        ),
+        (
+            "gl_ProjectionMatrixInverse",
+            offset_of!(S, projection_matrix_inverse),
+        ),
+        (
+            "gl_ModelViewProjectionMatrixInverse",
+            offset_of!(S, model_view_projection_matrix_inverse),
+        ),
+        (
+            "gl_TextureMatrixInverse",
+            offset_of!(S, texture_matrix_inverse),
+        ),
+        (
+            "gl_ModelViewMatrixTranspose",
+            offset_of!(S, model_view_matrix_transpose),
+        ),
+        (
+            "gl_ProjectionMatrixTranspose",
+            offset_of!(S, projection_matrix_transpose),
+        ),
+        (
+            "gl_ModelViewProjectionMatrixTranspose",
+            offset_of!(S, model_view_projection_matrix_transpose),
+        ),
+        (
+            "gl_TextureMatrixTranspose",
+            offset_of!(S, texture_matrix_transpose),
+        ),
+        (
+            "gl_ModelViewMatrixInverseTranspose",
+            offset_of!(S, model_view_matrix_inverse_transpose),
+        ),
+        (
+            "gl_ProjectionMatrixInverseTranspose",
+            offset_of!(S, projection_matrix_inverse_transpose),
+        ),
         (
             "gl_ModelViewProjectionMatrixInverseTranspose",
             offset_of!(S, model_view_projection_matrix_inverse_transpose),
         ),
-        ("gl_TextureMatrixInverseTranspose", offset_of!(S, texture_matrix_inverse_transpose)),
+        (
+            "gl_TextureMatrixInverseTranspose",
+            offset_of!(S, texture_matrix_inverse_transpose),
+        ),
         ("gl_NormalScale", offset_of!(S, normal_scale)),
         ("gl_DepthRange", offset_of!(S, depth_range)),
         ("gl_ClipPlane", offset_of!(S, clip_plane)),
@@ -255,8 +291,14 @@ pub fn legacy_member_offsets() -> Vec<(&'static str, usize)> {
         ("gl_BackMaterial", offset_of!(S, back_material)),
         ("gl_LightSource", offset_of!(S, light_source)),
         ("gl_LightModel", offset_of!(S, light_model)),
-        ("gl_FrontLightModelProduct", offset_of!(S, front_light_model_product)),
-        ("gl_BackLightModelProduct", offset_of!(S, back_light_model_product)),
+        (
+            "gl_FrontLightModelProduct",
+            offset_of!(S, front_light_model_product),
+        ),
+        (
+            "gl_BackLightModelProduct",
+            offset_of!(S, back_light_model_product),
+        ),
         ("gl_FrontLightProduct", offset_of!(S, front_light_product)),
         ("gl_BackLightProduct", offset_of!(S, back_light_product)),
         ("gl_TextureEnvColor", offset_of!(S, texture_env_color)),
@@ -300,7 +342,12 @@ impl Default for LegacyState {
     /// GL 2.1's initial state (GL 2.1 §2.11–2.14, §3.8, table 6.x): identity matrices, light 0
     /// white, the default material, the default light model ambient, depth range [0, 1].
     fn default() -> Self {
-        const I4: Mat4 = [[1., 0., 0., 0.], [0., 1., 0., 0.], [0., 0., 1., 0.], [0., 0., 0., 1.]];
+        const I4: Mat4 = [
+            [1., 0., 0., 0.],
+            [0., 1., 0., 0.],
+            [0., 0., 1., 0.],
+            [0., 0., 0., 1.],
+        ];
         const I3: Mat3 = [[1., 0., 0., 0.], [0., 1., 0., 0.], [0., 0., 1., 0.]];
         let material = Material {
             emission: [0., 0., 0., 1.],
@@ -355,7 +402,12 @@ impl Default for LegacyState {
             texture_matrix_inverse_transpose: [I4; MAX_TEXTURE_COORDS],
             normal_scale: 1.,
             _pad0: [0.; 3],
-            depth_range: DepthRange { near: 0., far: 1., diff: 1., _pad: 0. },
+            depth_range: DepthRange {
+                near: 0.,
+                far: 1.,
+                diff: 1.,
+                _pad: 0.,
+            },
             clip_plane: [[0.; 4]; MAX_CLIP_PLANES],
             point: PointParams {
                 size: 1.,
@@ -370,10 +422,16 @@ impl Default for LegacyState {
             front_material: material,
             back_material: material,
             light_source: std::array::from_fn(light),
-            light_model: LightModel { ambient: [0.2, 0.2, 0.2, 1.] },
+            light_model: LightModel {
+                ambient: [0.2, 0.2, 0.2, 1.],
+            },
             // scene colour = emission + material ambient * light model ambient (GL 2.1 §2.14.1)
-            front_light_model_product: LightModelProducts { scene_color: [0.04, 0.04, 0.04, 1.] },
-            back_light_model_product: LightModelProducts { scene_color: [0.04, 0.04, 0.04, 1.] },
+            front_light_model_product: LightModelProducts {
+                scene_color: [0.04, 0.04, 0.04, 1.],
+            },
+            back_light_model_product: LightModelProducts {
+                scene_color: [0.04, 0.04, 0.04, 1.],
+            },
             front_light_product: std::array::from_fn(|i| {
                 let on = if i == 0 { 1. } else { 0. };
                 LightProducts {
@@ -399,7 +457,13 @@ impl Default for LegacyState {
             object_plane_t: plane(1),
             object_plane_r: [[0.; 4]; MAX_TEXTURE_COORDS],
             object_plane_q: [[0.; 4]; MAX_TEXTURE_COORDS],
-            fog: Fog { color: [0.; 4], density: 1., start: 0., end: 1., scale: 1. },
+            fog: Fog {
+                color: [0.; 4],
+                density: 1.,
+                start: 0.,
+                end: 1.,
+                scale: 1.,
+            },
         }
     }
 }

@@ -237,7 +237,11 @@ pub fn sample_quad(
     // Coordinates actually used: 1D ignores t (and a shadow 1D lookup's t), 2D ignores r.
     let mut stp = [[0.0f32; 3]; 4];
     for (lane, c) in coords.iter().enumerate() {
-        stp[lane] = [c[0], if dims >= 2 { c[1] } else { 0.0 }, if dims >= 3 { c[2] } else { 0.0 }];
+        stp[lane] = [
+            c[0],
+            if dims >= 2 { c[1] } else { 0.0 },
+            if dims >= 3 { c[2] } else { 0.0 },
+        ];
     }
     let base = levels.image(0, levels.base);
     let lambdas = lod::lambdas(lod, &stp, base.scale(dims), tex, unit.lod_bias);

@@ -27,9 +27,18 @@ const KNOWN: &[(&str, &str)] = &[
         "chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q3 0.3 0.6 0",
         "λ: llvmpipe takes ½·log2(ρ²) with a piecewise-linear log2 (1.5625 for ρ = 3), we log2 ρ",
     ),
-    ("chain64 NEAREST_MIPMAP_LINEAR LINEAR REPEAT q6 0.3 0.6 0", "λ approximation, as above"),
-    ("chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q1.5 0.3 0.6 0", "λ approximation, as above"),
-    ("chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q40 0.3 0.6 0", "λ approximation, as above"),
+    (
+        "chain64 NEAREST_MIPMAP_LINEAR LINEAR REPEAT q6 0.3 0.6 0",
+        "λ approximation, as above",
+    ),
+    (
+        "chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q1.5 0.3 0.6 0",
+        "λ approximation, as above",
+    ),
+    (
+        "chain64 LINEAR_MIPMAP_LINEAR LINEAR REPEAT q40 0.3 0.6 0",
+        "λ approximation, as above",
+    ),
     (
         "cube8 LINEAR_MIPMAP_LINEAR LINEAR CLAMP_TO_EDGE q8 -0.3 0.2 -1",
         "a quad straddling −Z and +Y: λ of the +Y lanes is 1.69/1.72 in llvmpipe, 2 here (lane 0's \
@@ -90,7 +99,11 @@ fn depth_mode(s: &str) -> DepthMode {
 /// A square chain from `size` down to 1x1, texel i of level L = `f(L, i)`.
 fn chain(size: u32, f: impl Fn(u32, u32) -> f32 + Copy) -> Vec<Option<Image>> {
     (0..=size.trailing_zeros())
-        .map(|l| Some(image(size >> l, size >> l, 1, move |i, _, _| [f(l, i), 0.0, 0.0, 1.0])))
+        .map(|l| {
+            Some(image(size >> l, size >> l, 1, move |i, _, _| {
+                [f(l, i), 0.0, 0.0, 1.0]
+            }))
+        })
         .collect()
 }
 
@@ -98,7 +111,11 @@ fn chain(size: u32, f: impl Fn(u32, u32) -> f32 + Copy) -> Vec<Option<Image>> {
 fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
     let mut p = SamplerParams {
         min_filter: min_filter(f[1]),
-        mag_filter: if f[2] == "LINEAR" { MagFilter::Linear } else { MagFilter::Nearest },
+        mag_filter: if f[2] == "LINEAR" {
+            MagFilter::Linear
+        } else {
+            MagFilter::Nearest
+        },
         wrap_s: wrap(f[3]),
         wrap_t: wrap(f[3]),
         wrap_r: wrap(f[3]),
@@ -107,16 +124,36 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
     let (target, format, faces, kind, size) = match f[0] {
         "grid4" => {
             p.border_color = [8.0, 0.0, 0.0, 1.0];
-            let img = image(4, 4, 1, |i, j, _| [i as f32, 10.0 * j as f32, (i * j) as f32, 1.0]);
-            (TextureTarget::D2, BaseFormat::Rgba, vec![vec![Some(img)]], SamplerKind::D2, 4.0)
+            let img = image(4, 4, 1, |i, j, _| {
+                [i as f32, 10.0 * j as f32, (i * j) as f32, 1.0]
+            });
+            (
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                vec![vec![Some(img)]],
+                SamplerKind::D2,
+                4.0,
+            )
         }
         "chain64" => {
             let c = chain(64, |l, _| l as f32);
-            (TextureTarget::D2, BaseFormat::Rgba, vec![c], SamplerKind::D2, 64.0)
+            (
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                vec![c],
+                SamplerKind::D2,
+                64.0,
+            )
         }
         "ramp8" => {
             let c = chain(8, |l, i| (10 * l + i) as f32);
-            (TextureTarget::D2, BaseFormat::Rgba, vec![c], SamplerKind::D2, 8.0)
+            (
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                vec![c],
+                SamplerKind::D2,
+                8.0,
+            )
         }
         "depth2" => {
             if f[8] != "NONE" {
@@ -127,21 +164,43 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
             let d = [0.2, 0.4, 0.6, 0.8];
             let img = image(2, 2, 1, |i, j, _| [d[(i + 2 * j) as usize], 0.0, 0.0, 1.0]);
             let faces = vec![vec![Some(img)]];
-            (TextureTarget::D2, BaseFormat::DepthComponent, faces, SamplerKind::Shadow2D, 2.0)
+            (
+                TextureTarget::D2,
+                BaseFormat::DepthComponent,
+                faces,
+                SamplerKind::Shadow2D,
+                2.0,
+            )
         }
         "line8" => {
             p.border_color = [8.0, 0.0, 0.0, 1.0];
             let c = (0..4)
                 .map(|l| {
-                    Some(image(8 >> l, 1, 1, move |i, _, _| [(10 * l + i) as f32, 0.0, 0.0, 1.0]))
+                    Some(image(8 >> l, 1, 1, move |i, _, _| {
+                        [(10 * l + i) as f32, 0.0, 0.0, 1.0]
+                    }))
                 })
                 .collect();
-            (TextureTarget::D1, BaseFormat::Rgba, vec![c], SamplerKind::D1, 8.0)
+            (
+                TextureTarget::D1,
+                BaseFormat::Rgba,
+                vec![c],
+                SamplerKind::D1,
+                8.0,
+            )
         }
         "vol4" => {
             p.border_color = [100.0, 0.0, 0.0, 1.0];
-            let img = image(4, 4, 4, |i, j, k| [(i + 4 * j + 16 * k) as f32, 0.0, 0.0, 1.0]);
-            (TextureTarget::D3, BaseFormat::Rgba, vec![vec![Some(img)]], SamplerKind::D3, 4.0)
+            let img = image(4, 4, 4, |i, j, k| {
+                [(i + 4 * j + 16 * k) as f32, 0.0, 0.0, 1.0]
+            });
+            (
+                TextureTarget::D3,
+                BaseFormat::Rgba,
+                vec![vec![Some(img)]],
+                SamplerKind::D3,
+                4.0,
+            )
         }
         "lum2" | "alpha2" | "int2" | "la2" => {
             // Texel q = i + 2j: value 0.1 + 0.2q (and alpha 0.9 − 0.2q for la2), stored expanded
@@ -156,14 +215,30 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
             let img = image(2, 2, 1, |i, j, _| {
                 let q = (i + 2 * j) as f32;
                 let v = 0.1 + 0.2 * q;
-                let a = if format == BaseFormat::LuminanceAlpha { 0.9 - 0.2 * q } else { v };
+                let a = if format == BaseFormat::LuminanceAlpha {
+                    0.9 - 0.2 * q
+                } else {
+                    v
+                };
                 expand_texel(format, [v, v, v, a])
             });
-            (TextureTarget::D2, format, vec![vec![Some(img)]], SamplerKind::D2, 2.0)
+            (
+                TextureTarget::D2,
+                format,
+                vec![vec![Some(img)]],
+                SamplerKind::D2,
+                2.0,
+            )
         }
         "only64" => {
             let img = image(64, 64, 1, |_, _, _| [0.5, 0.25, 0.75, 0.5]);
-            (TextureTarget::D2, BaseFormat::Rgba, vec![vec![Some(img)]], SamplerKind::D2, 64.0)
+            (
+                TextureTarget::D2,
+                BaseFormat::Rgba,
+                vec![vec![Some(img)]],
+                SamplerKind::D2,
+                64.0,
+            )
         }
         "cube8" => {
             let faces = (0..6)
@@ -176,22 +251,39 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
                         .collect()
                 })
                 .collect();
-            (TextureTarget::Cube, BaseFormat::Rgba, faces, SamplerKind::Cube, 8.0)
+            (
+                TextureTarget::Cube,
+                BaseFormat::Rgba,
+                faces,
+                SamplerKind::Cube,
+                8.0,
+            )
         }
         "cube2" => {
             let faces = (0..6)
                 .map(|face| {
-                    vec![Some(image(2, 2, 1, |i, j, _| [face as f32, 0.0, i as f32, j as f32]))]
+                    vec![Some(image(2, 2, 1, |i, j, _| {
+                        [face as f32, 0.0, i as f32, j as f32]
+                    }))]
                 })
                 .collect();
-            (TextureTarget::Cube, BaseFormat::Rgba, faces, SamplerKind::Cube, 2.0)
+            (
+                TextureTarget::Cube,
+                BaseFormat::Rgba,
+                faces,
+                SamplerKind::Cube,
+                2.0,
+            )
         }
         other => panic!("unknown texture {other}"),
     };
     // key=value options after r (see cases.txt).
     let mut unit_bias = 0.0;
     for opt in f.iter().skip(8).filter_map(|t| t.split_once('=')) {
-        let v: f32 = opt.1.parse().unwrap_or_else(|_| panic!("bad option value {}", opt.1));
+        let v: f32 = opt
+            .1
+            .parse()
+            .unwrap_or_else(|_| panic!("bad option value {}", opt.1));
         match opt.0 {
             "base" => p.base_level = v as u32,
             "max" => p.max_level = v as u32,
@@ -202,8 +294,16 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
             other => panic!("unknown option {other}"),
         }
     }
-    let tex = Some(Arc::new(Texture { target, format, faces, params: p }));
-    let mut unit = TextureUnit { lod_bias: unit_bias, ..TextureUnit::default() };
+    let tex = Some(Arc::new(Texture {
+        target,
+        format,
+        faces,
+        params: p,
+    }));
+    let mut unit = TextureUnit {
+        lod_bias: unit_bias,
+        ..TextureUnit::default()
+    };
     match kind {
         SamplerKind::Cube => unit.tex_cube = tex,
         SamplerKind::D1 => unit.tex_1d = tex,
@@ -216,14 +316,30 @@ fn setup(f: &[&str]) -> (TextureUnit, SamplerKind, f32) {
 /// vitrail's result for one case: lane 0, or the four lanes of a quad case.
 fn ours(f: &[&str]) -> Vec<f32> {
     let (unit, kind, size) = setup(f);
-    let num = |i: usize| f[i].parse::<f32>().unwrap_or_else(|_| panic!("bad number {}", f[i]));
+    let num = |i: usize| {
+        f[i].parse::<f32>()
+            .unwrap_or_else(|_| panic!("bad number {}", f[i]))
+    };
     let (s, t, r) = (num(5), num(6), num(7));
     let mut out = [[0.0f32; 4]; 4];
     let lanes = if let Some(k) = f[4].strip_prefix('q') {
         let step = k.parse::<f32>().expect("quad step") / size;
-        let c = |i: usize| [s + (i & 1) as f32 * step, t + (i >> 1) as f32 * step, r, 0.0];
+        let c = |i: usize| {
+            [
+                s + (i & 1) as f32 * step,
+                t + (i >> 1) as f32 * step,
+                r,
+                0.0,
+            ]
+        };
         let coords = [c(0), c(1), c(2), c(3)];
-        sample_quad(Some(&unit), kind, &coords, Lod::Implicit { bias: [0.0; 4] }, &mut out);
+        sample_quad(
+            Some(&unit),
+            kind,
+            &coords,
+            Lod::Implicit { bias: [0.0; 4] },
+            &mut out,
+        );
         4
     } else if f[4] == "mag" {
         let lod = Lod::Implicit { bias: [0.0; 4] };
@@ -252,19 +368,32 @@ fn agrees_with_llvmpipe_except_known_divergences() {
             .collect();
         let got = ours(&fields);
         assert_eq!(got.len(), want.len(), "{case}: component count");
-        let diff = got.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
+        let diff = got
+            .iter()
+            .zip(&want)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0f32, f32::max);
         let known = KNOWN.iter().find(|(c, _)| *c == case);
         match (diff <= TOL, known) {
             (true, None) | (false, Some(_)) => {}
             (false, None) => failures.push(format!("{case}: got {got:?}, llvmpipe {want:?}")),
-            (true, Some((_, why))) => failures
-                .push(format!("{case}: now agrees with llvmpipe; drop it from KNOWN ({why})")),
+            (true, Some((_, why))) => failures.push(format!(
+                "{case}: now agrees with llvmpipe; drop it from KNOWN ({why})"
+            )),
         }
         checked += 1;
     }
     assert!(checked >= 141, "only {checked} recorded cases");
-    assert!(failures.is_empty(), "{} of {checked} cases:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {checked} cases:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
     for (case, _) in KNOWN {
-        assert!(RECORDED.contains(case), "known divergence {case} is not a recorded case");
+        assert!(
+            RECORDED.contains(case),
+            "known divergence {case} is not a recorded case"
+        );
     }
 }

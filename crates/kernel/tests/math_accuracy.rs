@@ -7,14 +7,22 @@ use vitrail_kernel::math;
 /// Error of `got` against the exact value `want`, in ULPs of the f32 nearest to `want`.
 fn ulp_error(got: f32, want: f64) -> f64 {
     if got.is_nan() || want.is_nan() {
-        return if got.is_nan() && want.is_nan() { 0.0 } else { f64::INFINITY };
+        return if got.is_nan() && want.is_nan() {
+            0.0
+        } else {
+            f64::INFINITY
+        };
     }
     if got.is_infinite() || want.is_infinite() || want.abs() > f32::MAX as f64 {
         // Overflow: exact only if both overflow the same way.
         let want32 = want as f32;
         return if got == want32 { 0.0 } else { f64::INFINITY };
     }
-    let exp = if want == 0.0 { -149 } else { (want.abs().log2().floor() as i32).max(-126) - 23 };
+    let exp = if want == 0.0 {
+        -149
+    } else {
+        (want.abs().log2().floor() as i32).max(-126) - 23
+    };
     let ulp = 2f64.powi(exp.max(-149));
     (got as f64 - want).abs() / ulp
 }
@@ -49,7 +57,10 @@ fn worst(
 #[track_caller]
 fn check(name: &str, (err, at): (f64, f32), bound: f64) {
     eprintln!("{name}: worst {err:.3} ulp at {at:e} (bound {bound})");
-    assert!(err <= bound, "{name}: {err} ulp at x = {at:e} exceeds the documented {bound}");
+    assert!(
+        err <= bound,
+        "{name}: {err} ulp at x = {at:e} exceeds the documented {bound}"
+    );
 }
 
 const N: usize = 200_000;
@@ -61,10 +72,22 @@ fn trigonometry() {
     check("cos", worst(wide(), math::cos, f64::cos), math::SIN_COS_ULP);
     check("tan", worst(wide(), math::tan, f64::tan), math::TAN_ULP);
     let unit = || linspace(-1.0, 1.0, N);
-    check("asin", worst(unit(), math::asin, f64::asin), math::INVERSE_TRIG_ULP);
-    check("acos", worst(unit(), math::acos, f64::acos), math::INVERSE_TRIG_ULP);
+    check(
+        "asin",
+        worst(unit(), math::asin, f64::asin),
+        math::INVERSE_TRIG_ULP,
+    );
+    check(
+        "acos",
+        worst(unit(), math::acos, f64::acos),
+        math::INVERSE_TRIG_ULP,
+    );
     let line = || linspace(-100.0, 100.0, N).chain(logspace(1e-6, 1e30, N));
-    check("atan", worst(line(), math::atan, f64::atan), math::INVERSE_TRIG_ULP);
+    check(
+        "atan",
+        worst(line(), math::atan, f64::atan),
+        math::INVERSE_TRIG_ULP,
+    );
     // atan2 over a polar sweep of all four quadrants and the axes.
     let mut w = (0.0, 0.0);
     for i in 0..=N {
@@ -81,15 +104,33 @@ fn trigonometry() {
 
 #[test]
 fn exponentials_and_logarithms() {
-    check("exp", worst(linspace(-87.0, 88.0, N), math::exp, f64::exp), math::EXP_LOG_ULP);
-    check("exp2", worst(linspace(-126.0, 127.0, N), math::exp2, f64::exp2), math::EXP_LOG_ULP);
+    check(
+        "exp",
+        worst(linspace(-87.0, 88.0, N), math::exp, f64::exp),
+        math::EXP_LOG_ULP,
+    );
+    check(
+        "exp2",
+        worst(linspace(-126.0, 127.0, N), math::exp2, f64::exp2),
+        math::EXP_LOG_ULP,
+    );
     let pos = || logspace(1e-37, 1e37, N).chain(linspace(0.5, 2.0, N));
     check("log", worst(pos(), math::log, f64::ln), math::EXP_LOG_ULP);
-    check("log2", worst(pos(), math::log2, f64::log2), math::EXP_LOG_ULP);
-    check("sqrt", worst(logspace(1e-37, 1e37, N), math::sqrt, f64::sqrt), math::SQRT_ULP);
+    check(
+        "log2",
+        worst(pos(), math::log2, f64::log2),
+        math::EXP_LOG_ULP,
+    );
+    check(
+        "sqrt",
+        worst(logspace(1e-37, 1e37, N), math::sqrt, f64::sqrt),
+        math::SQRT_ULP,
+    );
     check(
         "inversesqrt",
-        worst(logspace(1e-37, 1e37, N), math::inversesqrt, |x| 1.0 / x.sqrt()),
+        worst(logspace(1e-37, 1e37, N), math::inversesqrt, |x| {
+            1.0 / x.sqrt()
+        }),
         math::INVERSESQRT_ULP,
     );
     // pow over a grid of x in (0, 1000] and y in [−16, 16], where the result is a finite normal.
@@ -136,7 +177,12 @@ fn undefined_inputs_give_the_documented_values() {
 #[test]
 fn common_functions() {
     assert_eq!(
-        [math::sign(-3.0), math::sign(0.0), math::sign(-0.0), math::sign(2.0)],
+        [
+            math::sign(-3.0),
+            math::sign(0.0),
+            math::sign(-0.0),
+            math::sign(2.0)
+        ],
         [-1.0, 0.0, 0.0, 1.0]
     );
     assert_eq!(math::sign(f32::NAN), 0.0);
@@ -149,13 +195,23 @@ fn common_functions() {
     assert!(math::modulo(1.0, 0.0).is_nan());
     assert_eq!(math::clamp(5.0, 0.0, 1.0), 1.0);
     assert_eq!(math::clamp(-5.0, 0.0, 1.0), 0.0);
-    assert_eq!(math::clamp(0.5, 1.0, 0.0), 0.0, "min > max: max wins, no panic");
+    assert_eq!(
+        math::clamp(0.5, 1.0, 0.0),
+        0.0,
+        "min > max: max wins, no panic"
+    );
     assert_eq!(math::mix(2.0, 4.0, 0.25), 2.5);
     assert_eq!(math::mix(1e30, 1.0, 1.0), 1.0, "exact at a = 1");
     assert_eq!([math::step(0.5, 0.4), math::step(0.5, 0.5)], [0.0, 1.0]);
     // smoothstep: t = ¼ → t²(3 − 2t) = 0.0625·2.5 = 0.15625.
     assert_eq!(math::smoothstep(1.0, 3.0, 1.5), 0.156_25);
-    assert_eq!([math::smoothstep(1.0, 3.0, 0.0), math::smoothstep(1.0, 3.0, 9.0)], [0.0, 1.0]);
+    assert_eq!(
+        [
+            math::smoothstep(1.0, 3.0, 0.0),
+            math::smoothstep(1.0, 3.0, 9.0)
+        ],
+        [0.0, 1.0]
+    );
     assert!((math::radians(180.0) - std::f32::consts::PI).abs() <= 1e-6);
     assert!((math::degrees(std::f32::consts::PI) - 180.0).abs() <= 1e-4);
 }
@@ -164,7 +220,9 @@ fn common_functions() {
 fn points(n: usize, scale: f32) -> Vec<[f32; 4]> {
     let mut s: u64 = 0x1234_5678;
     let mut next = move || {
-        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         ((s >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 2.0 * scale
     };
     (0..n).map(|_| [next(), next(), next(), next()]).collect()
@@ -175,16 +233,25 @@ fn noise_is_bounded_centred_varied_repeatable_and_smooth() {
     for dims in 1..=4 {
         let pts = points(20_000, 50.0);
         let vals: Vec<f32> = pts.iter().map(|p| math::noise1(&p[..dims])).collect();
-        let (min, max) = vals.iter().fold((1.0f32, -1.0f32), |(a, b), &v| (a.min(v), b.max(v)));
+        let (min, max) = vals
+            .iter()
+            .fold((1.0f32, -1.0f32), |(a, b), &v| (a.min(v), b.max(v)));
         let mean = vals.iter().map(|&v| v as f64).sum::<f64>() / vals.len() as f64;
         let var = vals.iter().map(|&v| (v as f64 - mean).powi(2)).sum::<f64>() / vals.len() as f64;
         eprintln!(
             "noise {dims}D: range [{min:.3}, {max:.3}], mean {mean:.4}, sd {:.3}",
             var.sqrt()
         );
-        assert!((-1.0..=1.0).contains(&min) && (-1.0..=1.0).contains(&max), "{dims}D range");
+        assert!(
+            (-1.0..=1.0).contains(&min) && (-1.0..=1.0).contains(&max),
+            "{dims}D range"
+        );
         assert!(mean.abs() < 0.02, "{dims}D mean {mean}");
-        assert!(var.sqrt() > 0.05, "{dims}D is (nearly) constant: sd {}", var.sqrt());
+        assert!(
+            var.sqrt() > 0.05,
+            "{dims}D is (nearly) constant: sd {}",
+            var.sqrt()
+        );
         assert!(max > 0.25 && min < -0.25, "{dims}D spread [{min}, {max}]");
         // Repeatable: the same input, the same value.
         for (p, &v) in pts.iter().zip(&vals).take(100) {

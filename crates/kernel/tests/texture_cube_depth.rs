@@ -35,13 +35,21 @@ fn cube_unit(size: u32, p: SamplerParams) -> TextureUnit {
         .collect();
     unit_with(
         CUBE,
-        Texture { target: TextureTarget::Cube, format: BaseFormat::Rgba, faces, params: p },
+        Texture {
+            target: TextureTarget::Cube,
+            format: BaseFormat::Rgba,
+            faces,
+            params: p,
+        },
     )
 }
 
 #[test]
 fn cube_face_is_the_major_axis() {
-    let u = cube_unit(1, params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge));
+    let u = cube_unit(
+        1,
+        params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge),
+    );
     let cases = [
         ([1.0, 0.2, -0.3], 0.0),  // +X
         ([-1.0, 0.2, -0.3], 1.0), // −X
@@ -59,7 +67,10 @@ fn cube_face_is_the_major_axis() {
 #[test]
 fn cube_face_ties_prefer_z_then_y() {
     // GL leaves ties to the implementation; these are Mesa llvmpipe 22.3's choices, observed.
-    let u = cube_unit(1, params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge));
+    let u = cube_unit(
+        1,
+        params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge),
+    );
     let cases = [
         ([1.0, 1.0, 0.5], 2.0),    // |x| = |y|: +Y
         ([0.5, 1.0, 1.0], 4.0),    // |y| = |z|: +Z
@@ -67,7 +78,11 @@ fn cube_face_ties_prefer_z_then_y() {
         ([-1.0, -1.0, -1.0], 5.0), // all equal: −Z
     ];
     for (d, face) in cases {
-        assert_eq!(at(&u, CUBE, [d[0], d[1], d[2], 0.0], 0.0)[0], face, "direction {d:?}");
+        assert_eq!(
+            at(&u, CUBE, [d[0], d[1], d[2], 0.0], 0.0)[0],
+            face,
+            "direction {d:?}"
+        );
     }
 }
 
@@ -75,7 +90,10 @@ fn cube_face_ties_prefer_z_then_y() {
 fn cube_face_coordinates_follow_table_3_21() {
     // 2x2 faces: s, t = ½(sc/|ma| + 1), ½(tc/|ma| + 1); ±0.5 components give s, t of ¼ or ¾,
     // i.e. texel 0 or 1. Expected (face, i, j) worked out from the table per row.
-    let u = cube_unit(2, params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge));
+    let u = cube_unit(
+        2,
+        params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToEdge),
+    );
     let cases: [([f32; 3], [f32; 3]); 8] = [
         // +X: sc = −rz = 0.5 → s ¾ → i 1; tc = −ry = 0.5 → j 1.
         ([1.0, -0.5, -0.5], [0.0, 1.0, 1.0]),
@@ -104,20 +122,46 @@ fn cube_lod_from_face_coordinates() {
     // 4x4 faces. On +Z, s = ½(x + 1), so an x step of 1 is an s step of ½, ρ = 4·½ = 2, λ = 1.
     let u = cube_unit(
         4,
-        params(MinFilter::NearestMipmapNearest, MagFilter::Nearest, Wrap::ClampToEdge),
+        params(
+            MinFilter::NearestMipmapNearest,
+            MagFilter::Nearest,
+            Wrap::ClampToEdge,
+        ),
     );
     let lane = |x: f32, y: f32| [x, y, 1.0, 0.0];
-    let coords = [lane(-0.5, 0.0), lane(0.5, 0.0), lane(-0.5, 1.0), lane(0.5, 1.0)];
+    let coords = [
+        lane(-0.5, 0.0),
+        lane(0.5, 0.0),
+        lane(-0.5, 1.0),
+        lane(0.5, 1.0),
+    ];
     let mut out = [[f32::NAN; 4]; 4];
-    sample_quad(Some(&u), CUBE, &coords, Lod::Implicit { bias: [0.0; 4] }, &mut out);
+    sample_quad(
+        Some(&u),
+        CUBE,
+        &coords,
+        Lod::Implicit { bias: [0.0; 4] },
+        &mut out,
+    );
     for (l, t) in out.iter().enumerate() {
         assert_eq!(t[1], 1.0, "lane {l}: level (λ = 1): {t:?}");
     }
     // A quad straddling the +Z/+X edge: lane 1 is on +X, but ρ comes from the directions
     // projected on lane 0's face (+Z): an s step of 0.1 → ρ 0.4 → magnified → level 0 for all,
     // while each lane still reads its own face.
-    let coords = [lane(0.9, 0.0), [1.1, 0.0, 1.0, 0.0], lane(0.9, 0.05), lane(0.95, 0.05)];
-    sample_quad(Some(&u), CUBE, &coords, Lod::Implicit { bias: [0.0; 4] }, &mut out);
+    let coords = [
+        lane(0.9, 0.0),
+        [1.1, 0.0, 1.0, 0.0],
+        lane(0.9, 0.05),
+        lane(0.95, 0.05),
+    ];
+    sample_quad(
+        Some(&u),
+        CUBE,
+        &coords,
+        Lod::Implicit { bias: [0.0; 4] },
+        &mut out,
+    );
     let faces: Vec<f32> = out.iter().map(|t| t[0]).collect();
     let levels: Vec<f32> = out.iter().map(|t| t[1]).collect();
     assert_eq!(faces, [4.0, 0.0, 4.0, 4.0], "faces");
@@ -127,9 +171,18 @@ fn cube_lod_from_face_coordinates() {
 /// A 2x2 depth texture: depth(0,0) 0.2, (1,0) 0.4, (0,1) 0.6, (1,1) 0.8 (stored in R).
 fn depth_unit(kind: SamplerKind, p: SamplerParams) -> TextureUnit {
     let depths = [0.2, 0.4, 0.6, 0.8];
-    let img = image(2, 2, 1, |i, j, _| [depths[(i + 2 * j) as usize], 0.0, 0.0, 1.0]);
-    let target = if kind == SamplerKind::Shadow1D { TextureTarget::D1 } else { TextureTarget::D2 };
-    unit_with(kind, texture(target, BaseFormat::DepthComponent, vec![img], p))
+    let img = image(2, 2, 1, |i, j, _| {
+        [depths[(i + 2 * j) as usize], 0.0, 0.0, 1.0]
+    });
+    let target = if kind == SamplerKind::Shadow1D {
+        TextureTarget::D1
+    } else {
+        TextureTarget::D2
+    };
+    unit_with(
+        kind,
+        texture(target, BaseFormat::DepthComponent, vec![img], p),
+    )
 }
 
 fn shadow_params(func: CompareFunc, mode: DepthMode, filter: bool) -> SamplerParams {
@@ -274,7 +327,11 @@ fn depth_without_compare_returns_the_depth() {
         };
         let u = depth_unit(SamplerKind::Shadow2D, p);
         let got = at(&u, SamplerKind::Shadow2D, [0.75, 0.75, 0.1, 0.0], 0.0);
-        assert_eq!(got, expand(mode, 0.8), "shadow sampler, compare off, {mode:?}");
+        assert_eq!(
+            got,
+            expand(mode, 0.8),
+            "shadow sampler, compare off, {mode:?}"
+        );
         // A plain sampler2D on a depth texture reads the depth the same way.
         let u = depth_unit(SamplerKind::D2, p);
         assert_eq!(
@@ -305,7 +362,10 @@ fn shadow_sampler_on_a_colour_texture_returns_the_texel() {
         SamplerKind::Shadow2D,
         texture(TextureTarget::D2, BaseFormat::Rgba, vec![img], p),
     );
-    assert_eq!(at(&u, SamplerKind::Shadow2D, [0.5, 0.5, 0.9, 0.0], 0.0), [0.1, 0.2, 0.3, 0.4]);
+    assert_eq!(
+        at(&u, SamplerKind::Shadow2D, [0.5, 0.5, 0.9, 0.0], 0.0),
+        [0.1, 0.2, 0.3, 0.4]
+    );
 }
 
 #[test]
@@ -332,9 +392,15 @@ fn expand_texel_follows_table_3_20() {
     let c = [0.1, 0.2, 0.3, 0.4];
     assert_eq!(expand_texel(BaseFormat::Alpha, c), [0.0, 0.0, 0.0, 0.4]);
     assert_eq!(expand_texel(BaseFormat::Luminance, c), [0.1, 0.1, 0.1, 1.0]);
-    assert_eq!(expand_texel(BaseFormat::LuminanceAlpha, c), [0.1, 0.1, 0.1, 0.4]);
+    assert_eq!(
+        expand_texel(BaseFormat::LuminanceAlpha, c),
+        [0.1, 0.1, 0.1, 0.4]
+    );
     assert_eq!(expand_texel(BaseFormat::Intensity, c), [0.1, 0.1, 0.1, 0.1]);
     assert_eq!(expand_texel(BaseFormat::Rgb, c), [0.1, 0.2, 0.3, 1.0]);
     assert_eq!(expand_texel(BaseFormat::Rgba, c), [0.1, 0.2, 0.3, 0.4]);
-    assert_eq!(expand_texel(BaseFormat::DepthComponent, c), [0.1, 0.0, 0.0, 1.0]);
+    assert_eq!(
+        expand_texel(BaseFormat::DepthComponent, c),
+        [0.1, 0.0, 0.0, 1.0]
+    );
 }

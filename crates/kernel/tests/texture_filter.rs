@@ -13,10 +13,15 @@ const TOL: f32 = 1e-5;
 
 /// A 4x4 RGBA texture with texel (i, j) = (i, 10·j, i·j, 1) and border colour (8, 0, 0, 1).
 fn grid(min: MinFilter, mag: MagFilter, wrap: Wrap) -> TextureUnit {
-    let img = image(4, 4, 1, |i, j, _| [i as f32, 10.0 * j as f32, (i * j) as f32, 1.0]);
+    let img = image(4, 4, 1, |i, j, _| {
+        [i as f32, 10.0 * j as f32, (i * j) as f32, 1.0]
+    });
     let mut p = params(min, mag, wrap);
     p.border_color = BORDER;
-    unit_with(SamplerKind::D2, texture(TextureTarget::D2, BaseFormat::Rgba, vec![img], p))
+    unit_with(
+        SamplerKind::D2,
+        texture(TextureTarget::D2, BaseFormat::Rgba, vec![img], p),
+    )
 }
 
 #[test]
@@ -121,11 +126,26 @@ fn mag_filter_below_switch_point_min_filter_above() {
     let u = grid(MinFilter::Nearest, MagFilter::Linear, Wrap::Repeat);
     let c = [0.4, 0.3, 0.0, 0.0];
     // λ = 0 ≤ c: magnified, LINEAR → the bilinear result above.
-    assert_close(at(&u, SamplerKind::D2, c, 0.0), [1.1, 7.0, 0.77, 1.0], TOL, "λ 0");
+    assert_close(
+        at(&u, SamplerKind::D2, c, 0.0),
+        [1.1, 7.0, 0.77, 1.0],
+        TOL,
+        "λ 0",
+    );
     // λ = 1 > c: minified, NEAREST → texel (⌊1.6⌋, ⌊1.2⌋) = (1, 1).
-    assert_close(at(&u, SamplerKind::D2, c, 1.0), [1.0, 10.0, 1.0, 1.0], 0.0, "λ 1");
+    assert_close(
+        at(&u, SamplerKind::D2, c, 1.0),
+        [1.0, 10.0, 1.0, 1.0],
+        0.0,
+        "λ 1",
+    );
     // λ = −2: magnified.
-    assert_close(at(&u, SamplerKind::D2, c, -2.0), [1.1, 7.0, 0.77, 1.0], TOL, "λ −2");
+    assert_close(
+        at(&u, SamplerKind::D2, c, -2.0),
+        [1.1, 7.0, 0.77, 1.0],
+        TOL,
+        "λ −2",
+    );
 }
 
 #[test]
@@ -134,23 +154,39 @@ fn one_d_uses_s_only_and_two_d_uses_t() {
     let img = || image(4, 1, 1, |i, _, _| [i as f32, 0.0, 0.0, 1.0]);
     let mut p = params(MinFilter::Linear, MagFilter::Linear, Wrap::ClampToBorder);
     p.border_color = BORDER;
-    let u1 =
-        unit_with(SamplerKind::D1, texture(TextureTarget::D1, BaseFormat::Rgba, vec![img()], p));
-    let u2 =
-        unit_with(SamplerKind::D2, texture(TextureTarget::D2, BaseFormat::Rgba, vec![img()], p));
+    let u1 = unit_with(
+        SamplerKind::D1,
+        texture(TextureTarget::D1, BaseFormat::Rgba, vec![img()], p),
+    );
+    let u2 = unit_with(
+        SamplerKind::D2,
+        texture(TextureTarget::D2, BaseFormat::Rgba, vec![img()], p),
+    );
     // 1D: t is ignored however far out of range it is: u 1.6 → 1.1.
     let c = [0.4, 57.0, -3.0, 0.0];
-    assert_close(at(&u1, SamplerKind::D1, c, 0.0), [1.1, 0.0, 0.0, 1.0], TOL, "1D linear");
+    assert_close(
+        at(&u1, SamplerKind::D1, c, 0.0),
+        [1.1, 0.0, 0.0, 1.0],
+        TOL,
+        "1D linear",
+    );
     // The same image as 2D at t = 0.9: v 0.9 → j0 0, j1 1 (border), β 0.4:
     // R = 0.6·1.1 + 0.4·8 = 3.86.
     let got = at(&u2, SamplerKind::D2, [0.4, 0.9, 0.0, 0.0], 0.0);
-    assert_close(got, [3.86, 0.0, 0.0, 1.0], TOL, "2D linear, t into the border");
+    assert_close(
+        got,
+        [3.86, 0.0, 0.0, 1.0],
+        TOL,
+        "2D linear, t into the border",
+    );
     // NEAREST 1D: u 1.5 → 1, t ignored.
     let mut pn = p;
     pn.min_filter = MinFilter::Nearest;
     pn.mag_filter = MagFilter::Nearest;
-    let un =
-        unit_with(SamplerKind::D1, texture(TextureTarget::D1, BaseFormat::Rgba, vec![img()], pn));
+    let un = unit_with(
+        SamplerKind::D1,
+        texture(TextureTarget::D1, BaseFormat::Rgba, vec![img()], pn),
+    );
     assert_close(
         at(&un, SamplerKind::D1, [0.375, 9.0, 9.0, 0.0], 0.0),
         [1.0, 0.0, 0.0, 1.0],
@@ -172,7 +208,9 @@ fn two_d_ignores_r() {
 #[test]
 fn three_d_nearest_and_trilinear() {
     // 2x2x2, texel (i, j, k) = (i + 2j + 4k, 0, 0, 1).
-    let img = image(2, 2, 2, |i, j, k| [(i + 2 * j + 4 * k) as f32, 0.0, 0.0, 1.0]);
+    let img = image(2, 2, 2, |i, j, k| {
+        [(i + 2 * j + 4 * k) as f32, 0.0, 0.0, 1.0]
+    });
     let tex = |min, mag| {
         unit_with(
             SamplerKind::D3,
@@ -226,7 +264,10 @@ fn border_colour_follows_the_base_format() {
         let img = image(2, 2, 1, |_, _, _| [0.5, 0.5, 0.5, 0.5]);
         let mut p = params(MinFilter::Nearest, MagFilter::Nearest, Wrap::ClampToBorder);
         p.border_color = border;
-        let u = unit_with(SamplerKind::D2, texture(TextureTarget::D2, format, vec![img], p));
+        let u = unit_with(
+            SamplerKind::D2,
+            texture(TextureTarget::D2, format, vec![img], p),
+        );
         let got = at(&u, SamplerKind::D2, [-1.0, 0.5, 0.0, 0.0], 0.0);
         assert_close(got, want, 0.0, &format!("border of {format:?}"));
     }
@@ -234,12 +275,19 @@ fn border_colour_follows_the_base_format() {
 
 #[test]
 fn non_finite_coordinates_read_as_zero() {
-    for wrap in
-        [Wrap::Repeat, Wrap::Clamp, Wrap::ClampToEdge, Wrap::ClampToBorder, Wrap::MirroredRepeat]
-    {
+    for wrap in [
+        Wrap::Repeat,
+        Wrap::Clamp,
+        Wrap::ClampToEdge,
+        Wrap::ClampToBorder,
+        Wrap::MirroredRepeat,
+    ] {
         for filter in [MinFilter::Nearest, MinFilter::Linear] {
-            let mag =
-                if filter == MinFilter::Nearest { MagFilter::Nearest } else { MagFilter::Linear };
+            let mag = if filter == MinFilter::Nearest {
+                MagFilter::Nearest
+            } else {
+                MagFilter::Linear
+            };
             let u = grid(filter, mag, wrap);
             let zero = at(&u, SamplerKind::D2, [0.0, 0.0, 0.0, 0.0], 0.0);
             for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
@@ -248,7 +296,10 @@ fn non_finite_coordinates_read_as_zero() {
             }
             // Huge finite coordinates stay in range too (no overflow in the index math).
             let got = at(&u, SamplerKind::D2, [3.0e38, -3.0e38, 0.0, 0.0], f32::NAN);
-            assert!(got.iter().all(|c| c.is_finite()), "{wrap:?} {filter:?} huge: {got:?}");
+            assert!(
+                got.iter().all(|c| c.is_finite()),
+                "{wrap:?} {filter:?} huge: {got:?}"
+            );
         }
     }
 }

@@ -25,8 +25,11 @@ pub fn noise1(x: &[f32]) -> f32 {
 
 /// Offsets that decorrelate the components of `noise2`–`noise4`: far from the lattice's
 /// integer points and from each other.
-const OFFSETS: [[f32; 4]; 3] =
-    [[19.34, 7.66, 3.23, 2.77], [5.47, 17.85, 11.04, 13.19], [23.54, 29.11, 31.91, 37.48]];
+const OFFSETS: [[f32; 4]; 3] = [
+    [19.34, 7.66, 3.23, 2.77],
+    [5.47, 17.85, 11.04, 13.19],
+    [23.54, 29.11, 31.91, 37.48],
+];
 
 fn shifted(x: &[f32], k: usize) -> [f32; 4] {
     let mut p = [0.0f32; 4];
@@ -47,7 +50,11 @@ pub fn noise2(x: &[f32]) -> [f32; 2] {
 #[inline]
 pub fn noise3(x: &[f32]) -> [f32; 3] {
     let n = x.len().min(4);
-    [noise1(x), noise1(&shifted(x, 0)[..n]), noise1(&shifted(x, 1)[..n])]
+    [
+        noise1(x),
+        noise1(&shifted(x, 0)[..n]),
+        noise1(&shifted(x, 1)[..n]),
+    ]
 }
 
 /// `noise4(x)`: four decorrelated noise values.

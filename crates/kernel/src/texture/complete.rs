@@ -99,7 +99,8 @@ impl<'a> LevelView<'a> {
             return None;
         }
         // In range by the check above and the length check of `new`.
-        self.texels.get(k as usize * self.slice + j as usize * self.row + i as usize)
+        self.texels
+            .get(k as usize * self.slice + j as usize * self.row + i as usize)
     }
 
     /// (w_t, h_t, d_t) of GL 2.1 §3.8.8 for the used dimensions, 0 for the others (so they add
@@ -194,7 +195,13 @@ pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
     };
     let first = base_view(0)?;
     let (w, h, d) = first.extent();
-    let mut levels = Levels { base, q: base, dims, tex, base0: first };
+    let mut levels = Levels {
+        base,
+        q: base,
+        dims,
+        tex,
+        base0: first,
+    };
     if n_faces == 6 && w != h {
         return None;
     }
@@ -223,8 +230,11 @@ pub(super) fn check(tex: &Texture, kind: SamplerKind) -> Option<Levels<'_>> {
         let levels_needed = chain.get(base + 1..=q)?;
         for (k, img) in (1u32..).zip(levels_needed) {
             let img = img.as_ref()?;
-            let (ew, eh, ed) =
-                ((w >> k).max(1) as u32, (h >> k).max(1) as u32, (d >> k).max(1) as u32);
+            let (ew, eh, ed) = (
+                (w >> k).max(1) as u32,
+                (h >> k).max(1) as u32,
+                (d >> k).max(1) as u32,
+            );
             let eh_used = if dims >= 2 { eh } else { 1 };
             let ed_used = if dims >= 3 { ed } else { 1 };
             if img.width != ew

@@ -57,7 +57,12 @@ pub(super) fn sample_quad(
     let projected = [on0(0), on0(1), on0(2), on0(3)];
     let scale = levels.image(0, levels.base).scale(2);
     let lambdas = lod::lambdas(lod, &projected, scale, tex, unit_bias);
-    let faces = [face_of(dirs[0]), face_of(dirs[1]), face_of(dirs[2]), face_of(dirs[3])];
+    let faces = [
+        face_of(dirs[0]),
+        face_of(dirs[1]),
+        face_of(dirs[2]),
+        face_of(dirs[3]),
+    ];
     let mut st = projected;
     for lane in 0..4 {
         if faces[lane] != face0 {

@@ -260,7 +260,12 @@ struct Pick {
 fn pick(tex: &Texture, levels: &Levels<'_>, lambda: f32) -> Pick {
     let p = &tex.params;
     let (base, q) = (levels.base, levels.q);
-    let single = |d: usize, linear: bool| Pick { d1: d, d2: d, f: 0.0, linear };
+    let single = |d: usize, linear: bool| Pick {
+        d1: d,
+        d2: d,
+        f: 0.0,
+        linear,
+    };
     if lambda <= switch_point(p.mag_filter, p.min_filter) {
         return single(base, p.mag_filter == MagFilter::Linear);
     }
@@ -272,7 +277,11 @@ fn pick(tex: &Texture, levels: &Levels<'_>, lambda: f32) -> Pick {
         MinFilter::NearestMipmapLinear | MinFilter::LinearMipmapLinear => {
             let linear = p.min_filter == MinFilter::LinearMipmapLinear;
             let (d1, d2, f) = linear_levels(lambda, base, q);
-            if d1 == d2 { single(d1, linear) } else { Pick { d1, d2, f, linear } }
+            if d1 == d2 {
+                single(d1, linear)
+            } else {
+                Pick { d1, d2, f, linear }
+            }
         }
     }
 }
@@ -291,7 +300,11 @@ fn apply<T: Tap>(
     if pk.f == 0.0 {
         return t1;
     }
-    lerp4(t1, one_level(levels, face, pk.d2, pk.linear, stp, wraps, tap), pk.f)
+    lerp4(
+        t1,
+        one_level(levels, face, pk.d2, pk.linear, stp, wraps, tap),
+        pk.f,
+    )
 }
 
 /// NEAREST or LINEAR on one level of one face.
@@ -406,7 +419,11 @@ fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
         // u ∈ [0, size]: i0 ∈ [−1, size − 1], i1 ∈ [0, size]; wrapping is one compare each.
         Wrap::Repeat => {
             let i0 = if i0 < 0 { i0 + size } else { i0 };
-            let i1 = if i0 + 1 >= size { i0 + 1 - size } else { i0 + 1 };
+            let i1 = if i0 + 1 >= size {
+                i0 + 1 - size
+            } else {
+                i0 + 1
+            };
             (i0, i1, alpha)
         }
         // α = 0 at the last texel: i1 would be a border texel of weight 0; keep it inside.
@@ -424,8 +441,16 @@ fn filter_nearest<T: Tap>(
     tap: &T,
 ) -> [f32; 4] {
     let i = wrap_nearest(stp[0], img.width, wraps[0]);
-    let j = if img.uses_t { wrap_nearest(stp[1], img.height, wraps[1]) } else { 0 };
-    let k = if img.uses_r { wrap_nearest(stp[2], img.depth, wraps[2]) } else { 0 };
+    let j = if img.uses_t {
+        wrap_nearest(stp[1], img.height, wraps[1])
+    } else {
+        0
+    };
+    let k = if img.uses_r {
+        wrap_nearest(stp[2], img.depth, wraps[2])
+    } else {
+        0
+    };
     tap.tap(img.texel(i, j, k))
 }
 
@@ -442,7 +467,13 @@ fn filter_linear<T: Tap>(
     tap: &T,
 ) -> [f32; 4] {
     let (i0, i1, a) = wrap_linear(stp[0], img.width, wraps[0]);
-    let row = |j: i32, k: i32| lerp4(tap.tap(img.texel(i0, j, k)), tap.tap(img.texel(i1, j, k)), a);
+    let row = |j: i32, k: i32| {
+        lerp4(
+            tap.tap(img.texel(i0, j, k)),
+            tap.tap(img.texel(i1, j, k)),
+            a,
+        )
+    };
     if !img.uses_t {
         return row(0, 0);
     }
@@ -493,10 +524,21 @@ mod tests {
     fn fract_and_mirror_follow_gl() {
         for x in samples().filter(|x| x.abs() < 1.0e6) {
             let (fl, fr) = ((x as f64).floor(), x as f64 - (x as f64).floor());
-            assert!((fract(x) as f64 - fr).abs() <= 1e-6 * (1.0 + x.abs() as f64), "fract({x:e})");
-            let want = if fl.rem_euclid(2.0) == 0.0 { fr } else { 1.0 - fr };
+            assert!(
+                (fract(x) as f64 - fr).abs() <= 1e-6 * (1.0 + x.abs() as f64),
+                "fract({x:e})"
+            );
+            let want = if fl.rem_euclid(2.0) == 0.0 {
+                fr
+            } else {
+                1.0 - fr
+            };
             let tol = 1e-6 * (1.0 + x.abs() as f64);
-            assert!((mirror(x) as f64 - want).abs() <= tol, "mirror({x:e}) = {}", mirror(x));
+            assert!(
+                (mirror(x) as f64 - want).abs() <= tol,
+                "mirror({x:e}) = {}",
+                mirror(x)
+            );
         }
     }
 }

@@ -31,7 +31,11 @@ pub fn expand_texel(format: BaseFormat, rgba_in: [f32; 4]) -> [f32; 4] {
 /// averages source texels 2i..2i+1 × 2j..2j+1 × 2k..2k+1 along the dimensions that halve; for
 /// an odd size the last source row/column is dropped, as Mesa's software path does.
 pub fn build_mipmaps(base: &Image) -> Vec<Image> {
-    let (w, h, d) = (base.width as usize, base.height as usize, base.depth as usize);
+    let (w, h, d) = (
+        base.width as usize,
+        base.height as usize,
+        base.depth as usize,
+    );
     let mut levels = Vec::new();
     if w == 0 || h == 0 || d == 0 || w.saturating_mul(h).saturating_mul(d) > base.texels.len() {
         return levels;
@@ -53,8 +57,11 @@ fn halve(src: &Image) -> Image {
     let (sw, sh, sd) = (src.width as usize, src.height as usize, src.depth as usize);
     let (w, h, d) = ((sw / 2).max(1), (sh / 2).max(1), (sd / 2).max(1));
     // Taps per dimension: 2 where the size halves, 1 where it is already 1.
-    let (nx, ny, nz) =
-        (if sw > 1 { 2 } else { 1 }, if sh > 1 { 2 } else { 1 }, if sd > 1 { 2 } else { 1 });
+    let (nx, ny, nz) = (
+        if sw > 1 { 2 } else { 1 },
+        if sh > 1 { 2 } else { 1 },
+        if sd > 1 { 2 } else { 1 },
+    );
     let inv = 1.0 / (nx * ny * nz) as f32;
     let mut texels = Vec::with_capacity(w * h * d);
     for k in 0..d {
@@ -76,5 +83,10 @@ fn halve(src: &Image) -> Image {
             }
         }
     }
-    Image { width: w as u32, height: h as u32, depth: d as u32, texels }
+    Image {
+        width: w as u32,
+        height: h as u32,
+        depth: d as u32,
+        texels,
+    }
 }

@@ -19,7 +19,12 @@ pub fn image(w: u32, h: u32, d: u32, f: impl Fn(u32, u32, u32) -> [f32; 4]) -> I
             }
         }
     }
-    Image { width: w, height: h, depth: d, texels }
+    Image {
+        width: w,
+        height: h,
+        depth: d,
+        texels,
+    }
 }
 
 /// Sampler state with the given filters and the same wrap on every axis.
@@ -41,7 +46,12 @@ pub fn texture(
     levels: Vec<Image>,
     params: SamplerParams,
 ) -> Texture {
-    Texture { target, format, faces: vec![levels.into_iter().map(Some).collect()], params }
+    Texture {
+        target,
+        format,
+        faces: vec![levels.into_iter().map(Some).collect()],
+        params,
+    }
 }
 
 /// A unit with `tex` bound to the target its sampler kind reads.
@@ -60,7 +70,13 @@ pub fn unit_with(kind: SamplerKind, tex: Texture) -> TextureUnit {
 /// Four lanes all at the same coordinates, at an explicit λ.
 pub fn at(unit: &TextureUnit, kind: SamplerKind, c: [f32; 4], lambda: f32) -> [f32; 4] {
     let mut out = [[f32::NAN; 4]; 4];
-    sample_quad(Some(unit), kind, &[c; 4], Lod::Explicit([lambda; 4]), &mut out);
+    sample_quad(
+        Some(unit),
+        kind,
+        &[c; 4],
+        Lod::Explicit([lambda; 4]),
+        &mut out,
+    );
     // The four lanes saw the same inputs: they must agree.
     for lane in 1..4 {
         assert_eq!(out[lane], out[0], "lane {lane} differs from lane 0");
@@ -80,7 +96,12 @@ pub fn quad(
 ) -> [[f32; 4]; 4] {
     let lane = |i: usize| {
         let (fx, fy) = ((i & 1) as f32, (i >> 1) as f32);
-        [st[0] + fx * dx[0] + fy * dy[0], st[1] + fx * dx[1] + fy * dy[1], 0.0, 0.0]
+        [
+            st[0] + fx * dx[0] + fy * dy[0],
+            st[1] + fx * dx[1] + fy * dy[1],
+            0.0,
+            0.0,
+        ]
     };
     let coords = [lane(0), lane(1), lane(2), lane(3)];
     let mut out = [[f32::NAN; 4]; 4];
