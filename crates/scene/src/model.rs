@@ -37,8 +37,8 @@ pub struct RenderDesc {
     pub depth_func: DepthFunc,
     /// glDepthMask; GL's default is true (depth writes on).
     pub depth_mask: bool,
-    /// glShadeModel; GL's default is `smooth` (GL 2.1 §2.14.7). Only the fixed-function
-    /// pipeline and varyings of a fixed-function vertex stage are affected.
+    /// glShadeModel; GL's default is `smooth` (GL 2.1 §2.14.7). It applies to the colours
+    /// (the built-in colour varyings under shaders); user varyings are always interpolated.
     pub shade_model: ShadeModel,
 }
 
