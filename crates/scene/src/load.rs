@@ -185,6 +185,9 @@ fn object_uniforms(
             Some(s) => s.get_ref().clone(),
             None => match free_samplers.find(|u| !named.contains(&u.name.as_str())) {
                 Some(u) => u.name.clone(),
+                // A vertex shader alone: the fixed-function fragment stage reads the unit
+                // through its texture environment (GL 2.1 §3.8.15), no sampler needed.
+                None if scene.fragment.is_none() => continue,
                 None => {
                     warnings.push(format!(
                         "warning: texture on unit {} has no sampler uniform to feed",

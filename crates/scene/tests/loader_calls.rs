@@ -482,3 +482,20 @@ fn fixed_function_textures_enable_their_unit_with_its_environment() {
     assert!(r.has("tex_env_i 0x2300 0x2200 0x2100"));
     assert!(r.has("tex_env_fv 0x2300 0x2201 [0.0, 0.0, 0.0, 0.0]"));
 }
+
+#[test]
+fn a_vertex_shader_alone_leaves_texturing_to_the_texture_environment() {
+    let mut s = scene(
+        "[[object]]\nmesh = \"square\"\n[[object.texture]]\nprocedural = \"solid:1,0,0\"\nenv = \"decal\"\n",
+    );
+    s.vertex = Some(vitrail_scene::ShaderSource {
+        name: "v.vert".into(),
+        text: "void main() { gl_Position = ftransform(); }".into(),
+    });
+    let mut r = Recorder::default();
+    let loaded = vitrail_scene::render(&s, &mut r, FrameTime::still()).unwrap();
+    // No "no sampler uniform to feed" warning: the fixed-function fragment stage uses the unit.
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    assert!(r.has("enable 0xde1"), "{:#?}", r.calls);
+    assert!(r.has("tex_env_i 0x2300 0x2200 0x2101"));
+}
