@@ -14,11 +14,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-fn render_vitrail(scene: &Scene) -> Result<Image, String> {
+fn render_vitrail(scene: &Scene, executor: vitrail_gl::Executor) -> Result<Image, String> {
     let [w, h] = scene.desc.render.size;
     let mut ctx = vitrail_gl::Context::new(w, h);
     ctx.set_threads(2);
-    ctx.set_executor(vitrail_gl::Executor::Interp);
+    ctx.set_executor(executor);
     let loaded =
         vitrail_scene::render(scene, &mut ctx, FrameTime::still()).map_err(|e| e.to_string())?;
     // A loader warning (unknown uniform, unused texture, …) means the scene does not test what
@@ -88,37 +88,48 @@ fn reference_scenes_match_llvmpipe() {
             }
         }
         let tol = overrides.tolerance_for(&name);
-        let outcome = Scene::from_file(path)
-            .map_err(|e| e.to_string())
-            .and_then(|s| render_vitrail(&s))
-            .and_then(|actual| {
-                let reference = load_png(&ref_dir.join(format!("{name}.png")))?;
-                let o = compare(&actual, &reference, &tol).map_err(|e| e.to_string())?;
-                if !o.passed {
-                    let diff = write_failure_images(&out_dir, &name, &actual, &reference, &tol)?;
-                    return Err(format!("{o}; diff: {}", diff.display()));
+        // Both executors must match the reference: the JIT (vitrail's default) and the
+        // interpreter (the oracle).
+        for executor in [vitrail_gl::Executor::Jit, vitrail_gl::Executor::Interp] {
+            let label = format!("{name} ({executor:?})");
+            let outcome = Scene::from_file(path)
+                .map_err(|e| e.to_string())
+                .and_then(|s| render_vitrail(&s, executor))
+                .and_then(|actual| {
+                    let reference = load_png(&ref_dir.join(format!("{name}.png")))?;
+                    let o = compare(&actual, &reference, &tol).map_err(|e| e.to_string())?;
+                    if !o.passed {
+                        let diff = write_failure_images(
+                            &out_dir,
+                            &format!("{name}-{executor:?}"),
+                            &actual,
+                            &reference,
+                            &tol,
+                        )?;
+                        return Err(format!("{o}; diff: {}", diff.display()));
+                    }
+                    Ok(o)
+                });
+            let known = overrides.known_failure.get(&name);
+            match (outcome, known) {
+                (Ok(o), None) => {
+                    passed += 1;
+                    println!("{label}: {o}");
                 }
-                Ok(o)
-            });
-        let known = overrides.known_failure.get(&name);
-        match (outcome, known) {
-            (Ok(o), None) => {
-                passed += 1;
-                println!("{name}: {o}");
+                (Ok(o), Some(k)) => problems.push(format!(
+                    "{label}: unexpected pass ({o}); remove its known_failure entry ({})",
+                    k.reason
+                )),
+                (Err(e), Some(_)) => {
+                    expected_fail += 1;
+                    println!("{label}: known failure: {e}");
+                }
+                (Err(e), None) => problems.push(format!("{label}: {e}")),
             }
-            (Ok(o), Some(k)) => problems.push(format!(
-                "{name}: unexpected pass ({o}); remove its known_failure entry ({})",
-                k.reason
-            )),
-            (Err(e), Some(_)) => {
-                expected_fail += 1;
-                println!("{name}: known failure: {e}");
-            }
-            (Err(e), None) => problems.push(format!("{name}: {e}")),
         }
     }
     println!(
-        "reference scenes: {passed} passed, {expected_fail} known failures, {} unexpected, of {}",
+        "reference scenes x executors: {passed} passed, {expected_fail} known failures, {} unexpected, of {} scenes x 2 executors",
         problems.len(),
         scenes.len()
     );
