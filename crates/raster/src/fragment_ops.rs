@@ -91,6 +91,24 @@ impl FragOps {
         // The common case, converted four lanes at a time.
         let u = |c: usize| unorm8x4(q.color[c]);
         let (r, g, b, a) = (u(0), u(1), u(2), u(3));
+        if (depth_tested || self.depth.is_none()) && !self.depth_write {
+            // No depth test left to run and no depth write (GL 2.1 §4.1.5): z plays no part,
+            // every live lane is written.
+            let px = |i: usize| [r[i], g[i], b[i], a[i]];
+            if q.mask & 1 != 0 {
+                c0[0] = px(0);
+            }
+            if q.mask & 2 != 0 {
+                c0[1] = px(1);
+            }
+            if q.mask & 4 != 0 {
+                c1[0] = px(2);
+            }
+            if q.mask & 8 != 0 {
+                c1[1] = px(3);
+            }
+            return u64::from(q.mask.count_ones());
+        }
         let lane = |i: usize, px: &mut [u8; 4], d: &mut f32| -> u64 {
             let z = clamp01(q.z[i]);
             if !depth_tested && !self.depth_pass(z, *d) {

@@ -333,45 +333,40 @@ impl<'a> Worker<'a> {
             let w = quad_weights(prim, quad.x, quad.y);
             self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
-            for (j, src) in job.plan.fs_inputs.iter().enumerate() {
-                // Slot j's four components for this quad's lanes.
-                let at = |c: usize| (j * 4 + c) * lanes + 4 * q;
-                let fs_in = &mut self.fs_in;
-                let mut put = |c: usize, v: [f32; 4]| put4(fs_in, at(c), v);
-                match *src {
+            // Slot j's component c for this quad's lanes is at `(4 j + c) lanes + 4 q`; one
+            // match per slot gives all four components, stored together.
+            let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_index);
+            for (j, (src, &vi)) in slots.enumerate() {
+                let v = match *src {
                     InSource::Varying { .. } => {
-                        let base = prim.attrs as usize + job.plan.varying_index[j] * 12;
+                        let base = prim.attrs as usize + vi * 12;
                         let t: &[f32; 12] = arena[base..base + 12].try_into().expect("12 floats");
-                        put(0, lerp4(t[0], t[1], t[2], &w));
-                        put(1, lerp4(t[3], t[4], t[5], &w));
-                        put(2, lerp4(t[6], t[7], t[8], &w));
-                        put(3, lerp4(t[9], t[10], t[11], &w));
+                        [
+                            lerp4(t[0], t[1], t[2], &w),
+                            lerp4(t[3], t[4], t[5], &w),
+                            lerp4(t[6], t[7], t[8], &w),
+                            lerp4(t[9], t[10], t[11], &w),
+                        ]
                     }
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
-                    InSource::FragCoord => {
-                        put(0, [fx, fx + 1.0, fx, fx + 1.0]);
-                        put(1, [fy, fy, fy + 1.0, fy + 1.0]);
-                        put(2, w.z);
-                        put(3, w.inv_w);
-                    }
-                    InSource::FrontFacing => {
-                        put(0, [if prim.front { 1.0 } else { 0.0 }; 4]);
-                        put(1, [0.0; 4]);
-                        put(2, [0.0; 4]);
-                        put(3, [0.0; 4]);
-                    }
-                    InSource::PointCoord => {
-                        put(0, w.point[0]);
-                        put(1, w.point[1]);
-                        put(2, [0.0; 4]);
-                        put(3, [0.0; 4]);
-                    }
-                    InSource::Zero => {
-                        put(0, [0.0; 4]);
-                        put(1, [0.0; 4]);
-                        put(2, [0.0; 4]);
-                        put(3, [0.0; 4]);
-                    }
+                    InSource::FragCoord => [
+                        [fx, fx + 1.0, fx, fx + 1.0],
+                        [fy, fy, fy + 1.0, fy + 1.0],
+                        w.z,
+                        w.inv_w,
+                    ],
+                    InSource::FrontFacing => [
+                        [if prim.front { 1.0 } else { 0.0 }; 4],
+                        [0.0; 4],
+                        [0.0; 4],
+                        [0.0; 4],
+                    ],
+                    InSource::PointCoord => [w.point[0], w.point[1], [0.0; 4], [0.0; 4]],
+                    InSource::Zero => [[0.0; 4]; 4],
+                };
+                let at = j * 4 * lanes + 4 * q;
+                for (c, v) in v.into_iter().enumerate() {
+                    put4(&mut self.fs_in, at + c * lanes, v);
                 }
             }
         }
