@@ -221,6 +221,14 @@ const EXPRESSIONS: &[(&str, f32)] = &[
         "vec4(ivec4(a * 3.0) / ivec4(2) + ivec4(b * 4.0) % ivec4(3))",
         0.0,
     ),
+    (
+        "inverse(mat4(a, b, a.yzwx, b.wzyx) + mat4(3.0)) * a + vec4(inverse(mat3(a.xyz, b.xyz, a.zxy) + mat3(3.0))[2], inverse(mat2(a.xy, b.xy))[1].y)",
+        1e-5,
+    ),
+    (
+        "vec4(ivec4(a * 1000.0) << ivec4(b * 20.0 + 40.0)) + vec4(ivec4(a * 1000.0) >> ivec4(b * 20.0 + 40.0)) + vec4(uvec4(ivec4(a * 1000.0)) >> uvec4(b * 20.0 + 40.0))",
+        0.0,
+    ),
     ("radians(a) + degrees(b)", 1e-6),
     ("a.x > b.x ? a : b", 0.0),
     (
@@ -264,6 +272,7 @@ const PROGRAMS: &[&str] = &[
     "void g(inout vec4 p, out float k) { p = p.yzwx * 2.0; k = p.x; if (p.y > 0.0) discard; }
      void main() { vec4 p = a; float k; g(p, k); o = p + vec4(k); }",
     "void main() { float arr[4] = float[4](a.x, a.y, b.x, b.y); int i = int(abs(b.z) * 3.0); arr[i] = 9.0; o = vec4(arr[0], arr[1], arr[2], arr[3]) + vec4(arr[int(a.w * 2.0 + 2.0)]); }",
+    "void main() { float s = 0.0; for (int i = 0; i < 5; i++) { switch (int(a.x * 3.0 + 3.0) + i) { case 1: s += a.y; case 2: s += 2.0; break; default: if (b.x > 0.0) continue; s -= 1.0; case 5: s *= 1.5; break; case 6: if (b.y > 0.0) break; discard; } s += 0.5; } o = vec4(s); }",
     "void main() { vec4 v = vec4(0.0); int j = 0; while (true) { j++; v += a * float(j); if (v.x > 3.0 || j > 10) break; } do { v.y -= 1.0; } while (v.y > b.y); o = v; }",
 ];
 

@@ -426,12 +426,21 @@ fn unsupported_construct_is_a_named_error() {
     let src = "#version 450
 layout(location = 0) in vec4 a;
 layout(location = 0) out vec4 o;
-void main() { int i = int(a.x); switch (i) { case 0: o = vec4(1.0); break; default: o = vec4(0.0); } }";
+float f0(float x) { return x * 1.5 + 1.0; }
+float f1(float x) { return f0(x) + f0(x * 2.0); }
+float f2(float x) { return f1(x) + f1(x * 2.0); }
+float f3(float x) { return f2(x) + f2(x * 2.0); }
+float f4(float x) { return f3(x) + f3(x * 2.0); }
+float f5(float x) { return f4(x) + f4(x * 2.0); }
+float f6(float x) { return f5(x) + f5(x * 2.0); }
+float f7(float x) { return f6(x) + f6(x * 2.0); }
+float f8(float x) { return f7(x) + f7(x * 2.0); }
+void main() { o = vec4(f8(a.x)); }";
     let (m, i) = parse(src, naga::ShaderStage::Fragment);
     let err = vitrail_jit::fragment_kernel(&m, &i, &BindingMap::default(), &Default::default())
         .err()
-        .expect("switch must not compile yet");
-    assert!(err.to_string().contains("switch"), "{err}");
+        .expect("511 inlined calls exceed the inline budget");
+    assert!(err.to_string().contains("inlined calls"), "{err}");
 }
 
 #[test]

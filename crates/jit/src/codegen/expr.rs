@@ -608,9 +608,29 @@ impl<'a> Gen<'a, '_> {
         );
         let out_kind = if cmp { Some(Kind::B) } else { None };
         if matches!(op, Bo::ShiftLeft | Bo::ShiftRight) {
-            return Err(JitError::unsupported("shift operators"));
+            return Ok(self.map2(a, b, None, |g, k, x, y| g.shift_lane(op, k, x, y)));
         }
         Ok(self.map2(a, b, out_kind, |g, k, x, y| g.binary_lane(op, k, x, y)))
+    }
+
+    /// `<<` / `>>` per lane. Cranelift's vector shifts take one scalar count for all lanes, so
+    /// each lane is shifted on its own; the count is masked to 0..31 like the interpreter (an
+    /// out-of-range count is undefined in GLSL 1.30 §5.9, GLSL 1.10 reserves the operators).
+    /// `>>` is arithmetic on `int` and logical on `uint` (GLSL 1.30 §5.9).
+    fn shift_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
+        let mut out = x;
+        for l in 0..4u8 {
+            let xl = self.b.ins().extractlane(x, l);
+            let yl = self.b.ins().extractlane(y, l);
+            let n = self.b.ins().band_imm_u(yl, 31);
+            let r = match (op, k) {
+                (Bo::ShiftLeft, _) => self.b.ins().ishl(xl, n),
+                (_, Kind::U) => self.b.ins().ushr(xl, n),
+                _ => self.b.ins().sshr(xl, n),
+            };
+            out = self.b.ins().insertlane(out, r, l);
+        }
+        out
     }
 
     fn binary_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
@@ -676,7 +696,7 @@ impl<'a> Gen<'a, '_> {
             (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
             (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
             (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
-            (Bo::ShiftLeft | Bo::ShiftRight, _) => x,
+            (Bo::ShiftLeft | Bo::ShiftRight, _) => self.shift_lane(op, k, x, y),
         }
     }
 

@@ -532,12 +532,70 @@ impl Gen<'_, '_> {
                     .collect();
                 Val(vec![Comp { kind: Kind::F, q }])
             }
+            Mf::Inverse => {
+                let TypeInner::Matrix { columns, rows, .. } = *ty else {
+                    return Err(JitError::internal("inverse of a non-matrix"));
+                };
+                let n = columns as usize;
+                if n != rows as usize {
+                    return Err(JitError::internal("inverse of a non-square matrix"));
+                }
+                let mut out: Vec<Comp> = (0..n * n)
+                    .map(|_| Comp {
+                        kind: Kind::F,
+                        q: Vec::with_capacity(self.q),
+                    })
+                    .collect();
+                for q in 0..self.q {
+                    let e: Vec<Value> = x.0.iter().map(|c| c.q[q]).collect();
+                    for (k, v) in self.inverse(&e, n).into_iter().enumerate() {
+                        out[k].q.push(v);
+                    }
+                }
+                Val(out)
+            }
             other => {
                 return Err(JitError::unsupported(format!(
                     "built-in function {other:?}"
                 )));
             }
         })
+    }
+
+    /// Inverse by the adjugate, the same formula and operation order as `vitrail-interp`
+    /// (`math::inverse`) so both executors agree; a singular matrix gives ±inf/NaN (undefined,
+    /// GLSL 1.40 §8.5). `e` and the result are column-major.
+    fn inverse(&mut self, e: &[Value], n: usize) -> Vec<Value> {
+        let d = self.det(e, n);
+        let mut out = vec![d; n * n];
+        for c in 0..n {
+            for r in 0..n {
+                // out[c][r] = cofactor(r, c) / det (the adjugate is the cofactor transpose).
+                let cof = if n == 1 {
+                    self.f_const(1.0)
+                } else {
+                    let mut minor = Vec::with_capacity((n - 1) * (n - 1));
+                    for cc in 0..n {
+                        if cc == r {
+                            continue;
+                        }
+                        for rr in 0..n {
+                            if rr != c {
+                                minor.push(e[cc * n + rr]);
+                            }
+                        }
+                    }
+                    self.det(&minor, n - 1)
+                };
+                let cof = if (r + c) % 2 == 0 {
+                    cof
+                } else {
+                    self.b.ins().fneg(cof)
+                };
+                out[c * n + r] = self.b.ins().fdiv(cof, d);
+            }
+        }
+        out
     }
 
     /// Determinant by cofactor expansion along the first column (`e` column-major, n ≤ 4).

@@ -33,9 +33,93 @@ impl<'a> Gen<'a, '_> {
             Statement::Loop {
                 body, continuing, ..
             } => self.may_remove_lanes(body) || self.may_remove_lanes(continuing),
+            Statement::Switch { cases, .. } => cases.iter().any(|c| self.may_remove_lanes(&c.body)),
             Statement::Call { function, .. } => self.info[*function].may_kill,
             _ => false,
         })
+    }
+
+    /// `switch` under masks (GLSL 1.30 §6.2; naga `Statement::Switch`). Cases run in source
+    /// order; the lanes entering case i are those whose selector equals its value (for
+    /// `default`: those matching no value) plus the lanes still active at the end of a
+    /// fall-through predecessor. `break` retires lanes into a mask scoped to the switch;
+    /// `continue` goes to the enclosing loop's mask (naga: `continue` in a switch targets the
+    /// loop).
+    fn switch(
+        &mut self,
+        fr: &mut Frame<'a>,
+        selector: naga::Handle<naga::Expression>,
+        cases: &'a [naga::SwitchCase],
+    ) -> Result<(), JitError> {
+        let sel = self.eval(fr, selector)?;
+        let sel = sel.0[0].q.clone();
+        let saved = self.exec_vals();
+        let saved_full = self.full;
+        let removes = cases.iter().any(|c| self.may_remove_lanes(&c.body));
+        // Per-case match masks (restricted to the lanes active at entry).
+        let mut matches: Vec<Option<Vec<Value>>> = Vec::with_capacity(cases.len());
+        let mut any_match = vec![self.mask_const(false); self.q];
+        for case in cases {
+            let v = match case.value {
+                naga::SwitchValue::I32(v) => Some(v),
+                naga::SwitchValue::U32(v) => Some(v as i32),
+                naga::SwitchValue::Default => None,
+            };
+            matches.push(match v {
+                Some(v) => {
+                    let k = self.i_const(v);
+                    let m: Vec<Value> = (0..self.q)
+                        .map(|q| {
+                            let eq = self.b.ins().icmp(IntCC::Equal, sel[q], k);
+                            any_match[q] = self.b.ins().bor(any_match[q], eq);
+                            self.b.ins().band(saved[q], eq)
+                        })
+                        .collect();
+                    Some(m)
+                }
+                None => None,
+            });
+        }
+        let brk = self.new_mask_vars();
+        let cont = match fr.loops.last() {
+            Some(l) => l.cont.clone(),
+            None => self.new_mask_vars(),
+        };
+        fr.loops.push(LoopCtx { brk, cont });
+        let mut fall = vec![self.mask_const(false); self.q];
+        for (case, m) in cases.iter().zip(matches) {
+            let m = match m {
+                Some(m) => m,
+                None => (0..self.q)
+                    .map(|q| self.b.ins().band_not(saved[q], any_match[q]))
+                    .collect(),
+            };
+            let start: Vec<Value> = (0..self.q)
+                .map(|q| self.b.ins().bor(fall[q], m[q]))
+                .collect();
+            self.restore_exec(fr, &start, true);
+            self.full = false;
+            if !case.body.is_empty() {
+                let e = self.exec_vals();
+                let any = self.any_lane(&e);
+                let run = self.b.create_block();
+                let after = self.b.create_block();
+                self.b.ins().brif(any, run, &[], after, &[]);
+                self.b.switch_to_block(run);
+                self.block(fr, &case.body)?;
+                self.b.ins().jump(after, &[]);
+                self.b.switch_to_block(after);
+            }
+            fall = if case.fall_through {
+                self.exec_vals()
+            } else {
+                vec![self.mask_const(false); self.q]
+            };
+        }
+        fr.loops.pop();
+        self.restore_exec(fr, &saved, true);
+        self.full = saved_full && !removes;
+        Ok(())
     }
 
     fn stmt(&mut self, fr: &mut Frame<'a>, st: &'a Statement) -> Result<(), JitError> {
@@ -245,7 +329,7 @@ impl<'a> Gen<'a, '_> {
                     fr.cache[r.index()] = Some(Cached::Val(val));
                 }
             }
-            Statement::Switch { .. } => return Err(JitError::unsupported("switch statement")),
+            Statement::Switch { selector, cases } => self.switch(fr, *selector, cases)?,
             other => return Err(JitError::unsupported(format!("statement {other:?}"))),
         }
         Ok(())
@@ -260,6 +344,9 @@ impl<'a> Gen<'a, '_> {
                     || self.may_remove_lanes_outside_loop(reject)
             }
             Statement::Loop { body, .. } => self.may_remove_lanes_outside_loop(body),
+            Statement::Switch { cases, .. } => cases
+                .iter()
+                .any(|c| self.may_remove_lanes_outside_loop(&c.body)),
             Statement::Call { function, .. } => self.info[*function].may_kill,
             _ => false,
         })
