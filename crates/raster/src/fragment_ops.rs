@@ -107,7 +107,9 @@ impl FragOps {
             if q.mask & 8 != 0 {
                 c1[1] = px(3);
             }
-            return u64::from(q.mask.count_ones());
+            // A table: without the `popcnt` target feature `count_ones` is a dozen instructions.
+            const LIVE: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+            return u64::from(LIVE[(q.mask & 0xf) as usize]);
         }
         let lane = |i: usize, px: &mut [u8; 4], d: &mut f32| -> u64 {
             let z = clamp01(q.z[i]);

@@ -327,13 +327,18 @@ impl<'a> Worker<'a> {
         let job = self.job;
         let lanes = self.lanes;
         let mut live_mask = 0u32;
+        // Views of the SoA buffers as 4-lane groups (`lanes` is a multiple of 4): one bounds
+        // check per 4-lane store or load instead of a range check.
+        let quads = lanes / 4;
+        let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
+        let (zs, _) = self.z.as_chunks_mut::<4>();
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
             let (prim, arena) = quad.prim;
             let w = quad_weights(prim, quad.x, quad.y);
-            self.z[4 * q..4 * q + 4].copy_from_slice(&w.z);
+            zs[q] = w.z;
             let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
-            // Slot j's component c for this quad's lanes is at `(4 j + c) lanes + 4 q`; one
+            // Slot j's component c for this quad's lanes is group `(4 j + c) quads + q`; one
             // match per slot gives all four components, stored together.
             let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_index);
             for (j, (src, &vi)) in slots.enumerate() {
@@ -364,9 +369,9 @@ impl<'a> Worker<'a> {
                     InSource::PointCoord => [w.point[0], w.point[1], [0.0; 4], [0.0; 4]],
                     InSource::Zero => [[0.0; 4]; 4],
                 };
-                let at = j * 4 * lanes + 4 * q;
+                let at = j * 4 * quads + q;
                 for (c, v) in v.into_iter().enumerate() {
-                    put4(&mut self.fs_in, at + c * lanes, v);
+                    fs_in[at + c * quads] = v;
                 }
             }
         }
@@ -379,17 +384,15 @@ impl<'a> Worker<'a> {
         } else {
             None
         };
-        let out = &self.fs_out;
+        let (out, _) = self.fs_out.as_chunks::<4>();
+        let (zs, _) = self.z.as_chunks::<4>();
         let w = job.fb_width;
         for (q, quad) in self.batch.iter().enumerate() {
             let mask = (survivors >> (4 * q)) & 0xf;
             if mask == 0 {
                 continue;
             }
-            let lane4 = |s: usize, c: usize| -> [f32; 4] {
-                let at = (s * 4 + c) * lanes + 4 * q;
-                out[at..at + 4].try_into().expect("4 lanes")
-            };
+            let lane4 = |s: usize, c: usize| -> [f32; 4] { out[(s * 4 + c) * quads + q] };
             let color = match job.plan.fs_color {
                 Some(s) => [lane4(s, 0), lane4(s, 1), lane4(s, 2), lane4(s, 3)],
                 // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
@@ -397,7 +400,7 @@ impl<'a> Worker<'a> {
             };
             let z = match depth_slot {
                 Some(s) => lane4(s, 0),
-                None => self.z[4 * q..4 * q + 4].try_into().expect("4 lanes"),
+                None => zs[q],
             };
             // The quad's two rows; lanes past the framebuffer edge are never live, so the
             // rows are cut to what exists.
@@ -434,12 +437,6 @@ fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> [f32; 4] {
         v0 + w.p1[2] * d1 + w.p2[2] * d2,
         v0 + w.p1[3] * d1 + w.p2[3] * d2,
     ]
-}
-
-#[inline(always)]
-fn put4(buf: &mut [f32], at: usize, v: [f32; 4]) {
-    let dst: &mut [f32; 4] = (&mut buf[at..at + 4]).try_into().expect("4 lanes");
-    *dst = v;
 }
 
 /// Lanes of the quad at (qx, qy) inside `r`.
