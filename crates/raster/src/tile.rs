@@ -293,10 +293,11 @@ impl<'a> Worker<'a> {
         let job = self.job;
         if job.early_z {
             let z = quad_depth(prim.0, qx, qy);
+            // Lane 0's pixel; lane i is (i & 1) to the right and (i >> 1) rows up.
+            let at0 = (qy - band.y0) as usize * job.fb_width + qx as usize;
             for (i, &z) in z.iter().enumerate() {
                 if live & (1 << i) != 0 {
-                    let idx = (qy + (i as i32 >> 1) - band.y0) as usize * job.fb_width
-                        + (qx + (i as i32 & 1)) as usize;
+                    let idx = at0 + (i >> 1) * job.fb_width + (i & 1);
                     if !job.ops.depth_pass(z, band.depth[idx]) {
                         live &= !(1 << i);
                     }
@@ -501,7 +502,7 @@ fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> [f32; 4] {
 }
 
 /// Interpolation weights of the quad at (qx, qy).
-#[inline]
+#[inline(always)]
 fn quad_weights(prim: &Prim, qx: i32, qy: i32) -> QuadWeights {
     if let PrimKind::Tri(t) = &prim.kind {
         let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
