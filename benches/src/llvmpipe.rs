@@ -1,6 +1,6 @@
 //! Mesa llvmpipe as a [`Renderer`]: an EGL surfaceless display, one compatibility context per
 //! scene with an RGBA8 + DEPTH24 framebuffer object, driven by `vitrail-refgen`'s `GlTarget`
-//! (compiled into this crate from its sources, see `lib.rs`) so both sides receive the same
+//! so both sides receive the same
 //! call sequence from `vitrail_scene`. Unlike `vitrail_refgen::mesa::Mesa::render`, the context
 //! lives across frames: steady-state frame times need it.
 //!
@@ -17,9 +17,6 @@ use crate::harness::{Renderer, frame_time};
 use crate::lines::Side;
 use crate::refgen_target::MesaGl;
 
-/// EGL_PLATFORM_SURFACELESS_MESA (EGL_MESA_platform_surfaceless).
-const PLATFORM_SURFACELESS_MESA: egl::Enum = 0x31DD;
-
 /// An initialised EGL display on Mesa.
 pub struct Llvmpipe {
     egl: egl::DynamicInstance<egl::EGL1_5>,
@@ -30,38 +27,7 @@ pub struct Llvmpipe {
 impl Llvmpipe {
     /// Loads libEGL and initialises the surfaceless display.
     pub fn open() -> Result<Llvmpipe, String> {
-        // SAFETY: libEGL.so.1 is the Khronos EGL library; its symbols have the EGL 1.5
-        // prototypes khronos-egl declares.
-        let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }.map_err(|err| {
-            format!("cannot load libEGL ({err}); install Mesa: apt-get install -y libegl-mesa0 libegl-dev libgl1-mesa-dri")
-        })?;
-        // SAFETY: the surfaceless platform takes EGL_DEFAULT_DISPLAY as its native display.
-        let display = unsafe {
-            egl.get_platform_display(
-                PLATFORM_SURFACELESS_MESA,
-                egl::DEFAULT_DISPLAY,
-                &[egl::ATTRIB_NONE],
-            )
-        }
-        .map_err(|err| format!("eglGetPlatformDisplay(SURFACELESS_MESA): {err}"))?;
-        egl.initialize(display)
-            .map_err(|err| format!("eglInitialize: {err}"))?;
-        egl.bind_api(egl::OPENGL_API)
-            .map_err(|err| format!("eglBindAPI(EGL_OPENGL_API): {err}"))?;
-        let config = egl
-            .choose_first_config(
-                display,
-                // SURFACE_TYPE defaults to WINDOW_BIT (EGL 1.5 table 3.4), which surfaceless lacks.
-                &[
-                    egl::SURFACE_TYPE,
-                    egl::PBUFFER_BIT,
-                    egl::RENDERABLE_TYPE,
-                    egl::OPENGL_BIT,
-                    egl::NONE,
-                ],
-            )
-            .map_err(|err| format!("eglChooseConfig: {err}"))?
-            .ok_or("eglChooseConfig: no config renders OpenGL")?;
+        let (egl, display, config) = vitrail_refgen::mesa::open_surfaceless()?;
         Ok(Llvmpipe {
             egl,
             display,

@@ -28,6 +28,47 @@ pub struct Rendered {
     pub gl_renderer: String,
 }
 
+/// Loads libEGL and initialises the surfaceless display with a config that renders OpenGL
+/// (also used by the benchmarks, whose contexts live across frames).
+pub fn open_surfaceless()
+-> Result<(egl::DynamicInstance<egl::EGL1_5>, egl::Display, egl::Config), String> {
+    // SAFETY: libEGL.so.1 is the Khronos EGL library; its symbols have the EGL 1.5
+    // prototypes khronos-egl declares.
+    let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }.map_err(|err| {
+        format!(
+            "cannot load libEGL ({err}); install Mesa: apt-get install -y libegl-mesa0 libegl-dev libgl1-mesa-dri"
+        )
+    })?;
+    // SAFETY: the surfaceless platform takes EGL_DEFAULT_DISPLAY as its native display.
+    let display = unsafe {
+        egl.get_platform_display(
+            PLATFORM_SURFACELESS_MESA,
+            egl::DEFAULT_DISPLAY,
+            &[egl::ATTRIB_NONE],
+        )
+    }
+    .map_err(|err| format!("eglGetPlatformDisplay(SURFACELESS_MESA): {err}"))?;
+    egl.initialize(display)
+        .map_err(|err| format!("eglInitialize: {err}"))?;
+    egl.bind_api(egl::OPENGL_API)
+        .map_err(|err| format!("eglBindAPI(EGL_OPENGL_API): {err}"))?;
+    let config = egl
+        .choose_first_config(
+            display,
+            // SURFACE_TYPE defaults to WINDOW_BIT (EGL 1.5 table 3.4), which surfaceless lacks.
+            &[
+                egl::SURFACE_TYPE,
+                egl::PBUFFER_BIT,
+                egl::RENDERABLE_TYPE,
+                egl::OPENGL_BIT,
+                egl::NONE,
+            ],
+        )
+        .map_err(|err| format!("eglChooseConfig: {err}"))?
+        .ok_or("eglChooseConfig: no config renders OpenGL")?;
+    Ok((egl, display, config))
+}
+
 impl Mesa {
     /// Loads libEGL and initialises the surfaceless display.
     ///
@@ -40,40 +81,7 @@ impl Mesa {
             // action; the documented contract for library users), so no concurrent getenv.
             unsafe { std::env::set_var("allow_glsl_120_subset_in_110", "true") };
         }
-        // SAFETY: libEGL.so.1 is the Khronos EGL library; its symbols have the EGL 1.5
-        // prototypes khronos-egl declares.
-        let egl = unsafe { egl::DynamicInstance::<egl::EGL1_5>::load_required() }.map_err(|err| {
-            format!(
-                "cannot load libEGL ({err}); install Mesa: apt-get install -y libegl-mesa0 libegl-dev libgl1-mesa-dri"
-            )
-        })?;
-        // SAFETY: the surfaceless platform takes EGL_DEFAULT_DISPLAY as its native display.
-        let display = unsafe {
-            egl.get_platform_display(
-                PLATFORM_SURFACELESS_MESA,
-                egl::DEFAULT_DISPLAY,
-                &[egl::ATTRIB_NONE],
-            )
-        }
-        .map_err(|err| format!("eglGetPlatformDisplay(SURFACELESS_MESA): {err}"))?;
-        egl.initialize(display)
-            .map_err(|err| format!("eglInitialize: {err}"))?;
-        egl.bind_api(egl::OPENGL_API)
-            .map_err(|err| format!("eglBindAPI(EGL_OPENGL_API): {err}"))?;
-        let config = egl
-            .choose_first_config(
-                display,
-                // SURFACE_TYPE defaults to WINDOW_BIT (EGL 1.5 table 3.4), which surfaceless lacks.
-                &[
-                    egl::SURFACE_TYPE,
-                    egl::PBUFFER_BIT,
-                    egl::RENDERABLE_TYPE,
-                    egl::OPENGL_BIT,
-                    egl::NONE,
-                ],
-            )
-            .map_err(|err| format!("eglChooseConfig: {err}"))?
-            .ok_or("eglChooseConfig: no config renders OpenGL")?;
+        let (egl, display, config) = open_surfaceless()?;
         Ok(Mesa {
             egl,
             display,
