@@ -60,6 +60,8 @@ fn main() -> ExitCode {
         size: None,
         llvmpipe,
         executor: Executor::Jit,
+        only: None,
+        peak_rss: false,
     };
     match run_in_process(&opts, &mut |l| println!("{l}")) {
         Ok(out) if out.errors.is_empty() => ExitCode::SUCCESS,

@@ -36,6 +36,26 @@ pub struct Options {
     pub size: Option<[u32; 2]>,
     pub llvmpipe: bool,
     pub executor: Executor,
+    /// Render on this side only (the `--memory` children); `None`: vitrail, and llvmpipe when
+    /// `llvmpipe` is set.
+    pub only: Option<Side>,
+    /// After the scene, print this process's peak RSS (one scene per process, see `--memory`).
+    pub peak_rss: bool,
+}
+
+/// This process's peak resident set size in MiB (`VmHWM` of `/proc/self/status`), or `None`
+/// where the kernel does not report it.
+pub fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    vm_hwm_mib(&status)
+}
+
+/// The `VmHWM:` field of a `/proc/PID/status` text, in MiB.
+pub fn vm_hwm_mib(status: &str) -> Option<f64> {
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let mut w = line.split_whitespace().skip(1);
+    let kib: f64 = w.next()?.parse().ok()?;
+    (w.next()? == "kB").then_some(kib / 1024.0)
 }
 
 /// The name a scene is reported under: its file stem, plus the size when `--size` overrides it.
@@ -87,7 +107,18 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outc
                 .join(" ")
         ));
     }
-    let mesa = if opts.llvmpipe {
+    if opts.peak_rss && opts.scenes.len() != 1 {
+        return Err("a peak-RSS run takes exactly one scene (the figure is per process)".into());
+    }
+    let run_vitrail = opts.only != Some(Side::Llvmpipe);
+    let run_mesa = match opts.only {
+        Some(side) => side == Side::Llvmpipe,
+        None => opts.llvmpipe,
+    };
+    if opts.peak_rss && run_vitrail && run_mesa {
+        return Err("a peak-RSS run renders on one side only (`only`)".into());
+    }
+    let mesa = if run_mesa {
         Some(llvmpipe::Llvmpipe::open()?)
     } else {
         None
@@ -110,14 +141,25 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outc
         let lines = match &mesa {
             Some(m) => {
                 let mut l = m.renderer();
-                let r = harness::run_scene(
-                    &name,
-                    &scene,
-                    opts.plan,
-                    opts.threads,
-                    opts.executor,
-                    &mut [&mut v, &mut l],
-                );
+                let r = if run_vitrail {
+                    harness::run_scene(
+                        &name,
+                        &scene,
+                        opts.plan,
+                        opts.threads,
+                        opts.executor,
+                        &mut [&mut v, &mut l],
+                    )
+                } else {
+                    harness::run_scene(
+                        &name,
+                        &scene,
+                        opts.plan,
+                        opts.threads,
+                        opts.executor,
+                        &mut [&mut l],
+                    )
+                };
                 if !mesa_reported && !l.version.is_empty() {
                     emit(&format!("# mesa {} | {}", l.version, l.renderer));
                     mesa_reported = true;
@@ -134,7 +176,16 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outc
             ),
         };
         match lines {
-            Ok(lines) => {
+            Ok(mut lines) => {
+                if opts.peak_rss {
+                    let side = if run_vitrail {
+                        Side::Vitrail
+                    } else {
+                        Side::Llvmpipe
+                    };
+                    let mib = peak_rss_mib().ok_or("this system does not report peak RSS")?;
+                    lines.push(Line::PeakRss { name, side, mib });
+                }
                 for l in &lines {
                     emit(&l.to_string());
                 }
@@ -191,4 +242,22 @@ pub fn run_child(mut cmd: Command, threads: usize) -> Result<ChildRun, String> {
         ));
     }
     Ok(run)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn vm_hwm_is_read_in_mib() {
+        let status =
+            "Name:\tvitrail\nVmPeak:\t  300000 kB\nVmHWM:\t   51200 kB\nVmRSS:\t 1024 kB\n";
+        assert_eq!(vm_hwm_mib(status), Some(50.0));
+        assert_eq!(vm_hwm_mib("VmRSS:\t 1024 kB\n"), None);
+        assert_eq!(vm_hwm_mib("VmHWM:\t 12 MB\n"), None);
+        // This process is running, so it has a high-water mark on Linux.
+        if cfg!(target_os = "linux") {
+            assert!(peak_rss_mib().is_some_and(|m| m > 0.0));
+        }
+    }
 }

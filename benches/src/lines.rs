@@ -10,7 +10,12 @@
 //! NAME llvmpipe MEDIAN ms/frame (MIN..MAX)
 //! NAME ratio R
 //! NAME mismatch P% pixels
+//! NAME peak-rss vitrail MIB MiB
+//! NAME peak-rss llvmpipe MIB MiB
 //! ```
+//!
+//! The `peak-rss` lines come from `--memory` runs: one process per scene and renderer, so the
+//! figure is that process's high-water mark (`VmHWM`), binary and libraries included.
 
 use std::fmt;
 
@@ -69,6 +74,12 @@ pub enum Line {
         name: String,
         percent: f64,
     },
+    /// Peak resident set size of a process that rendered only this scene on only this side.
+    PeakRss {
+        name: String,
+        side: Side,
+        mib: f64,
+    },
 }
 
 impl Line {
@@ -78,7 +89,8 @@ impl Line {
             | Line::FirstFrame { name, .. }
             | Line::Frame { name, .. }
             | Line::Ratio { name, .. }
-            | Line::Mismatch { name, .. } => name,
+            | Line::Mismatch { name, .. }
+            | Line::PeakRss { name, .. } => name,
         }
     }
 }
@@ -114,6 +126,9 @@ impl fmt::Display for Line {
             ),
             Line::Ratio { name, ratio } => write!(f, "{name} ratio {ratio:.3}"),
             Line::Mismatch { name, percent } => write!(f, "{name} mismatch {percent:.2}% pixels"),
+            Line::PeakRss { name, side, mib } => {
+                write!(f, "{name} peak-rss {} {mib:.1} MiB", side.as_str())
+            }
         }
     }
 }
@@ -175,6 +190,11 @@ pub fn parse(line: &str) -> Option<Line> {
             name,
             percent: num(p.strip_suffix('%')?)?,
         }),
+        [_, "peak-rss", side, mib, "MiB"] => Some(Line::PeakRss {
+            name,
+            side: Side::parse(side)?,
+            mib: num(mib)?,
+        }),
         _ => None,
     }
 }
@@ -231,6 +251,11 @@ mod tests {
             Line::Mismatch {
                 name: "s".into(),
                 percent: 1.5,
+            },
+            Line::PeakRss {
+                name: "s".into(),
+                side: Side::Llvmpipe,
+                mib: 212.5,
             },
         ];
         for l in lines {

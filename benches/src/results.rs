@@ -101,6 +101,17 @@ fn first_frame(runs: &[Line], name: &str, side: Side) -> String {
         .unwrap_or_else(|| "—".into())
 }
 
+fn peak_rss(runs: &[Line], name: &str, side: Side) -> Option<f64> {
+    runs.iter().find_map(|l| match l {
+        Line::PeakRss {
+            name: n,
+            side: s,
+            mib,
+        } if n == name && *s == side => Some(*mib),
+        _ => None,
+    })
+}
+
 /// The whole RESULTS.md text.
 pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
     let mut s = String::new();
@@ -130,11 +141,29 @@ pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
         s,
         "- timed per frame, both sides: the scene loader's draw (glClear … glDrawElements) + glFinish + glReadPixels of the RGBA8 framebuffer; first frame = compile + link + uploads + frame 0 + read-back (context creation excluded); ratio = llvmpipe ms / vitrail ms (> 1: vitrail faster)\n"
     );
+    let memory = runs
+        .iter()
+        .any(|r| r.lines.iter().any(|l| matches!(l, Line::PeakRss { .. })));
+    if memory {
+        let _ = writeln!(
+            s,
+            "- peak RSS: `VmHWM` of a separate process per scene and renderer that renders only that scene (3 frames), binary and shared libraries included\n"
+        );
+    }
     let _ = writeln!(
         s,
-        "| scene | size | triangles | threads | executor | vitrail ms | llvmpipe ms | ratio | vitrail min–max | llvmpipe min–max | first frame vitrail / llvmpipe ms | pixels differing > 3/255 |"
+        "| scene | size | triangles | threads | executor | vitrail ms | llvmpipe ms | ratio | vitrail min–max | llvmpipe min–max | first frame vitrail / llvmpipe ms | pixels differing > 3/255 |{}",
+        if memory {
+            " peak RSS vitrail / llvmpipe MiB |"
+        } else {
+            ""
+        }
     );
-    let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|---:|---|---|---|---:|");
+    let _ = writeln!(
+        s,
+        "|---|---|---:|---:|---|---:|---:|---:|---|---|---|---:|{}",
+        if memory { "---|" } else { "" }
+    );
     for run in runs {
         for l in &run.lines {
             let Line::Scene {
@@ -167,9 +196,18 @@ pub fn markdown(machine: &Machine, runs: &[ChildRun], notes: &str) -> String {
                     _ => None,
                 })
                 .unwrap_or_else(|| "—".into());
+            let rss = if memory {
+                let cell = |side| {
+                    peak_rss(&run.lines, name, side)
+                        .map_or_else(|| "—".into(), |m| format!("{m:.0}"))
+                };
+                format!(" {} / {} |", cell(Side::Vitrail), cell(Side::Llvmpipe))
+            } else {
+                String::new()
+            };
             let _ = writeln!(
                 s,
-                "| {name} | {}x{} | {triangles} | {threads} | {executor} | {vm} | {lm} | {ratio} | {vr} | {lr} | {} / {} | {mismatch} |",
+                "| {name} | {}x{} | {triangles} | {threads} | {executor} | {vm} | {lm} | {ratio} | {vr} | {lr} | {} / {} | {mismatch} |{rss}",
                 size[0],
                 size[1],
                 first_frame(&run.lines, name, Side::Vitrail),
@@ -251,5 +289,31 @@ mod tests {
             md.contains("| quad | 64x32 | 2 | 2 | interp | 4.00 | 2.00 | 0.50 | 3.00–5.00 | 1.00–3.00 | — / — | — |"),
             "{md}"
         );
+    }
+
+    #[test]
+    fn peak_rss_column_appears_with_memory_lines() {
+        let run = ChildRun {
+            threads: 1,
+            mesa: None,
+            failed: false,
+            lines: vec![
+                Line::Scene {
+                    name: "quad".into(),
+                    size: [64, 32],
+                    triangles: 2,
+                    threads: 1,
+                    executor: "jit".into(),
+                },
+                Line::PeakRss {
+                    name: "quad".into(),
+                    side: Side::Vitrail,
+                    mib: 41.6,
+                },
+            ],
+        };
+        let md = markdown(&Machine::default(), &[run], "");
+        assert!(md.contains("peak RSS vitrail / llvmpipe MiB |"), "{md}");
+        assert!(md.contains("| — | 42 / — |"), "{md}");
     }
 }

@@ -6,7 +6,7 @@
 use std::path::PathBuf;
 use std::process::{Command, ExitCode};
 
-use vitrail_benches::{CHILD_ENV, Executor, Options, Plan, results};
+use vitrail_benches::{CHILD_ENV, ChildRun, Executor, Line, Options, Plan, Side, results};
 
 /// Arguments of `vitrail bench`.
 #[derive(clap::Args)]
@@ -36,6 +36,31 @@ pub(crate) struct Args {
     /// Write the table as Markdown to this file (e.g. benches/RESULTS.md).
     #[arg(long, value_name = "FILE")]
     write_results: Option<PathBuf>,
+    /// Also measure peak resident memory: every scene runs once more per renderer in a process
+    /// of its own, which prints its high-water mark (`NAME peak-rss SIDE MIB MiB`).
+    #[arg(long)]
+    memory: bool,
+    /// (internal, for `--memory`) render on this side only.
+    #[arg(long, value_enum, hide = true)]
+    only: Option<SideArg>,
+    /// (internal, for `--memory`) print this process's peak RSS after the one scene.
+    #[arg(long, hide = true)]
+    peak_rss: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum SideArg {
+    Vitrail,
+    Llvmpipe,
+}
+
+impl SideArg {
+    fn side(self) -> Side {
+        match self {
+            SideArg::Vitrail => Side::Vitrail,
+            SideArg::Llvmpipe => Side::Llvmpipe,
+        }
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -64,15 +89,48 @@ fn parse_size(s: &str) -> Result<[u32; 2], String> {
 
 /// The child's command line: the same arguments for one thread count, no results file.
 fn child_command(args: &Args, threads: usize) -> Result<Command, String> {
+    child_for(args, &args.scenes, args.frames, args.warmup, threads)
+}
+
+/// A `--memory` child: one scene on one side, a couple of frames, then its peak RSS.
+fn memory_command(
+    args: &Args,
+    scene: &std::path::Path,
+    side: SideArg,
+    threads: usize,
+) -> Result<Command, String> {
+    let mut cmd = child_for(
+        args,
+        std::slice::from_ref(&scene.to_path_buf()),
+        args.frames.min(3),
+        0,
+        threads,
+    )?;
+    cmd.arg("--only")
+        .arg(match side {
+            SideArg::Vitrail => "vitrail",
+            SideArg::Llvmpipe => "llvmpipe",
+        })
+        .arg("--peak-rss");
+    Ok(cmd)
+}
+
+fn child_for(
+    args: &Args,
+    scenes: &[PathBuf],
+    frames: u32,
+    warmup: u32,
+    threads: usize,
+) -> Result<Command, String> {
     let exe =
         std::env::current_exe().map_err(|e| format!("error: cannot find this program: {e}"))?;
     let mut cmd = Command::new(exe);
     cmd.arg("bench")
-        .args(&args.scenes)
+        .args(scenes)
         .arg("--frames")
-        .arg(args.frames.to_string())
+        .arg(frames.to_string())
         .arg("--warmup")
-        .arg(args.warmup.to_string())
+        .arg(warmup.to_string())
         .arg("--threads")
         .arg(threads.to_string())
         .arg("--executor")
@@ -116,7 +174,11 @@ fn run_inner(args: &Args) -> Result<(), String> {
         ExecutorArg::Jit => Executor::Jit,
     };
     let is_child = std::env::var_os(CHILD_ENV).is_some();
+    if (args.only.is_some() || args.peak_rss) && !is_child {
+        return Err("error: --only and --peak-rss are internal to `--memory` runs".into());
+    }
     let needs_child = args.write_results.is_some()
+        || args.memory
         || threads.len() > 1
         || (args.llvmpipe && !vitrail_benches::env_ready(threads[0]));
     if is_child || !needs_child {
@@ -130,6 +192,8 @@ fn run_inner(args: &Args) -> Result<(), String> {
             size: args.size,
             llvmpipe: args.llvmpipe,
             executor,
+            only: args.only.map(SideArg::side),
+            peak_rss: args.peak_rss,
         };
         return run_in_process_printing(&opts);
     }
@@ -140,7 +204,11 @@ fn run_inner(args: &Args) -> Result<(), String> {
     let mut machine = results::this_machine(&command_line);
     let mut runs = Vec::new();
     for &t in &threads {
-        runs.push(vitrail_benches::run_child(child_command(args, t)?, t)?);
+        let mut run = vitrail_benches::run_child(child_command(args, t)?, t)?;
+        if args.memory {
+            measure_memory(args, t, &mut run)?;
+        }
+        runs.push(run);
     }
     machine.load_after = results::load_average();
     if let Some(path) = &args.write_results {
@@ -150,6 +218,28 @@ fn run_inner(args: &Args) -> Result<(), String> {
     }
     if runs.iter().any(|r| r.failed) {
         return Err("error: some scenes failed (see above); the others were measured".into());
+    }
+    Ok(())
+}
+
+/// `--memory`: each scene on each side in a process of its own; keeps the `peak-rss` lines.
+fn measure_memory(args: &Args, threads: usize, run: &mut ChildRun) -> Result<(), String> {
+    let mut sides = vec![SideArg::Vitrail];
+    if args.llvmpipe {
+        sides.push(SideArg::Llvmpipe);
+    }
+    for scene in &args.scenes {
+        for &side in &sides {
+            let child =
+                vitrail_benches::run_child(memory_command(args, scene, side, threads)?, threads)?;
+            run.failed |= child.failed;
+            run.lines.extend(
+                child
+                    .lines
+                    .into_iter()
+                    .filter(|l| matches!(l, Line::PeakRss { .. })),
+            );
+        }
     }
     Ok(())
 }
@@ -197,6 +287,9 @@ mod tests {
             llvmpipe: true,
             executor: ExecutorArg::Interp,
             write_results: Some("R.md".into()),
+            memory: true,
+            only: None,
+            peak_rss: false,
         };
         let cmd = child_command(&args, 2).unwrap();
         let argv: Vec<String> = cmd
@@ -220,6 +313,48 @@ mod tests {
                 "--size",
                 "64x32",
                 "--llvmpipe"
+            ]
+        );
+    }
+
+    #[test]
+    fn memory_child_runs_one_scene_on_one_side() {
+        let args = Args {
+            scenes: vec!["a.toml".into(), "b.toml".into()],
+            frames: 9,
+            warmup: 2,
+            threads: vec![2],
+            size: None,
+            llvmpipe: true,
+            executor: ExecutorArg::Jit,
+            write_results: None,
+            memory: true,
+            only: None,
+            peak_rss: false,
+        };
+        let cmd =
+            memory_command(&args, std::path::Path::new("b.toml"), SideArg::Llvmpipe, 2).unwrap();
+        let argv: Vec<String> = cmd
+            .get_args()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            argv,
+            [
+                "bench",
+                "b.toml",
+                "--frames",
+                "3",
+                "--warmup",
+                "0",
+                "--threads",
+                "2",
+                "--executor",
+                "jit",
+                "--llvmpipe",
+                "--only",
+                "llvmpipe",
+                "--peak-rss"
             ]
         );
     }
