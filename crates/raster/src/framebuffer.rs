@@ -65,8 +65,23 @@ impl Framebuffer {
         let value = rgba.map(float_to_unorm8);
         let (x0, y0, x1, y1) = self.clip_rect(scissor);
         let w = self.width as usize;
-        for y in y0..y1 {
-            for px in &mut self.color[y * w + x0..y * w + x1] {
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        if mask == [true; 4] {
+            // The whole rectangle gets one pixel value: one `fill` per row, or one for all
+            // rows when the rectangle spans the full width.
+            if x0 == 0 && x1 == w {
+                self.color[y0 * w..y1 * w].fill(value);
+            } else {
+                for row in self.color[y0 * w..y1 * w].chunks_exact_mut(w) {
+                    row[x0..x1].fill(value);
+                }
+            }
+            return;
+        }
+        for row in self.color[y0 * w..y1 * w].chunks_exact_mut(w) {
+            for px in &mut row[x0..x1] {
                 for c in 0..4 {
                     if mask[c] {
                         px[c] = value[c];
@@ -81,28 +96,44 @@ impl Framebuffer {
         let d = if d.is_nan() { 0.0 } else { d.clamp(0.0, 1.0) };
         let (x0, y0, x1, y1) = self.clip_rect(scissor);
         let w = self.width as usize;
-        for y in y0..y1 {
-            self.depth[y * w + x0..y * w + x1].fill(d);
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        if x0 == 0 && x1 == w {
+            self.depth[y0 * w..y1 * w].fill(d);
+        } else {
+            for row in self.depth[y0 * w..y1 * w].chunks_exact_mut(w) {
+                row[x0..x1].fill(d);
+            }
         }
     }
 
     /// `glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE)`: `w * h * 4` bytes, bottom row
     /// first. Pixels outside the framebuffer read as 0 (GL 2.1 §4.3.2 leaves them undefined).
     pub fn read_pixels(&self, x: i32, y: i32, w: u32, h: u32) -> Vec<u8> {
-        let mut out = vec![0u8; w as usize * h as usize * 4];
-        for row in 0..h as i64 {
-            let fy = y as i64 + row;
-            if fy < 0 || fy >= self.height as i64 {
+        let (fw, fh) = (self.width as i64, self.height as i64);
+        let (w, h) = (w as usize, h as usize);
+        let mut out = vec![0u8; w * h * 4];
+        if w == 0 {
+            return out;
+        }
+        // The columns inside the framebuffer, as a range of the output row and of the source
+        // row; whatever lies outside stays 0.
+        let (x, y) = (x as i64, y as i64);
+        let c0 = (-x).clamp(0, w as i64) as usize;
+        let c1 = (fw - x).clamp(c0 as i64, w as i64) as usize;
+        if c0 == c1 {
+            return out;
+        }
+        let src_x = (x + c0 as i64) as usize;
+        for (row, dst) in out.chunks_exact_mut(w * 4).enumerate() {
+            let fy = y + row as i64;
+            if fy < 0 || fy >= fh {
                 continue;
             }
-            for col in 0..w as i64 {
-                let fx = x as i64 + col;
-                if fx < 0 || fx >= self.width as i64 {
-                    continue;
-                }
-                let src = self.color[fy as usize * self.width as usize + fx as usize];
-                let dst = (row as usize * w as usize + col as usize) * 4;
-                out[dst..dst + 4].copy_from_slice(&src);
+            let at = fy as usize * fw as usize + src_x;
+            if let Some(src) = self.color.get(at..at + (c1 - c0)) {
+                dst[c0 * 4..c1 * 4].copy_from_slice(src.as_flattened());
             }
         }
         out
@@ -124,10 +155,12 @@ impl Framebuffer {
     pub fn to_rgba_top_down(&self) -> Vec<u8> {
         let w = self.width as usize;
         let mut out = Vec::with_capacity(self.color.len() * 4);
-        for y in (0..self.height as usize).rev() {
-            for px in &self.color[y * w..(y + 1) * w] {
-                out.extend_from_slice(px);
-            }
+        if w == 0 {
+            return out;
+        }
+        let n = (w * self.height as usize).min(self.color.len());
+        for row in self.color[..n].chunks_exact(w).rev() {
+            out.extend_from_slice(row.as_flattened());
         }
         out
     }
@@ -185,5 +218,73 @@ mod tests {
         assert_eq!(&top[8..12], &[1, 2, 3, 4]);
         let px = fb.read_pixels(-1, 0, 2, 1);
         assert_eq!(px, vec![0, 0, 0, 0, 1, 2, 3, 4]);
+    }
+
+    /// `read_pixels` pixel by pixel, as the row copy must behave.
+    fn read_naive(fb: &Framebuffer, x: i32, y: i32, w: u32, h: u32) -> Vec<u8> {
+        let mut out = Vec::new();
+        for row in 0..h as i32 {
+            for col in 0..w as i32 {
+                let (fx, fy) = (x + col, y + row);
+                let inside =
+                    fx >= 0 && fy >= 0 && (fx as u32) < fb.width && (fy as u32) < fb.height;
+                let px = if inside {
+                    fb.color_at(fx as u32, fy as u32).unwrap()
+                } else {
+                    [0; 4]
+                };
+                out.extend_from_slice(&px);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn read_pixels_rows_match_the_pixel_by_pixel_read() {
+        let mut fb = Framebuffer::new(7, 5);
+        for (i, px) in fb.color.iter_mut().enumerate() {
+            *px = [i as u8, (i * 3) as u8, 200 - i as u8, 1 + i as u8];
+        }
+        for x in -9..10 {
+            for y in -7..8 {
+                for (w, h) in [(0, 3), (3, 0), (1, 1), (2, 3), (7, 5), (9, 2), (20, 12)] {
+                    assert_eq!(
+                        fb.read_pixels(x, y, w, h),
+                        read_naive(&fb, x, y, w, h),
+                        "{x} {y} {w}x{h}"
+                    );
+                }
+            }
+        }
+        let top = fb.to_rgba_top_down();
+        assert_eq!(&top[..4], &fb.color[28]);
+        assert_eq!(&top[top.len() - 4..], &fb.color[6]);
+        assert_eq!(top.len(), 7 * 5 * 4);
+    }
+
+    #[test]
+    fn clears_fill_exactly_the_scissor_rows() {
+        let mut fb = Framebuffer::new(6, 4);
+        fb.clear_color([0.0, 1.0, 0.0, 1.0], [true; 4], None);
+        fb.clear_color([1.0, 0.0, 0.0, 1.0], [true; 4], Some(Rect::new(2, 1, 3, 2)));
+        fb.clear_depth(0.5, Some(Rect::new(0, 2, 100, 100)));
+        for y in 0..4 {
+            for x in 0..6 {
+                let red = (2..5).contains(&x) && (1..3).contains(&y);
+                let want = if red {
+                    [255, 0, 0, 255]
+                } else {
+                    [0, 255, 0, 255]
+                };
+                assert_eq!(fb.color_at(x, y), Some(want), "{x} {y}");
+                let d = if y >= 2 { 0.5 } else { 1.0 };
+                assert_eq!(fb.depth_at(x, y), Some(d), "{x} {y}");
+            }
+        }
+        // Empty scissor rectangles clear nothing.
+        let before = fb.clone();
+        fb.clear_color([0.0; 4], [true; 4], Some(Rect::new(3, 3, 0, 2)));
+        fb.clear_depth(0.0, Some(Rect::new(9, 0, 2, 2)));
+        assert_eq!(fb, before);
     }
 }
