@@ -37,6 +37,7 @@ mod draw;
 mod fragment_ops;
 mod framebuffer;
 mod interface;
+mod pool;
 mod primitive;
 mod setup;
 mod state;
@@ -96,16 +97,30 @@ impl std::ops::AddAssign for DrawStats {
 /// Default tile edge in pixels.
 pub const DEFAULT_TILE_SIZE: u32 = 64;
 
-/// The rasterizer: a thread count and a tile size. Cheap to create; threads are scoped to each
-/// draw (`std::thread::scope`).
-#[derive(Clone, Debug)]
+/// The rasterizer: a persistent pool of worker threads, a tile size, and buffers kept from
+/// one draw to the next. Clones share the pool and the buffers (a clone drawing while another
+/// draws gets fresh buffers); the threads are joined when the last clone is dropped.
+#[derive(Clone)]
 pub struct Renderer {
-    threads: usize,
+    pool: std::sync::Arc<pool::Pool>,
     tile_size: u32,
+    pass_prims: usize,
+    scratch: std::sync::Arc<std::sync::Mutex<draw::Scratch>>,
+}
+
+impl std::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Renderer")
+            .field("threads", &self.threads())
+            .field("tile_size", &self.tile_size)
+            .field("pass_prims", &self.pass_prims)
+            .finish()
+    }
 }
 
 impl Renderer {
-    /// A renderer using `threads` worker threads (0 = the machine's available parallelism).
+    /// A renderer using `threads` threads, the caller's included (0 = the machine's available
+    /// parallelism). Starts `threads - 1` worker threads, parked between draws.
     pub fn new(threads: usize) -> Self {
         let threads = if threads == 0 {
             std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -113,8 +128,10 @@ impl Renderer {
             threads
         };
         Renderer {
-            threads,
+            pool: std::sync::Arc::new(pool::Pool::new(threads)),
             tile_size: DEFAULT_TILE_SIZE,
+            pass_prims: draw::PRIMS_PER_PASS,
+            scratch: Default::default(),
         }
     }
 
@@ -125,8 +142,21 @@ impl Renderer {
         self
     }
 
+    /// Set up and rasterize at most `n` (at least 1) primitives per pass (memory is bounded by
+    /// two passes). Output does not depend on it; tests use small passes to exercise the
+    /// pipelining of big draws with small meshes.
+    #[doc(hidden)]
+    pub fn with_pass_size(mut self, n: usize) -> Self {
+        self.pass_prims = n.max(1);
+        self
+    }
+
+    fn pass_prims(&self) -> usize {
+        self.pass_prims
+    }
+
     pub fn threads(&self) -> usize {
-        self.threads
+        self.pool.threads()
     }
 
     pub fn tile_size(&self) -> u32 {

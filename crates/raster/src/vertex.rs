@@ -1,20 +1,32 @@
-//! The vertex stage: run the vertex kernel over a range of vertices in batches of
-//! `lanes()`, gathering AoS attributes into SoA and scattering the outputs back to AoS, split
-//! across threads by contiguous ranges (each vertex's result depends only on its inputs).
+//! The vertex stage: run the vertex kernel over a range of vertices in batches of `lanes()`,
+//! gathering AoS attributes into SoA and scattering the outputs back to AoS, and compute each
+//! vertex's clip outcode while its outputs are still in cache. Work is handed out in chunks of
+//! whole batches to the renderer's pool; each vertex's result depends only on its inputs, so
+//! which thread shades which chunk cannot change a bit.
+
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use vitrail_kernel::{KernelError, soa_index};
 
 use crate::DrawCall;
+use crate::clip::Clipper;
 use crate::framebuffer::clamp01;
 use crate::interface::IoPlan;
+use crate::pool::Pool;
+use crate::primitive::NON_FINITE;
 
 /// Shaded vertices `first..first + count`: vertex `v`'s output slot `s` is
-/// `data[(v - first) * n_out + s]`.
+/// `data[(v - first) * n_out + s]`, its clip outcode `codes[v - first]`. Kept by the renderer
+/// across draws so big meshes do not allocate (and fault in) fresh memory every frame.
+#[derive(Default)]
 pub(crate) struct ShadedVertices {
     pub(crate) first: usize,
     pub(crate) count: usize,
     pub(crate) n_out: usize,
     pub(crate) data: Vec<[f32; 4]>,
+    /// Per vertex: its clip outcode, or [`NON_FINITE`].
+    pub(crate) codes: Vec<u32>,
 }
 
 impl ShadedVertices {
@@ -29,87 +41,137 @@ impl ShadedVertices {
 /// Fewer vertices than this per thread are not worth a thread.
 const MIN_VERTICES_PER_THREAD: usize = 1024;
 
+/// Vertices per work item (rounded to whole batches).
+const CHUNK_VERTICES: usize = 512;
+
+/// A work item: the outputs and outcodes of one chunk of vertices, taken by one thread.
+type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32])>>;
+
+/// Shade vertices `first..first + count` into `out` (its buffers are reused).
 pub(crate) fn shade(
     call: &DrawCall<'_>,
     plan: &IoPlan,
-    threads: usize,
+    pool: &Pool,
+    clipper: &Clipper,
     first: usize,
     count: usize,
-) -> Result<ShadedVertices, KernelError> {
+    out: &mut ShadedVertices,
+) -> Result<(), KernelError> {
     let vs = &*call.kernels.vertex;
     let n_out = vs.io().outputs.len();
     let lanes = vs.lanes();
-    let mut data = vec![[0.0f32; 4]; count * n_out];
+    out.first = first;
+    out.count = count;
+    out.n_out = n_out;
+    // Every slot of every vertex is written below: no need to clear what is reused.
+    out.data.resize(count * n_out, [0.0; 4]);
+    out.codes.resize(count, 0);
     if count == 0 || n_out == 0 {
-        return Ok(ShadedVertices {
-            first,
-            count,
-            n_out,
-            data,
-        });
+        out.codes.fill(NON_FINITE);
+        return Ok(());
     }
-    let batches = count.div_ceil(lanes);
-    let threads = threads.min(count / MIN_VERTICES_PER_THREAD).max(1);
-    let batches_per_thread = batches.div_ceil(threads);
-    let chunk = batches_per_thread * lanes * n_out;
-    if threads == 1 {
-        shade_range(call, plan, first, &mut data)?;
-    } else {
-        std::thread::scope(|scope| {
-            let handles: Vec<_> = data
-                .chunks_mut(chunk)
-                .enumerate()
-                .map(|(i, out)| {
-                    let start = first + i * batches_per_thread * lanes;
-                    scope.spawn(move || shade_range(call, plan, start, out))
-                })
-                .collect();
-            handles.into_iter().try_for_each(|h| {
-                h.join()
-                    .unwrap_or_else(|_| Err(KernelError::Internal("vertex worker panicked".into())))
-            })
-        })?;
+    let chunk = CHUNK_VERTICES.next_multiple_of(lanes);
+    let items: Vec<Item<'_>> = out
+        .data
+        .chunks_mut(chunk * n_out)
+        .zip(out.codes.chunks_mut(chunk))
+        .map(|p| Mutex::new(Some(p)))
+        .collect();
+    let threads = pool
+        .threads()
+        .min(count / MIN_VERTICES_PER_THREAD)
+        .min(items.len())
+        .max(1);
+    let next = AtomicUsize::new(0);
+    let failed = AtomicBool::new(false);
+    let error: Mutex<Option<(usize, KernelError)>> = Mutex::new(None);
+    let run = |_id: usize| {
+        let n_in = vs.io().inputs.len();
+        let mut soa_in = vec![0.0f32; n_in * 4 * lanes];
+        let mut soa_out = vec![0.0f32; n_out * 4 * lanes];
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= items.len() || failed.load(Ordering::Relaxed) {
+                return;
+            }
+            let taken = items[i].lock().map_or(None, |mut g| g.take());
+            let Some((data, codes)) = taken else { continue };
+            let start = first + i * chunk;
+            if let Err(e) = shade_range(
+                call,
+                plan,
+                clipper,
+                start,
+                data,
+                codes,
+                &mut soa_in,
+                &mut soa_out,
+            ) {
+                failed.store(true, Ordering::Relaxed);
+                let mut g = error.lock().unwrap_or_else(|p| p.into_inner());
+                if g.as_ref().is_none_or(|(j, _)| i < *j) {
+                    *g = Some((i, e));
+                }
+                return;
+            }
+        }
+    };
+    if pool.broadcast(threads, run).is_err() {
+        return Err(KernelError::Internal("vertex worker panicked".into()));
     }
-    Ok(ShadedVertices {
-        first,
-        count,
-        n_out,
-        data,
-    })
+    match error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
 }
 
-/// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each).
+/// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each) and
+/// their outcodes into `codes`.
+#[allow(clippy::too_many_arguments)]
 fn shade_range(
     call: &DrawCall<'_>,
     plan: &IoPlan,
+    clipper: &Clipper,
     start: usize,
     out: &mut [[f32; 4]],
+    codes: &mut [u32],
+    soa_in: &mut [f32],
+    soa_out: &mut [f32],
 ) -> Result<(), KernelError> {
     let vs = &*call.kernels.vertex;
     let n_in = vs.io().inputs.len();
     let n_out = vs.io().outputs.len();
     let lanes = vs.lanes();
-    let mut soa_in = vec![0.0f32; n_in * 4 * lanes];
-    let mut soa_out = vec![0.0f32; n_out * 4 * lanes];
     let vertices = out.len() / n_out;
     let mut done = 0;
     while done < vertices {
         let n = lanes.min(vertices - done);
         for l in 0..n {
             let v = start + done + l;
-            for s in 0..n_in {
-                // A vertex past the end of the attribute array reads (0, 0, 0, 1).
-                let a = call
-                    .attribs
-                    .get(v * n_in + s)
-                    .copied()
-                    .unwrap_or([0.0, 0.0, 0.0, 1.0]);
-                for (c, &x) in a.iter().enumerate() {
-                    soa_in[soa_index(s, c, l, lanes)] = x;
+            match call.attribs.get(v * n_in..(v + 1) * n_in) {
+                Some(a) => {
+                    for (s, a) in a.iter().enumerate() {
+                        for (c, &x) in a.iter().enumerate() {
+                            soa_in[soa_index(s, c, l, lanes)] = x;
+                        }
+                    }
+                }
+                None => {
+                    for s in 0..n_in {
+                        // A vertex past the end of the attribute array reads (0, 0, 0, 1).
+                        let a = call
+                            .attribs
+                            .get(v * n_in + s)
+                            .copied()
+                            .unwrap_or([0.0, 0.0, 0.0, 1.0]);
+                        for (c, &x) in a.iter().enumerate() {
+                            soa_in[soa_index(s, c, l, lanes)] = x;
+                        }
+                    }
                 }
             }
         }
-        vs.run(&call.env, &soa_in, &mut soa_out, n)?;
+        vs.run(&call.env, soa_in, soa_out, n)?;
         for l in 0..n {
             let dst = &mut out[(done + l) * n_out..(done + l + 1) * n_out];
             for (s, slot) in dst.iter_mut().enumerate() {
@@ -122,6 +184,11 @@ fn shade_range(
                     dst[s] = dst[s].map(clamp01);
                 }
             }
+            codes[done + l] = if clipper.finite(dst) {
+                clipper.outcode(dst)
+            } else {
+                NON_FINITE
+            };
         }
         done += n;
     }
