@@ -276,6 +276,65 @@ const PROGRAMS: &[&str] = &[
     "void main() { vec4 v = vec4(0.0); int j = 0; while (true) { j++; v += a * float(j); if (v.x > 3.0 || j > 10) break; } do { v.y -= 1.0; } while (v.y > b.y); o = v; }",
 ];
 
+/// Uniform vs divergent control flow (the uniformity analysis decides which loops and `if`s are
+/// plain): exact agreement expected.
+const UNIFORMITY_PROGRAMS: &[&str] = &[
+    // Uniform loop with a uniform break and a uniform continue.
+    "void main() { float s = 0.0; for (int i = 0; i < 10; i++) { if (i == 7) break; if (i % 3 == 1) continue; s += a.x * float(i); } o = vec4(s, a.y, b.x, 1.0); }",
+    // The same loop made divergent by a varying break.
+    "void main() { float s = 0.0; for (int i = 0; i < 10; i++) { if (a.x * 4.0 + 4.0 < float(i)) break; if (i % 3 == 1) continue; s += b.x * float(i); } o = vec4(s); }",
+    // A uniform if (on the loop counter) inside a divergent if.
+    "void main() { float s = 0.0; if (a.x > 0.0) { for (int i = 0; i < 4; i++) { if (i == 2) { s += a.y; } else { s -= 1.0; } } } else { s = b.z; } o = vec4(s); }",
+    // A local assigned in a divergent branch, then the bound of a loop.
+    "void main() { int n = 3; if (a.x > 0.0) n = 6; float s = 0.0; for (int i = 0; i < n; i++) s += b.x + float(i); o = vec4(s, float(n), 0.0, 1.0); }",
+    // Nested uniform loops, the inner one left early by a uniform break.
+    "void main() { float s = 0.0; for (int i = 0; i < 4; i++) { for (int j = 0; j < 4; j++) { if (j > i) break; s += a.x * float(i * j + 1); } } o = vec4(s); }",
+    // A discard in a uniform-bound loop makes it divergent.
+    "void main() { float s = 0.0; for (int i = 0; i < 4; i++) { if (a.x > float(i) * 0.5) discard; s += 1.0; } o = vec4(s); }",
+    // One function, called with a uniform and with a varying loop bound.
+    "float f(int n) { float s = 0.0; for (int i = 0; i < n; i++) s += 1.5 * float(i); return s; }
+     void main() { o = vec4(f(3), f(int(a.x * 3.0 + 3.0)), f(5) + a.y, 1.0); }",
+    // Derivatives of a value computed from uniform locals in a function called under a
+    // divergent if (inactive lanes keep what the masked code gives them).
+    "float g(float x) { float t = 2.0; for (int i = 0; i < 2; i++) t *= 1.5; return dFdx(t * x) + dFdy(x * t); }
+     void main() { float r = 0.0; if (a.x > 0.0) r = g(a.y); o = vec4(r, dFdx(a.z), 0.0, 1.0); }",
+    // A discard, then a uniform loop and a derivative of what it computes.
+    "void main() { if (a.x > 0.5) discard; float t = 1.0; for (int i = 0; i < 3; i++) t += 0.5; float v = t * a.y; o = vec4(dFdx(v), dFdy(v), t, 1.0); }",
+    // A switch (masked) inside a uniform loop, with a continue that targets the loop.
+    "void main() { float s = 0.0; for (int i = 0; i < 6; i++) { switch (i) { case 1: s += a.x; break; case 2: continue; default: s += 1.0; } s *= 1.25; } o = vec4(s); }",
+    // An infinite-looking uniform loop left by a uniform break, with a uniform select.
+    "void main() { int k = 0; float s = 0.0; while (true) { k += 2; s += (k > 4 ? a.x : b.x); if (k >= 10) break; } o = vec4(s, float(k), 0.0, 1.0); }",
+    // A do-while with a uniform exit condition; integer arithmetic on uniform scalars.
+    "void main() { int k = 17; int m = 0; do { m += k / 3 + k % 4 - (k << 1) + (k >> 2); k -= 3; } while (k > 0); o = vec4(float(m), a.x, b.y, 1.0); }",
+    // A uniform early return inside a loop of a called function (the loop stays masked).
+    "float h(float x) { for (int i = 0; i < 8; i++) { if (i == 5) return x + float(i); x *= 0.5; } return -1.0; }
+     void main() { o = vec4(h(a.x), h(b.y), 0.0, 1.0); }",
+];
+
+#[test]
+fn uniform_and_divergent_control_flow_match_the_interpreter() {
+    let env = Env::new(Vec::new());
+    for (i, body) in UNIFORMITY_PROGRAMS.iter().enumerate() {
+        let src = format!(
+            "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 1) in vec4 b;
+layout(location = 0) out vec4 o;
+{body}"
+        );
+        let (m, info) = parse(&src, naga::ShaderStage::Fragment);
+        compare_fs(
+            body,
+            &m,
+            &info,
+            &BindingMap::default(),
+            &env.kernel_env(),
+            0.0,
+            1500 + i as u64,
+        );
+    }
+}
+
 #[test]
 fn control_flow_matches_the_interpreter() {
     let env = Env::new(Vec::new());

@@ -2,7 +2,7 @@
 //! texture sampling.
 
 use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
-use cranelift_codegen::ir::types::{F32X4, I32, I32X4};
+use cranelift_codegen::ir::types::{F32, F32X4, I32, I32X4};
 use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
 use naga::{BinaryOperator as Bo, Expression as E, Handle, Literal, TypeInner, UnaryOperator};
 use vitrail_kernel::BindingTarget;
@@ -217,6 +217,17 @@ impl<'a> Gen<'a, '_> {
             E::CallResult(_) => return Err(JitError::internal("call result used before its call")),
             E::Unary { op, expr } => {
                 let v = self.eval(fr, expr)?;
+                if let Some(out) = self.scalar_map(&v, None, |g, k, x| {
+                    Some(match (op, k) {
+                        (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
+                        (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
+                        (UnaryOperator::LogicalNot | UnaryOperator::BitwiseNot, _) => {
+                            g.b.ins().bnot(x)
+                        }
+                    })
+                }) {
+                    return Ok(out);
+                }
                 self.map1(&v, |g, k, x| match (op, k) {
                     (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
                     (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
@@ -238,6 +249,9 @@ impl<'a> Gen<'a, '_> {
                 let c = self.eval(fr, condition)?;
                 let a = self.eval(fr, accept)?;
                 let r = self.eval(fr, reject)?;
+                if let Some(out) = self.scalar_select(&c, &a, &r) {
+                    return Ok(out);
+                }
                 let mut out = Vec::with_capacity(a.0.len());
                 for (i, (ac, rc)) in a.0.iter().zip(&r.0).enumerate() {
                     let cc = &c.0[if c.0.len() == 1 { 0 } else { i }];
@@ -295,6 +309,11 @@ impl<'a> Gen<'a, '_> {
             E::As { expr, target } => {
                 let v = self.eval(fr, expr)?;
                 let to = Kind::of(target)?;
+                if let Some(out) =
+                    self.scalar_map(&v, Some(to), |g, k, x| g.convert_scalar(k, to, x))
+                {
+                    return Ok(out);
+                }
                 self.convert(&v, to)
             }
             E::Derivative { axis, ctrl, expr } => {
@@ -458,6 +477,181 @@ impl<'a> Gen<'a, '_> {
         Ok(Val(out))
     }
 
+    // ---- uniform (scalar) helpers --------------------------------------------------------
+
+    /// Element-wise over a value whose components are all uniform scalars: one scalar
+    /// operation per component, splatted. `None` when some component is not a scalar splat (or
+    /// `f` declines).
+    fn scalar_map(
+        &mut self,
+        v: &Val,
+        kind: Option<Kind>,
+        mut f: impl FnMut(&mut Self, Kind, Value) -> Option<Value>,
+    ) -> Option<Val> {
+        let xs: Vec<Value> =
+            v.0.iter()
+                .map(|c| self.scalar_of(c))
+                .collect::<Option<_>>()?;
+        let mut out = Vec::with_capacity(xs.len());
+        for (c, x) in v.0.iter().zip(xs) {
+            let k = kind.unwrap_or(c.kind);
+            let r = f(self, c.kind, x)?;
+            out.push(self.uni_comp(k, r));
+        }
+        Some(Val(out))
+    }
+
+    fn scalar_select(&mut self, c: &Val, a: &Val, r: &Val) -> Option<Val> {
+        let cs: Vec<Value> =
+            c.0.iter()
+                .map(|x| self.scalar_of(x))
+                .collect::<Option<_>>()?;
+        let as_: Vec<Value> =
+            a.0.iter()
+                .map(|x| self.scalar_of(x))
+                .collect::<Option<_>>()?;
+        let rs: Vec<Value> =
+            r.0.iter()
+                .map(|x| self.scalar_of(x))
+                .collect::<Option<_>>()?;
+        let mut out = Vec::with_capacity(as_.len());
+        for (i, (&x, &y)) in as_.iter().zip(&rs).enumerate() {
+            let cc = cs[if cs.len() == 1 { 0 } else { i }];
+            let s = self.b.ins().select(cc, x, y);
+            out.push(self.uni_comp(a.0[i].kind, s));
+        }
+        Some(Val(out))
+    }
+
+    fn scalar_binary(&mut self, op: Bo, a: &Val, b: &Val, kind: Option<Kind>) -> Option<Val> {
+        let xs: Vec<Value> =
+            a.0.iter()
+                .map(|c| self.scalar_of(c))
+                .collect::<Option<_>>()?;
+        let ys: Vec<Value> =
+            b.0.iter()
+                .map(|c| self.scalar_of(c))
+                .collect::<Option<_>>()?;
+        let n = xs.len().max(ys.len());
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            let x = xs[if xs.len() == 1 { 0 } else { i }];
+            let y = ys[if ys.len() == 1 { 0 } else { i }];
+            let k = a.0[if a.0.len() == 1 { 0 } else { i }].kind;
+            let r = self.binary_scalar(op, k, x, y);
+            out.push(self.uni_comp(kind.unwrap_or(k), r));
+        }
+        Some(Val(out))
+    }
+
+    /// The scalar twin of `binary_lane` (same operations, same order).
+    fn binary_scalar(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
+        match (op, k) {
+            (Bo::Add, Kind::F) => self.b.ins().fadd(x, y),
+            (Bo::Add, _) => self.b.ins().iadd(x, y),
+            (Bo::Subtract, Kind::F) => self.b.ins().fsub(x, y),
+            (Bo::Subtract, _) => self.b.ins().isub(x, y),
+            (Bo::Multiply, Kind::F) => self.b.ins().fmul(x, y),
+            (Bo::Multiply, _) => self.b.ins().imul(x, y),
+            (Bo::Divide, Kind::F) => self.b.ins().fdiv(x, y),
+            (Bo::Divide, _) => self.int_div_scalar(k, x, y),
+            (Bo::Modulo, Kind::F) => {
+                let d = self.b.ins().fdiv(x, y);
+                let t = self.b.ins().trunc(d);
+                let p = self.b.ins().fmul(y, t);
+                self.b.ins().fsub(x, p)
+            }
+            (Bo::Modulo, _) => {
+                let d = self.int_div_scalar(k, x, y);
+                let p = self.b.ins().imul(d, y);
+                self.b.ins().isub(x, p)
+            }
+            (
+                Bo::Equal
+                | Bo::NotEqual
+                | Bo::Less
+                | Bo::LessEqual
+                | Bo::Greater
+                | Bo::GreaterEqual,
+                Kind::F,
+            ) => {
+                let c = self.b.ins().fcmp(fcc(op), x, y);
+                self.scalar_mask(c)
+            }
+            (
+                Bo::Equal
+                | Bo::NotEqual
+                | Bo::Less
+                | Bo::LessEqual
+                | Bo::Greater
+                | Bo::GreaterEqual,
+                _,
+            ) => {
+                let c = self.b.ins().icmp(icc(op, k == Kind::U), x, y);
+                self.scalar_mask(c)
+            }
+            (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
+            (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
+            (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
+            (Bo::ShiftLeft | Bo::ShiftRight, _) => {
+                let n = self.b.ins().band_imm_u(y, 31);
+                match (op, k) {
+                    (Bo::ShiftLeft, _) => self.b.ins().ishl(x, n),
+                    (_, Kind::U) => self.b.ins().ushr(x, n),
+                    _ => self.b.ins().sshr(x, n),
+                }
+            }
+        }
+    }
+
+    fn int_div_scalar(&mut self, k: Kind, x: Value, y: Value) -> Value {
+        let (fx, fy) = if k == Kind::U {
+            (
+                self.b.ins().fcvt_from_uint(F32, x),
+                self.b.ins().fcvt_from_uint(F32, y),
+            )
+        } else {
+            (
+                self.b.ins().fcvt_from_sint(F32, x),
+                self.b.ins().fcvt_from_sint(F32, y),
+            )
+        };
+        let d = self.b.ins().fdiv(fx, fy);
+        let t = self.b.ins().trunc(d);
+        if k == Kind::U {
+            self.b.ins().fcvt_to_uint_sat(I32, t)
+        } else {
+            self.b.ins().fcvt_to_sint_sat(I32, t)
+        }
+    }
+
+    /// The scalar twin of `convert` (booleans are 0/-1 masks).
+    fn convert_scalar(&mut self, from: Kind, to: Kind, x: Value) -> Option<Value> {
+        Some(match (from, to) {
+            (Kind::F, Kind::F) => x,
+            (Kind::F, Kind::I) => self.b.ins().fcvt_to_sint_sat(I32, x),
+            (Kind::F, Kind::U) => self.b.ins().fcvt_to_uint_sat(I32, x),
+            (Kind::F, Kind::B) => {
+                let z = self.b.ins().f32const(0.0);
+                let c = self.b.ins().fcmp(FloatCC::NotEqual, x, z);
+                self.scalar_mask(c)
+            }
+            (Kind::B, Kind::F) => {
+                let one = self.b.ins().f32const(1.0);
+                let z = self.b.ins().f32const(0.0);
+                self.b.ins().select(x, one, z)
+            }
+            (Kind::B, Kind::I | Kind::U) => self.b.ins().band_imm_u(x, 1),
+            (Kind::I, Kind::F) => self.b.ins().fcvt_from_sint(F32, x),
+            (Kind::U, Kind::F) => self.b.ins().fcvt_from_uint(F32, x),
+            (Kind::I | Kind::U, Kind::B) => {
+                let c = self.b.ins().icmp_imm_s(IntCC::NotEqual, x, 0);
+                self.scalar_mask(c)
+            }
+            (Kind::I | Kind::U | Kind::B, _) => x,
+        })
+    }
+
     // ---- element-wise helpers ----------------------------------------------------------
 
     pub(super) fn map1(
@@ -607,6 +801,9 @@ impl<'a> Gen<'a, '_> {
             Bo::Equal | Bo::NotEqual | Bo::Less | Bo::LessEqual | Bo::Greater | Bo::GreaterEqual
         );
         let out_kind = if cmp { Some(Kind::B) } else { None };
+        if let Some(v) = self.scalar_binary(op, a, b, out_kind) {
+            return Ok(v);
+        }
         if matches!(op, Bo::ShiftLeft | Bo::ShiftRight) {
             return Ok(self.map2(a, b, None, |g, k, x, y| g.shift_lane(op, k, x, y)));
         }
@@ -634,26 +831,6 @@ impl<'a> Gen<'a, '_> {
     }
 
     fn binary_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
-        let fcc = |op| match op {
-            Bo::Equal => FloatCC::Equal,
-            Bo::NotEqual => FloatCC::NotEqual,
-            Bo::Less => FloatCC::LessThan,
-            Bo::LessEqual => FloatCC::LessThanOrEqual,
-            Bo::Greater => FloatCC::GreaterThan,
-            _ => FloatCC::GreaterThanOrEqual,
-        };
-        let icc = |op, unsigned: bool| match (op, unsigned) {
-            (Bo::Equal, _) => IntCC::Equal,
-            (Bo::NotEqual, _) => IntCC::NotEqual,
-            (Bo::Less, false) => IntCC::SignedLessThan,
-            (Bo::LessEqual, false) => IntCC::SignedLessThanOrEqual,
-            (Bo::Greater, false) => IntCC::SignedGreaterThan,
-            (Bo::GreaterEqual, false) => IntCC::SignedGreaterThanOrEqual,
-            (Bo::Less, true) => IntCC::UnsignedLessThan,
-            (Bo::LessEqual, true) => IntCC::UnsignedLessThanOrEqual,
-            (Bo::Greater, true) => IntCC::UnsignedGreaterThan,
-            _ => IntCC::UnsignedGreaterThanOrEqual,
-        };
         match (op, k) {
             (Bo::Add, Kind::F) => self.b.ins().fadd(x, y),
             (Bo::Add, _) => self.b.ins().iadd(x, y),
@@ -762,5 +939,31 @@ impl<'a> Gen<'a, '_> {
             q.push(acc);
         }
         Comp { kind: Kind::F, q }
+    }
+}
+
+fn fcc(op: Bo) -> FloatCC {
+    match op {
+        Bo::Equal => FloatCC::Equal,
+        Bo::NotEqual => FloatCC::NotEqual,
+        Bo::Less => FloatCC::LessThan,
+        Bo::LessEqual => FloatCC::LessThanOrEqual,
+        Bo::Greater => FloatCC::GreaterThan,
+        _ => FloatCC::GreaterThanOrEqual,
+    }
+}
+
+fn icc(op: Bo, unsigned: bool) -> IntCC {
+    match (op, unsigned) {
+        (Bo::Equal, _) => IntCC::Equal,
+        (Bo::NotEqual, _) => IntCC::NotEqual,
+        (Bo::Less, false) => IntCC::SignedLessThan,
+        (Bo::LessEqual, false) => IntCC::SignedLessThanOrEqual,
+        (Bo::Greater, false) => IntCC::SignedGreaterThan,
+        (Bo::GreaterEqual, false) => IntCC::SignedGreaterThanOrEqual,
+        (Bo::Less, true) => IntCC::UnsignedLessThan,
+        (Bo::LessEqual, true) => IntCC::UnsignedLessThanOrEqual,
+        (Bo::Greater, true) => IntCC::UnsignedGreaterThan,
+        _ => IntCC::UnsignedGreaterThanOrEqual,
     }
 }

@@ -19,10 +19,12 @@ mod io;
 mod math;
 mod place;
 mod stmt;
+pub(crate) mod uniform;
 
 use std::collections::HashMap;
+use std::rc::Rc;
 
-use cranelift_codegen::ir::types::{F32X4, I8X16, I32, I32X4, I64};
+use cranelift_codegen::ir::types::{F32, F32X4, I8X16, I32, I32X4, I64};
 use cranelift_codegen::ir::{
     AbiParam, Block, Endianness, InstBuilder, MemFlagsData, SigRef, Signature, StackSlot,
     StackSlotData, StackSlotKind, Type, Value,
@@ -97,8 +99,11 @@ enum Arg {
 }
 
 struct LoopCtx {
+    /// Masks of lanes that left by `break` / `continue` (empty for a plain loop).
     brk: Vec<Variable>,
     cont: Vec<Variable>,
+    /// A plain (uniform) loop: the blocks `break` and `continue` jump to.
+    plain: Option<(Block, Block)>,
 }
 
 /// One inlined function instance.
@@ -112,6 +117,8 @@ struct Frame<'a> {
     ret_mask: Option<Vec<Variable>>,
     loops: Vec<LoopCtx>,
     is_entry: bool,
+    /// Uniformity of this instance's expressions, locals and control flow.
+    uni: Rc<uniform::Uniformity>,
 }
 
 /// What code generation learned about the stage's interface.
@@ -166,6 +173,14 @@ pub(crate) struct Gen<'a, 'b> {
     inlined: usize,
     desc: StageDesc,
     arena_bytes: u32,
+    /// Splatted vector -> the scalar it was splatted from (uniform values).
+    scal: HashMap<Value, Value>,
+    /// Per variable set: uniform (one scalar `Variable` per component instead of one per quad).
+    uni_sets: Vec<bool>,
+    /// Fragment code observes inactive lanes (see `uniform::derivative_sensitive`).
+    deriv: bool,
+    /// Memoised analyses: (function address, uniform value arguments, entered divergent).
+    uni_cache: HashMap<(usize, Vec<bool>, bool), Rc<uniform::Uniformity>>,
 }
 
 /// Translate the module's single entry point into the function `b` builds.
@@ -249,6 +264,10 @@ pub(crate) fn translate(
         math_sig,
         sample_sig,
         inlined: 0,
+        scal: HashMap::new(),
+        uni_sets: Vec::new(),
+        deriv: stage == ShaderStage::Fragment && uniform::derivative_sensitive(m, &ep.function),
+        uni_cache: HashMap::new(),
         desc: StageDesc {
             io: StageIo::default(),
             may_discard: info.get_entry_point(ep_index).may_kill,
@@ -270,7 +289,18 @@ pub(crate) fn translate(
     g.init_private_globals()?;
     let args = g.load_inputs(&ep.function, params[1])?;
     g.plan_outputs(&ep.function)?;
-    let mut fr = g.new_frame(&ep.function, info.get_entry_point(ep_index), args, true)?;
+    let uni = g.analysis(
+        &ep.function,
+        vec![false; ep.function.arguments.len()],
+        false,
+    );
+    let mut fr = g.new_frame(
+        &ep.function,
+        info.get_entry_point(ep_index),
+        args,
+        true,
+        uni,
+    )?;
     g.block(&mut fr, &ep.function.body)?;
     // A wrapper always ends in `Return`; reaching here means it had none.
     g.b.ins().jump(g.exit_block, &[]);
@@ -311,19 +341,62 @@ impl<'a> Gen<'a, '_> {
         if kind == Kind::F { F32X4 } else { I32X4 }
     }
 
+    /// Scalar type of a uniform component (booleans are `i32` masks, 0 or -1).
+    fn sty(kind: Kind) -> Type {
+        if kind == Kind::F { F32 } else { I32 }
+    }
+
+    /// Splat a uniform scalar and remember where it came from.
+    pub(crate) fn uni_splat(&mut self, kind: Kind, s: Value) -> Value {
+        let v = self.b.ins().splat(Self::vty(kind), s);
+        self.scal.insert(v, s);
+        v
+    }
+
+    fn uni_comp(&mut self, kind: Kind, s: Value) -> Comp {
+        let v = self.uni_splat(kind, s);
+        Comp {
+            kind,
+            q: vec![v; self.q],
+        }
+    }
+
+    /// The scalar of a component known to be a splat of one (same vector for every quad).
+    pub(crate) fn scalar_of(&self, c: &Comp) -> Option<Value> {
+        let v = c.q[0];
+        if c.q.iter().any(|&x| x != v) {
+            return None;
+        }
+        self.scal.get(&v).copied()
+    }
+
+    /// The scalar of a component the analysis proved uniform (lane 0 if it is not a splat).
+    pub(crate) fn force_scalar(&mut self, c: &Comp) -> Value {
+        match self.scalar_of(c) {
+            Some(s) => s,
+            None => self.b.ins().extractlane(c.q[0], 0),
+        }
+    }
+
+    /// `i8` comparison result -> `i32` mask (0 or -1).
+    fn scalar_mask(&mut self, c: Value) -> Value {
+        let w = self.b.ins().uextend(I32, c);
+        self.b.ins().ineg(w)
+    }
+
     fn mask_const(&mut self, v: bool) -> Value {
         let s = self.b.ins().iconst(I32, if v { -1 } else { 0 });
-        self.b.ins().splat(I32X4, s)
+        self.uni_splat(Kind::B, s)
     }
 
     fn f_const(&mut self, x: f32) -> Value {
         let s = self.b.ins().f32const(x);
-        self.b.ins().splat(F32X4, s)
+        self.uni_splat(Kind::F, s)
     }
 
     fn i_const(&mut self, x: i32) -> Value {
         let s = self.b.ins().iconst(I32, x as i64);
-        self.b.ins().splat(I32X4, s)
+        self.uni_splat(Kind::I, s)
     }
 
     fn comp_const(&mut self, kind: Kind, bits: u32) -> Comp {
@@ -403,7 +476,10 @@ impl<'a> Gen<'a, '_> {
                 let r = self.b.use_var(r[q]);
                 removed = self.b.ins().bor(removed, r);
             }
-            if with_loop && let Some(l) = fr.loops.last() {
+            if with_loop
+                && let Some(l) = fr.loops.last()
+                && l.plain.is_none()
+            {
                 let br = self.b.use_var(l.brk[q]);
                 let co = self.b.use_var(l.cont[q]);
                 removed = self.b.ins().bor(removed, br);
@@ -423,7 +499,12 @@ impl<'a> Gen<'a, '_> {
         }
     }
 
-    fn new_var_set(&mut self, kinds: &[Kind], init: Option<&Val>) -> Result<usize, JitError> {
+    fn new_var_set(
+        &mut self,
+        kinds: &[Kind],
+        init: Option<&Val>,
+        uniform: bool,
+    ) -> Result<usize, JitError> {
         let mut set = Vec::with_capacity(kinds.len());
         for (i, &k) in kinds.iter().enumerate() {
             let comp = match init {
@@ -434,6 +515,13 @@ impl<'a> Gen<'a, '_> {
                 }
                 None => self.comp_const(k, 0),
             };
+            if uniform {
+                let s = self.force_scalar(&comp);
+                let var = self.b.declare_var(Self::sty(k));
+                self.b.def_var(var, s);
+                set.push((k, vec![var]));
+                continue;
+            }
             let vars = comp
                 .q
                 .iter()
@@ -446,6 +534,7 @@ impl<'a> Gen<'a, '_> {
             set.push((k, vars));
         }
         self.vars.push(set);
+        self.uni_sets.push(uniform);
         Ok(self.vars.len() - 1)
     }
 
@@ -459,7 +548,7 @@ impl<'a> Gen<'a, '_> {
                 Some(e) => Some(self.const_expr(e)?),
                 None => None,
             };
-            let set = self.new_var_set(&kinds, init.as_ref())?;
+            let set = self.new_var_set(&kinds, init.as_ref(), false)?;
             self.globals.insert(h, set);
         }
         Ok(())
@@ -471,6 +560,7 @@ impl<'a> Gen<'a, '_> {
         finfo: &'a naga::valid::FunctionInfo,
         args: Vec<Arg>,
         is_entry: bool,
+        uni: Rc<uniform::Uniformity>,
     ) -> Result<Frame<'a>, JitError> {
         let mut fr = Frame {
             fun,
@@ -482,24 +572,53 @@ impl<'a> Gen<'a, '_> {
             ret_mask: None,
             loops: Vec::new(),
             is_entry,
+            uni,
         };
-        for (_, lv) in fun.local_variables.iter() {
+        for (li, (_, lv)) in fun.local_variables.iter().enumerate() {
             let kinds = layout::flat_kinds(self.m, &self.m.types[lv.ty].inner)?;
             let init = match lv.init {
                 Some(e) => Some(self.eval(&mut fr, e)?),
                 None => None,
             };
-            let set = self.new_var_set(&kinds, init.as_ref())?;
+            let uniform = fr.uni.locals.get(li).copied().unwrap_or(false);
+            let set = self.new_var_set(&kinds, init.as_ref(), uniform)?;
             fr.locals.push(set);
         }
         if !is_entry {
             if let Some(res) = &fun.result {
                 let kinds = layout::flat_kinds(self.m, &self.m.types[res.ty].inner)?;
-                fr.ret_set = Some(self.new_var_set(&kinds, None)?);
+                fr.ret_set = Some(self.new_var_set(&kinds, None, false)?);
             }
             fr.ret_mask = Some(self.new_mask_vars());
         }
         Ok(fr)
+    }
+
+    /// The (memoised) uniformity analysis of `fun` for these argument flags.
+    fn analysis(
+        &mut self,
+        fun: &naga::Function,
+        args: Vec<bool>,
+        entered_divergent: bool,
+    ) -> Rc<uniform::Uniformity> {
+        let k = (
+            fun as *const naga::Function as usize,
+            args,
+            entered_divergent,
+        );
+        if let Some(u) = self.uni_cache.get(&k) {
+            return u.clone();
+        }
+        let u = Rc::new(uniform::analyse(
+            self.m,
+            self.info,
+            fun,
+            &k.1,
+            entered_divergent,
+            self.deriv,
+        ));
+        self.uni_cache.insert(k, u.clone());
+        u
     }
 
     /// Byte-shuffle a lane vector by a 4-lane pattern (derivatives).

@@ -143,9 +143,14 @@ impl Gen<'_, '_> {
 
     pub(super) fn load_vars(&mut self, set: usize, base: usize, n: usize, dyns: &[Dyn]) -> Val {
         let Some((d, rest)) = dyns.split_first() else {
+            let uniform = self.uni_sets[set];
             let comps = (base..base + n)
                 .map(|i| {
                     let (kind, vars) = self.vars[set][i].clone();
+                    if uniform {
+                        let s = self.b.use_var(vars[0]);
+                        return self.uni_comp(kind, s);
+                    }
                     Comp {
                         kind,
                         q: vars.iter().map(|&v| self.b.use_var(v)).collect(),
@@ -180,20 +185,38 @@ impl Gen<'_, '_> {
         };
         let sty = if kind == Kind::F { F32 } else { I32 };
         let flags = MemFlagsData::trusted().with_readonly();
-        if dyns.is_empty() {
-            let s = self.b.ins().load(sty, flags, ptr, off as i32);
-            let v = self.b.ins().splat(Self::vty(kind), s);
-            let v = if kind == Kind::B {
+        // Uniform indices: one scalar load for the whole batch.
+        let scalar_idx: Option<Vec<Value>> = dyns
+            .iter()
+            .map(|d| {
+                let v = d.idx[0];
+                if d.idx.iter().any(|&x| x != v) {
+                    None
+                } else {
+                    self.scal.get(&v).copied()
+                }
+            })
+            .collect();
+        if let Some(idx) = scalar_idx {
+            let mut a = ptr;
+            for (d, &i) in dyns.iter().zip(&idx) {
+                let lo = self.b.ins().iconst(I32, 0);
+                let hi = self.b.ins().iconst(I32, d.count as i64 - 1);
+                let i = self.b.ins().smax(i, lo);
+                let i = self.b.ins().smin(i, hi);
+                let t = self.b.ins().imul_imm_s(i, d.stride as i64);
+                let t = self.b.ins().uextend(self.ptr, t);
+                a = self.b.ins().iadd(a, t);
+            }
+            let s = self.b.ins().load(sty, flags, a, off as i32);
+            let s = if kind == Kind::B {
                 // bool uniforms are stored as i32 0/1: make a lane mask.
-                let z = self.i_const(0);
-                self.b.ins().icmp(IntCC::NotEqual, v, z)
+                let c = self.b.ins().icmp_imm_s(IntCC::NotEqual, s, 0);
+                self.scalar_mask(c)
             } else {
-                v
+                s
             };
-            return Comp {
-                kind,
-                q: vec![v; self.q],
-            };
+            return self.uni_comp(kind, s);
         }
         let mut qs = Vec::with_capacity(self.q);
         for q in 0..self.q {
@@ -232,6 +255,19 @@ impl Gen<'_, '_> {
         let Root::Vars(set) = p.root else {
             return Err(JitError::unsupported("store to uniform memory"));
         };
+        if self.uni_sets[set] {
+            // The analysis only keeps a local uniform when every store to it is uniform, under
+            // uniform control flow and without dynamic index: no mask, one scalar.
+            if !p.dyns.is_empty() {
+                return Err(JitError::internal("dynamic store to a uniform local"));
+            }
+            for (i, comp) in v.0.iter().enumerate() {
+                let s = self.force_scalar(comp);
+                let (_, vars) = self.vars[set][p.base as usize + i].clone();
+                self.b.def_var(vars[0], s);
+            }
+            return Ok(());
+        }
         self.store_vars(set, p.base as usize, v, &p.dyns, None);
         Ok(())
     }

@@ -1,7 +1,8 @@
 //! Statements: masked structured control flow (notes §3.4 item 4) and call inlining.
 //!
-//! Every `if` and loop is divergent here (no uniformity analysis yet): each side runs under
-//! `exec & cond` and is skipped by a `vany_true` branch when no lane of any quad is active.
+//! An `if` or loop the uniformity analysis (`uniform`) proves uniform is a plain branch / plain
+//! loop. Every other one is divergent: each side runs under `exec & cond` and is skipped by a
+//! `vany_true` branch when no lane of any quad is active.
 //! `break`/`continue`/`return`/`discard` move lanes out of `exec` into a mask whose scope ends
 //! with the loop, the inlined function or the invocation.
 
@@ -20,23 +21,33 @@ impl<'a> Gen<'a, '_> {
         Ok(())
     }
 
-    /// Whether running `blk` may take lanes out of `exec` beyond its own end.
-    fn may_remove_lanes(&self, blk: &Block) -> bool {
+    /// Whether running `blk` may take lanes out of `exec` beyond its own end. `plain`: the
+    /// innermost enclosing loop is a plain loop (its `break`/`continue` are jumps).
+    fn may_remove_lanes(&self, blk: &Block, plain: bool) -> bool {
         blk.iter().any(|st| match st {
-            Statement::Kill | Statement::Return { .. } | Statement::Break | Statement::Continue => {
-                true
-            }
-            Statement::Block(b) => self.may_remove_lanes(b),
+            Statement::Kill | Statement::Return { .. } => true,
+            Statement::Break | Statement::Continue => !plain,
+            Statement::Block(b) => self.may_remove_lanes(b, plain),
             Statement::If { accept, reject, .. } => {
-                self.may_remove_lanes(accept) || self.may_remove_lanes(reject)
+                self.may_remove_lanes(accept, plain) || self.may_remove_lanes(reject, plain)
             }
+            // A loop's own breaks end with it.
             Statement::Loop {
                 body, continuing, ..
-            } => self.may_remove_lanes(body) || self.may_remove_lanes(continuing),
-            Statement::Switch { cases, .. } => cases.iter().any(|c| self.may_remove_lanes(&c.body)),
+            } => {
+                self.may_remove_lanes_outside_loop(body)
+                    || self.may_remove_lanes_outside_loop(continuing)
+            }
+            Statement::Switch { cases, .. } => {
+                cases.iter().any(|c| self.may_remove_lanes(&c.body, false))
+            }
             Statement::Call { function, .. } => self.info[*function].may_kill,
             _ => false,
         })
+    }
+
+    fn in_plain_loop(fr: &Frame<'_>) -> bool {
+        fr.loops.last().is_some_and(|l| l.plain.is_some())
     }
 
     /// `switch` under masks (GLSL 1.30 §6.2; naga `Statement::Switch`). Cases run in source
@@ -55,7 +66,7 @@ impl<'a> Gen<'a, '_> {
         let sel = sel.0[0].q.clone();
         let saved = self.exec_vals();
         let saved_full = self.full;
-        let removes = cases.iter().any(|c| self.may_remove_lanes(&c.body));
+        let removes = cases.iter().any(|c| self.may_remove_lanes(&c.body, false));
         // Per-case match masks (restricted to the lanes active at entry).
         let mut matches: Vec<Option<Vec<Value>>> = Vec::with_capacity(cases.len());
         let mut any_match = vec![self.mask_const(false); self.q];
@@ -81,11 +92,17 @@ impl<'a> Gen<'a, '_> {
             });
         }
         let brk = self.new_mask_vars();
+        // `continue` in a switch targets the loop's mask (the analysis never makes such a loop
+        // plain).
         let cont = match fr.loops.last() {
-            Some(l) => l.cont.clone(),
-            None => self.new_mask_vars(),
+            Some(l) if l.plain.is_none() => l.cont.clone(),
+            _ => self.new_mask_vars(),
         };
-        fr.loops.push(LoopCtx { brk, cont });
+        fr.loops.push(LoopCtx {
+            brk,
+            cont,
+            plain: None,
+        });
         let mut fall = vec![self.mask_const(false); self.q];
         for (case, m) in cases.iter().zip(matches) {
             let m = match m {
@@ -139,12 +156,74 @@ impl<'a> Gen<'a, '_> {
                 condition,
                 accept,
                 reject,
+            } if fr.uni.is_plain(st) => {
+                // Uniform condition: every active lane takes the same side.
+                let c = self.eval(fr, *condition)?;
+                let c = self.force_scalar(&c.0[0]);
+                let saved_full = self.full;
+                let plain = Self::in_plain_loop(fr);
+                let removes =
+                    self.may_remove_lanes(accept, plain) || self.may_remove_lanes(reject, plain);
+                let yes = self.b.create_block();
+                let no = self.b.create_block();
+                let after = self.b.create_block();
+                self.b.ins().brif(c, yes, &[], no, &[]);
+                for (blk, body) in [(yes, accept), (no, reject)] {
+                    self.b.switch_to_block(blk);
+                    self.full = saved_full;
+                    self.block(fr, body)?;
+                    self.b.ins().jump(after, &[]);
+                }
+                self.b.switch_to_block(after);
+                self.full = saved_full && !removes;
+            }
+            Statement::Loop {
+                body,
+                continuing,
+                break_if,
+            } if fr.uni.is_plain(st) => {
+                // Uniform exits: an ordinary loop, no masks.
+                let header = self.b.create_block();
+                let run = self.b.create_block();
+                let cont_b = self.b.create_block();
+                let exit = self.b.create_block();
+                fr.loops.push(LoopCtx {
+                    brk: Vec::new(),
+                    cont: Vec::new(),
+                    plain: Some((exit, cont_b)),
+                });
+                self.b.ins().jump(header, &[]);
+                self.b.switch_to_block(header);
+                self.budget_check(run);
+                self.block(fr, body)?;
+                self.b.ins().jump(cont_b, &[]);
+                self.b.switch_to_block(cont_b);
+                self.block(fr, continuing)?;
+                match break_if {
+                    Some(cond) => {
+                        let c = self.eval(fr, *cond)?;
+                        let c = self.force_scalar(&c.0[0]);
+                        self.b.ins().brif(c, exit, &[], header, &[]);
+                    }
+                    None => {
+                        self.b.ins().jump(header, &[]);
+                    }
+                }
+                self.b.switch_to_block(exit);
+                fr.loops.pop();
+            }
+            Statement::If {
+                condition,
+                accept,
+                reject,
             } => {
                 let c = self.eval(fr, *condition)?;
                 let c = c.0[0].q.clone();
                 let saved = self.exec_vals();
                 let saved_full = self.full;
-                let removes = self.may_remove_lanes(accept) || self.may_remove_lanes(reject);
+                let plain = Self::in_plain_loop(fr);
+                let removes =
+                    self.may_remove_lanes(accept, plain) || self.may_remove_lanes(reject, plain);
                 for (side, body) in [(true, accept), (false, reject)] {
                     if body.is_empty() {
                         continue;
@@ -188,6 +267,7 @@ impl<'a> Gen<'a, '_> {
                 fr.loops.push(LoopCtx {
                     brk: brk.clone(),
                     cont: cont.clone(),
+                    plain: None,
                 });
                 let header = self.b.create_block();
                 let checked = self.b.create_block();
@@ -195,16 +275,7 @@ impl<'a> Gen<'a, '_> {
                 let exit = self.b.create_block();
                 self.b.ins().jump(header, &[]);
                 self.b.switch_to_block(header);
-                // Iteration budget, counted per batch (lanes run in lockstep).
-                let n = self.b.use_var(self.loop_count);
-                let n = self.b.ins().iadd_imm_s(n, 1);
-                self.b.def_var(self.loop_count, n);
-                let over = self
-                    .b
-                    .ins()
-                    .icmp(IntCC::UnsignedGreaterThan, n, self.budget);
-                self.b.ins().brif(over, self.abort_block, &[], checked, &[]);
-                self.b.switch_to_block(checked);
+                self.budget_check(checked);
                 let z = self.mask_const(false);
                 for &c in &cont {
                     self.b.def_var(c, z);
@@ -238,21 +309,21 @@ impl<'a> Gen<'a, '_> {
                 self.restore_exec(fr, &saved, true);
                 self.full = saved_full && !(self.may_remove_lanes_outside_loop(body));
             }
-            Statement::Break => {
+            Statement::Break | Statement::Continue => {
+                let brk = matches!(st, Statement::Break);
                 let l = fr
                     .loops
                     .last()
-                    .ok_or_else(|| JitError::internal("break outside a loop"))?;
-                let v = l.brk.clone();
-                self.retire_exec(&v);
-            }
-            Statement::Continue => {
-                let l = fr
-                    .loops
-                    .last()
-                    .ok_or_else(|| JitError::internal("continue outside a loop"))?;
-                let v = l.cont.clone();
-                self.retire_exec(&v);
+                    .ok_or_else(|| JitError::internal("break or continue outside a loop"))?;
+                if let Some((exit, cont_b)) = l.plain {
+                    // Plain loop: the analysis proved every active lane gets here.
+                    self.b.ins().jump(if brk { exit } else { cont_b }, &[]);
+                    let dead = self.b.create_block();
+                    self.b.switch_to_block(dead);
+                } else {
+                    let v = if brk { l.brk.clone() } else { l.cont.clone() };
+                    self.retire_exec(&v);
+                }
             }
             Statement::Kill => {
                 let d = self.dead.clone();
@@ -313,7 +384,14 @@ impl<'a> Gen<'a, '_> {
                 let saved = self.exec_vals();
                 let saved_full = self.full;
                 let finfo = &self.info[*function];
-                let mut callee_fr = self.new_frame(callee, finfo, args, false)?;
+                let flags: Vec<bool> = arguments
+                    .iter()
+                    .zip(&args)
+                    .map(|(&a, arg)| matches!(arg, Arg::Val(_)) && fr.uni.uniform(a))
+                    .collect();
+                let divergent = fr.uni.divergent_calls.contains(&super::uniform::key(st));
+                let uni = self.analysis(callee, flags, divergent);
+                let mut callee_fr = self.new_frame(callee, finfo, args, false, uni)?;
                 self.block(&mut callee_fr, &callee.body)?;
                 let ret = match callee_fr.ret_set {
                     Some(set) => {
@@ -333,6 +411,20 @@ impl<'a> Gen<'a, '_> {
             other => return Err(JitError::unsupported(format!("statement {other:?}"))),
         }
         Ok(())
+    }
+
+    /// Count one loop iteration against the budget, then continue in `next`.
+    fn budget_check(&mut self, next: cranelift_codegen::ir::Block) {
+        // Iteration budget, counted per batch (lanes run in lockstep).
+        let n = self.b.use_var(self.loop_count);
+        let n = self.b.ins().iadd_imm_s(n, 1);
+        self.b.def_var(self.loop_count, n);
+        let over = self
+            .b
+            .ins()
+            .icmp(IntCC::UnsignedGreaterThan, n, self.budget);
+        self.b.ins().brif(over, self.abort_block, &[], next, &[]);
+        self.b.switch_to_block(next);
     }
 
     fn may_remove_lanes_outside_loop(&self, blk: &Block) -> bool {
