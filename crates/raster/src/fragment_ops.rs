@@ -19,6 +19,139 @@ pub(crate) struct FragOps {
     plain: bool,
 }
 
+/// Four f32 lanes, one per pixel of a 2x2 quad (lane i is pixel `(x + (i & 1), y + (i >> 1))`).
+/// Plain lane-wise arrays that LLVM keeps in one SSE register (`std::arch` intrinsics would need
+/// `unsafe`, which this crate does not allow). Every lane computes exactly the scalar
+/// expression (same operations in the same order, no FMA), so results are bit-identical to
+/// scalar code.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+pub(crate) struct F4(f4::Repr);
+
+impl Default for F4 {
+    fn default() -> F4 {
+        F4::splat(0.0)
+    }
+}
+
+/// A 4-bit mask from four lane conditions: bit i from lane i.
+#[inline(always)]
+fn bits4(b: [bool; 4]) -> u32 {
+    u32::from(b[0]) | u32::from(b[1]) << 1 | u32::from(b[2]) << 2 | u32::from(b[3]) << 3
+}
+
+mod f4 {
+    use super::{F4, bits4};
+
+    pub(super) type Repr = [f32; 4];
+
+    impl F4 {
+        #[inline(always)]
+        pub(crate) fn new(a: [f32; 4]) -> F4 {
+            F4(a)
+        }
+        #[inline(always)]
+        pub(crate) fn splat(v: f32) -> F4 {
+            F4([v; 4])
+        }
+        #[inline(always)]
+        pub(crate) fn to_array(self) -> [f32; 4] {
+            self.0
+        }
+        #[inline(always)]
+        fn zip(self, o: F4, f: impl Fn(f32, f32) -> f32) -> F4 {
+            let (a, b) = (self.0, o.0);
+            F4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        }
+        #[inline(always)]
+        fn cmp(self, o: F4, f: impl Fn(f32, f32) -> bool) -> u32 {
+            let (a, b) = (self.0, o.0);
+            bits4([f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])])
+        }
+        #[inline(always)]
+        pub(crate) fn add(self, o: F4) -> F4 {
+            self.zip(o, |a, b| a + b)
+        }
+        #[inline(always)]
+        pub(crate) fn mul(self, o: F4) -> F4 {
+            self.zip(o, |a, b| a * b)
+        }
+        #[inline(always)]
+        pub(crate) fn div(self, o: F4) -> F4 {
+            self.zip(o, |a, b| a / b)
+        }
+        #[inline(always)]
+        pub(crate) fn clamp01(self) -> F4 {
+            F4(self.0.map(super::clamp01))
+        }
+        #[inline(always)]
+        pub(crate) fn lt(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a < b)
+        }
+        #[inline(always)]
+        pub(crate) fn le(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a <= b)
+        }
+        #[inline(always)]
+        pub(crate) fn eq(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a == b)
+        }
+        #[inline(always)]
+        pub(crate) fn ne(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a != b)
+        }
+        #[inline(always)]
+        pub(crate) fn gt(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a > b)
+        }
+        #[inline(always)]
+        pub(crate) fn ge(self, o: F4) -> u32 {
+            self.cmp(o, |a, b| a >= b)
+        }
+    }
+
+    #[inline(always)]
+    pub(super) fn pack(c: [F4; 4]) -> [u32; 4] {
+        let bits = c.map(|c| c.0.map(f32::to_bits));
+        let (r, g, b, a) = (bits[0], bits[1], bits[2], bits[3]);
+        std::array::from_fn(|i| {
+            (r[i] & 0xff) | (g[i] & 0xff) << 8 | (b[i] & 0xff) << 16 | a[i] << 24
+        })
+    }
+}
+
+impl std::ops::Add for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn add(self, o: F4) -> F4 {
+        F4::add(self, o)
+    }
+}
+
+impl std::ops::Mul for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn mul(self, o: F4) -> F4 {
+        F4::mul(self, o)
+    }
+}
+
+impl std::ops::Div for F4 {
+    type Output = F4;
+    #[inline(always)]
+    fn div(self, o: F4) -> F4 {
+        F4::div(self, o)
+    }
+}
+
+/// `popcount` of a 4-bit mask. A table: without the `popcnt` target feature `count_ones` is a
+/// dozen instructions.
+#[inline(always)]
+pub(crate) fn live4(mask: u32) -> u64 {
+    const LIVE: [u8; 16] = [0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4];
+    u64::from(LIVE[(mask & 0xf) as usize])
+}
+
 /// Lanes of a quad after the fragment kernel, channel-major (`color[c][lane]`).
 pub(crate) struct QuadOut {
     pub(crate) color: [[f32; 4]; 4],
@@ -59,6 +192,80 @@ impl FragOps {
     #[inline]
     pub(crate) fn depth_pass(&self, z: f32, stored: f32) -> bool {
         self.depth.is_none_or(|f| f.test(clamp01(z), stored))
+    }
+
+    /// [`depth_pass`](Self::depth_pass) on four lanes at once: bit i set where lane i passes.
+    #[inline(always)]
+    pub(crate) fn depth_pass4(&self, z: F4, stored: F4) -> u32 {
+        let Some(f) = self.depth else { return 0xf };
+        let z = z.clamp01();
+        match f {
+            CompareFunc::Never => 0,
+            CompareFunc::Less => z.lt(stored),
+            CompareFunc::Equal => z.eq(stored),
+            CompareFunc::LessEqual => z.le(stored),
+            CompareFunc::Greater => z.gt(stored),
+            CompareFunc::NotEqual => z.ne(stored),
+            CompareFunc::GreaterEqual => z.ge(stored),
+            CompareFunc::Always => 0xf,
+        }
+    }
+
+    /// Whether [`plain_quad`](Self::plain_quad) applies (no alpha test, no blending, all
+    /// channels written, colours clamped).
+    #[inline(always)]
+    pub(crate) fn is_plain(&self) -> bool {
+        self.plain
+    }
+
+    /// The plain path for a quad whose four pixels exist: `color[c]` the kernel's channel c,
+    /// `rows[r]` / `depth[r]` the quad's row r (lanes 2r, 2r + 1). Same result as
+    /// [`apply_quad`](Self::apply_quad); returns how many fragments were written.
+    #[inline(always)]
+    pub(crate) fn plain_quad(
+        &self,
+        color: [F4; 4],
+        z: F4,
+        mask: u32,
+        rows: [&mut [[u8; 4]; 2]; 2],
+        depth: [&mut [f32; 2]; 2],
+        depth_tested: bool,
+    ) -> u64 {
+        debug_assert!(self.plain);
+        let [d0, d1] = depth;
+        let mut mask = mask & 0xf;
+        let z = z.clamp01();
+        if !depth_tested && self.depth.is_some() {
+            mask &= self.depth_pass4(z, F4::new([d0[0], d0[1], d1[0], d1[1]]));
+        }
+        if self.depth_write {
+            let zs = z.to_array();
+            if mask == 0xf {
+                *d0 = [zs[0], zs[1]];
+                *d1 = [zs[2], zs[3]];
+            } else {
+                for i in 0..4 {
+                    if mask & (1 << i) != 0 {
+                        let d = if i < 2 { &mut d0[i] } else { &mut d1[i - 2] };
+                        *d = zs[i];
+                    }
+                }
+            }
+        }
+        let px = pack_unorm8(color);
+        let [c0, c1] = rows;
+        if mask == 0xf {
+            *c0 = [px[0], px[1]];
+            *c1 = [px[2], px[3]];
+        } else {
+            for (i, px) in px.into_iter().enumerate() {
+                if mask & (1 << i) != 0 {
+                    let c = if i < 2 { &mut c0[i] } else { &mut c1[i - 2] };
+                    *c = px;
+                }
+            }
+        }
+        live4(mask)
     }
 
     /// The fragments of one quad: lane i is pixel `row0[i]` (i < 2) or `row1[i - 2]`.
@@ -178,6 +385,14 @@ impl FragOps {
     }
 }
 
+/// [`float_to_unorm8`] of four channel-major lanes, packed into four RGBA8 pixels. Lane-wise
+/// integer work (the byte is the low mantissa byte, as in `float_to_unorm8`).
+#[inline(always)]
+fn pack_unorm8(color: [F4; 4]) -> [[u8; 4]; 4] {
+    let scaled = color.map(|c| c.clamp01() * F4::splat(255.0) + F4::splat(8_388_608.0));
+    f4::pack(scaled).map(u32::to_le_bytes)
+}
+
 /// [`float_to_unorm8`] on four lanes, written so the compiler can keep it in vector registers.
 #[inline(always)]
 fn unorm8x4(c: [f32; 4]) -> [u8; 4] {
@@ -287,6 +502,98 @@ mod tests {
         ops(rsub).apply([1.0, 0.5, 1.0, 1.0], 0.5, &mut px, &mut 1.0, false);
         // dst - src * clamp(k): 1 - 0.2 = 0.8 → 204; 1 - 0.5 * 1 = 0.5 → 128; 1 - 0 → 255.
         assert_eq!(px, [204, 128, 255, 255]);
+    }
+
+    #[test]
+    fn pack_unorm8_matches_the_scalar_conversion() {
+        for k in -10..=1010 {
+            let v = [k as f32 / 1000.0, 0.5, f32::NAN, k as f32 * 0.37];
+            let c = [
+                F4::new(v),
+                F4::new([v[1], v[2], v[3], v[0]]),
+                F4::new([v[3]; 4]),
+                F4::new([v[2], v[0], 1.5, -0.0]),
+            ];
+            let px = pack_unorm8(c);
+            for (i, px) in px.iter().enumerate() {
+                let want = c.map(|c| float_to_unorm8(c.to_array()[i]));
+                assert_eq!(*px, want, "{v:?} lane {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn plain_quad_matches_apply_quad() {
+        let funcs = [
+            CompareFunc::Never,
+            CompareFunc::Less,
+            CompareFunc::Equal,
+            CompareFunc::LessEqual,
+            CompareFunc::Greater,
+            CompareFunc::NotEqual,
+            CompareFunc::GreaterEqual,
+            CompareFunc::Always,
+        ];
+        let stored = [0.5f32, 0.25, 0.0, 0.0];
+        let zs = [0.5f32, -1.0, -0.0, 0.3];
+        let mut cases = 0;
+        for test in [false, true] {
+            for write in [false, true] {
+                for &func in &funcs {
+                    let o = FragOps::new(&RasterState {
+                        depth_test: test,
+                        depth_write: write,
+                        depth_func: func,
+                        ..RasterState::default()
+                    });
+                    assert!(o.is_plain());
+                    for mask in 0..16 {
+                        for tested in [false, true] {
+                            for z in [
+                                F4::new(zs),
+                                F4::new([zs[3], zs[2], zs[1], zs[0]]),
+                                F4::new([f32::NAN; 4]),
+                            ] {
+                                let color = [
+                                    F4::new([0.1, 0.9, 0.5, 2.0]),
+                                    F4::new([0.0, 1.0, -1.0, 0.25]),
+                                    F4::new([0.75, 0.3, 0.6, f32::NAN]),
+                                    F4::new([1.0, 0.5, 0.0, 0.2]),
+                                ];
+                                let (mut a_c, mut a_d) = (
+                                    [[[7u8; 4]; 2]; 2],
+                                    [[stored[0], stored[1]], [stored[2], stored[3]]],
+                                );
+                                let (mut b_c, mut b_d) = (a_c, a_d);
+                                let [ac0, ac1] = &mut a_c;
+                                let [ad0, ad1] = &mut a_d;
+                                let na =
+                                    o.plain_quad(color, z, mask, [ac0, ac1], [ad0, ad1], tested);
+                                let q = QuadOut {
+                                    color: color.map(F4::to_array),
+                                    z: z.to_array(),
+                                    mask,
+                                };
+                                let [bc0, bc1] = &mut b_c;
+                                let [bd0, bd1] = &mut b_d;
+                                let nb = o.apply_quad(&q, [bc0, bc1], [bd0, bd1], tested);
+                                assert_eq!(
+                                    (na, a_c),
+                                    (nb, b_c),
+                                    "{func:?} {test} {write} {mask} {tested}"
+                                );
+                                assert_eq!(
+                                    a_d.map(|r| r.map(f32::to_bits)),
+                                    b_d.map(|r| r.map(f32::to_bits))
+                                );
+                                cases += usize::from(na > 0);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert!(cases > 500, "{cases}");
     }
 
     #[test]

@@ -64,20 +64,14 @@ impl Edge {
 }
 
 /// A value linear in window coordinates, `r + dx (x - x_ref) + dy (y - y_ref)` around the
-/// primitive's reference pixel. Evaluated from absolute pixel offsets (never incrementally), so
-/// a pixel's value does not depend on the tile or batch it is shaded in.
+/// primitive's reference pixel, computed as `(r + dx fx) + dy fy` (`tile::plane4`). Evaluated
+/// from absolute pixel offsets (never incrementally), so a pixel's value does not depend on
+/// the tile or batch it is shaded in.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Plane {
     pub(crate) r: f32,
     pub(crate) dx: f32,
     pub(crate) dy: f32,
-}
-
-impl Plane {
-    #[inline(always)]
-    pub(crate) fn at(&self, fx: f32, fy: f32) -> f32 {
-        self.r + self.dx * fx + self.dy * fy
-    }
 }
 
 #[derive(Clone, Copy, Debug)]

@@ -10,7 +10,7 @@
 use vitrail_kernel::KernelError;
 
 use crate::DrawCall;
-use crate::fragment_ops::{FragOps, QuadOut};
+use crate::fragment_ops::{F4, FragOps, QuadOut};
 use crate::interface::{InSource, IoPlan};
 use crate::setup::{LineSetup, PixRect, Plane, Prim, PrimKind, TriSetup};
 
@@ -79,25 +79,36 @@ struct QuadRef<'a> {
     x: i32,
     y: i32,
     live: u32,
+    /// Window depth of the four lanes, computed once in `emit` (early-Z, `gl_FragCoord.z`,
+    /// the late depth test and the depth write all use it).
+    z: F4,
     prim: PrimRef<'a>,
 }
 
 /// Lane offsets inside a quad: lane i is pixel (x0 + (i & 1), y0 + (i >> 1)).
 const LANE_DX: [f32; 4] = [0.0, 1.0, 0.0, 1.0];
 const LANE_DY: [f32; 4] = [0.0, 0.0, 1.0, 1.0];
+
+/// Window x, y of the four lanes of a quad whose lane 0 is at (x, y) (any origin).
+#[inline(always)]
+fn lanes_xy(x: f32, y: f32) -> (F4, F4) {
+    (
+        F4::splat(x) + F4::new(LANE_DX),
+        F4::splat(y) + F4::new(LANE_DY),
+    )
+}
 /// Triangles are classified per block of this many pixels square before per-quad tests.
 const BLOCK: i32 = 8;
 
 /// Per-quad interpolation weights: perspective-correct `p1`, `p2` for varyings
-/// (`v = v0 + p1 (v1 - v0) + p2 (v2 - v0)`), window depth and 1/w (linear in screen space),
-/// and `gl_PointCoord`.
+/// (`v = v0 + p1 (v1 - v0) + p2 (v2 - v0)`), 1/w (linear in screen space) and
+/// `gl_PointCoord`. (Depth is in [`QuadRef::z`].)
 #[derive(Clone, Copy, Default)]
 struct QuadWeights {
-    p1: [f32; 4],
-    p2: [f32; 4],
-    z: [f32; 4],
-    inv_w: [f32; 4],
-    point: [[f32; 4]; 2],
+    p1: F4,
+    p2: F4,
+    inv_w: F4,
+    point: [F4; 2],
 }
 
 /// Per-thread scratch buffers, reused across tiles (the hot loop does not allocate).
@@ -106,13 +117,14 @@ pub(crate) struct Worker<'a> {
     lanes: usize,
     fs_in: Vec<f32>,
     fs_out: Vec<f32>,
-    z: Vec<f32>,
     batch: Vec<QuadRef<'a>>,
     /// `stamp[q] == generation`: quad q of the current tile is in the batch.
     stamp: Vec<u32>,
     generation: u32,
     tile: PixRect,
     stamp_stride: usize,
+    /// Some fragment input is a varying: the perspective weights are needed.
+    varyings: bool,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
 }
@@ -129,7 +141,6 @@ impl<'a> Worker<'a> {
             lanes,
             fs_in: vec![0.0; fs.io().inputs.len() * 4 * lanes],
             fs_out: vec![0.0; fs.io().outputs.len() * 4 * lanes],
-            z: vec![0.0; lanes],
             batch: Vec::with_capacity(quads),
             stamp: vec![0; stamp_stride * stamp_stride],
             generation: 1,
@@ -140,6 +151,11 @@ impl<'a> Worker<'a> {
                 y1: 0,
             },
             stamp_stride,
+            varyings: job
+                .plan
+                .fs_inputs
+                .iter()
+                .any(|s| matches!(s, InSource::Varying { .. })),
             shaded: 0,
             written: 0,
         }
@@ -272,7 +288,7 @@ impl<'a> Worker<'a> {
     }
 
     /// A covered quad: early-Z, then into the batch (flushing first if it is already there).
-    #[inline]
+    #[inline(always)]
     fn emit(
         &mut self,
         band: &mut Band<'_>,
@@ -291,18 +307,24 @@ impl<'a> Worker<'a> {
             self.flush(band)?;
         }
         let job = self.job;
+        let z = quad_depth(prim.0, qx, qy);
         if job.early_z {
-            let z = quad_depth(prim.0, qx, qy);
-            // Lane 0's pixel; lane i is (i & 1) to the right and (i >> 1) rows up.
-            let at0 = (qy - band.y0) as usize * job.fb_width + qx as usize;
-            for (i, &z) in z.iter().enumerate() {
-                if live & (1 << i) != 0 {
-                    let idx = at0 + (i >> 1) * job.fb_width + (i & 1);
-                    if !job.ops.depth_pass(z, band.depth[idx]) {
-                        live &= !(1 << i);
-                    }
+            // Lane 0's pixel; lane i is (i & 1) to the right and (i >> 1) rows up. Lanes past
+            // the framebuffer's right edge are not live: what they read (the next row's first
+            // pixel, still in the band) is masked off.
+            let w = job.fb_width;
+            let at0 = (qy - band.y0) as usize * w + qx as usize;
+            let d = &*band.depth;
+            let stored = match (d.get(at0..at0 + 2), d.get(at0 + w..at0 + w + 2)) {
+                (Some(r0), Some(r1)) => F4::new([r0[0], r0[1], r1[0], r1[1]]),
+                // The band's last row or pixel: read the live lanes only.
+                _ => {
+                    let at = |i: usize| at0 + (i >> 1) * w + (i & 1);
+                    let get = |i: usize| if live & (1 << i) != 0 { d[at(i)] } else { 0.0 };
+                    F4::new([get(0), get(1), get(2), get(3)])
                 }
-            }
+            };
+            live &= job.ops.depth_pass4(z, stored);
             if live == 0 {
                 return Ok(());
             }
@@ -312,6 +334,7 @@ impl<'a> Worker<'a> {
             x: qx,
             y: qy,
             live,
+            z,
             prim,
         });
         if self.batch.len() * 4 == self.lanes {
@@ -321,6 +344,7 @@ impl<'a> Worker<'a> {
     }
 
     /// Interpolate, shade and write the batched quads.
+    #[inline(never)]
     fn flush(&mut self, band: &mut Band<'_>) -> Result<(), KernelError> {
         if self.batch.is_empty() {
             return Ok(());
@@ -332,13 +356,10 @@ impl<'a> Worker<'a> {
         // check per 4-lane store or load instead of a range check.
         let quads = lanes / 4;
         let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
-        let (zs, _) = self.z.as_chunks_mut::<4>();
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
             let (prim, arena) = quad.prim;
-            let w = quad_weights(prim, quad.x, quad.y);
-            zs[q] = w.z;
-            let (fx, fy) = (quad.x as f32 + 0.5, quad.y as f32 + 0.5);
+            let w = quad_weights(prim, quad.x, quad.y, self.varyings);
             // Slot j's component c for this quad's lanes is group `(4 j + c) quads + q`; one
             // match per slot gives all four components, stored together.
             let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_index);
@@ -355,24 +376,24 @@ impl<'a> Worker<'a> {
                         ]
                     }
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
-                    InSource::FragCoord => [
-                        [fx, fx + 1.0, fx, fx + 1.0],
-                        [fy, fy, fy + 1.0, fy + 1.0],
-                        w.z,
-                        w.inv_w,
-                    ],
+                    InSource::FragCoord => {
+                        let (x, y) = lanes_xy(quad.x as f32 + 0.5, quad.y as f32 + 0.5);
+                        [x, y, quad.z, w.inv_w]
+                    }
                     InSource::FrontFacing => [
-                        [if prim.front { 1.0 } else { 0.0 }; 4],
-                        [0.0; 4],
-                        [0.0; 4],
-                        [0.0; 4],
+                        F4::splat(if prim.front { 1.0 } else { 0.0 }),
+                        F4::splat(0.0),
+                        F4::splat(0.0),
+                        F4::splat(0.0),
                     ],
-                    InSource::PointCoord => [w.point[0], w.point[1], [0.0; 4], [0.0; 4]],
-                    InSource::Zero => [[0.0; 4]; 4],
+                    InSource::PointCoord => {
+                        [w.point[0], w.point[1], F4::splat(0.0), F4::splat(0.0)]
+                    }
+                    InSource::Zero => [F4::splat(0.0); 4],
                 };
                 let at = j * 4 * quads + q;
                 for (c, v) in v.into_iter().enumerate() {
-                    fs_in[at + c * quads] = v;
+                    fs_in[at + c * quads] = v.to_array();
                 }
             }
         }
@@ -386,42 +407,49 @@ impl<'a> Worker<'a> {
             None
         };
         let (out, _) = self.fs_out.as_chunks::<4>();
-        let (zs, _) = self.z.as_chunks::<4>();
         let w = job.fb_width;
+        let plain = job.ops.is_plain();
         for (q, quad) in self.batch.iter().enumerate() {
             let mask = (survivors >> (4 * q)) & 0xf;
             if mask == 0 {
                 continue;
             }
-            let lane4 = |s: usize, c: usize| -> [f32; 4] { out[(s * 4 + c) * quads + q] };
+            let lane4 = |s: usize, c: usize| F4::new(out[(s * 4 + c) * quads + q]);
             let color = match job.plan.fs_color {
                 Some(s) => [lane4(s, 0), lane4(s, 1), lane4(s, 2), lane4(s, 3)],
                 // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
-                None => [[0.0; 4], [0.0; 4], [0.0; 4], [1.0; 4]],
+                None => [
+                    F4::splat(0.0),
+                    F4::splat(0.0),
+                    F4::splat(0.0),
+                    F4::splat(1.0),
+                ],
             };
             let z = match depth_slot {
                 Some(s) => lane4(s, 0),
-                None => zs[q],
+                None => quad.z,
             };
-            // The quad's two rows; lanes past the framebuffer edge are never live, so the
-            // rows are cut to what exists.
             let x = quad.x as usize;
             let row0 = (quad.y - band.y0) as usize * w;
-            let n = 2.min(w - x);
-            let (lo_c, hi_c) = band.color.split_at_mut(row0 + w);
-            let (lo_d, hi_d) = band.depth.split_at_mut(row0 + w);
-            let (r1c, r1d): (&mut [[u8; 4]], &mut [f32]) = if mask & 0b1100 != 0 {
-                (&mut hi_c[x..x + n], &mut hi_d[x..x + n])
-            } else {
-                (&mut [], &mut [])
-            };
-            let qo = QuadOut { color, z, mask };
-            self.written += job.ops.apply_quad(
-                &qo,
-                [&mut lo_c[row0 + x..row0 + x + n], r1c],
-                [&mut lo_d[row0 + x..row0 + x + n], r1d],
-                job.early_z,
-            );
+            if plain {
+                // Both rows hold two pixels from x on (the second may be the next row's first
+                // pixel when x + 1 is the right edge: that lane is not live and not touched).
+                let (lo_c, hi_c) = band.color.split_at_mut(row0 + w);
+                let (lo_d, hi_d) = band.depth.split_at_mut(row0 + w);
+                let rows = (
+                    lo_c[row0 + x..].first_chunk_mut::<2>(),
+                    hi_c.get_mut(x..).and_then(|r| r.first_chunk_mut::<2>()),
+                    lo_d[row0 + x..].first_chunk_mut::<2>(),
+                    hi_d.get_mut(x..).and_then(|r| r.first_chunk_mut::<2>()),
+                );
+                if let (Some(c0), Some(c1), Some(d0), Some(d1)) = rows {
+                    self.written +=
+                        job.ops
+                            .plain_quad(color, z, mask, [c0, c1], [d0, d1], job.early_z);
+                    continue;
+                }
+            }
+            self.written += write_quad(job, band, quad.x, quad.y, &color, z, mask);
         }
         self.batch.clear();
         self.next_generation();
@@ -429,15 +457,48 @@ impl<'a> Worker<'a> {
     }
 }
 
+/// The per-fragment operations of a quad in general (blending, alpha test, masks, a quad at
+/// the band's last row or pixel). Kept out of line: the plain path stays small.
+#[inline(never)]
+fn write_quad(
+    job: &RasterJob<'_>,
+    band: &mut Band<'_>,
+    qx: i32,
+    qy: i32,
+    color: &[F4; 4],
+    z: F4,
+    mask: u32,
+) -> u64 {
+    // The quad's two rows; lanes past the framebuffer edge are never live, so the rows are
+    // cut to what exists.
+    let w = job.fb_width;
+    let x = qx as usize;
+    let row0 = (qy - band.y0) as usize * w;
+    let n = 2.min(w - x);
+    let (lo_c, hi_c) = band.color.split_at_mut(row0 + w);
+    let (lo_d, hi_d) = band.depth.split_at_mut(row0 + w);
+    let (r1c, r1d): (&mut [[u8; 4]], &mut [f32]) = if mask & 0b1100 != 0 {
+        (&mut hi_c[x..x + n], &mut hi_d[x..x + n])
+    } else {
+        (&mut [], &mut [])
+    };
+    let qo = QuadOut {
+        color: color.map(F4::to_array),
+        z: z.to_array(),
+        mask,
+    };
+    job.ops.apply_quad(
+        &qo,
+        [&mut lo_c[row0 + x..row0 + x + n], r1c],
+        [&mut lo_d[row0 + x..row0 + x + n], r1d],
+        job.early_z,
+    )
+}
+
 /// `v0 + p1 d1 + p2 d2` on the four lanes (exact for constant varyings: d1 = d2 = 0).
 #[inline(always)]
-fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> [f32; 4] {
-    [
-        v0 + w.p1[0] * d1 + w.p2[0] * d2,
-        v0 + w.p1[1] * d1 + w.p2[1] * d2,
-        v0 + w.p1[2] * d1 + w.p2[2] * d2,
-        v0 + w.p1[3] * d1 + w.p2[3] * d2,
-    ]
+fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> F4 {
+    F4::splat(v0) + w.p1 * F4::splat(d1) + w.p2 * F4::splat(d2)
 }
 
 /// Lanes of the quad at (qx, qy) inside `r`.
@@ -482,77 +543,80 @@ fn line_covers(l: &LineSetup, x: i32, y: i32) -> bool {
     n >= n0 && n < n0 + l.width
 }
 
-/// A plane at the four lanes of a quad whose lane 0 is `(fx, fy)` from the reference pixel.
+/// A plane at the four lanes of a quad whose lane 0 is `(fx, fy)` from the reference pixel:
+/// lane by lane the scalar `Plane::at` (lanes 1 and 3 at `fx + 1`, lanes 2 and 3 at `fy + 1`).
 #[inline(always)]
-fn plane4(p: &Plane, fx: f32, fy: f32) -> [f32; 4] {
-    let (x1, y1) = (fx + 1.0, fy + 1.0);
-    [p.at(fx, fy), p.at(x1, fy), p.at(fx, y1), p.at(x1, y1)]
+fn plane4(p: &Plane, fx: f32, fy: f32) -> F4 {
+    let (x, y) = lanes_xy(fx, fy);
+    F4::splat(p.r) + F4::splat(p.dx) * x + F4::splat(p.dy) * y
 }
 
-/// Window depth of the quad's lanes (for early-Z), the same values `quad_weights` gives.
-#[inline]
-fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> [f32; 4] {
+/// Window depth of the quad's lanes.
+#[inline(always)]
+fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> F4 {
     match &prim.kind {
         PrimKind::Tri(t) => {
             let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
             plane4(&t.z, fx, fy)
         }
-        _ => quad_weights(prim, qx, qy).z,
+        _ => other_weights(prim, qx, qy).1,
     }
 }
 
-/// Interpolation weights of the quad at (qx, qy).
+/// Interpolation weights of the quad at (qx, qy); `p1`, `p2` only with `varyings`.
 #[inline(always)]
-fn quad_weights(prim: &Prim, qx: i32, qy: i32) -> QuadWeights {
+fn quad_weights(prim: &Prim, qx: i32, qy: i32, varyings: bool) -> QuadWeights {
     if let PrimKind::Tri(t) = &prim.kind {
         let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
         let s = plane4(&t.s, fx, fy);
-        let q1 = plane4(&t.q1, fx, fy);
-        let q2 = plane4(&t.q2, fx, fy);
-        let inv_s = [1.0 / s[0], 1.0 / s[1], 1.0 / s[2], 1.0 / s[3]];
-        return QuadWeights {
-            p1: [
-                q1[0] * inv_s[0],
-                q1[1] * inv_s[1],
-                q1[2] * inv_s[2],
-                q1[3] * inv_s[3],
-            ],
-            p2: [
-                q2[0] * inv_s[0],
-                q2[1] * inv_s[1],
-                q2[2] * inv_s[2],
-                q2[3] * inv_s[3],
-            ],
-            z: plane4(&t.z, fx, fy),
+        let mut w = QuadWeights {
             inv_w: s,
-            point: [[0.0; 4]; 2],
+            ..QuadWeights::default()
         };
+        if varyings {
+            let inv_s = F4::splat(1.0) / s;
+            w.p1 = plane4(&t.q1, fx, fy) * inv_s;
+            w.p2 = plane4(&t.q2, fx, fy) * inv_s;
+        }
+        return w;
     }
-    let mut w = QuadWeights::default();
+    other_weights(prim, qx, qy).0
+}
+
+/// Weights and depth of a line's or point's quad (scalar: these are rare).
+#[inline(never)]
+fn other_weights(prim: &Prim, qx: i32, qy: i32) -> (QuadWeights, F4) {
+    let (mut p1, mut z, mut inv_w, mut pc) = ([0.0; 4], [0.0; 4], [0.0; 4], [[0.0; 4]; 2]);
     match &prim.kind {
-        PrimKind::Tri(_) => unreachable!("handled above"),
+        PrimKind::Tri(_) => unreachable!("triangles are handled by quad_weights"),
         PrimKind::Line(l) => {
             for i in 0..4 {
                 let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
                 let t = l.t(if l.x_major { x } else { y });
                 let (qa, qb) = ((1.0 - t) * l.inv_w[0], t * l.inv_w[1]);
                 let s = qa + qb;
-                w.p1[i] = qb / s;
-                w.z[i] = l.z[0] + t * (l.z[1] - l.z[0]);
-                w.inv_w[i] = s;
+                p1[i] = qb / s;
+                z[i] = l.z[0] + t * (l.z[1] - l.z[0]);
+                inv_w[i] = s;
             }
         }
         PrimKind::Point(p) => {
             for i in 0..4 {
                 let (x, y) = (qx as f32 + LANE_DX[i], qy as f32 + LANE_DY[i]);
-                w.z[i] = p.z;
-                w.inv_w[i] = p.inv_w;
+                z[i] = p.z;
+                inv_w[i] = p.inv_w;
                 // GL 2.1 §3.3.1 (point sprites): s = 1/2 + (x_f + 1/2 - x_w) / size,
                 // t = 1/2 - (y_f + 1/2 - y_w) / size (origin at the upper left).
-                w.point[0][i] = 0.5 + (x + 0.5 - p.center[0]) / p.size;
-                w.point[1][i] = 0.5 - (y + 0.5 - p.center[1]) / p.size;
+                pc[0][i] = 0.5 + (x + 0.5 - p.center[0]) / p.size;
+                pc[1][i] = 0.5 - (y + 0.5 - p.center[1]) / p.size;
             }
         }
     }
-    w
+    let w = QuadWeights {
+        p1: F4::new(p1),
+        p2: F4::splat(0.0),
+        inv_w: F4::new(inv_w),
+        point: pc.map(F4::new),
+    };
+    (w, F4::new(z))
 }
