@@ -188,6 +188,35 @@ impl BoundArray {
         }
         v
     }
+
+    /// Writes element `first + v` into `out[v * stride + slot]` for every `v` with
+    /// `v * stride + slot < out.len()` (elements past `len` read (0, 0, 0, 1), as `read`).
+    /// Plain floats are read without the per-component type dispatch.
+    pub(crate) fn read_into(&self, first: usize, out: &mut [[f32; 4]], stride: usize, slot: usize) {
+        let bytes = self.bytes.as_slice();
+        let dst = out.iter_mut().skip(slot).step_by(stride.max(1));
+        if self.ty != ScalarType::F32 {
+            for (v, o) in dst.enumerate() {
+                *o = self.read(first + v);
+            }
+            return;
+        }
+        let size = self.size.min(4);
+        for (v, o) in dst.enumerate() {
+            let i = first + v;
+            let at = self.base + i * self.step;
+            match bytes.get(at..at + 4 * size) {
+                Some(b) if i < self.len => {
+                    let mut x = [0.0, 0.0, 0.0, 1.0];
+                    for (k, c) in b.chunks_exact(4).enumerate() {
+                        x[k] = f32::from_ne_bytes([c[0], c[1], c[2], c[3]]);
+                    }
+                    *o = x;
+                }
+                _ => *o = self.read(i),
+            }
+        }
+    }
 }
 
 /// Shared bytes of a buffer object or of client data (no copy per draw).

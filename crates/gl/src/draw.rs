@@ -14,6 +14,29 @@ use crate::data::{ArraySource, ScalarType};
 use crate::error::{GlResult, invalid_enum, invalid_op, invalid_value};
 use crate::{Context, LOC_VERTEX, N_VERTEX_ATTRIBS};
 
+/// Index and attribute buffers kept from one draw to the next on this thread, so that big
+/// meshes do not allocate (and fault in) tens of megabytes per draw. Taken out for a draw and
+/// put back after it (a nested draw would just get empty ones).
+#[derive(Default)]
+struct DrawBuffers {
+    indices: Vec<u32>,
+    attribs: Vec<[f32; 4]>,
+}
+
+thread_local! {
+    static DRAW_BUFFERS: std::cell::Cell<Option<DrawBuffers>> = const { std::cell::Cell::new(None) };
+}
+
+impl DrawBuffers {
+    fn take() -> Self {
+        DRAW_BUFFERS.with(|c| c.take()).unwrap_or_default()
+    }
+
+    fn put_back(self) {
+        DRAW_BUFFERS.with(|c| c.set(Some(self)));
+    }
+}
+
 fn primitive(call: &str, mode: u32) -> GlResult<PrimitiveMode> {
     Ok(match mode {
         c::POINTS => PrimitiveMode::Points,
@@ -128,14 +151,16 @@ impl Context {
     }
 
     /// Fetches vertices `first..first + n` of the enabled arrays into the AoS layout of
-    /// `DrawCall::attribs`. INVALID_OPERATION if an enabled array is too short.
+    /// `DrawCall::attribs`, in `out` (whose allocation is reused). INVALID_OPERATION if an
+    /// enabled array is too short.
     fn fetch(
         &self,
         call: &str,
         k: &ProgramKernels,
         first: usize,
         n: usize,
-    ) -> GlResult<Vec<[f32; 4]>> {
+        out: &mut Vec<[f32; 4]>,
+    ) -> GlResult {
         let locs = Self::input_locations(k);
         let mut sources = Vec::with_capacity(locs.len());
         for l in &locs {
@@ -177,16 +202,19 @@ impl Context {
             ));
         }
         let ns = sources.len();
-        let mut out = vec![[0.0, 0.0, 0.0, 1.0]; n * ns];
-        for v in 0..n {
-            for (s, src) in sources.iter().enumerate() {
-                out[v * ns + s] = match src {
-                    AttribFetch::Array(a) => a.read(first + v),
-                    AttribFetch::Constant(cv) => *cv,
-                };
+        // Every slot of every vertex is written below: no need to clear what is reused.
+        out.resize(n * ns, [0.0, 0.0, 0.0, 1.0]);
+        for (s, src) in sources.iter().enumerate() {
+            match src {
+                AttribFetch::Array(a) => a.read_into(first, out, ns, s),
+                AttribFetch::Constant(cv) => {
+                    for o in out.iter_mut().skip(s).step_by(ns) {
+                        *o = *cv;
+                    }
+                }
             }
         }
-        Ok(out)
+        Ok(())
     }
 
     /// `glDrawArrays`.
@@ -206,9 +234,19 @@ impl Context {
             return Ok(());
         }
         let res = self.resolve_program(call)?;
-        let attribs = self.fetch(call, &res.kernels, first as usize, count as usize)?;
-        self.run(&res, mode, &attribs, count as usize, None);
-        Ok(())
+        let mut bufs = DrawBuffers::take();
+        let r = self.fetch(
+            call,
+            &res.kernels,
+            first as usize,
+            count as usize,
+            &mut bufs.attribs,
+        );
+        if r.is_ok() {
+            self.run(&res, mode, &bufs.attribs, count as usize, None);
+        }
+        bufs.put_back();
+        r
     }
 
     /// `glDrawElements`: `indices` is a byte offset into the bound `ELEMENT_ARRAY_BUFFER` or a
@@ -247,13 +285,15 @@ impl Context {
         self.check(r);
     }
 
+    /// Reads `count` indices into `out` (whose allocation is reused).
     fn read_indices(
         &self,
         call: &str,
         count: usize,
         ty: u32,
         src: ArraySource,
-    ) -> GlResult<Vec<u32>> {
+        out: &mut Vec<u32>,
+    ) -> GlResult {
         let st = match ty {
             c::UNSIGNED_BYTE => ScalarType::U8,
             c::UNSIGNED_SHORT => ScalarType::U16,
@@ -291,16 +331,20 @@ impl Context {
                 ),
             ));
         }
-        Ok((0..count)
-            .map(|i| {
-                let b = &bytes[base + i * size..];
-                match st {
-                    ScalarType::U8 => b[0] as u32,
-                    ScalarType::U16 => u16::from_ne_bytes([b[0], b[1]]) as u32,
-                    _ => u32::from_ne_bytes([b[0], b[1], b[2], b[3]]),
-                }
-            })
-            .collect())
+        let b = &bytes[base..base + count * size];
+        out.clear();
+        match st {
+            ScalarType::U8 => out.extend(b.iter().map(|&x| x as u32)),
+            ScalarType::U16 => out.extend(
+                b.chunks_exact(2)
+                    .map(|c| u16::from_ne_bytes([c[0], c[1]]) as u32),
+            ),
+            _ => out.extend(
+                b.chunks_exact(4)
+                    .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]])),
+            ),
+        }
+        Ok(())
     }
 
     fn draw_elements_impl(
@@ -322,7 +366,23 @@ impl Context {
         {
             return Err(invalid_value(call, format!("end {e} < start {s}")));
         }
-        let indices = self.read_indices(call, count as usize, ty, src)?;
+        let mut bufs = DrawBuffers::take();
+        let r = self.draw_elements_with(call, mode, count as usize, ty, src, &mut bufs);
+        bufs.put_back();
+        r
+    }
+
+    fn draw_elements_with(
+        &mut self,
+        call: &str,
+        mode: PrimitiveMode,
+        count: usize,
+        ty: u32,
+        src: ArraySource,
+        bufs: &mut DrawBuffers,
+    ) -> GlResult {
+        let indices = &mut bufs.indices;
+        self.read_indices(call, count, ty, src, indices)?;
         if indices.is_empty() || !self.has_vertex_array() {
             return Ok(());
         }
@@ -331,9 +391,13 @@ impl Context {
             .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
         let res = self.resolve_program(call)?;
         let n = (hi - lo) as usize + 1;
-        let attribs = self.fetch(call, &res.kernels, lo as usize, n)?;
-        let rebased: Vec<u32> = indices.iter().map(|&i| i - lo).collect();
-        self.run(&res, mode, &attribs, n, Some(&rebased));
+        self.fetch(call, &res.kernels, lo as usize, n, &mut bufs.attribs)?;
+        if lo > 0 {
+            for i in indices.iter_mut() {
+                *i -= lo;
+            }
+        }
+        self.run(&res, mode, &bufs.attribs, n, Some(&bufs.indices));
         Ok(())
     }
 
