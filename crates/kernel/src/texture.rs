@@ -9,8 +9,10 @@
 //! (§3.8.9) → wrap and filter on one level ([`filter`], §3.8.7–3.8.8) → shadow comparison and
 //! depth-texture expansion (§3.8.14). Cube maps first pick a face per lane ([`cube`], §3.8.6).
 
+mod cache;
 mod complete;
 mod cube;
+mod fast;
 mod filter;
 mod format;
 mod lod;
@@ -19,6 +21,7 @@ use std::sync::Arc;
 
 use crate::abi::SamplerKind;
 
+pub use cache::UnitCache;
 pub use format::{build_mipmaps, expand_texel};
 
 /// `MAX_TEXTURE_LOD_BIAS` (GL 2.1 §3.8.8): the sum of the object, unit and shader biases is
@@ -165,6 +168,11 @@ pub struct Texture {
 
 /// A texture unit as shaders see it: the object bound to each target, and the unit's
 /// `TEXTURE_LOD_BIAS` (texture environment).
+///
+/// Build it with `..TextureUnit::default()` for the fields you do not set: `cache` memoises
+/// per bound texture what lookups derive from the texture alone (completeness, level sizes) and
+/// is checked against the bound object on every lookup, so the texture fields may be assigned
+/// freely, before or after sampling.
 #[derive(Clone, Debug, Default)]
 pub struct TextureUnit {
     pub tex_1d: Option<Arc<Texture>>,
@@ -172,6 +180,7 @@ pub struct TextureUnit {
     pub tex_3d: Option<Arc<Texture>>,
     pub tex_cube: Option<Arc<Texture>>,
     pub lod_bias: f32,
+    pub cache: UnitCache,
 }
 
 impl TextureUnit {
@@ -225,6 +234,66 @@ pub fn sample_quad(
         *out = [INCOMPLETE_TEXEL; 4];
         return;
     };
+    // The memoised info of this texture, or (the unit's slot holds another texture) derived
+    // afresh for this call.
+    let fresh;
+    let info = match unit.cache.get(tex, kind) {
+        Some(info) => info,
+        None => {
+            fresh = cache::Info::new(tex, kind);
+            &fresh
+        }
+    };
+    let Some(shape) = info.shape else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
+    if let Some(plan) = &info.fast
+        && !compares(tex, kind)
+        && plan.sample_quad(tex, unit.lod_bias, coords, lod, out)
+    {
+        if tex.format == BaseFormat::DepthComponent {
+            for texel in out.iter_mut() {
+                *texel = depth_texel(tex.params.depth_mode, texel[0]);
+            }
+        }
+        return;
+    }
+    let levels = complete::Levels::from_shape(tex, shape);
+    if kind == SamplerKind::Cube {
+        cube::sample_quad(tex, &levels, unit.lod_bias, coords, lod, out);
+        return;
+    }
+    sample_levels(tex, &levels, unit.lod_bias, kind, coords, lod, out);
+}
+
+/// Whether a lookup of `tex` as `kind` is a depth comparison (GL 2.1 §3.8.14): a shadow
+/// sampler on a depth texture with `COMPARE_R_TO_TEXTURE`.
+#[inline]
+fn compares(tex: &Texture, kind: SamplerKind) -> bool {
+    matches!(kind, SamplerKind::Shadow1D | SamplerKind::Shadow2D)
+        && tex.format == BaseFormat::DepthComponent
+        && tex.params.compare
+}
+
+/// [`sample_quad`] through the general path only, completeness checked on the call: the oracle
+/// the fast path and the memoised texture info are tested against. Same contract as
+/// [`sample_quad`]; slower.
+pub fn sample_quad_reference(
+    unit: Option<&TextureUnit>,
+    kind: SamplerKind,
+    coords: &[[f32; 4]; 4],
+    lod: Lod,
+    out: &mut [[f32; 4]; 4],
+) {
+    let Some(unit) = unit else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
+    let Some(tex) = unit.texture_for(kind) else {
+        *out = [INCOMPLETE_TEXEL; 4];
+        return;
+    };
     let Some(levels) = complete::check(tex, kind) else {
         *out = [INCOMPLETE_TEXEL; 4];
         return;
@@ -233,7 +302,20 @@ pub fn sample_quad(
         cube::sample_quad(tex, &levels, unit.lod_bias, coords, lod, out);
         return;
     }
-    let dims = complete::dims_of(kind);
+    sample_levels(tex, &levels, unit.lod_bias, kind, coords, lod, out);
+}
+
+/// A 1D, 2D, 3D or shadow lookup of a complete texture through the general path.
+fn sample_levels(
+    tex: &Texture,
+    levels: &complete::Levels<'_>,
+    unit_bias: f32,
+    kind: SamplerKind,
+    coords: &[[f32; 4]; 4],
+    lod: Lod,
+    out: &mut [[f32; 4]; 4],
+) {
+    let dims = levels.dims;
     // Coordinates actually used: 1D ignores t (and a shadow 1D lookup's t), 2D ignores r.
     let mut stp = [[0.0f32; 3]; 4];
     for (lane, c) in coords.iter().enumerate() {
@@ -244,11 +326,10 @@ pub fn sample_quad(
         ];
     }
     let base = levels.image(0, levels.base);
-    let lambdas = lod::lambdas(lod, &stp, base.scale(dims), tex, unit.lod_bias);
-    let is_shadow = matches!(kind, SamplerKind::Shadow1D | SamplerKind::Shadow2D);
-    let compare = is_shadow && tex.format == BaseFormat::DepthComponent && tex.params.compare;
-    let refs = compare.then(|| [coords[0][2], coords[1][2], coords[2][2], coords[3][2]]);
-    filter::sample_lanes(tex, &levels, [0; 4], lambdas, &stp, refs, out);
+    let lambdas = lod::lambdas(lod, &stp, base.scale(dims), &tex.params, unit_bias);
+    let refs =
+        compares(tex, kind).then(|| [coords[0][2], coords[1][2], coords[2][2], coords[3][2]]);
+    filter::sample_lanes(tex, levels, [0; 4], lambdas, &stp, refs, out);
     if tex.format == BaseFormat::DepthComponent {
         for texel in out.iter_mut() {
             *texel = depth_texel(tex.params.depth_mode, texel[0]);

@@ -466,6 +466,7 @@ impl Context {
                 tex_3d: get(2),
                 tex_cube: get(3),
                 lod_bias: self.lighting.unit_lod_bias.get(u).copied().unwrap_or(0.0),
+                ..TextureUnit::default()
             };
             out.push(unit);
         }

@@ -1,8 +1,9 @@
-//! Texture completeness (GL 2.1 §3.8.10), checked at sample time.
+//! Texture completeness (GL 2.1 §3.8.10).
 //!
-//! `Texture`'s fields are public and built by the GL crate, so there is no cache to keep in step:
-//! the check walks at most one mip chain per face (≤ 15 levels for 16k textures), which is cheap
-//! next to the filtering it guards. A texture the check refuses samples (0, 0, 0, 1).
+//! [`check`] walks at most one mip chain per face (≤ 15 levels for 16k textures). Its result,
+//! without borrows, is a [`Shape`]; the texture unit memoises it per bound texture object
+//! (`super::cache`), and [`Levels::from_shape`] rebuilds the level table from it in O(1). A
+//! texture the check refuses samples (0, 0, 0, 1).
 
 use super::{Image, Texture};
 use crate::abi::SamplerKind;
@@ -133,7 +134,46 @@ pub(super) struct Levels<'a> {
     base0: LevelView<'a>,
 }
 
+/// What [`check`] found for one texture and lookup dimensionality, owning nothing: the usable
+/// levels `base..=q` and the dimensionality. Only meaningful for the texture it was computed on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct Shape {
+    pub(super) base: usize,
+    pub(super) q: usize,
+    pub(super) dims: usize,
+}
+
 impl<'a> Levels<'a> {
+    /// What [`check`] found, to be memoised.
+    pub(super) fn shape(&self) -> Shape {
+        Shape {
+            base: self.base,
+            q: self.q,
+            dims: self.dims,
+        }
+    }
+
+    /// The levels of `tex` as a [`check`] of the same texture found them (`shape`), without
+    /// re-validating: every level in base..=q was checked then and the texture is immutable
+    /// while shared. Still total: a missing base image views as one (0, 0, 0, 1) texel.
+    #[inline]
+    pub(super) fn from_shape(tex: &'a Texture, shape: Shape) -> Self {
+        let base0 = tex
+            .faces
+            .first()
+            .and_then(|chain| chain.get(shape.base))
+            .and_then(Option::as_ref)
+            .map(|img| LevelView::trusted(img, shape.dims))
+            .unwrap_or_else(unreachable_view);
+        Levels {
+            base: shape.base,
+            q: shape.q,
+            dims: shape.dims,
+            tex,
+            base0,
+        }
+    }
+
     /// The view of `level` (clamped to base..=q) of `face`.
     #[inline]
     pub(super) fn image(&self, face: usize, level: usize) -> LevelView<'a> {

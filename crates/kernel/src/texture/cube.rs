@@ -56,7 +56,7 @@ pub(super) fn sample_quad(
     let on0 = |l: usize| face_coords(dirs[l], face0);
     let projected = [on0(0), on0(1), on0(2), on0(3)];
     let scale = levels.image(0, levels.base).scale(2);
-    let lambdas = lod::lambdas(lod, &projected, scale, tex, unit_bias);
+    let lambdas = lod::lambdas(lod, &projected, scale, &tex.params, unit_bias);
     let faces = [
         face_of(dirs[0]),
         face_of(dirs[1]),

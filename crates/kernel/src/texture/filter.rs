@@ -3,7 +3,7 @@
 
 use super::complete::{LevelView, Levels};
 use super::lod::{linear_levels, nearest_level, switch_point};
-use super::{CompareFunc, MagFilter, MinFilter, Texture, Wrap, expand_texel};
+use super::{CompareFunc, MagFilter, MinFilter, SamplerParams, Texture, Wrap, expand_texel};
 
 /// What a filter tap yields for one texel (`None` = a border texel).
 pub(super) trait Tap {
@@ -248,18 +248,22 @@ fn dims_2d(levels: &Levels<'_>) -> bool {
 
 /// Which level(s) one lane reads and how (GL 2.1 §3.8.9): level `d1` with NEAREST or LINEAR,
 /// blended with weight `f` with level `d2` for the *_MIPMAP_LINEAR filters (`f = 0`: `d1` only).
-#[derive(Clone, Copy, PartialEq)]
-struct Pick {
-    d1: usize,
-    d2: usize,
-    f: f32,
-    linear: bool,
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Pick {
+    pub(super) d1: usize,
+    pub(super) d2: usize,
+    pub(super) f: f32,
+    pub(super) linear: bool,
 }
 
 #[inline(always)]
 fn pick(tex: &Texture, levels: &Levels<'_>, lambda: f32) -> Pick {
-    let p = &tex.params;
-    let (base, q) = (levels.base, levels.q);
+    pick_in(&tex.params, levels.base, levels.q, lambda)
+}
+
+/// [`Pick`] for one λ with the levels `base..=q` (shared with the fast path).
+#[inline(always)]
+pub(super) fn pick_in(p: &SamplerParams, base: usize, q: usize, lambda: f32) -> Pick {
     let single = |d: usize, linear: bool| Pick {
         d1: d,
         d2: d,
@@ -327,7 +331,7 @@ fn one_level<T: Tap>(
 }
 
 #[inline(always)]
-fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
+pub(super) fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
     [
         a[0] + f * (b[0] - a[0]),
         a[1] + f * (b[1] - a[1]),
@@ -351,7 +355,7 @@ pub(super) fn floor(x: f32) -> f32 {
 /// ⌊x⌋ as an integer, x first clamped to ±2³⁰ (so the result and ±1 on it never overflow;
 /// texel coordinates are far smaller); NaN gives 0.
 #[inline(always)]
-fn ifloor(x: f32) -> i32 {
+pub(super) fn ifloor(x: f32) -> i32 {
     let x = x.clamp(-1.0e9, 1.0e9);
     let t = x as i32;
     if t as f32 > x { t - 1 } else { t }

@@ -1,7 +1,7 @@
 //! Level of detail (GL 2.1 §3.8.8, equations 3.16–3.18) and level selection (§3.8.9).
 
 use super::filter::floor;
-use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, Texture};
+use super::{Lod, MAX_TEXTURE_LOD_BIAS, MagFilter, MinFilter, SamplerParams};
 
 /// λ for each lane of a quad.
 ///
@@ -28,14 +28,14 @@ pub(super) fn lambda_matters(min: MinFilter, mag: MagFilter) -> bool {
     )
 }
 
+#[inline]
 pub(super) fn lambdas(
     lod: Lod,
     stp: &[[f32; 3]; 4],
     scale: [f32; 3],
-    tex: &Texture,
+    p: &SamplerParams,
     unit_bias: f32,
 ) -> [f32; 4] {
-    let p = &tex.params;
     if !lambda_matters(p.min_filter, p.mag_filter) {
         return [0.0; 4];
     }
