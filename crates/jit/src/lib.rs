@@ -3,8 +3,9 @@
 //! `VertexKernel`/`FragmentKernel` objects that `vitrail-raster` calls on SoA lane batches.
 //!
 //! Shape of the generated code (notes `naga-cranelift.md` §3.4): one native function per stage;
-//! every user function inlined; every GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call;
-//! divergent control flow under execution masks; sin/cos/exp/log/pow inline as polynomials, the
+//! user functions inlined up to a budget, the rest as out-of-line functions of the same module;
+//! every varying GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call, uniform values
+//! scalars; uniform control flow as plain branches, divergent control flow under execution masks; sin/cos/exp/log/pow inline as polynomials, the
 //! other transcendental functions and texture sampling in Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
 //! freed when the last `Arc` to the kernel drops (program deleted or relinked).
 #![allow(
@@ -120,23 +121,51 @@ fn compile(
     let ptr = isa.pointer_type();
     let call_conv = isa.default_call_conv();
     let frontend = isa.frontend_config();
-    let mut jm = JITModule::new(JITBuilder::with_isa(
+    let jm = JITModule::new(JITBuilder::with_isa(
         isa,
         cranelift_module::default_libcall_names(),
     ));
-    let mut ctx = jm.make_context();
+    let mut ol = codegen::Outlines::new(jm);
+    let mut ctx = ol.jm.make_context();
     ctx.func.signature = codegen::kernel_signature(ptr, call_conv);
-    let mut fctx = FunctionBuilderContext::new();
-    let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
-    let desc = codegen::translate(
-        module, info, bindings, stage, q, b, ptr, call_conv, frontend,
-    )?;
-    let clif = ctx.func.display().to_string();
-    let id = jm
+    let id = ol
+        .jm
         .declare_function("kernel", Linkage::Local, &ctx.func.signature)
         .map_err(|e| cg(&e))?;
-    jm.define_function(id, &mut ctx)
+    let mut fctx = FunctionBuilderContext::new();
+    let t = codegen::Target {
+        m: module,
+        info,
+        bindings,
+        stage,
+        q,
+        ptr,
+        call_conv,
+        frontend,
+    };
+    let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
+    let mut desc = codegen::translate(&t, b, &mut ol)?;
+    let mut clif = ctx.func.display().to_string();
+    ol.jm
+        .define_function(id, &mut ctx)
         .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+    // Out-of-line functions, including those their bodies request.
+    let mut next = 0;
+    while next < ol.pending.len() {
+        let which = ol.pending[next].clone();
+        next += 1;
+        ol.jm.clear_context(&mut ctx);
+        ctx.func.signature = codegen::outlined_signature(ptr, call_conv);
+        let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
+        let bytes = codegen::translate_outlined(&t, b, &mut ol, &which)?;
+        desc.arena_bytes = desc.arena_bytes.max(bytes);
+        clif.push('\n');
+        clif.push_str(&ctx.func.display().to_string());
+        ol.jm
+            .define_function(which.id, &mut ctx)
+            .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+    }
+    let mut jm = ol.jm;
     jm.finalize_definitions().map_err(|e| cg(&e))?;
     let p = jm.get_finalized_function(id);
     // SAFETY: `p` is the finalised code of a function with signature `kernel_signature`, which

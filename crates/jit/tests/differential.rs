@@ -335,6 +335,122 @@ layout(location = 0) out vec4 o;
     }
 }
 
+/// A call tree of 510 calls under `f8`: more than the inline budget, so `f8` (and functions
+/// calling it) run out of line. `f0` is the leaf.
+fn explosion(f0: &str) -> String {
+    let mut s = String::from(f0);
+    for k in 1..=8 {
+        s.push_str(&format!(
+            "\nfloat f{k}(float x) {{ return f{j}(x) + f{j}(x * 2.0); }}",
+            j = k - 1
+        ));
+    }
+    s
+}
+
+#[test]
+fn out_of_line_calls_match_the_interpreter() {
+    let env = Env::new(Vec::new());
+    let leaf = "float f0(float x) { if (x > 1.0) return x * 0.5; return x * 1.5 + dFdx(x); }";
+    let programs = [
+        // Derivatives, early returns and an inout argument in out-of-line code, called under a
+        // divergent if and unconditionally.
+        format!(
+            "{}
+float g(vec4 p, inout float acc) {{
+    if (p.y > 0.8) return -1.0;
+    float r = f8(p.x * 0.01);
+    acc += dFdy(r) + r;
+    for (int i = 0; i < 3; i++) {{ if (p.w > float(i) - 1.0) break; acc += 1.0; }}
+    return dFdx(r * p.w);
+}}
+void main() {{ float acc = a.w; float r = 0.0; if (b.x > -0.5) r = g(a, acc); o = vec4(r, acc, g(b, acc), f8(b.z)); }}",
+            explosion(leaf)
+        ),
+        // A discard inside an out-of-line function, then more work in the caller.
+        format!(
+            "{}
+float h(float x) {{ float r = f8(x * 0.01); if (r > 150.0) discard; return r + dFdx(r); }}
+void main() {{ float s = h(a.x); if (a.y > 0.0) s += h(b.y); o = vec4(s, dFdy(s), a.z, 1.0); }}",
+            explosion(leaf)
+        ),
+    ];
+    for (i, body) in programs.iter().enumerate() {
+        let src = format!(
+            "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 1) in vec4 b;
+layout(location = 0) out vec4 o;
+{body}"
+        );
+        let (m, info) = parse(&src, naga::ShaderStage::Fragment);
+        let clif =
+            vitrail_jit::dump_clif(&m, &info, &BindingMap::default(), &JitOptions::default())
+                .expect("clif");
+        assert!(
+            clif.contains("call fn"),
+            "program {i} is called out of line"
+        );
+        if i == 1 {
+            // The discard in `h` must split the lanes (else the comparison proves little).
+            let k = vitrail_jit::fragment_kernel(
+                &m,
+                &info,
+                &BindingMap::default(),
+                &JitOptions::default(),
+            )
+            .expect("compile");
+            let io = k.io().clone();
+            let mut rng = Rng(77);
+            let inp: Vec<f32> = (0..io.inputs.len() * 32)
+                .map(|_| rng.next_f32(-2.0, 2.0))
+                .collect();
+            let mut out = vec![0.0; io.outputs.len() * 32];
+            let alive = k.run(&env.kernel_env(), &inp, &mut out, 0xFF).expect("run");
+            assert!(
+                alive != 0 && alive != 0xFF,
+                "alive {alive:#x} {:?}",
+                &out[..8]
+            );
+        }
+        compare_fs(
+            &format!("out-of-line program {i}"),
+            &m,
+            &info,
+            &BindingMap::default(),
+            &env.kernel_env(),
+            0.0,
+            2500 + i as u64,
+        );
+    }
+    // Vertex stage: a private global written by out-of-line functions.
+    let mut tree = String::from("void v0(float x) { acc = acc * 0.5 + vec4(x, -x, x * x, 1.0); }");
+    for k in 1..=8 {
+        tree.push_str(&format!(
+            "\nvoid v{k}(float x) {{ v{j}(x); v{j}(x + 0.25); }}",
+            j = k - 1
+        ));
+    }
+    let src = format!(
+        "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+vec4 acc = vec4(0.0);
+{tree}
+void main() {{ v8(a.x); o = acc; v2(a.y); gl_Position = acc + a; }}"
+    );
+    let (m, info) = parse(&src, naga::ShaderStage::Vertex);
+    compare_vs(
+        "out-of-line vertex functions",
+        &m,
+        &info,
+        &BindingMap::default(),
+        &env.kernel_env(),
+        0.0,
+        2600,
+    );
+}
+
 #[test]
 fn control_flow_matches_the_interpreter() {
     let env = Env::new(Vec::new());

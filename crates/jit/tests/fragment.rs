@@ -382,6 +382,44 @@ void main() { float x = 1.0; while (a.x < 100.0) { x += 1.0; } o = vec4(x); }";
 }
 
 #[test]
+fn endless_loop_in_an_out_of_line_function_stops_with_loop_budget() {
+    let mut src = String::from(
+        "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+float f0(float x) { return x * 1.5 + 1.0; }",
+    );
+    for k in 1..=8 {
+        src.push_str(&format!(
+            "\nfloat f{k}(float x) {{ return f{j}(x) + f{j}(x * 2.0); }}",
+            j = k - 1
+        ));
+    }
+    src.push_str(
+        "\nfloat g(float x) { float y = f8(x); while (a.x < 100.0) { y += 1.0; } return y; }
+void main() { o = vec4(g(a.y)); }",
+    );
+    let (m, i) = parse(&src, naga::ShaderStage::Fragment);
+    let clif =
+        vitrail_jit::dump_clif(&m, &i, &BindingMap::default(), &Default::default()).expect("clif");
+    assert!(clif.contains("call fn"), "g runs out of line");
+    let k = fs(&src, &BindingMap::default(), 2);
+    let io = k.io().clone();
+    let inp = inputs(&io, 8, fill);
+    let mut out = vec![0.0; 32];
+    let mut env = Env::new(Vec::new());
+    env.budget = 1000;
+    assert_eq!(
+        k.run(&env.kernel_env(), &inp, &mut out, 0xFF),
+        Err(KernelError::LoopBudget)
+    );
+    // With a finite loop the same kernel runs (the abort flag is per call).
+    env.budget = u64::MAX;
+    let inp = inputs(&io, 8, |_, _, _| 200.0);
+    assert!(k.run(&env.kernel_env(), &inp, &mut out, 0xFF).is_ok());
+}
+
+#[test]
 fn texture_lookup_goes_through_the_kernel_sampler() {
     // No unit bound: GL 2.1 §3.8.10 says an incomplete texture samples (0, 0, 0, 1).
     let src = "#version 450
@@ -422,7 +460,9 @@ void main() { o = texture(sampler2D(t, s), a.xy) + vec4(a.z); }";
 }
 
 #[test]
-fn unsupported_construct_is_a_named_error() {
+fn calls_beyond_the_inline_budget_run_out_of_line() {
+    // 511 call sites when inlined completely: more than the inline budget (256), so some of the
+    // calls go to out-of-line functions (this used to be an "unsupported" error).
     let src = "#version 450
 layout(location = 0) in vec4 a;
 layout(location = 0) out vec4 o;
@@ -436,11 +476,32 @@ float f6(float x) { return f5(x) + f5(x * 2.0); }
 float f7(float x) { return f6(x) + f6(x * 2.0); }
 float f8(float x) { return f7(x) + f7(x * 2.0); }
 void main() { o = vec4(f8(a.x)); }";
+    fn f(k: u32, x: f32) -> f32 {
+        if k == 0 {
+            x * 1.5 + 1.0
+        } else {
+            f(k - 1, x) + f(k - 1, x * 2.0)
+        }
+    }
+    for q in [1, 2, 4] {
+        let k = fs(src, &BindingMap::default(), q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        let inp = inputs(&io, lanes, fill);
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
+        for l in 0..lanes {
+            let x = inp[vitrail_kernel::soa_index(0, 0, l, lanes)];
+            let got = output(&io, &out, IoKind::Location(0), 0, l, lanes);
+            assert_eq!(got, f(8, x), "q={q} lane {l}");
+        }
+    }
     let (m, i) = parse(src, naga::ShaderStage::Fragment);
-    let err = vitrail_jit::fragment_kernel(&m, &i, &BindingMap::default(), &Default::default())
-        .err()
-        .expect("511 inlined calls exceed the inline budget");
-    assert!(err.to_string().contains("inlined calls"), "{err}");
+    let clif =
+        vitrail_jit::dump_clif(&m, &i, &BindingMap::default(), &Default::default()).expect("clif");
+    assert!(clif.contains("call fn"), "an out-of-line call: {clif}");
 }
 
 #[test]

@@ -315,6 +315,12 @@ fn piglit_programs_jit_matches_interpreter() {
         t.mismatches.len()
     );
     assert!(t.linked > 0);
+    // Calls beyond the inline budget run out of line: no inline-explosion fallback any more.
+    assert!(
+        !t.unsupported.iter().any(|u| u.contains("inline-explosion")),
+        "{:?}",
+        t.unsupported
+    );
     assert!(
         t.mismatches.is_empty(),
         "{} JIT/interpreter mismatches (listed above)",

@@ -1,6 +1,7 @@
-//! naga IR → one Cranelift function per stage: the entry wrapper with every user function
-//! inlined, every value scalarised into per-quad lane vectors, divergent control flow under
-//! execution masks (notes §3.4).
+//! naga IR → one Cranelift function per stage: the entry wrapper with user functions inlined (up
+//! to `INLINE_BUDGET` call sites per function, then out of line: `outline`), every value
+//! scalarised into per-quad lane vectors (uniform values into scalars: `uniform`), divergent
+//! control flow under execution masks (notes §3.4).
 //!
 //! Values are lists of scalar components ([`Val`]); each component is `Q` vectors (one per quad:
 //! `f32x4` for floats, `i32x4` for ints and boolean masks). Locals and private globals live in
@@ -17,6 +18,8 @@ mod explog;
 mod expr;
 mod io;
 mod math;
+mod outline;
+pub(crate) use outline::translate_outlined;
 mod place;
 mod stmt;
 pub(crate) mod uniform;
@@ -31,6 +34,7 @@ use cranelift_codegen::ir::{
 };
 use cranelift_codegen::isa::CallConv;
 use cranelift_frontend::{FunctionBuilder, Variable};
+use cranelift_module::FuncId;
 use naga::{Handle, Module, ShaderStage, TypeInner};
 use vitrail_kernel::{BindingMap, StageIo};
 
@@ -38,7 +42,8 @@ use crate::JitError;
 use crate::env;
 use crate::layout::{self, Kind, Rule};
 
-/// Most inlined call sites in one kernel before giving up (piglit's inline-explosion tests).
+/// Most inlined call sites in one Cranelift function; a call whose complete inlining would go
+/// past it is made out of line (piglit's inline-explosion tests).
 const INLINE_BUDGET: usize = 256;
 
 /// One scalar component for all quads of the batch.
@@ -181,26 +186,82 @@ pub(crate) struct Gen<'a, 'b> {
     deriv: bool,
     /// Memoised analyses: (function address, uniform value arguments, entered divergent).
     uni_cache: HashMap<(usize, Vec<bool>, bool), Rc<uniform::Uniformity>>,
+    /// Out-of-line functions of this kernel (and the module that will hold them).
+    ol: &'b mut Outlines,
+    call_conv: CallConv,
 }
 
-/// Translate the module's single entry point into the function `b` builds.
-pub(crate) fn translate(
-    m: &Module,
-    info: &naga::valid::ModuleInfo,
-    bindings: &BindingMap,
-    stage: ShaderStage,
-    q: usize,
-    mut b: FunctionBuilder<'_>,
-    ptr: Type,
-    call_conv: CallConv,
-    frontend: cranelift_codegen::isa::TargetFrontendConfig,
-) -> Result<StageDesc, JitError> {
-    let (ep_index, ep) = m
-        .entry_points
+/// An out-of-line function: the callee and the globals bound to its image arguments.
+type OutlineKey = (
+    Handle<naga::Function>,
+    Vec<Option<Handle<naga::GlobalVariable>>>,
+);
+
+/// Out-of-line functions requested so far (shared by every function of one kernel object).
+pub(crate) struct Outlines {
+    pub(crate) jm: cranelift_jit::JITModule,
+    /// Functions to define, in request order: id, callee, images bound to its image arguments.
+    pub(crate) pending: Vec<Outlined>,
+    ids: HashMap<OutlineKey, FuncId>,
+    /// Calls made by fully inlining a function (saturating), memoised.
+    weights: HashMap<Handle<naga::Function>, usize>,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Outlined {
+    pub(crate) id: FuncId,
+    pub(crate) fun: Handle<naga::Function>,
+    pub(crate) images: Vec<Option<Handle<naga::GlobalVariable>>>,
+}
+
+impl Outlines {
+    pub(crate) fn new(jm: cranelift_jit::JITModule) -> Outlines {
+        Outlines {
+            jm,
+            pending: Vec::new(),
+            ids: HashMap::new(),
+            weights: HashMap::new(),
+        }
+    }
+}
+
+/// The signature of an out-of-line function: `(env, frame) -> aborted`.
+pub(crate) fn outlined_signature(ptr: Type, call_conv: CallConv) -> Signature {
+    let mut sig = Signature::new(call_conv);
+    sig.params.extend([AbiParam::new(ptr), AbiParam::new(ptr)]);
+    sig.returns.push(AbiParam::new(I32));
+    sig
+}
+
+fn find_entry(m: &Module, stage: ShaderStage) -> Result<(usize, &naga::EntryPoint), JitError> {
+    m.entry_points
         .iter()
         .enumerate()
         .find(|(_, e)| e.stage == stage)
-        .ok_or_else(|| JitError::unsupported(format!("no {stage:?} entry point")))?;
+        .ok_or_else(|| JitError::unsupported(format!("no {stage:?} entry point")))
+}
+
+/// Everything one Cranelift function of a kernel shares.
+pub(crate) struct Target<'a> {
+    pub(crate) m: &'a Module,
+    pub(crate) info: &'a naga::valid::ModuleInfo,
+    pub(crate) bindings: &'a BindingMap,
+    pub(crate) stage: ShaderStage,
+    pub(crate) q: usize,
+    pub(crate) ptr: Type,
+    pub(crate) call_conv: CallConv,
+    pub(crate) frontend: cranelift_codegen::isa::TargetFrontendConfig,
+}
+
+/// Open the entry block of the function `b` builds and set up the per-function state. The
+/// first parameter of the function must be the `JitEnv` pointer.
+fn start<'a, 'b>(
+    t: &Target<'a>,
+    mut b: FunctionBuilder<'b>,
+    ol: &'b mut Outlines,
+) -> Result<(Gen<'a, 'b>, Vec<Value>), JitError> {
+    let (ep_index, ep) = find_entry(t.m, t.stage)?;
+    let (ptr, q, call_conv) = (t.ptr, t.q, t.call_conv);
     let entry = b.create_block();
     b.append_block_params_for_function_params(entry);
     b.switch_to_block(entry);
@@ -239,16 +300,16 @@ pub(crate) fn translate(
     let abort_block = b.create_block();
     let exit_block = b.create_block();
     let mut g = Gen {
-        m,
-        info,
-        bindings,
-        stage,
+        m: t.m,
+        info: t.info,
+        bindings: t.bindings,
+        stage: t.stage,
         b,
         ptr,
         q,
         lanes: 4 * q,
         env: params[0],
-        outputs: params[2],
+        outputs: params[params.len().min(3) - 1],
         legacy_ptr,
         arena_ptr,
         budget,
@@ -266,11 +327,13 @@ pub(crate) fn translate(
         inlined: 0,
         scal: HashMap::new(),
         uni_sets: Vec::new(),
-        deriv: stage == ShaderStage::Fragment && uniform::derivative_sensitive(m, &ep.function),
+        deriv: t.stage == ShaderStage::Fragment && uniform::derivative_sensitive(t.m, &ep.function),
         uni_cache: HashMap::new(),
+        ol,
+        call_conv,
         desc: StageDesc {
             io: StageIo::default(),
-            may_discard: info.get_entry_point(ep_index).may_kill,
+            may_discard: t.info.get_entry_point(ep_index).may_kill,
             writes_depth: false,
             arena_bytes: 0,
         },
@@ -286,6 +349,17 @@ pub(crate) fn translate(
         g.b.def_var(d, zeros);
         g.dead.push(d);
     }
+    Ok((g, params))
+}
+
+/// Translate the module's entry point for `t.stage` into the function `b` builds.
+pub(crate) fn translate(
+    t: &Target<'_>,
+    b: FunctionBuilder<'_>,
+    ol: &mut Outlines,
+) -> Result<StageDesc, JitError> {
+    let (ep_index, ep) = find_entry(t.m, t.stage)?;
+    let (mut g, params) = start(t, b, ol)?;
     g.init_private_globals()?;
     let args = g.load_inputs(&ep.function, params[1])?;
     g.plan_outputs(&ep.function)?;
@@ -296,7 +370,7 @@ pub(crate) fn translate(
     );
     let mut fr = g.new_frame(
         &ep.function,
-        info.get_entry_point(ep_index),
+        t.info.get_entry_point(ep_index),
         args,
         true,
         uni,
@@ -330,7 +404,7 @@ pub(crate) fn translate(
     g.b.seal_all_blocks();
     let mut desc = g.desc.clone();
     desc.arena_bytes = g.arena_bytes;
-    g.b.finalize(frontend);
+    g.b.finalize(t.frontend);
     Ok(desc)
 }
 

@@ -361,11 +361,13 @@ impl<'a> Gen<'a, '_> {
                 arguments,
                 result,
             } => {
-                self.inlined += 1;
-                if self.inlined > INLINE_BUDGET {
-                    return Err(JitError::unsupported(format!(
-                        "more than {INLINE_BUDGET} inlined calls (out-of-line functions are not implemented)"
-                    )));
+                // Inline unless the callee's whole call tree would exceed this function's budget;
+                // then call it out of line.
+                let weight = self.call_weight(*function);
+                let outlined =
+                    self.inlined.saturating_add(1).saturating_add(weight) > INLINE_BUDGET;
+                if !outlined {
+                    self.inlined += 1;
                 }
                 let callee = &self.m.functions[*function];
                 let mut args = Vec::with_capacity(arguments.len());
@@ -380,6 +382,9 @@ impl<'a> Gen<'a, '_> {
                         }
                         _ => Arg::Val(self.eval(fr, a)?),
                     });
+                }
+                if outlined {
+                    return self.call_outlined(fr, *function, args, *result);
                 }
                 let saved = self.exec_vals();
                 let saved_full = self.full;
