@@ -112,11 +112,11 @@ mod f4 {
 
     #[inline(always)]
     pub(super) fn pack(c: [F4; 4]) -> [u32; 4] {
-        let bits = c.map(|c| c.0.map(f32::to_bits));
-        let (r, g, b, a) = (bits[0], bits[1], bits[2], bits[3]);
-        std::array::from_fn(|i| {
-            (r[i] & 0xff) | (g[i] & 0xff) << 8 | (b[i] & 0xff) << 16 | a[i] << 24
-        })
+        let px = |i: usize| {
+            let b = |k: usize| c[k].0[i].to_bits();
+            (b(0) & 0xff) | (b(1) & 0xff) << 8 | (b(2) & 0xff) << 16 | b(3) << 24
+        };
+        [px(0), px(1), px(2), px(3)]
     }
 }
 
@@ -234,12 +234,11 @@ impl FragOps {
         debug_assert!(self.plain);
         let [d0, d1] = depth;
         let mut mask = mask & 0xf;
-        let z = z.clamp01();
         if !depth_tested && self.depth.is_some() {
             mask &= self.depth_pass4(z, F4::new([d0[0], d0[1], d1[0], d1[1]]));
         }
         if self.depth_write {
-            let zs = z.to_array();
+            let zs = z.clamp01().to_array();
             if mask == 0xf {
                 *d0 = [zs[0], zs[1]];
                 *d1 = [zs[2], zs[3]];

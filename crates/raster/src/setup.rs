@@ -8,7 +8,7 @@
 
 use crate::framebuffer::clamp01;
 use crate::interface::{InSource, IoPlan};
-use crate::state::{Face, FrontFace, RasterState};
+use crate::state::{Face, FrontFace, PolygonMode, RasterState};
 
 /// Sub-pixel bits of the fixed-point window coordinates.
 pub(crate) const SUBPIXEL_BITS: u32 = 8;
@@ -173,15 +173,26 @@ pub(crate) fn to_px(v: f32) -> i32 {
 #[inline]
 fn to_fixed(v: f32) -> i64 {
     let v = v * ONE as f32;
-    // Below 2^22, adding 1.5 * 2^23 leaves no fraction bits, so the FPU's round-to-nearest-
-    // even does the rounding (no libm call); larger values are rare (guard band) or integral.
+    // Below 2^21, adding 1.5 * 2^23 leaves no fraction bits, so the FPU's round-to-nearest-
+    // even does the rounding (no libm call) and the integer is the low 23 mantissa bits minus
+    // 2^22 (no float → int conversion, no clamp: the sum stays in [2^23, 2^24)); larger values
+    // are rare (guard band) or integral.
     const MAGIC: f32 = 12_582_912.0;
-    let r = if v.abs() < (1 << 22) as f32 {
-        (v + MAGIC) - MAGIC
+    if v.abs() < (1 << 21) as f32 {
+        ((v + MAGIC).to_bits() & 0x7f_ffff) as i64 - (1 << 22)
     } else {
-        v.round_ties_even()
-    };
-    (r as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT)
+        (v.round_ties_even() as i64).clamp(-FIXED_LIMIT, FIXED_LIMIT)
+    }
+}
+
+/// Bounding boxes of at most this many pixel centres are tested for coverage in setup.
+const TINY_CANDIDATES: i32 = 4;
+
+/// Whether any pixel centre of `r` is inside all three edges (the fill rule `E > thresh`,
+/// as the tile walk tests it).
+#[inline]
+fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
+    (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) > e.thresh)))
 }
 
 /// Per-draw constants of setup.
@@ -308,6 +319,33 @@ impl<'a> SetupCtx<'a> {
         if area2 == 0 {
             return None;
         }
+        // Culling (GL 2.1 §3.5.1) before any further work: the caller culls by the same facing
+        // (a clipped polygon's fan triangles share its facing, or are slivers it skips).
+        if self.culled(self.is_front(area2)) {
+            return None;
+        }
+        let (minx, maxx) = (
+            f[0].0.min(f[1].0).min(f[2].0),
+            f[0].0.max(f[1].0).max(f[2].0),
+        );
+        let (miny, maxy) = (
+            f[0].1.min(f[1].1).min(f[2].1),
+            f[0].1.max(f[1].1).max(f[2].1),
+        );
+        // Sub-pixel triangles mostly hold no pixel centre in their box: out before the edges.
+        // Pixel x is a candidate if its centre x * ONE + HALF lies in [minx, maxx].
+        let lo = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
+        let hi = |m: i64| ((m - HALF).div_euclid(ONE) + 1) as i32;
+        let bbox = PixRect {
+            x0: lo(minx),
+            y0: lo(miny),
+            x1: hi(maxx),
+            y1: hi(maxy),
+        }
+        .intersect(self.tri_clip);
+        if bbox.is_empty() {
+            return None;
+        }
         // Work on a counter-clockwise triangle; the caller swaps the varyings with `swapped`.
         let swapped = area2 < 0;
         if swapped {
@@ -331,25 +369,14 @@ impl<'a> SetupCtx<'a> {
             }
         };
         let edges = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
-        let (minx, maxx) = (
-            f[0].0.min(f[1].0).min(f[2].0),
-            f[0].0.max(f[1].0).max(f[2].0),
-        );
-        let (miny, maxy) = (
-            f[0].1.min(f[1].1).min(f[2].1),
-            f[0].1.max(f[1].1).max(f[2].1),
-        );
-        // Pixel x is a candidate if its centre x * ONE + HALF lies in [minx, maxx].
-        let lo = |m: i64| (m - HALF + ONE - 1).div_euclid(ONE) as i32;
-        let hi = |m: i64| ((m - HALF).div_euclid(ONE) + 1) as i32;
-        let bbox = PixRect {
-            x0: lo(minx),
-            y0: lo(miny),
-            x1: hi(maxx),
-            y1: hi(maxy),
-        }
-        .intersect(self.tri_clip);
-        if bbox.is_empty() {
+        // Tiny triangles (dense meshes) often cover no pixel centre at all: test the few
+        // candidates before the planes (and, in the caller, the attribute table and binning).
+        // Only when filled: a polygon mode of lines or points draws its edges or vertices.
+        let (bw, bh) = (bbox.x1 - bbox.x0, bbox.y1 - bbox.y0);
+        if bw * bh <= TINY_CANDIDATES
+            && self.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill)
+            && !covers_a_centre(&edges, bbox)
+        {
             return None;
         }
         // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
@@ -505,6 +532,16 @@ mod tests {
         for k in -100_000..100_000 {
             let v = k as f32 * 0.013_7;
             assert_eq!(to_fixed(v), (v * 256.0).round_ties_even() as i64, "{v}");
+        }
+        // Around the fast path's bound (2^21 sub-pixels) and 2^22, both signs.
+        for base in [(1 << 21) as f32, (1 << 22) as f32] {
+            for k in -64..64 {
+                let v = (base + k as f32 * 0.25) / 256.0;
+                for v in [v, -v] {
+                    let want = ((v * 256.0).round_ties_even() as i64).clamp(-(1 << 28), 1 << 28);
+                    assert_eq!(to_fixed(v), want, "{v}");
+                }
+            }
         }
         assert_eq!(to_fixed(f32::NAN), 0);
         assert_eq!(to_fixed(1e30), 1 << 28);

@@ -409,14 +409,21 @@ impl<'a> Worker<'a> {
         let (out, _) = self.fs_out.as_chunks::<4>();
         let w = job.fb_width;
         let plain = job.ops.is_plain();
+        let color_base = job.plan.fs_color.map(|s| s * 4 * quads);
         for (q, quad) in self.batch.iter().enumerate() {
             let mask = (survivors >> (4 * q)) & 0xf;
             if mask == 0 {
                 continue;
             }
-            let lane4 = |s: usize, c: usize| F4::new(out[(s * 4 + c) * quads + q]);
-            let color = match job.plan.fs_color {
-                Some(s) => [lane4(s, 0), lane4(s, 1), lane4(s, 2), lane4(s, 3)],
+            // Output slot s, component c of this quad: group `(4 s + c) quads + q`.
+            let lane4 = |g: usize| F4::new(out[g + q]);
+            let color = match color_base {
+                Some(g) => [
+                    lane4(g),
+                    lane4(g + quads),
+                    lane4(g + 2 * quads),
+                    lane4(g + 3 * quads),
+                ],
                 // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
                 None => [
                     F4::splat(0.0),
@@ -426,7 +433,7 @@ impl<'a> Worker<'a> {
                 ],
             };
             let z = match depth_slot {
-                Some(s) => lane4(s, 0),
+                Some(s) => lane4(s * 4 * quads),
                 None => quad.z,
             };
             let x = quad.x as usize;

@@ -64,6 +64,37 @@ fn jittered_grid_hits_every_pixel_exactly_once() {
 }
 
 #[test]
+fn tiny_triangles_without_a_pixel_centre_are_dropped_in_setup() {
+    let (w, h) = (16u32, 16u32);
+    let pos = [
+        // Its bounding box holds the centre (10.5, 10.5), the triangle does not: at y = 10.5
+        // it spans x in (10.6, 10.725).
+        win(10.2, 10.0, w, h),
+        win(10.45, 10.0, w, h),
+        win(11.0, 11.0, w, h),
+        // Same box, but it spans x in (10.25, 10.6) at y = 10.5: exactly that pixel.
+        win(10.2, 10.0, w, h),
+        win(10.9, 10.0, w, h),
+        win(10.3, 11.0, w, h),
+    ];
+    let mut fb = Framebuffer::new(w, h);
+    let s = draw(
+        &Renderer::new(1),
+        &mut fb,
+        &const_program(HIT),
+        &additive(state(w, h)),
+        PrimitiveMode::Triangles,
+        &pos,
+        None,
+    );
+    assert_eq!((s.primitives_in, s.primitives_out), (2, 1));
+    assert_eq!((s.fragments_shaded, s.fragments_written), (1, 1));
+    let hits = reds(&fb);
+    assert_eq!(hits[10 * w as usize + 10], 1, "{}", picture(&fb));
+    assert_eq!(hits.iter().map(|&r| r as u32).sum::<u32>(), 1);
+}
+
+#[test]
 fn many_small_triangles_over_several_passes_hit_every_pixel_once() {
     // 1.5 x 1.25 pixel cells over 240 x 150 pixels: 38,400 triangles, more than one setup pass
     // (32,768 primitives), with edges at all sorts of sub-pixel offsets.
@@ -94,7 +125,8 @@ fn many_small_triangles_over_several_passes_hit_every_pixel_once() {
         &pos,
         Some(&ix),
     );
-    assert_eq!(s.primitives_out, 38_400);
+    // 7,200 of the 0.94-pixel triangles contain no pixel centre: setup drops them.
+    assert_eq!((s.primitives_in, s.primitives_out), (38_400, 31_200));
     assert_eq!(s.fragments_written, (w * h) as u64);
     assert!(reds(&fb).iter().all(|&r| r == 1), "{}", picture(&fb));
 }

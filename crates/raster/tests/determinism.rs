@@ -236,8 +236,10 @@ fn identical_with_parallel_setup_of_a_large_mesh() {
         (fb, s)
     };
     let (reference, s1) = render(1, 64);
+    // Setup shares are cut from the 40,000 assembled triangles; those covering no pixel
+    // centre (about a third of these small ones) are dropped there.
     assert!(
-        s1.primitives_out > 30_000 && s1.fragments_written > 50_000,
+        s1.primitives_in == 40_000 && s1.primitives_out > 20_000 && s1.fragments_written > 50_000,
         "{s1:?}"
     );
     for (threads, tile) in [(2, 64), (4, 32), (3, 16)] {
