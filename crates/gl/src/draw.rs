@@ -204,15 +204,27 @@ impl Context {
         let ns = sources.len();
         // Every slot of every vertex is written below: no need to clear what is reused.
         out.resize(n * ns, [0.0, 0.0, 0.0, 1.0]);
-        for (s, src) in sources.iter().enumerate() {
-            match src {
-                AttribFetch::Array(a) => a.read_into(first, out, ns, s),
-                AttribFetch::Constant(cv) => {
-                    for o in out.iter_mut().skip(s).step_by(ns) {
-                        *o = *cv;
+        if ns == 0 {
+            return Ok(());
+        }
+        // Chunks of vertices fetched on the renderer's threads (each vertex independently).
+        const CHUNK: usize = 4096;
+        let fill = |i: usize, out: &mut [[f32; 4]]| {
+            for (s, src) in sources.iter().enumerate() {
+                match src {
+                    AttribFetch::Array(a) => a.read_into(first + i * CHUNK, out, ns, s),
+                    AttribFetch::Constant(cv) => {
+                        for o in out.iter_mut().skip(s).step_by(ns) {
+                            *o = *cv;
+                        }
                     }
                 }
             }
+        };
+        if n <= CHUNK {
+            fill(0, out);
+        } else {
+            self.renderer.for_each_chunk_mut(out, CHUNK * ns, fill);
         }
         Ok(())
     }
@@ -336,13 +348,12 @@ impl Context {
         match st {
             ScalarType::U8 => out.extend(b.iter().map(|&x| x as u32)),
             ScalarType::U16 => out.extend(
-                b.chunks_exact(2)
-                    .map(|c| u16::from_ne_bytes([c[0], c[1]]) as u32),
+                b.as_chunks::<2>()
+                    .0
+                    .iter()
+                    .map(|&c| u16::from_ne_bytes(c) as u32),
             ),
-            _ => out.extend(
-                b.chunks_exact(4)
-                    .map(|c| u32::from_ne_bytes([c[0], c[1], c[2], c[3]])),
-            ),
+            _ => out.extend(b.as_chunks::<4>().0.iter().map(|&c| u32::from_ne_bytes(c))),
         }
         Ok(())
     }

@@ -55,18 +55,90 @@ impl Elements<'_> {
     }
 }
 
-/// Calls `emit` for every primitive of `mode` over `el`, in GL order.
-pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(Assembled)) {
-    if matches!(
-        mode,
-        PrimitiveMode::Points
-            | PrimitiveMode::Lines
-            | PrimitiveMode::LineStrip
-            | PrimitiveMode::LineLoop
-    ) {
-        return assemble_lines(mode, el, emit);
+/// How many primitive *slots* `mode` has over `n` elements: slot k is the k-th primitive of
+/// GL's order (quads and quad strips: the k-th quad, two triangles). A slot whose vertices are
+/// out of range emits nothing, so any split of the slots keeps draw order.
+pub(crate) fn slots(mode: PrimitiveMode, n: usize) -> usize {
+    match mode {
+        PrimitiveMode::Points => n,
+        PrimitiveMode::Lines => n / 2,
+        PrimitiveMode::LineStrip => n.saturating_sub(1),
+        PrimitiveMode::LineLoop => {
+            if n >= 2 {
+                n
+            } else {
+                0
+            }
+        }
+        PrimitiveMode::Triangles => n / 3,
+        PrimitiveMode::TriangleStrip | PrimitiveMode::TriangleFan | PrimitiveMode::Polygon => {
+            n.saturating_sub(2)
+        }
+        PrimitiveMode::Quads => n / 4,
+        PrimitiveMode::QuadStrip => (n / 2).saturating_sub(1),
     }
+}
+
+/// Most primitives one slot emits.
+pub(crate) fn prims_per_slot(mode: PrimitiveMode) -> usize {
+    match mode {
+        PrimitiveMode::Quads | PrimitiveMode::QuadStrip => 2,
+        _ => 1,
+    }
+}
+
+/// Calls `emit` for every primitive of `mode` over `el`, in GL order.
+#[cfg(test)]
+pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, emit: impl FnMut(Assembled)) {
+    assemble_range(mode, el, 0..slots(mode, el.len), emit)
+}
+
+/// Calls `emit` for the primitives of slots `range` (see [`slots`]) of `mode` over `el`, in GL
+/// order.
+pub(crate) fn assemble_range(
+    mode: PrimitiveMode,
+    el: &Elements<'_>,
+    range: std::ops::Range<usize>,
+    mut emit: impl FnMut(Assembled),
+) {
     let n = el.len;
+    let range = range.start..range.end.min(slots(mode, n));
+    let mut line = |a: usize, b: usize, p: usize| {
+        if let (Some(a), Some(b), Some(p)) = (el.get(a), el.get(b), el.get(p)) {
+            emit(Assembled::Line {
+                v: [a, b],
+                provoking: p,
+            });
+        }
+    };
+    match mode {
+        PrimitiveMode::Points => {
+            for i in range {
+                if let Some(v) = el.get(i) {
+                    emit(Assembled::Point(v));
+                }
+            }
+            return;
+        }
+        PrimitiveMode::Lines => {
+            for k in range {
+                line(2 * k, 2 * k + 1, 2 * k + 1);
+            }
+            return;
+        }
+        PrimitiveMode::LineStrip | PrimitiveMode::LineLoop => {
+            for k in range {
+                if k + 1 < n {
+                    line(k, k + 1, k + 1);
+                } else {
+                    // The closing segment's provoking vertex is the first vertex (table 2.12).
+                    line(n - 1, 0, 0);
+                }
+            }
+            return;
+        }
+        _ => {}
+    }
     let g = |i: usize| el.get(i);
     let mut tri = |a: usize, b: usize, c: usize, p: usize, edges: u8| {
         if let (Some(a), Some(b), Some(c), Some(p)) = (g(a), g(b), g(c), g(p)) {
@@ -83,12 +155,12 @@ pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl Fn
         | PrimitiveMode::LineStrip
         | PrimitiveMode::LineLoop => {}
         PrimitiveMode::Triangles => {
-            for k in 0..n / 3 {
+            for k in range {
                 tri(3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 2, 0b111);
             }
         }
         PrimitiveMode::TriangleStrip => {
-            for k in 0..n.saturating_sub(2) {
+            for k in range {
                 // Odd triangles swap their first two vertices so every triangle keeps the
                 // strip's winding (GL 2.1 §2.6.1).
                 if k % 2 == 0 {
@@ -99,13 +171,13 @@ pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl Fn
             }
         }
         PrimitiveMode::TriangleFan => {
-            for k in 0..n.saturating_sub(2) {
+            for k in range {
                 tri(0, k + 1, k + 2, k + 2, 0b111);
             }
         }
         PrimitiveMode::Quads => {
             // Quad k is (4k, 4k+1, 4k+2, 4k+3), provoking vertex 4k+3; split along 4k–4k+2.
-            for k in 0..n / 4 {
+            for k in range {
                 let b = 4 * k;
                 tri(b, b + 1, b + 2, b + 3, 0b011);
                 tri(b, b + 2, b + 3, b + 3, 0b110);
@@ -113,7 +185,7 @@ pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl Fn
         }
         PrimitiveMode::QuadStrip => {
             // Quad k is (2k, 2k+1, 2k+3, 2k+2) as a polygon, provoking vertex 2k+3.
-            for k in 0..(n / 2).saturating_sub(1) {
+            for k in range {
                 let b = 2 * k;
                 tri(b, b + 1, b + 3, b + 3, 0b011);
                 tri(b, b + 3, b + 2, b + 3, 0b110);
@@ -122,7 +194,7 @@ pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl Fn
         PrimitiveMode::Polygon => {
             // A fan from vertex 0; the provoking vertex of a polygon is its first.
             let m = n.saturating_sub(2);
-            for k in 0..m {
+            for k in range {
                 let mut edges = 0b010;
                 if k == 0 {
                     edges |= 0b001;
@@ -133,42 +205,6 @@ pub(crate) fn assemble(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl Fn
                 tri(0, k + 1, k + 2, 0, edges);
             }
         }
-    }
-}
-
-fn assemble_lines(mode: PrimitiveMode, el: &Elements<'_>, mut emit: impl FnMut(Assembled)) {
-    let n = el.len;
-    let mut line = |a: usize, b: usize, p: usize| {
-        if let (Some(a), Some(b), Some(p)) = (el.get(a), el.get(b), el.get(p)) {
-            emit(Assembled::Line {
-                v: [a, b],
-                provoking: p,
-            });
-        }
-    };
-    match mode {
-        PrimitiveMode::Points => {
-            for i in 0..n {
-                if let Some(v) = el.get(i) {
-                    emit(Assembled::Point(v));
-                }
-            }
-        }
-        PrimitiveMode::Lines => {
-            for k in 0..n / 2 {
-                line(2 * k, 2 * k + 1, 2 * k + 1);
-            }
-        }
-        PrimitiveMode::LineStrip | PrimitiveMode::LineLoop => {
-            for k in 0..n.saturating_sub(1) {
-                line(k, k + 1, k + 1);
-            }
-            // The closing segment's provoking vertex is the first vertex (table 2.12).
-            if mode == PrimitiveMode::LineLoop && n >= 2 {
-                line(n - 1, 0, 0);
-            }
-        }
-        _ => {}
     }
 }
 
@@ -238,6 +274,46 @@ mod tests {
             }
         );
         assert_eq!(run(PrimitiveMode::Triangles, 2), vec![]);
+    }
+
+    #[test]
+    fn any_split_of_the_slots_gives_the_whole_in_order() {
+        use PrimitiveMode::*;
+        let ix: Vec<u32> = (0..23u32).map(|i| (i * 7) % 19).collect();
+        for mode in [
+            Points,
+            Lines,
+            LineStrip,
+            LineLoop,
+            Triangles,
+            TriangleStrip,
+            TriangleFan,
+            Quads,
+            QuadStrip,
+            Polygon,
+        ] {
+            for len in [0, 1, 2, 3, 4, 5, 8, 23] {
+                let el = Elements {
+                    indices: Some(&ix),
+                    len,
+                    vertex_count: 17,
+                };
+                let mut whole = Vec::new();
+                assemble(mode, &el, |p| whole.push(p));
+                let n = slots(mode, len);
+                assert!(whole.len() <= n * prims_per_slot(mode), "{mode:?} {len}");
+                for step in 1..4 {
+                    let mut parts = Vec::new();
+                    for k in (0..n).step_by(step) {
+                        assemble_range(mode, &el, k..k + step, |p| parts.push(p));
+                    }
+                    assert_eq!(parts, whole, "{mode:?}, {len} elements, step {step}");
+                }
+            }
+        }
+        assert_eq!(run(LineLoop, 1), vec![]);
+        assert_eq!(run(LineStrip, 5).len(), 4);
+        assert_eq!(run(Points, 4).len(), 4);
     }
 
     #[test]

@@ -15,8 +15,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use vitrail_kernel::KernelError;
 use vitrail_kernel::state::MAX_CLIP_PLANES;
 
-use crate::assemble::Assembled;
-use crate::assemble::{Elements, assemble};
+use crate::assemble::{Elements, assemble_range, prims_per_slot, slots};
 use crate::clip::Clipper;
 use crate::fragment_ops::FragOps;
 use crate::interface::IoPlan;
@@ -31,7 +30,6 @@ use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 #[derive(Default)]
 pub(crate) struct Scratch {
     verts: ShadedVertices,
-    assembled: Vec<Assembled>,
     /// Two sets of per-share buffers: the pass being rasterized and the one being set up.
     sets: [Vec<ShareBufs>; 2],
 }
@@ -48,6 +46,8 @@ struct ShareBufs {
 struct Share<'a> {
     b: PrimBuilder<'a>,
     bins: Vec<Vec<u32>>,
+    /// Primitives assembled (before clipping and culling) in the last pass set up.
+    assembled: usize,
 }
 
 /// Below this many primitives per share, a pass is set up as one share.
@@ -127,13 +127,6 @@ fn draw_with(
     let verts = &scratch.verts;
     stats.vertices_shaded = verts.count as u64;
 
-    let assembled = &mut scratch.assembled;
-    assembled.clear();
-    assembled.reserve(el.len);
-    assemble(call.mode, &el, |a| assembled.push(a));
-    let assembled = &scratch.assembled[..];
-    stats.primitives_in = assembled.len() as u64;
-
     let ts = r.tile_size() as i32;
     let (w, h) = (fb.width as i32, fb.height as i32);
     let grid = Grid {
@@ -168,11 +161,12 @@ fn draw_with(
                         codes: &verts.codes,
                     },
                     bins,
+                    assembled: 0,
                 }
             })
             .collect()
     });
-    let result = run_passes(r, fb, call, &plan, &grid, assembled, &mut sets, &mut stats);
+    let result = run_passes(r, fb, call, &plan, &grid, &el, &mut sets, &mut stats);
     for (k, set) in sets.into_iter().enumerate() {
         for (bufs, s) in scratch.sets[k].iter_mut().zip(set) {
             bufs.prims = s.b.prims;
@@ -198,11 +192,18 @@ fn run_passes(
     call: &DrawCall<'_>,
     plan: &IoPlan,
     grid: &Grid,
-    assembled: &[Assembled],
+    el: &Elements<'_>,
     sets: &mut [Vec<Share<'_>>; 2],
     stats: &mut DrawStats,
 ) -> Result<(), KernelError> {
-    let passes: Vec<&[Assembled]> = assembled.chunks(r.pass_prims()).collect();
+    // Passes are ranges of primitive slots (assembly runs inside the setup shares).
+    let mode = call.mode;
+    let n_slots = slots(mode, el.len);
+    let per_pass = (r.pass_prims() / prims_per_slot(mode)).max(1);
+    let passes: Vec<std::ops::Range<usize>> = (0..n_slots)
+        .step_by(per_pass)
+        .map(|k| k..(k + per_pass).min(n_slots))
+        .collect();
     // Shares used by the pass last set up into each set.
     let mut used = [0usize; 2];
     // Step k rasterizes pass k - 1 (if any) while setting up pass k (if any).
@@ -214,7 +215,7 @@ fn run_passes(
             (&mut second[0], &first[0])
         };
         let raster = (k > 0).then(|| &raster_set[..used[(k + 1) % 2]]);
-        let setup = passes.get(k).map(|&p| {
+        let setup = passes.get(k).map(|p| {
             let n = if p.len() >= 2 * MIN_PRIMS_PER_SHARE {
                 setup_set.len()
             } else {
@@ -222,29 +223,39 @@ fn run_passes(
             };
             let share = p.len().div_ceil(n);
             used[k % 2] = p.len().div_ceil(share);
-            (&mut setup_set[..used[k % 2]], p, share)
+            (&mut setup_set[..used[k % 2]], p.clone(), share)
         });
         if let Some(rs) = raster {
+            stats.primitives_in += rs.iter().map(|s| s.assembled as u64).sum::<u64>();
             stats.primitives_out += rs.iter().map(|s| s.b.prims.len() as u64).sum::<u64>();
         }
-        let (shaded, written) = step(r, fb, call, plan, grid, raster, setup)?;
+        let (shaded, written) = step(r, fb, call, plan, grid, el, raster, setup)?;
         stats.fragments_shaded += shaded;
         stats.fragments_written += written;
     }
     Ok(())
 }
 
-/// Clip, set up and bin `part` into `s`.
-fn setup_share(s: &mut Share<'_>, part: &[Assembled], grid: &Grid) {
+/// Assemble, clip, set up and bin the primitive slots `part` of `el` into `s`.
+fn setup_share(
+    s: &mut Share<'_>,
+    mode: crate::PrimitiveMode,
+    el: &Elements<'_>,
+    part: std::ops::Range<usize>,
+    grid: &Grid,
+) {
     let b = &mut s.b;
     b.prims.clear();
     b.arena.clear();
-    b.prims.reserve(part.len());
-    b.arena
-        .reserve(part.len() * b.ctx.plan.varying_index.len() * 12);
-    for &a in part {
+    let most = part.len() * prims_per_slot(mode);
+    b.prims.reserve(most);
+    b.arena.reserve(most * b.ctx.plan.varying_index.len() * 12);
+    let mut assembled = 0;
+    assemble_range(mode, el, part, |a| {
+        assembled += 1;
         b.push(a);
-    }
+    });
+    s.assembled = assembled;
     for bin in &mut s.bins {
         bin.clear();
     }
@@ -268,8 +279,9 @@ fn step(
     call: &DrawCall<'_>,
     plan: &IoPlan,
     grid: &Grid,
+    el: &Elements<'_>,
     raster: Option<&[Share<'_>]>,
-    setup: Option<(&mut [Share<'_>], &[Assembled], usize)>,
+    setup: Option<(&mut [Share<'_>], std::ops::Range<usize>, usize)>,
 ) -> Result<(u64, u64), KernelError> {
     let ts = grid.ts;
     let tiles_x = grid.tiles_x;
@@ -318,11 +330,11 @@ fn step(
             }))
         })
         .collect();
-    let (setup_items, part, per_share): (Vec<Mutex<Option<&mut Share<'_>>>>, &[Assembled], usize) =
-        match setup {
-            Some((s, p, n)) => (s.iter_mut().map(|s| Mutex::new(Some(s))).collect(), p, n),
-            None => (Vec::new(), &[], 1),
-        };
+    let (setup_items, part, per_share): (Vec<Mutex<Option<&mut Share<'_>>>>, _, usize) = match setup
+    {
+        Some((s, p, n)) => (s.iter_mut().map(|s| Mutex::new(Some(s))).collect(), p, n),
+        None => (Vec::new(), 0..0, 1),
+    };
     let n_items = bands.len() + setup_items.len();
     if n_items == 0 {
         return Ok((0, 0));
@@ -342,9 +354,9 @@ fn step(
             if let Some(j) = i.checked_sub(bands.len()) {
                 let taken = setup_items[j].lock().map_or(None, |mut g| g.take());
                 if let Some(s) = taken {
-                    let lo = (j * per_share).min(part.len());
-                    let hi = (lo + per_share).min(part.len());
-                    setup_share(s, &part[lo..hi], grid);
+                    let lo = (part.start + j * per_share).min(part.end);
+                    let hi = (lo + per_share).min(part.end);
+                    setup_share(s, call.mode, el, lo..hi, grid);
                 }
                 continue;
             }

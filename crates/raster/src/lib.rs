@@ -151,6 +151,37 @@ impl Renderer {
         self
     }
 
+    /// Runs `f(i, c)` for every chunk `c = data.chunks_mut(chunk).nth(i)` on the renderer's
+    /// threads (the caller's included), returning when all are done. For work whose result
+    /// per chunk does not depend on which thread runs it (the GL layer's vertex fetch).
+    ///
+    /// # Panics
+    /// If `f` panics (on whichever thread).
+    pub fn for_each_chunk_mut<T: Send>(
+        &self,
+        data: &mut [T],
+        chunk: usize,
+        f: impl Fn(usize, &mut [T]) + Sync,
+    ) {
+        let items: Vec<std::sync::Mutex<Option<&mut [T]>>> = data
+            .chunks_mut(chunk.max(1))
+            .map(|c| std::sync::Mutex::new(Some(c)))
+            .collect();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let run = |_| {
+            loop {
+                let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                let Some(item) = items.get(i) else { return };
+                if let Some(c) = item.lock().map_or(None, |mut g| g.take()) {
+                    f(i, c);
+                }
+            }
+        };
+        if self.pool.broadcast(items.len(), run).is_err() {
+            panic!("a Renderer::for_each_chunk_mut call panicked");
+        }
+    }
+
     fn pass_prims(&self) -> usize {
         self.pass_prims
     }
