@@ -14,7 +14,7 @@
 
 use super::complete::Levels;
 use super::filter::{Pick, lerp4, pick_in};
-use super::lod::{lambda_matters, lambdas};
+use super::lod::{lambda_matters, lambdas_2d};
 use super::{Lod, SamplerParams, Texture, Wrap, expand_texel};
 use crate::abi::SamplerKind;
 
@@ -50,8 +50,8 @@ pub(super) struct Plan {
     t: Axis,
     /// The level choice when λ cannot change it (LINEAR/LINEAR, NEAREST/NEAREST).
     fixed: Option<Pick>,
-    /// (w_t, h_t, 0) of level_base for λ (`LevelView::scale`).
-    scale: [f32; 3],
+    /// (w_t, h_t) of level_base for λ, h_t = 0 in 1D (`LevelView::scale`).
+    scale: [f32; 2],
     params: SamplerParams,
     /// `TEXTURE_BORDER_COLOR` in the base format. REPEAT and CLAMP_TO_EDGE never read the
     /// border; a texel fetch that misses (impossible by construction) reads it, as the general
@@ -108,7 +108,7 @@ impl Plan {
         let fixed = (!lambda_matters(p.min_filter, p.mag_filter))
             .then(|| pick_in(p, levels.base, levels.q, 0.0));
         let base = geoms.first()?;
-        let scale = [base.wf, if two_d { base.hf } else { 0.0 }, 0.0];
+        let scale = [base.wf, if two_d { base.hf } else { 0.0 }];
         Some(Plan {
             base: levels.base,
             q: levels.q,
@@ -144,14 +144,8 @@ impl Plan {
         let pk = match self.fixed {
             Some(pk) => pk,
             None => {
-                // The general path's λ, from the same (s, t, 0) per lane and base-level scale.
-                let stp = [
-                    [s[0], t[0], 0.0],
-                    [s[1], t[1], 0.0],
-                    [s[2], t[2], 0.0],
-                    [s[3], t[3], 0.0],
-                ];
-                let lambdas = lambdas(lod, &stp, self.scale, &self.params, unit_bias);
+                // The general path's λ (same value, see `lambdas_2d`).
+                let lambdas = lambdas_2d(lod, &s, &t, self.scale, &self.params, unit_bias);
                 let pk = pick_in(&self.params, self.base, self.q, lambdas[0]);
                 let same = lambdas[1..]
                     .iter()

@@ -57,6 +57,42 @@ pub(super) fn lambdas(
         }
         Lod::Explicit(l) => (l, [0.0; 4]),
     };
+    biased(base, shader_bias, fixed_bias, p)
+}
+
+/// [`lambdas`] of a 1D or 2D lookup whose λ matters, from the lanes' s and t (t = 0 and
+/// `scale_t` = 0 in 1D) and level_base's (w_t, h_t): the same value bit for bit — the general
+/// form's ((0 + ds²) + dt²) + 0² equals ds² + dt² for every input (0 + x = x for x ≥ +0 or
+/// NaN, and + 0 changes nothing but −0, which a sum of squares is not) — without going
+/// through the `[[f32; 3]; 4]` the general form reads (built lane by lane, that array costs a
+/// store-forwarding stall per call).
+#[inline(always)]
+pub(super) fn lambdas_2d(
+    lod: Lod,
+    s: &[f32; 4],
+    t: &[f32; 4],
+    scale: [f32; 2],
+    p: &SamplerParams,
+    unit_bias: f32,
+) -> [f32; 4] {
+    let fixed_bias = p.lod_bias + unit_bias;
+    let (base, shader_bias) = match lod {
+        Lod::Implicit { bias } => {
+            let (dsx, dtx) = ((s[1] - s[0]) * scale[0], (t[1] - t[0]) * scale[1]);
+            let (dsy, dty) = ((s[2] - s[0]) * scale[0], (t[2] - t[0]) * scale[1]);
+            let dx2 = dsx * dsx + dtx * dtx;
+            let dy2 = dsy * dsy + dty * dty;
+            let lambda = 0.5 * dx2.max(dy2).log2();
+            ([lambda; 4], bias)
+        }
+        Lod::Explicit(l) => (l, [0.0; 4]),
+    };
+    biased(base, shader_bias, fixed_bias, p)
+}
+
+/// λ' = λ_base + the clamped sum of the biases, clamped to [min_lod, max_lod].
+#[inline(always)]
+fn biased(base: [f32; 4], shader_bias: [f32; 4], fixed_bias: f32, p: &SamplerParams) -> [f32; 4] {
     let mut out = [0.0f32; 4];
     for lane in 0..4 {
         let bias =
@@ -109,4 +145,68 @@ pub(super) fn linear_levels(lambda: f32, base: usize, q: usize) -> (usize, usize
     let fl = floor(lambda);
     let d1 = base + fl as usize;
     (d1, d1 + 1, lambda - fl)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Lod, lambdas, lambdas_2d};
+    use crate::texture::{MagFilter, MinFilter, SamplerParams};
+
+    /// `lambdas_2d` against `lambdas` on the (s, t, 0) lanes it stands for, bit for bit, over
+    /// random derivatives (including zero, huge and non-finite ones) and biases, 1D and 2D.
+    #[test]
+    fn lambdas_2d_is_lambdas_bit_for_bit() {
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let specials = [0.0, -0.0, 1.0e-30, 3.0e38, f32::NAN, f32::INFINITY, -1.0];
+        let mut coord = || {
+            let r = next();
+            if r % 9 == 0 {
+                specials[(r >> 8) as usize % specials.len()]
+            } else {
+                ((r >> 11) as f32 / (1u64 << 53) as f32 - 0.5) * 2f32.powi((r % 17) as i32 - 8)
+            }
+        };
+        let p = SamplerParams {
+            min_filter: MinFilter::LinearMipmapLinear,
+            mag_filter: MagFilter::Linear,
+            lod_bias: 0.25,
+            min_lod: -3.0,
+            max_lod: 9.0,
+            ..SamplerParams::default()
+        };
+        for case in 0..20_000 {
+            let two_d = case % 2 == 0;
+            let s = [coord(), coord(), coord(), coord()];
+            let t = if two_d {
+                [coord(), coord(), coord(), coord()]
+            } else {
+                [0.0; 4]
+            };
+            let (w, h) = (
+                (1 + case % 300) as f32,
+                if two_d { (1 + case % 70) as f32 } else { 0.0 },
+            );
+            let lod = match case % 3 {
+                0 => Lod::Implicit { bias: [0.0; 4] },
+                1 => Lod::Implicit {
+                    bias: [coord(), 0.5, -1.0, coord()],
+                },
+                _ => Lod::Explicit([coord(), coord(), coord(), coord()]),
+            };
+            let stp = [0, 1, 2, 3].map(|l| [s[l], t[l], 0.0]);
+            let want = lambdas(lod, &stp, [w, h, 0.0], &p, -0.5);
+            let got = lambdas_2d(lod, &s, &t, [w, h], &p, -0.5);
+            assert_eq!(
+                got.map(f32::to_bits),
+                want.map(f32::to_bits),
+                "s {s:?} t {t:?} size {w}x{h} {lod:?}: {got:?} vs {want:?}"
+            );
+        }
+    }
 }
