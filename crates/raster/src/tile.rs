@@ -10,7 +10,7 @@
 use vitrail_kernel::KernelError;
 
 use crate::DrawCall;
-use crate::fragment_ops::{F4, FragOps, QuadOut};
+use crate::fragment_ops::{F4, FragOps, QuadOut, live4};
 use crate::interface::{InSource, IoPlan};
 use crate::setup::{LineSetup, PixRect, Plane, Prim, PrimKind, TriSetup};
 
@@ -125,6 +125,8 @@ pub(crate) struct Worker<'a> {
     stamp_stride: usize,
     /// Some fragment input is a varying: the perspective weights are needed.
     varyings: bool,
+    /// The fragment kernel's depth output slot, if it writes depth.
+    depth_slot: Option<usize>,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
 }
@@ -156,6 +158,11 @@ impl<'a> Worker<'a> {
                 .fs_inputs
                 .iter()
                 .any(|s| matches!(s, InSource::Varying { .. })),
+            depth_slot: if fs.writes_depth() {
+                job.plan.fs_depth
+            } else {
+                None
+            },
             shaded: 0,
             written: 0,
         }
@@ -358,6 +365,7 @@ impl<'a> Worker<'a> {
         let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
+            self.shaded += live4(quad.live);
             let (prim, arena) = quad.prim;
             let w = quad_weights(prim, quad.x, quad.y, self.varyings);
             // Slot j's component c for this quad's lanes is group `(4 j + c) quads + q`; one
@@ -400,12 +408,7 @@ impl<'a> Worker<'a> {
         let fs = &*job.call.kernels.fragment;
         let survivors =
             fs.run(&job.call.env, &self.fs_in, &mut self.fs_out, live_mask)? & live_mask;
-        self.shaded += live_mask.count_ones() as u64;
-        let depth_slot = if fs.writes_depth() {
-            job.plan.fs_depth
-        } else {
-            None
-        };
+        let depth_slot = self.depth_slot;
         let (out, _) = self.fs_out.as_chunks::<4>();
         let w = job.fb_width;
         let plain = job.ops.is_plain();
