@@ -27,6 +27,8 @@ pub(crate) struct Clipper {
     point_planes: Vec<Plane>,
     n_out: usize,
     pos: usize,
+    /// The guard band factor `G` of the four side planes.
+    guard: f32,
     buf_a: Vec<[f32; 4]>,
     buf_b: Vec<[f32; 4]>,
 }
@@ -76,6 +78,7 @@ impl Clipper {
             point_planes,
             n_out,
             pos,
+            guard: g,
             buf_a: Vec::new(),
             buf_b: Vec::new(),
         }
@@ -88,12 +91,35 @@ impl Clipper {
         v[self.pos].iter().all(|c| c.is_finite())
     }
 
-    /// Bit i set: the vertex is outside plane i.
-    #[inline]
+    /// Bit i set: the vertex is outside plane i (the reference for [`Self::outcode_finite`]).
+    #[cfg(test)]
     pub(crate) fn outcode(&self, v: &[[f32; 4]]) -> u32 {
         let mut code = 0;
         for (i, p) in self.planes.iter().enumerate() {
             // A NaN distance (from a NaN clip vertex) is outside too.
+            let d = dot(p.coef, v[p.slot]);
+            if d.is_nan() || d < 0.0 {
+                code |= 1 << i;
+            }
+        }
+        code
+    }
+
+    /// [`Self::outcode`] of a vertex whose position is finite, with the six view-volume planes
+    /// written out (the same sums as `dot`: the zero terms only add signed zeros, which cannot
+    /// change a sign test).
+    #[inline]
+    pub(crate) fn outcode_finite(&self, v: &[[f32; 4]]) -> u32 {
+        let [x, y, z, w] = v[self.pos];
+        let gw = self.guard * w;
+        let d = [z + w, w - z, gw - x, x + gw, gw - y, y + gw];
+        let mut code = 0;
+        for (i, d) in d.into_iter().enumerate() {
+            if d.is_nan() || d < 0.0 {
+                code |= 1 << i;
+            }
+        }
+        for (i, p) in self.planes.iter().enumerate().skip(d.len()) {
             let d = dot(p.coef, v[p.slot]);
             if d.is_nan() || d < 0.0 {
                 code |= 1 << i;
@@ -187,6 +213,33 @@ impl Clipper {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn outcode_finite_agrees_with_outcode() {
+        let user = [[0.3, -0.7, 0.2, 0.1], [-1.0, 0.0, 0.5, 0.0]];
+        let c = Clipper::new(2, 0, Some(1), user.into_iter(), (640, 480));
+        let mut seed = 12345u32;
+        let mut r = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = (seed >> 8) as f32 / (1 << 24) as f32 * 40.0 - 20.0;
+            // Exact zeros and signed zeros too.
+            if seed.is_multiple_of(7) {
+                0.0
+            } else if seed.is_multiple_of(11) {
+                -0.0
+            } else {
+                v
+            }
+        };
+        let mut outside = 0;
+        for _ in 0..20_000 {
+            let v = [[r(), r(), r(), r() * 0.2], [r(), r(), r(), r()]];
+            let code = c.outcode(&v);
+            assert_eq!(c.outcode_finite(&v), code, "{v:?}");
+            outside |= code;
+        }
+        assert_eq!(outside, 0xff);
+    }
 
     #[test]
     fn near_plane_cuts_a_triangle_into_a_quad() {

@@ -185,7 +185,7 @@ fn shade_range(
                 }
             }
             codes[done + l] = if clipper.finite(dst) {
-                clipper.outcode(dst)
+                clipper.outcode_finite(dst)
             } else {
                 NON_FINITE
             };
