@@ -46,6 +46,11 @@ fn fs_clif(src: &str) -> String {
     .expect("clif")
 }
 
+/// A lane select (masked store or blend): `blendv` on x86 with SSE4.1, else `bitselect`.
+fn masked_select(clif: &str) -> bool {
+    clif.contains("blendv") || clif.contains("bitselect")
+}
+
 const HEAD: &str = "#version 450
 layout(location = 0) in vec4 a;
 layout(location = 0) out vec4 o;
@@ -75,7 +80,7 @@ fn uniform_loop_and_if_have_no_mask_tests() {
         "{HEAD}void main() {{ float s = 0.0; for (int i = 0; i < 64; i++) {{ if (i == 3) continue; if (i > 40) break; s += a.x * float(i); }} o = vec4(s); }}"
     ));
     assert!(!clif.contains("vany_true"), "{clif}");
-    assert!(!clif.contains("bitselect"), "no masked stores: {clif}");
+    assert!(!masked_select(&clif), "no masked stores: {clif}");
 }
 
 #[test]
@@ -84,7 +89,7 @@ fn divergent_loop_keeps_its_masks() {
         "{HEAD}void main() {{ float s = 0.0; for (int i = 0; i < 64; i++) {{ if (a.x > float(i)) break; s += a.y; }} o = vec4(s); }}"
     ));
     assert!(clif.contains("vany_true"), "{clif}");
-    assert!(clif.contains("bitselect"), "{clif}");
+    assert!(masked_select(&clif), "{clif}");
 }
 
 #[test]

@@ -61,7 +61,15 @@ impl Gen<'_, '_> {
         let y = self.b.ins().fadd(y, x);
         let one = self.f_const(1.0);
         let y = self.b.ins().fadd(y, one);
-        let n = self.b.ins().fcvt_to_sint_sat(I32X4, fx);
+        // fx ∈ [−127, 128] (x was clamped above) or NaN: plain truncation needs no saturation
+        // fix-up. On x86 `cvttps2dq` gives NaN lanes 0x80000000 instead of 0, and
+        // (0x80000000 + 0x7f) << 23 == 0x7f << 23 (the top bit shifts out): the same 2ⁿ, so the
+        // result is bit-identical to `fcvt_to_sint_sat`, at 1 instruction instead of 7.
+        let n = if cfg!(target_arch = "x86_64") {
+            self.b.ins().x86_cvtt2dq(I32X4, fx)
+        } else {
+            self.b.ins().fcvt_to_sint_sat(I32X4, fx)
+        };
         let bias = self.i_const(0x7f);
         let n = self.b.ins().iadd(n, bias);
         let sh = self.b.ins().iconst(I32, 23);

@@ -2,7 +2,7 @@
 //! one instruction exists, short inline sequences for the composed ones, a Rust helper for the
 //! transcendental functions (notes §3.4 item 6, phase 1).
 
-use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::types::{F32X4, I32X4};
 use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
 use cranelift_frontend::Variable;
@@ -116,7 +116,16 @@ impl Gen<'_, '_> {
         let ax = self.b.ins().fabs(x);
         let fopi = self.f_const(1.273_239_5 /* 4/π */);
         let y = self.b.ins().fmul(ax, fopi);
-        let j = self.b.ins().fcvt_to_sint_sat(I32X4, y);
+        // y = |x|·4/π ≤ 10431 on every lane whose inline result is kept (|x| ≤ 8192; the others
+        // and ±∞ take the helper), where truncation needs no saturation fix-up. On x86 the plain
+        // `cvttps2dq` gives NaN lanes 0x80000000 instead of 0: the same octant bits below
+        // ((j + 1) & !1 clears bits 1 and 2 in both), and r stays the NaN of |x|; so the result
+        // is bit-identical to `fcvt_to_sint_sat`, at 1 instruction instead of 7.
+        let j = if cfg!(target_arch = "x86_64") {
+            self.b.ins().x86_cvtt2dq(I32X4, y)
+        } else {
+            self.b.ins().fcvt_to_sint_sat(I32X4, y)
+        };
         let one = self.i_const(1);
         let j = self.b.ins().iadd(j, one);
         let not1 = self.i_const(!1);
@@ -137,10 +146,12 @@ impl Gen<'_, '_> {
             let t = self.b.ins().ishl(t, sh);
             sign = self.b.ins().bxor(sign, t);
         }
-        let jm = self.b.ins().band(j, two);
-        let zero = self.i_const(0);
-        // Octants where (j & 2) != 0 use the cosine polynomial (for cos, after the shift).
-        let use_cos_poly = self.b.ins().icmp(IntCC::NotEqual, jm, zero);
+        // Octants where (j & 2) != 0 use the cosine polynomial (for cos, after the shift): bit 1
+        // moved to the sign and spread over the lane, the same mask as `(j & 2) != 0`.
+        let s30 = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 30);
+        let s31 = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 31);
+        let jm = self.b.ins().ishl(j, s30);
+        let use_cos_poly = self.b.ins().sshr(jm, s31);
         let mut r = ax;
         for dp in [-0.785_156_25f32, -2.418_756_5e-4, -3.774_895e-8] {
             let c = self.f_const(dp);

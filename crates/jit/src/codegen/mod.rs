@@ -225,6 +225,18 @@ impl Outlines {
     }
 }
 
+/// Whether the host (the JIT's target) has SSE4.1's `blendvps`.
+fn has_blendv() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("sse4.1")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// The signature of an out-of-line function: `(env, frame) -> aborted`.
 pub(crate) fn outlined_signature(ptr: Type, call_conv: CallConv) -> Signature {
     let mut sig = Signature::new(call_conv);
@@ -493,9 +505,18 @@ impl<'a> Gen<'a, '_> {
         self.b.ins().bitcast(ty, flags, v)
     }
 
-    /// `mask ? a : b` per lane; `mask` is an `i32x4` lane mask.
+    /// `mask ? a : b` per lane; `mask` is an `i32x4` lane mask. Every mask here is canonical
+    /// (each lane 0 or -1: comparisons and their logical combinations), so on x86 with SSE4.1 a
+    /// sign-bit lane select (`blendvps`, one instruction) gives the same bits as the bit select
+    /// (and/andn/or, three).
     fn blend(&mut self, mask: Value, a: Value, b: Value) -> Value {
         let ty = self.b.func.dfg.value_type(a);
+        if has_blendv() {
+            let ai = self.bitcast(I32X4, a);
+            let bi = self.bitcast(I32X4, b);
+            let r = self.b.ins().blendv(mask, ai, bi);
+            return self.bitcast(ty, r);
+        }
         let m = self.bitcast(ty, mask);
         self.b.ins().bitselect(m, a, b)
     }
