@@ -452,6 +452,57 @@ void main() {{ v8(a.x); o = acc; v2(a.y); gl_Position = acc + a; }}"
 }
 
 #[test]
+fn texture_lookups_in_out_of_line_functions_match_the_interpreter() {
+    // GLSL 1.10 through the linker: a sampler passed to a function that runs out of line.
+    let mut fs = String::from(
+        "uniform sampler2D tex;
+varying vec4 c;
+float f0(float x) { return x * 1.5 + 0.25; }",
+    );
+    for k in 1..=8 {
+        fs.push_str(&format!(
+            "\nfloat f{k}(float x) {{ return f{j}(x) + f{j}(x * 0.5); }}",
+            j = k - 1
+        ));
+    }
+    fs.push_str(
+        "\nvec4 look(sampler2D s, vec2 uv) { float w = f8(uv.x) * 0.002; if (uv.y > 0.9) discard; return texture2D(s, uv + vec2(w, 0.0)) + texture2D(s, uv * 2.0, 0.5) * w; }
+void main() { gl_FragColor = look(tex, c.xy) + (c.z > 0.0 ? look(tex, c.zw) : vec4(0.0)); }",
+    );
+    let vs = "varying vec4 c; void main() { c = gl_Vertex; gl_Position = gl_Vertex; }";
+    let unit = |name: &str, text: &str| vitrail_glsl::SourceUnit {
+        name: name.into(),
+        text: text.into(),
+    };
+    let prog = vitrail_glsl::link_program(
+        &[unit("t.vert", vs)],
+        &[unit("t.frag", &fs)],
+        &vitrail_glsl::Options::default(),
+    )
+    .unwrap_or_else(|d| panic!("{d:?}"));
+    let itf = &prog.interface;
+    let uniforms = vec![0u8; (itf.arena_size as usize).max(16)];
+    let mut env = Env::new(uniforms);
+    env.units = vec![TextureUnit {
+        tex_2d: Some(checker_texture(3)),
+        ..TextureUnit::default()
+    }];
+    let (m, info) = (&prog.fragment.module, &prog.fragment.info);
+    let clif =
+        vitrail_jit::dump_clif(m, info, &itf.bindings, &JitOptions::default()).expect("clif");
+    assert!(clif.contains("call fn"), "look() runs out of line");
+    compare_fs(
+        "texture lookups out of line",
+        m,
+        info,
+        &itf.bindings,
+        &env.kernel_env(),
+        1e-6,
+        2700,
+    );
+}
+
+#[test]
 fn control_flow_matches_the_interpreter() {
     let env = Env::new(Vec::new());
     for (i, body) in PROGRAMS.iter().enumerate() {
