@@ -109,15 +109,6 @@ mod f4 {
             self.cmp(o, |a, b| a >= b)
         }
     }
-
-    #[inline(always)]
-    pub(super) fn pack(c: [F4; 4]) -> [u32; 4] {
-        let px = |i: usize| {
-            let b = |k: usize| c[k].0[i].to_bits();
-            (b(0) & 0xff) | (b(1) & 0xff) << 8 | (b(2) & 0xff) << 16 | b(3) << 24
-        };
-        [px(0), px(1), px(2), px(3)]
-    }
 }
 
 impl std::ops::Add for F4 {
@@ -218,13 +209,14 @@ impl FragOps {
         self.plain
     }
 
-    /// The plain path for a quad whose four pixels exist: `color[c]` the kernel's channel c,
-    /// `rows[r]` / `depth[r]` the quad's row r (lanes 2r, 2r + 1). Same result as
-    /// [`apply_quad`](Self::apply_quad); returns how many fragments were written.
+    /// The plain path for a quad whose four pixels exist: `px` the lanes' colours already
+    /// converted by [`pack_lanes`], `rows[r]` / `depth[r]` the quad's row r (lanes 2r, 2r + 1).
+    /// Same result as [`apply_quad`](Self::apply_quad); returns how many fragments were
+    /// written.
     #[inline(always)]
     pub(crate) fn plain_quad(
         &self,
-        color: [F4; 4],
+        px: [u32; 4],
         z: F4,
         mask: u32,
         rows: [&mut [[u8; 4]; 2]; 2],
@@ -251,7 +243,7 @@ impl FragOps {
                 }
             }
         }
-        let px = pack_unorm8(color);
+        let px = px.map(u32::to_le_bytes);
         let [c0, c1] = rows;
         if mask == 0xf {
             *c0 = [px[0], px[1]];
@@ -384,12 +376,16 @@ impl FragOps {
     }
 }
 
-/// [`float_to_unorm8`] of four channel-major lanes, packed into four RGBA8 pixels. Lane-wise
-/// integer work (the byte is the low mantissa byte, as in `float_to_unorm8`).
+/// [`float_to_unorm8`] of whole channels (`r[l]`, `g[l]`, ... for lane l), packed into RGBA8
+/// pixels as little-endian u32 (`px[l]`). Contiguous loops the compiler vectorises.
 #[inline(always)]
-fn pack_unorm8(color: [F4; 4]) -> [[u8; 4]; 4] {
-    let scaled = color.map(|c| c.clamp01() * F4::splat(255.0) + F4::splat(8_388_608.0));
-    f4::pack(scaled).map(u32::to_le_bytes)
+pub(crate) fn pack_lanes(r: &[f32], g: &[f32], b: &[f32], a: &[f32], px: &mut [u32]) {
+    let n = px.len();
+    let (r, g, b, a) = (&r[..n], &g[..n], &b[..n], &a[..n]);
+    let byte = |c: f32| (clamp01(c) * 255.0 + 8_388_608.0).to_bits() & 0xff;
+    for l in 0..n {
+        px[l] = byte(r[l]) | byte(g[l]) << 8 | byte(b[l]) << 16 | byte(a[l]) << 24;
+    }
 }
 
 /// [`float_to_unorm8`] on four lanes, written so the compiler can keep it in vector registers.
@@ -503,21 +499,28 @@ mod tests {
         assert_eq!(px, [204, 128, 255, 255]);
     }
 
+    /// The quad's pixels through [`pack_lanes`].
+    fn packed(color: [F4; 4]) -> [u32; 4] {
+        let c = color.map(F4::to_array);
+        let mut px = [0; 4];
+        pack_lanes(&c[0], &c[1], &c[2], &c[3], &mut px);
+        px
+    }
+
     #[test]
-    fn pack_unorm8_matches_the_scalar_conversion() {
-        for k in -10..=1010 {
-            let v = [k as f32 / 1000.0, 0.5, f32::NAN, k as f32 * 0.37];
-            let c = [
-                F4::new(v),
-                F4::new([v[1], v[2], v[3], v[0]]),
-                F4::new([v[3]; 4]),
-                F4::new([v[2], v[0], 1.5, -0.0]),
-            ];
-            let px = pack_unorm8(c);
-            for (i, px) in px.iter().enumerate() {
-                let want = c.map(|c| float_to_unorm8(c.to_array()[i]));
-                assert_eq!(*px, want, "{v:?} lane {i}");
-            }
+    fn pack_lanes_matches_the_scalar_conversion() {
+        let vals: Vec<f32> = (-40..1040)
+            .map(|k| k as f32 / 1000.0)
+            .chain([f32::NAN, -0.0, f32::INFINITY, f32::NEG_INFINITY, 0.5])
+            .collect();
+        let n = vals.len();
+        let rot = |k: usize| -> Vec<f32> { (0..n).map(|i| vals[(i * 7 + k) % n]).collect() };
+        let (r, g, b, a) = (rot(0), rot(1), rot(2), rot(3));
+        let mut px = vec![0; n];
+        pack_lanes(&r, &g, &b, &a, &mut px);
+        for l in 0..n {
+            let want = [r[l], g[l], b[l], a[l]].map(float_to_unorm8);
+            assert_eq!(px[l].to_le_bytes(), want, "lane {l}");
         }
     }
 
@@ -566,8 +569,14 @@ mod tests {
                                 let (mut b_c, mut b_d) = (a_c, a_d);
                                 let [ac0, ac1] = &mut a_c;
                                 let [ad0, ad1] = &mut a_d;
-                                let na =
-                                    o.plain_quad(color, z, mask, [ac0, ac1], [ad0, ad1], tested);
+                                let na = o.plain_quad(
+                                    packed(color),
+                                    z,
+                                    mask,
+                                    [ac0, ac1],
+                                    [ad0, ad1],
+                                    tested,
+                                );
                                 let q = QuadOut {
                                     color: color.map(F4::to_array),
                                     z: z.to_array(),

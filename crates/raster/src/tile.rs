@@ -10,7 +10,7 @@
 use vitrail_kernel::KernelError;
 
 use crate::DrawCall;
-use crate::fragment_ops::{F4, FragOps, QuadOut, live4};
+use crate::fragment_ops::{F4, FragOps, QuadOut, live4, pack_lanes};
 use crate::interface::{InSource, IoPlan};
 use crate::setup::{LineSetup, PixRect, Plane, Prim, PrimKind, TriSetup};
 
@@ -117,6 +117,8 @@ pub(crate) struct Worker<'a> {
     lanes: usize,
     fs_in: Vec<f32>,
     fs_out: Vec<f32>,
+    /// The batch's colours as RGBA8 (plain path), one per lane.
+    px: [u32; 32],
     batch: Vec<QuadRef<'a>>,
     /// `stamp[q] == generation`: quad q of the current tile is in the batch.
     stamp: Vec<u32>,
@@ -143,6 +145,7 @@ impl<'a> Worker<'a> {
             lanes,
             fs_in: vec![0.0; fs.io().inputs.len() * 4 * lanes],
             fs_out: vec![0.0; fs.io().outputs.len() * 4 * lanes],
+            px: [0; 32],
             batch: Vec::with_capacity(quads),
             stamp: vec![0; stamp_stride * stamp_stride],
             generation: 1,
@@ -413,6 +416,18 @@ impl<'a> Worker<'a> {
         let w = job.fb_width;
         let plain = job.ops.is_plain();
         let color_base = job.plan.fs_color.map(|s| s * 4 * quads);
+        if plain {
+            // All lanes' colours at once: one contiguous run of `lanes` floats per channel.
+            let px = &mut self.px[..lanes];
+            match job.plan.fs_color {
+                Some(s) => {
+                    let ch = |c: usize| &self.fs_out[(s * 4 + c) * lanes..][..lanes];
+                    pack_lanes(ch(0), ch(1), ch(2), ch(3), px);
+                }
+                // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
+                None => px.fill(u32::from_le_bytes([0, 0, 0, 255])),
+            }
+        }
         for (q, quad) in self.batch.iter().enumerate() {
             let mask = (survivors >> (4 * q)) & 0xf;
             if mask == 0 {
@@ -420,21 +435,6 @@ impl<'a> Worker<'a> {
             }
             // Output slot s, component c of this quad: group `(4 s + c) quads + q`.
             let lane4 = |g: usize| F4::new(out[g + q]);
-            let color = match color_base {
-                Some(g) => [
-                    lane4(g),
-                    lane4(g + quads),
-                    lane4(g + 2 * quads),
-                    lane4(g + 3 * quads),
-                ],
-                // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
-                None => [
-                    F4::splat(0.0),
-                    F4::splat(0.0),
-                    F4::splat(0.0),
-                    F4::splat(1.0),
-                ],
-            };
             let z = match depth_slot {
                 Some(s) => lane4(s * 4 * quads),
                 None => quad.z,
@@ -453,12 +453,29 @@ impl<'a> Worker<'a> {
                     hi_d.get_mut(x..).and_then(|r| r.first_chunk_mut::<2>()),
                 );
                 if let (Some(c0), Some(c1), Some(d0), Some(d1)) = rows {
+                    let p = &self.px[4 * q..4 * q + 4];
+                    let px = [p[0], p[1], p[2], p[3]];
                     self.written +=
                         job.ops
-                            .plain_quad(color, z, mask, [c0, c1], [d0, d1], job.early_z);
+                            .plain_quad(px, z, mask, [c0, c1], [d0, d1], job.early_z);
                     continue;
                 }
             }
+            let color = match color_base {
+                Some(g) => [
+                    lane4(g),
+                    lane4(g + quads),
+                    lane4(g + 2 * quads),
+                    lane4(g + 3 * quads),
+                ],
+                // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
+                None => [
+                    F4::splat(0.0),
+                    F4::splat(0.0),
+                    F4::splat(0.0),
+                    F4::splat(1.0),
+                ],
+            };
             self.written += write_quad(job, band, quad.x, quad.y, &color, z, mask);
         }
         self.batch.clear();
