@@ -195,6 +195,20 @@ fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
     (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) > e.thresh)))
 }
 
+/// [`WinVertex::fixed`] of a triangle's three vertices. When all six coordinates take
+/// `to_fixed`'s fast path (the common case), it runs branch-free on all six at once.
+#[inline]
+fn fixed3(w: &[WinVertex; 3]) -> [(i64, i64); 3] {
+    const MAGIC: f32 = 12_582_912.0;
+    let v = [w[0].x, w[1].x, w[2].x, w[0].y, w[1].y, w[2].y].map(|c| c * ONE as f32);
+    // `!(a < b)` so that NaN takes the slow path.
+    if v.iter().any(|c| !(c.abs() < (1 << 21) as f32)) {
+        return w.map(|v| v.fixed());
+    }
+    let r = v.map(|c| ((c + MAGIC).to_bits() & 0x7f_ffff) as i64 - (1 << 22));
+    [(r[0], r[3]), (r[1], r[4]), (r[2], r[5])]
+}
+
 /// Per-draw constants of setup.
 pub(crate) struct SetupCtx<'a> {
     pub(crate) state: &'a RasterState,
@@ -312,7 +326,7 @@ impl<'a> SetupCtx<'a> {
     /// triangle was clockwise: the caller swaps its varyings the same way), or `None` for a
     /// zero-area triangle or one outside the viewport/scissor.
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
-        let mut f = w.map(|v| v.fixed());
+        let mut f = fixed3(&w);
         let mut w = w;
         let mut area2 =
             (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
@@ -544,6 +558,22 @@ mod tests {
             }
         }
         assert_eq!(to_fixed(f32::NAN), 0);
+        // The three-vertex form agrees, fast path or not.
+        let vert = |x: f32, y: f32| super::WinVertex {
+            x,
+            y,
+            z: 0.0,
+            inv_w: 1.0,
+        };
+        for (a, b) in [
+            (0.3, 8191.99),
+            (8192.5, -3.0),
+            (f32::NAN, 1.0),
+            (-8191.7, 1e9),
+        ] {
+            let w = [vert(a, b), vert(b, a), vert(a * 0.5, b * 0.25)];
+            assert_eq!(super::fixed3(&w), w.map(|v| v.fixed()), "{a} {b}");
+        }
         assert_eq!(to_fixed(1e30), 1 << 28);
     }
 }
