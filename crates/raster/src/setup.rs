@@ -201,8 +201,8 @@ fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
 fn fixed3(w: &[WinVertex; 3]) -> [(i64, i64); 3] {
     const MAGIC: f32 = 12_582_912.0;
     let v = [w[0].x, w[1].x, w[2].x, w[0].y, w[1].y, w[2].y].map(|c| c * ONE as f32);
-    // `!(a < b)` so that NaN takes the slow path.
-    if v.iter().any(|c| !(c.abs() < (1 << 21) as f32)) {
+    // NaN fails the comparison: the slow path.
+    if !v.iter().all(|c| c.abs() < (1 << 21) as f32) {
         return w.map(|v| v.fixed());
     }
     let r = v.map(|c| ((c + MAGIC).to_bits() & 0x7f_ffff) as i64 - (1 << 22));
