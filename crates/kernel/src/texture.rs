@@ -8,6 +8,12 @@
 //! ([`lod`], §3.8.8) → per lane the magnification/minification choice and level selection
 //! (§3.8.9) → wrap and filter on one level ([`filter`], §3.8.7–3.8.8) → shadow comparison and
 //! depth-texture expansion (§3.8.14). Cube maps first pick a face per lane ([`cube`], §3.8.6).
+//!
+//! What depends on the texture alone (completeness, level sizes) is memoised per unit and
+//! bound texture ([`cache`]). 1D/2D lookups with REPEAT or CLAMP_TO_EDGE, no comparison and one
+//! level choice for the quad take a four-lane path ([`fast`]) that computes the same values bit
+//! for bit; everything else, and [`sample_quad_reference`] always, takes the general path
+//! above, which is the oracle the fast one is tested against.
 
 mod cache;
 mod complete;
