@@ -101,3 +101,24 @@ fn local_assigned_under_a_varying_condition_is_a_varying_loop_bound() {
     assert!(clif.matches("vany_true").count() >= 2, "{clif}");
     assert!(!clif.contains("icmp.i32 slt"), "{clif}");
 }
+
+#[test]
+fn endless_plain_loop_stops_with_loop_budget() {
+    use vitrail_kernel::{BindingMap, KernelError};
+    // A uniform counter that never reaches the bound: a plain loop, still budgeted.
+    let src = format!(
+        "{HEAD}void main() {{ float x = 1.0; for (int i = 0; i >= 0; i += 0) {{ x += a.x; }} o = vec4(x); }}"
+    );
+    let clif = fs_clif(&src);
+    assert!(!clif.contains("vany_true"), "plain loop: {clif}");
+    let k = common::fs(&src, &BindingMap::default(), 2);
+    let io = k.io().clone();
+    let inp = common::inputs(&io, 8, |_, _, l| l as f32);
+    let mut out = vec![0.0; 32];
+    let mut env = common::Env::new(Vec::new());
+    env.budget = 1000;
+    assert_eq!(
+        k.run(&env.kernel_env(), &inp, &mut out, 0xFF),
+        Err(KernelError::LoopBudget)
+    );
+}
