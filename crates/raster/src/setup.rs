@@ -205,7 +205,8 @@ fn fixed3(w: &[WinVertex; 3]) -> [(i64, i64); 3] {
     if !v.iter().all(|c| c.abs() < (1 << 21) as f32) {
         return w.map(|v| v.fixed());
     }
-    let r = v.map(|c| ((c + MAGIC).to_bits() & 0x7f_ffff) as i64 - (1 << 22));
+    let r = v.map(|c| ((c + MAGIC).to_bits() & 0x7f_ffff) as i32 - (1 << 22));
+    let r = r.map(i64::from);
     [(r[0], r[3]), (r[1], r[4]), (r[2], r[5])]
 }
 
@@ -219,6 +220,9 @@ pub(crate) struct SetupCtx<'a> {
     pub(crate) wide_clip: PixRect,
     vp_scale: [f32; 3],
     vp_offset: [f32; 3],
+    /// Whether counter-clockwise (positive window area) / clockwise triangles are culled.
+    cull_ccw: bool,
+    cull_cw: bool,
 }
 
 impl<'a> SetupCtx<'a> {
@@ -245,6 +249,13 @@ impl<'a> SetupCtx<'a> {
             y1: vp.y.saturating_add_unsigned(vp.h),
         };
         let wide_clip = fb_rect.intersect(scissor);
+        let ccw_front = state.front_face == FrontFace::Ccw;
+        let culled = |front: bool| match state.cull {
+            None => false,
+            Some(Face::FrontAndBack) => true,
+            Some(Face::Front) => front,
+            Some(Face::Back) => !front,
+        };
         SetupCtx {
             state,
             plan,
@@ -257,6 +268,8 @@ impl<'a> SetupCtx<'a> {
                 vp.y as f32 + vp.h as f32 * 0.5,
                 (n + f) * 0.5,
             ],
+            cull_ccw: culled(ccw_front),
+            cull_cw: culled(!ccw_front),
         }
     }
 
@@ -325,17 +338,20 @@ impl<'a> SetupCtx<'a> {
     /// bounds and whether vertices 1 and 2 were swapped to make it counter-clockwise (the
     /// triangle was clockwise: the caller swaps its varyings the same way), or `None` for a
     /// zero-area triangle or one outside the viewport/scissor.
+    #[inline]
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
-        let mut f = fixed3(&w);
-        let mut w = w;
-        let mut area2 =
-            (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+        let f = fixed3(&w);
+        let area2 = (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
         if area2 == 0 {
             return None;
         }
         // Culling (GL 2.1 §3.5.1) before any further work: the caller culls by the same facing
         // (a clipped polygon's fan triangles share its facing, or are slivers it skips).
-        if self.culled(self.is_front(area2)) {
+        if if area2 > 0 {
+            self.cull_ccw
+        } else {
+            self.cull_cw
+        } {
             return None;
         }
         let (minx, maxx) = (
@@ -360,6 +376,19 @@ impl<'a> SetupCtx<'a> {
         if bbox.is_empty() {
             return None;
         }
+        self.triangle_setup(w, f, area2, bbox)
+    }
+
+    /// The rest of [`triangle`](Self::triangle) once it may cover a pixel (out of line: most
+    /// triangles of a dense mesh never get here).
+    #[inline(never)]
+    fn triangle_setup(
+        &self,
+        mut w: [WinVertex; 3],
+        mut f: [(i64, i64); 3],
+        mut area2: i64,
+        bbox: PixRect,
+    ) -> Option<(TriSetup, PixRect, bool)> {
         // Work on a counter-clockwise triangle; the caller swaps the varyings with `swapped`.
         let swapped = area2 < 0;
         if swapped {
