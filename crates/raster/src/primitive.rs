@@ -156,7 +156,8 @@ impl PrimBuilder<'_> {
             };
             // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
             let front = self.ctx.is_front(if swapped { -1 } else { 1 });
-            if self.ctx.culled(front) || self.non_fill(v, provoking, edges, front) {
+            let filled = self.ctx.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill);
+            if self.ctx.culled(front) || (!filled && self.non_fill(v, provoking, edges, front)) {
                 return;
             }
             let vs = if swapped { [v[0], v[2], v[1]] } else { v };
