@@ -118,6 +118,14 @@ impl Lowerer<'_> {
         let ret = self.ret_text(f);
         let wrap_return = FLOATISH.contains(&ret.as_str());
         let close = b.end - 1;
+        let user_funcs: std::collections::HashSet<&str> =
+            self.scan.funcs.iter().map(|f| f.name.as_str()).collect();
+        let rw = super::shortcircuit::plan(self.toks, b.start + 1..close, &user_funcs);
+        self.before.extend(rw.before);
+        self.replace.extend(rw.replace);
+        for (k, v) in rw.after {
+            self.after.entry(k).or_default().extend(v);
+        }
         let mut i = b.start;
         let mut paren = 0i32;
         while i < close {

@@ -11,6 +11,7 @@ use crate::items::{Func, Item, matching};
 
 mod body;
 mod decls;
+mod shortcircuit;
 mod swizzle;
 use crate::names::naga_reserved;
 use crate::pp::Tok;
@@ -83,6 +84,10 @@ struct Lowerer<'a> {
     ctor_of: Vec<Option<usize>>,
     /// Text to emit right after token `i` (closing what a rewrite opened).
     after: HashMap<usize, Vec<String>>,
+    /// Text to emit right before token `i`, and text to emit instead of token `i`
+    /// (`shortcircuit`).
+    before: HashMap<usize, Vec<String>>,
+    replace: HashMap<usize, String>,
     /// Unit of the first declaration of each plain global (`g:name`).
     global_units: HashMap<String, usize>,
 }
@@ -115,6 +120,8 @@ pub(crate) fn lower(
         skip_decl: HashSet::new(),
         ctor_of: ctor_args(toks),
         after: HashMap::new(),
+        before: HashMap::new(),
+        replace: HashMap::new(),
         global_units: HashMap::new(),
     };
     let defined = |f: &Func| {
@@ -188,7 +195,18 @@ impl Lowerer<'_> {
 
     /// Emit token `i` (rewritten), returning how many tokens it consumed.
     fn tok(&mut self, i: usize, end: usize) -> usize {
-        let n = self.tok_inner(i, end).max(1);
+        if let Some(v) = self.before.remove(&i) {
+            for s in v {
+                self.emit(s, i);
+            }
+        }
+        let n = match self.replace.remove(&i) {
+            Some(s) => {
+                self.emit(s, i);
+                1
+            }
+            None => self.tok_inner(i, end).max(1),
+        };
         for k in i..i + n {
             if let Some(v) = self.after.remove(&k) {
                 for s in v {
