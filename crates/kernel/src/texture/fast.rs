@@ -456,7 +456,107 @@ fn axis_linear(
 #[cfg(test)]
 mod tests {
     use super::{INT_RANGE, floor_sel, ifloor_sel};
+    use crate::abi::SamplerKind;
+    use crate::texture::cache::Info;
     use crate::texture::filter::{floor, ifloor};
+    use crate::texture::{
+        BaseFormat, Image, Lod, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget, Wrap,
+        build_mipmaps,
+    };
+
+    /// The cases the fast path is for do take it (so the kernel tests comparing `sample_quad`
+    /// with the general path exercise it): every filter pair, REPEAT and CLAMP_TO_EDGE,
+    /// 1D and 2D, power-of-two and other sizes, for a quad with one λ; and the cases it is not
+    /// for do not get a plan.
+    #[test]
+    fn common_lookups_take_the_fast_path() {
+        let mins = [
+            MinFilter::Nearest,
+            MinFilter::Linear,
+            MinFilter::NearestMipmapNearest,
+            MinFilter::LinearMipmapNearest,
+            MinFilter::NearestMipmapLinear,
+            MinFilter::LinearMipmapLinear,
+        ];
+        let mut taken = 0;
+        for (kind, (w, h)) in [
+            (SamplerKind::D2, (16, 8)),
+            (SamplerKind::D2, (12, 5)),
+            (SamplerKind::D1, (32, 1)),
+            (SamplerKind::D1, (7, 1)),
+        ] {
+            let base = Image {
+                width: w,
+                height: h,
+                depth: 1,
+                texels: (0..w * h).map(|k| [k as f32, 0.5, 0.25, 1.0]).collect(),
+            };
+            let mut levels = vec![Some(base.clone())];
+            levels.extend(build_mipmaps(&base).into_iter().map(Some));
+            for min in mins {
+                for mag in [MagFilter::Nearest, MagFilter::Linear] {
+                    for wrap in [Wrap::Repeat, Wrap::ClampToEdge, Wrap::MirroredRepeat] {
+                        let tex = Texture {
+                            target: if kind == SamplerKind::D1 {
+                                TextureTarget::D1
+                            } else {
+                                TextureTarget::D2
+                            },
+                            format: BaseFormat::Rgba,
+                            faces: vec![levels.clone()],
+                            params: SamplerParams {
+                                min_filter: min,
+                                mag_filter: mag,
+                                wrap_s: wrap,
+                                wrap_t: wrap,
+                                ..SamplerParams::default()
+                            },
+                        };
+                        let info = Info::new(&tex, kind);
+                        assert!(info.shape.is_some(), "complete");
+                        let Some(plan) = info.fast else {
+                            assert_eq!(wrap, Wrap::MirroredRepeat, "{min:?} {mag:?} {wrap:?}");
+                            continue;
+                        };
+                        assert_ne!(wrap, Wrap::MirroredRepeat);
+                        // Magnified, minified by 2.5 levels, and with an explicit λ.
+                        for (step, lod) in [
+                            (0.5, Lod::Implicit { bias: [0.0; 4] }),
+                            (5.7, Lod::Implicit { bias: [0.0; 4] }),
+                            (1.0, Lod::Explicit([1.5; 4])),
+                        ] {
+                            let d = step / w as f32;
+                            let c = |x: f32, y: f32| [0.3 + x * d, 0.6 + y * d, 0.0, 0.0];
+                            let coords = [c(0.0, 0.0), c(1.0, 0.0), c(0.0, 1.0), c(1.0, 1.0)];
+                            let mut out = [[0.0; 4]; 4];
+                            assert!(
+                                plan.sample_quad(&tex, 0.0, &coords, lod, &mut out),
+                                "{kind:?} {w}x{h} {min:?} {mag:?} {wrap:?} {lod:?}"
+                            );
+                            taken += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(taken, 4 * 6 * 2 * 2 * 3);
+        // A 3D or cube lookup has no plan.
+        let tex3 = Texture {
+            target: TextureTarget::D3,
+            format: BaseFormat::Rgba,
+            faces: vec![vec![Some(Image {
+                width: 2,
+                height: 2,
+                depth: 2,
+                texels: vec![[0.0; 4]; 8],
+            })]],
+            params: SamplerParams {
+                min_filter: MinFilter::Linear,
+                ..SamplerParams::default()
+            },
+        };
+        assert!(Info::new(&tex3, SamplerKind::D3).fast.is_none());
+    }
 
     /// Every 4099th bit pattern (all exponents, signs, NaNs and infinities) plus the edges
     /// around small integers and halves.
