@@ -33,14 +33,12 @@ impl Lowerer<'_> {
         }
         let wrap = name == "main" && (!self.mat_io.is_empty() || self.position_missing);
         self.range(f.ret.clone());
-        self.emit(
-            if wrap {
-                "__glx_user_main".to_string()
-            } else {
-                name
-            },
-            f.name,
-        );
+        let emitted_name = if wrap {
+            "__glx_user_main".to_string()
+        } else {
+            self.override_name(&name, f.name).unwrap_or(name)
+        };
+        self.emit(emitted_name, f.name);
         self.emit("(", f.lparen);
         for (k, p) in f.params.iter().enumerate() {
             if k > 0 {

@@ -335,6 +335,10 @@ impl Lowerer<'_> {
             self.emit(format!("__glx_{n}"), i);
             return 1;
         }
+        if call && let Some(r) = self.override_name(n, i) {
+            self.emit(r, i);
+            return 1;
+        }
         if self.sampler_params.contains_key(n) {
             self.emit(format!("{n}__t"), i);
             self.emit(",", i);
@@ -410,6 +414,23 @@ impl Lowerer<'_> {
         }
         self.emit(n.to_string(), i);
         1
+    }
+
+    /// A user function named like a built-in function, seen from token `i`: GLSL 1.10 §6.1
+    /// makes the redefinition visible only after its prototype or definition, in the units that
+    /// declare it; elsewhere the built-in is called. The user's function is renamed so that
+    /// both can exist in the linked stage. `None`: emit `n` as it is.
+    fn override_name(&self, n: &str, i: usize) -> Option<String> {
+        if !crate::names::builtin_function(n) {
+            return None;
+        }
+        let unit = self.toks[i].unit;
+        let visible = self
+            .scan
+            .funcs
+            .iter()
+            .any(|f| f.name == n && f.tok <= i && self.toks[f.tok].unit == unit);
+        visible.then(|| format!("__glx_user_{n}"))
     }
 
     /// Print the prelude and the tokens, each on its original line (per unit, after the lines
