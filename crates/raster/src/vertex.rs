@@ -146,17 +146,23 @@ fn shade_range(
     let mut done = 0;
     while done < vertices {
         let n = lanes.min(vertices - done);
-        for l in 0..n {
-            let v = start + done + l;
-            match call.attribs.get(v * n_in..(v + 1) * n_in) {
-                Some(a) => {
-                    for (s, a) in a.iter().enumerate() {
-                        for (c, &x) in a.iter().enumerate() {
-                            soa_in[soa_index(s, c, l, lanes)] = x;
-                        }
+        let v0 = start + done;
+        match call.attribs.get(v0 * n_in..(v0 + n) * n_in) {
+            Some(src) => {
+                // Slot s of the batch is 4 rows of `lanes` floats, one per component.
+                for (s, rows) in soa_in.chunks_exact_mut(4 * lanes).take(n_in).enumerate() {
+                    let (c0, rest) = rows.split_at_mut(lanes);
+                    let (c1, rest) = rest.split_at_mut(lanes);
+                    let (c2, c3) = rest.split_at_mut(lanes);
+                    let lanes_of = c0.iter_mut().zip(c1).zip(c2).zip(c3);
+                    for ((((x, y), z), w), a) in lanes_of.zip(src.iter().skip(s).step_by(n_in)) {
+                        (*x, *y, *z, *w) = (a[0], a[1], a[2], a[3]);
                     }
                 }
-                None => {
+            }
+            None => {
+                for l in 0..n {
+                    let v = v0 + l;
                     for s in 0..n_in {
                         // A vertex past the end of the attribute array reads (0, 0, 0, 1).
                         let a = call
@@ -172,13 +178,18 @@ fn shade_range(
             }
         }
         vs.run(&call.env, soa_in, soa_out, n)?;
-        for l in 0..n {
-            let dst = &mut out[(done + l) * n_out..(done + l + 1) * n_out];
-            for (s, slot) in dst.iter_mut().enumerate() {
-                for (c, x) in slot.iter_mut().enumerate() {
-                    *x = soa_out[soa_index(s, c, l, lanes)];
-                }
+        let batch = &mut out[done * n_out..(done + n) * n_out];
+        for (s, rows) in soa_out.chunks_exact(4 * lanes).take(n_out).enumerate() {
+            let (c0, rest) = rows.split_at(lanes);
+            let (c1, rest) = rest.split_at(lanes);
+            let (c2, c3) = rest.split_at(lanes);
+            let lanes_of = c0.iter().zip(c1).zip(c2).zip(c3);
+            for ((((&x, &y), &z), &w), o) in lanes_of.zip(batch.iter_mut().skip(s).step_by(n_out)) {
+                *o = [x, y, z, w];
             }
+        }
+        for l in 0..n {
+            let dst = &mut batch[l * n_out..(l + 1) * n_out];
             if call.state.clamp_color {
                 for &s in &plan.vs_colors {
                     dst[s] = dst[s].map(clamp01);
