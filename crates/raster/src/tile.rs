@@ -99,6 +99,9 @@ fn lanes_xy(x: f32, y: f32) -> (F4, F4) {
 }
 /// Triangles are classified per block of this many pixels square before per-quad tests.
 const BLOCK: i32 = 8;
+/// Triangles whose clipped box is at most this many pixels square skip the block
+/// classification: per-quad edge tests straight away.
+const SMALL: i32 = 8;
 
 /// Per-quad interpolation weights: perspective-correct `p1`, `p2` for varyings
 /// (`v = v0 + p1 (v1 - v0) + p2 (v2 - v0)`), 1/w (linear in screen space) and
@@ -211,7 +214,7 @@ impl<'a> Worker<'a> {
         r: PixRect,
     ) -> Result<(), KernelError> {
         // Small triangles (the common case of dense meshes): per-quad tests straight away.
-        if (r.x1 - r.x0) <= 4 && (r.y1 - r.y0) <= 4 {
+        if (r.x1 - r.x0) <= SMALL && (r.y1 - r.y0) <= SMALL {
             for qy in (r.y0 & !1..r.y1).step_by(2) {
                 for qx in (r.x0 & !1..r.x1).step_by(2) {
                     let live = rect_mask(r, qx, qy) & edge_mask(t, qx, qy);
