@@ -117,6 +117,17 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
         },
         Executor::Jit => {
             let jopts = vitrail_jit::JitOptions::default();
+            // Loops are where 4 quads per call pay (64-iteration sin/cos: -18 % time per frame
+            // against 2 quads, measured side by side); straight-line shaders, whose batches are
+            // often partial at triangle edges, are as fast or faster with 2.
+            let fs_opts = vitrail_jit::JitOptions {
+                quads: if has_loop(&p.fragment.module) {
+                    4
+                } else {
+                    jopts.quads
+                },
+                ..jopts
+            };
             let vertex =
                 match vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts) {
                     Ok(k) => k,
@@ -125,19 +136,37 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
                         interp_vs()?
                     }
                 };
-            let fragment =
-                match vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &jopts)
-                {
-                    Ok(k) => k,
-                    Err(e) => {
-                        warnings.push(format!("fragment stage runs on the interpreter: {e}"));
-                        interp_fs()?
-                    }
-                };
+            let fragment = match vitrail_jit::fragment_kernel(
+                &p.fragment.module,
+                &p.fragment.info,
+                b,
+                &fs_opts,
+            ) {
+                Ok(k) => k,
+                Err(e) => {
+                    warnings.push(format!("fragment stage runs on the interpreter: {e}"));
+                    interp_fs()?
+                }
+            };
             ProgramKernels { vertex, fragment }
         }
     };
     Ok(BuiltKernels { kernels, warnings })
+}
+
+/// Whether any function of `m` contains a loop.
+fn has_loop(m: &naga::Module) -> bool {
+    fn block(b: &naga::Block) -> bool {
+        b.iter().any(|s| match s {
+            naga::Statement::Loop { .. } => true,
+            naga::Statement::Block(b) => block(b),
+            naga::Statement::If { accept, reject, .. } => block(accept) || block(reject),
+            naga::Statement::Switch { cases, .. } => cases.iter().any(|c| block(&c.body)),
+            _ => false,
+        })
+    }
+    m.functions.iter().any(|(_, f)| block(&f.body))
+        || m.entry_points.iter().any(|e| block(&e.function.body))
 }
 
 fn log_of(d: &Diagnostics) -> String {
