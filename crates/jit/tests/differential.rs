@@ -296,10 +296,10 @@ const UNIFORMITY_PROGRAMS: &[&str] = &[
      void main() { o = vec4(f(3), f(int(a.x * 3.0 + 3.0)), f(5) + a.y, 1.0); }",
     // Derivatives of a value computed from uniform locals in a function called under a
     // divergent if (inactive lanes keep what the masked code gives them).
-    "float g(float x) { float t = 2.0; for (int i = 0; i < 2; i++) t *= 1.5; return dFdx(t * x) + dFdy(x * t); }
+    "float g(float x) { float t = 2.0; for (int i = 0; i < 2; i++) t *= 1.5; return dFdx(t) + dFdy(t * 2.0 + x); }
      void main() { float r = 0.0; if (a.x > 0.0) r = g(a.y); o = vec4(r, dFdx(a.z), 0.0, 1.0); }",
     // A discard, then a uniform loop and a derivative of what it computes.
-    "void main() { if (a.x > 0.5) discard; float t = 1.0; for (int i = 0; i < 3; i++) t += 0.5; float v = t * a.y; o = vec4(dFdx(v), dFdy(v), t, 1.0); }",
+    "void main() { if (a.x > 0.5) discard; float t = 1.0; for (int i = 0; i < 3; i++) t += 0.5; o = vec4(dFdx(t * a.y), dFdy(a.y * t + t), t, 1.0); }",
     // A switch (masked) inside a uniform loop, with a continue that targets the loop.
     "void main() { float s = 0.0; for (int i = 0; i < 6; i++) { switch (i) { case 1: s += a.x; break; case 2: continue; default: s += 1.0; } s *= 1.25; } o = vec4(s); }",
     // An infinite-looking uniform loop left by a uniform break, with a uniform select.
