@@ -304,3 +304,34 @@ fn samplers_read_the_unit_their_uniform_names() {
     c.delete_textures(&tex);
     assert_eq!(c.get_integer_v(gl::TEXTURE_BINDING_2D), vec![0]);
 }
+
+#[test]
+fn eight_bit_formats_store_unorm8_and_sixteen_bit_ones_keep_floats() {
+    // 0.01 read back ×20: stored as 3/255 (an 8-bit format) → 0.2353 → 60; kept as a float
+    // (RGBA16 may keep more than 8 bits) → 0.2 → 51.
+    const RGBA16: i32 = 0x805B;
+    for (internal, want) in [(gl::RGBA as i32, 60u8), (RGBA16, 51)] {
+        let mut c = Context::new(8, 8);
+        let t = c.gen_texture();
+        c.bind_texture(gl::TEXTURE_2D, t);
+        nearest(&mut c, gl::TEXTURE_2D);
+        let texel = [0.01f32, 0.01, 0.01, 1.0];
+        c.tex_image_2d(
+            gl::TEXTURE_2D,
+            0,
+            internal,
+            1,
+            1,
+            0,
+            gl::RGBA,
+            gl::FLOAT,
+            Some(&texel[..]),
+        );
+        let got = shade(
+            &mut c,
+            "uniform sampler2D s; void main() { gl_FragColor = texture2D(s, vec2(0.5)) * 20.0; }",
+            |_, _| {},
+        );
+        assert_eq!(got[0], want, "internal format {internal:#x}");
+    }
+}

@@ -42,6 +42,35 @@ fn internal_base(v: i32) -> Option<BaseFormat> {
     })
 }
 
+/// Whether `internalformat` keeps 8 bits or fewer per component — the unsized formats and
+/// the sized ones up to 8 bits — so texels are stored as 8-bit unsigned normalised values,
+/// as Mesa and hardware drivers store them (GL 2.1 §3.8.1 lets an implementation choose the
+/// resolution; with floats, `0.01` would not read back as `3/255`). Depth and the 10-, 12- and
+/// 16-bit formats keep full float precision.
+pub(super) fn stores_unorm8(v: i32) -> bool {
+    const HIGH_PRECISION: [u32; 15] = [
+        0x803D, 0x803E, // ALPHA12, ALPHA16
+        0x8041, 0x8042, // LUMINANCE12, LUMINANCE16
+        0x8046, 0x8047,
+        0x8048, // LUMINANCE12_ALPHA4, LUMINANCE12_ALPHA12, LUMINANCE16_ALPHA16
+        0x804C, 0x804D, // INTENSITY12, INTENSITY16
+        0x8052, 0x8053, 0x8054, // RGB10, RGB12, RGB16
+        0x8059, 0x805A, 0x805B, // RGB10_A2, RGBA12, RGBA16
+    ];
+    internal_base(v).is_some_and(|b| b != BaseFormat::DepthComponent)
+        && !HIGH_PRECISION.contains(&(v as u32))
+}
+
+/// Rounds every component to the nearest `c / 255` (GL 2.1 §2.14.9's conversion to an 8-bit
+/// fixed-point value and back).
+pub(super) fn quantise_unorm8(texels: &mut [[f32; 4]]) {
+    for t in texels {
+        for v in t {
+            *v = (*v * 255.0).round() / 255.0;
+        }
+    }
+}
+
 /// Components of a client pixel `format` (GL 2.1 table 3.6) and how to place them in RGBA.
 fn pixel_format(call: &str, format: u32) -> GlResult<&'static [Chan]> {
     use Chan::*;
@@ -231,13 +260,18 @@ impl Context {
             return Err(invalid_op(call, "depth textures are 1D or 2D only"));
         }
         let px = self.unpack(call, size, format, ty, data.as_deref())?;
-        let img = Image {
+        let unorm8 = stores_unorm8(internal_format);
+        let mut img = Image {
             width: px.width as u32,
             height: px.height as u32,
             depth: px.depth as u32,
             texels: px.rgba.into_iter().map(|t| expand_texel(base, t)).collect(),
         };
+        if unorm8 {
+            quantise_unorm8(&mut img.texels);
+        }
         let o = self.object_mut(tt);
+        o.unorm8 = unorm8;
         if o.format != base && level != o.params.base_level as i32 {
             // Mixed formats make the texture incomplete; keep the latest as GL's would.
         }
@@ -363,6 +397,7 @@ impl Context {
         let px = self.unpack(call, size, format, ty, Some(data))?;
         let o = self.object_mut(tt);
         let base = o.format;
+        let unorm8 = o.unorm8;
         let img = o
             .faces
             .get_mut(face)
@@ -385,6 +420,9 @@ impl Context {
                 for x in 0..px.width {
                     let at = ((z0 as usize + z) * h + y0 as usize + y) * w + x0 as usize + x;
                     img.texels[at] = expand_texel(base, px.rgba[i]);
+                    if unorm8 {
+                        quantise_unorm8(std::slice::from_mut(&mut img.texels[at]));
+                    }
                     i += 1;
                 }
             }

@@ -26,6 +26,9 @@ const MAX_LEVELS: i32 = 13;
 pub(crate) struct TexObject {
     pub(super) target: TextureTarget,
     pub(super) format: BaseFormat,
+    /// Texels are kept as the 8-bit unsigned normalised values an 8-bit internal format
+    /// stores (`c / 255`), as real GL implementations do; see `image::stores_unorm8`.
+    pub(super) unorm8: bool,
     pub(super) faces: Vec<Vec<Option<Image>>>,
     pub(super) params: SamplerParams,
     pub(super) generate_mipmap: bool,
@@ -38,6 +41,7 @@ impl TexObject {
         TexObject {
             target,
             format: BaseFormat::Rgba,
+            unorm8: true,
             faces: vec![Vec::new(); nfaces],
             params: SamplerParams::default(),
             generate_mipmap: false,
@@ -65,7 +69,12 @@ impl TexObject {
             let Some(Some(img)) = face.get(base) else {
                 continue;
             };
-            let levels = build_mipmaps(img);
+            let mut levels = build_mipmaps(img);
+            if self.unorm8 {
+                for l in &mut levels {
+                    image::quantise_unorm8(&mut l.texels);
+                }
+            }
             face.truncate(base + 1);
             face.extend(levels.into_iter().map(Some));
         }
