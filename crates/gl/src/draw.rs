@@ -130,12 +130,13 @@ impl Context {
         let legacy = self.legacy_state();
         let units = self.texture_units();
         let state = self.raster_state(res.user_vertex);
+        let variant = self.specialised_kernels(&res.kernels.fragment, &units);
         let call = DrawCall {
             mode,
             attribs,
             vertex_count: n,
             indices: idx,
-            kernels: &res.kernels,
+            kernels: variant.as_ref().unwrap_or(&res.kernels),
             env: KernelEnv {
                 legacy: &legacy,
                 uniforms: &res.arena,

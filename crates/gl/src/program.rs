@@ -38,6 +38,29 @@ pub(crate) struct LinkedProgram {
     pub(crate) arena: Vec<u8>,
     /// Kernels of the fixed-function completions, by state key.
     pub(crate) completions: HashMap<crate::fixed::StageKey, Arc<crate::fixed::Built>>,
+    /// Fragment kernels specialised for the texture state of draws (JIT programs that sample
+    /// textures, both stages from the application); dropped with the link.
+    pub(crate) spec: Option<SpecCache>,
+}
+
+/// Most specialised variants kept per program; later keys use the generic kernel.
+pub(crate) const MAX_VARIANTS: usize = 8;
+
+/// A program's specialisation cache: the fragment stage to compile again, and the variants
+/// compiled so far by key (first come, first kept; `None`: the key failed to compile and uses
+/// the generic kernel).
+pub(crate) struct SpecCache {
+    pub(crate) fragment: Box<vitrail_glsl::StageModule>,
+    pub(crate) opts: vitrail_jit::JitOptions,
+    pub(crate) variants: Vec<(vitrail_jit::Specialisation, Option<Arc<ProgramKernels>>)>,
+}
+
+impl std::fmt::Debug for SpecCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SpecCache")
+            .field("variants", &self.variants.len())
+            .finish()
+    }
 }
 
 #[derive(Debug, Default)]
@@ -64,6 +87,8 @@ pub(crate) struct ProgramTable {
     pub(crate) current: u32,
     /// Compiler options for every compile and link (strict GLSL 1.10 off by default).
     pub(crate) strict: bool,
+    /// JIT fragment kernels are not specialised for the draw's texture state (testing).
+    pub(crate) no_specialise: bool,
 }
 
 impl ProgramTable {
@@ -94,6 +119,20 @@ impl ProgramTable {
 pub(crate) struct BuiltKernels {
     pub(crate) kernels: ProgramKernels,
     pub(crate) warnings: Vec<String>,
+    /// The JIT options of the fragment kernel when the JIT compiled it.
+    pub(crate) fragment_jit: Option<vitrail_jit::JitOptions>,
+}
+
+/// The JIT options of a fragment stage.
+fn fragment_options(m: &naga::Module) -> vitrail_jit::JitOptions {
+    let jopts = vitrail_jit::JitOptions::default();
+    // Loops are where 4 quads per call pay (64-iteration sin/cos: -18 % time per frame
+    // against 2 quads, measured side by side); straight-line shaders, whose batches are
+    // often partial at triangle edges, are as fast or faster with 2.
+    vitrail_jit::JitOptions {
+        quads: if has_loop(m) { 4 } else { jopts.quads },
+        ..jopts
+    }
 }
 
 /// Builds both kernels of a linked front-end program with `executor`; with the JIT, a stage
@@ -110,6 +149,7 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
             .map_err(|e| format!("fragment stage: {e}"))
     };
     let mut warnings = Vec::new();
+    let mut fragment_jit = None;
     let kernels = match executor {
         Executor::Interp => ProgramKernels {
             vertex: interp_vs()?,
@@ -117,17 +157,7 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
         },
         Executor::Jit => {
             let jopts = vitrail_jit::JitOptions::default();
-            // Loops are where 4 quads per call pay (64-iteration sin/cos: -18 % time per frame
-            // against 2 quads, measured side by side); straight-line shaders, whose batches are
-            // often partial at triangle edges, are as fast or faster with 2.
-            let fs_opts = vitrail_jit::JitOptions {
-                quads: if has_loop(&p.fragment.module) {
-                    4
-                } else {
-                    jopts.quads
-                },
-                ..jopts
-            };
+            let fs_opts = fragment_options(&p.fragment.module);
             let vertex =
                 match vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts) {
                     Ok(k) => k,
@@ -142,7 +172,10 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
                 b,
                 &fs_opts,
             ) {
-                Ok(k) => k,
+                Ok(k) => {
+                    fragment_jit = Some(fs_opts);
+                    k
+                }
                 Err(e) => {
                     warnings.push(format!("fragment stage runs on the interpreter: {e}"));
                     interp_fs()?
@@ -151,7 +184,11 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
             ProgramKernels { vertex, fragment }
         }
     };
-    Ok(BuiltKernels { kernels, warnings })
+    Ok(BuiltKernels {
+        kernels,
+        warnings,
+        fragment_jit,
+    })
 }
 
 /// Whether any function of `m` contains a loop.
@@ -522,12 +559,14 @@ impl Context {
         let mut log = log_of(&Diagnostics {
             items: linked.warnings.clone(),
         });
+        let fragment_jit;
         let kernels = match build_kernels(self.executor, &linked) {
             Ok(k) => {
                 for w in &k.warnings {
                     log.push_str(&format!("warning: {w}\n"));
                     self.warnings.push(format!("program {program}: {w}"));
                 }
+                fragment_jit = k.fragment_jit;
                 Some(k.kernels)
             }
             Err(e) => {
@@ -537,6 +576,20 @@ impl Context {
         // A completed program is linked again at draw time for the fixed-function state then
         // (and cached per state key); this link checks it and fixes the interface.
         let complete = vs.is_empty() || fs.is_empty();
+        let samples = linked
+            .interface
+            .bindings
+            .entries
+            .iter()
+            .any(|(_, t)| matches!(t, vitrail_kernel::BindingTarget::Texture { .. }));
+        let spec = match fragment_jit {
+            Some(opts) if samples && !complete => Some(SpecCache {
+                fragment: Box::new(linked.fragment),
+                opts,
+                variants: Vec::new(),
+            }),
+            _ => None,
+        };
         let interface = linked.interface;
         let arena = initial_arena(&interface);
         let locations = uniform_locations(&interface);
@@ -553,6 +606,7 @@ impl Context {
                 locations,
                 arena,
                 completions: HashMap::new(),
+                spec,
             },
             log,
         ))
@@ -789,4 +843,81 @@ fn uniform_locations(i: &InterfaceTable) -> Vec<(usize, u32)> {
         }
     }
     out
+}
+
+impl Context {
+    /// Turns the specialisation of JIT fragment kernels for the draw's texture state on (the
+    /// default) or off; off, every draw runs the generic kernel. Output does not depend on it.
+    pub fn set_jit_specialisation(&mut self, on: bool) {
+        self.programs.no_specialise = !on;
+    }
+
+    /// Specialised fragment-kernel variants `program` holds (debugging and tests): 0 for a
+    /// program that is not linked, not JIT-compiled or samples no texture.
+    pub fn program_variant_count(&self, program: u32) -> usize {
+        self.programs
+            .program(program)
+            .and_then(|p| p.linked.as_ref())
+            .and_then(|l| l.spec.as_ref())
+            .map_or(0, |s| s.variants.iter().filter(|v| v.1.is_some()).count())
+    }
+
+    /// The kernels for a draw of the current program with texture `units`: a specialised
+    /// variant for the current sampler units and texture classes (compiled on the first draw
+    /// with that key), or `None` to run `res` as resolved (the generic kernels).
+    pub(crate) fn specialised_kernels(
+        &mut self,
+        res_fragment: &Arc<dyn vitrail_kernel::FragmentKernel>,
+        units: &[vitrail_kernel::texture::TextureUnit],
+    ) -> Option<Arc<ProgramKernels>> {
+        if self.programs.no_specialise {
+            return None;
+        }
+        let current = self.programs.current;
+        let l = self.programs.program_mut(current)?.linked.as_mut()?;
+        let k = l.kernels.as_ref()?;
+        // Only the program's own kernels (not a fixed-function completion) are specialised.
+        if !Arc::ptr_eq(&k.fragment, res_fragment) {
+            return None;
+        }
+        let spec = l.spec.as_mut()?;
+        let mut key = vitrail_jit::Specialisation::default();
+        for &(binding, target) in &l.interface.bindings.entries {
+            let vitrail_kernel::BindingTarget::Texture { unit_offset, kind } = target else {
+                continue;
+            };
+            let off = unit_offset as usize;
+            let bytes = l.arena.get(off..off + 4)?;
+            let unit = i32::from_le_bytes([bytes[0], bytes[1], bytes[2], bytes[3]]);
+            // A unit out of range keeps the generic kernel (it samples (0, 0, 0, 1) there).
+            let unit = usize::try_from(unit).ok().filter(|&u| u < units.len())?;
+            key.textures.push(vitrail_jit::SpecTexture {
+                binding,
+                unit: unit as u32,
+                class: vitrail_kernel::texture::texture_class(units.get(unit), kind),
+            });
+        }
+        if let Some((_, v)) = spec.variants.iter().find(|(k, _)| *k == key) {
+            return v.clone();
+        }
+        if spec.variants.len() >= MAX_VARIANTS {
+            return None;
+        }
+        let fragment = vitrail_jit::fragment_kernel_specialised(
+            &spec.fragment.module,
+            &spec.fragment.info,
+            &l.interface.bindings,
+            &spec.opts,
+            &key,
+        )
+        .ok()
+        .map(|fragment| {
+            Arc::new(ProgramKernels {
+                vertex: k.vertex.clone(),
+                fragment,
+            })
+        });
+        spec.variants.push((key, fragment.clone()));
+        fragment
+    }
 }

@@ -8,7 +8,10 @@
 use std::mem::offset_of;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 
-use vitrail_kernel::texture::{Lod, TextureUnit, sample_quad};
+use vitrail_kernel::texture::{
+    Lod, TexClass, TextureUnit, sample_quad, sample_quad_soa, sample_quad_soa_fast,
+    sample_quad_soa_incomplete,
+};
 use vitrail_kernel::{KernelEnv, SamplerKind};
 
 /// `JitEnv::abort` values.
@@ -217,6 +220,84 @@ pub(crate) extern "C" fn sample_helper(
         // SAFETY: as above; the closure no longer borrows env.
         unsafe { (*env).abort = ABORT_HELPER_PANIC };
     }
+}
+
+/// `TexClass` as a const generic parameter of [`sample_baked`].
+const CLASS_INCOMPLETE: u32 = 0;
+const CLASS_FAST: u32 = 1;
+const CLASS_GENERAL: u32 = 2;
+
+/// The specialised sampling entry: the texture unit number `unit` is baked into the calling
+/// code (the kernel's `call` checked it against the units slice once per call), the sampler
+/// kind (index `K` of [`SAMPLER_KINDS`]), LOD mode `M` and texture class `C` are compile-time
+/// constants, and the buffer is used in the JIT's SoA layout as is (`sample_quad_soa*`). Same
+/// signature as [`sample_helper`]; the two middle arguments are unused.
+extern "C" fn sample_baked<const K: usize, const M: u32, const C: u32>(
+    env: *mut JitEnv,
+    unit: u32,
+    _kind: u32,
+    _mode: u32,
+    buf: *mut f32,
+) {
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `env` is the JitEnv built by `call` for this call, alive for its duration;
+        // `call` refused the call unless every baked unit number is below `units_len`.
+        let unit = unsafe { &*(*env).units.add(unit as usize) };
+        // SAFETY: generated code passes a stack buffer of SB_FLOATS f32: coordinates at
+        // SB_COORDS (16), LOD at SB_LOD (4), result at SB_OUT (16), not overlapping.
+        let (coords, lod4, out) = unsafe {
+            (
+                &*(buf.add(SB_COORDS as usize) as *const [f32; 16]),
+                *(buf.add(SB_LOD as usize) as *const [f32; 4]),
+                &mut *(buf.add(SB_OUT as usize) as *mut [f32; 16]),
+            )
+        };
+        let kind = SAMPLER_KINDS[K];
+        let lod = if M == LOD_EXPLICIT {
+            Lod::Explicit(lod4)
+        } else {
+            Lod::Implicit { bias: lod4 }
+        };
+        match C {
+            CLASS_INCOMPLETE => sample_quad_soa_incomplete(unit, kind, coords, lod, out),
+            CLASS_FAST => sample_quad_soa_fast(unit, kind, coords, lod, out),
+            _ => sample_quad_soa(Some(unit), kind, coords, lod, out),
+        }
+    }));
+    if result.is_err() {
+        // SAFETY: as above; the closure no longer borrows env.
+        unsafe { (*env).abort = ABORT_HELPER_PANIC };
+    }
+}
+
+macro_rules! baked_table {
+    ($($k:literal),*) => {
+        [$([
+            [
+                sample_baked::<$k, LOD_IMPLICIT, CLASS_INCOMPLETE> as *const (),
+                sample_baked::<$k, LOD_IMPLICIT, CLASS_FAST> as *const (),
+                sample_baked::<$k, LOD_IMPLICIT, CLASS_GENERAL> as *const (),
+            ],
+            [
+                sample_baked::<$k, LOD_EXPLICIT, CLASS_INCOMPLETE> as *const (),
+                sample_baked::<$k, LOD_EXPLICIT, CLASS_FAST> as *const (),
+                sample_baked::<$k, LOD_EXPLICIT, CLASS_GENERAL> as *const (),
+            ],
+        ]),*]
+    };
+}
+
+/// The [`sample_baked`] instance for a sampler kind, LOD mode and texture class.
+pub(crate) fn specialised_helper(kind: SamplerKind, mode: u32, class: TexClass) -> *const () {
+    let table: [[[*const (); 3]; 2]; 6] = baked_table!(0, 1, 2, 3, 4, 5);
+    let k = SAMPLER_KINDS.iter().position(|&x| x == kind).unwrap_or(1);
+    let m = usize::from(mode == LOD_EXPLICIT);
+    let c = match class {
+        TexClass::Incomplete => CLASS_INCOMPLETE,
+        TexClass::Fast => CLASS_FAST,
+        TexClass::General => CLASS_GENERAL,
+    } as usize;
+    table[k][m][c]
 }
 
 #[cfg(test)]

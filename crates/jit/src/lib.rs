@@ -24,6 +24,7 @@ use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{Linkage, Module as _};
 use naga::ShaderStage;
+use vitrail_kernel::texture::TexClass;
 use vitrail_kernel::{BindingMap, FragmentKernel, KernelEnv, KernelError, StageIo, VertexKernel};
 
 use crate::env::{ABORT_HELPER_PANIC, ABORT_LOOP_BUDGET, ABORT_NONE, JitEnv};
@@ -45,6 +46,26 @@ impl Default for JitOptions {
             lanes: 16,
         }
     }
+}
+
+/// One texture binding's state baked into a specialised kernel: the sampler uniform's unit
+/// number and the class of the texture bound there for the sampler's kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SpecTexture {
+    /// The sampler's binding (`BindingMap` key).
+    pub binding: u32,
+    /// The texture unit the sampler reads, in place of the uniform's value.
+    pub unit: u32,
+    /// What the specialised lookup may assume about the texture (checked at run time; a
+    /// class that no longer holds takes the general path, with the same results).
+    pub class: TexClass,
+}
+
+/// The GL state a specialised kernel bakes in (the key of a program's variant cache). Bindings
+/// not listed read their unit from the uniform arena, as the generic kernel does.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Specialisation {
+    pub textures: Vec<SpecTexture>,
 }
 
 /// Why a stage could not be compiled. The GL layer falls back to the interpreter and shows the
@@ -99,6 +120,8 @@ impl Drop for Code {
 
 struct Compiled {
     code: Code,
+    /// The largest baked texture unit number: a call with fewer units is refused.
+    max_unit: Option<u32>,
     desc: codegen::StageDesc,
     clif: String,
 }
@@ -107,6 +130,7 @@ fn compile(
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
     bindings: &BindingMap,
+    spec: &Specialisation,
     stage: ShaderStage,
     q: usize,
 ) -> Result<Compiled, JitError> {
@@ -137,6 +161,7 @@ fn compile(
         m: module,
         info,
         bindings,
+        spec: &spec.textures,
         stage,
         q,
         ptr,
@@ -176,6 +201,7 @@ fn compile(
             module: Some(jm),
             f,
         },
+        max_unit: spec.textures.iter().map(|t| t.unit).max(),
         desc,
         clif,
     })
@@ -205,6 +231,14 @@ fn call(
             "uniform arena is {} bytes, the program reads {}",
             env.uniforms.len(),
             c.desc.arena_bytes
+        )));
+    }
+    if let Some(u) = c.max_unit
+        && env.units.len() <= u as usize
+    {
+        return Err(KernelError::Internal(format!(
+            "the kernel samples texture unit {u}, the draw has {} units",
+            env.units.len()
         )));
     }
     let mut je = JitEnv::new(env);
@@ -305,7 +339,14 @@ pub fn vertex_kernel(
     opts: &JitOptions,
 ) -> Result<Arc<dyn VertexKernel>, JitError> {
     let q = check_lanes(opts.lanes)?;
-    let c = compile(module, info, bindings, ShaderStage::Vertex, q)?;
+    let c = compile(
+        module,
+        info,
+        bindings,
+        &Specialisation::default(),
+        ShaderStage::Vertex,
+        q,
+    )?;
     Ok(Arc::new(JitVertex {
         c,
         lanes: opts.lanes,
@@ -319,8 +360,22 @@ pub fn fragment_kernel(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<Arc<dyn FragmentKernel>, JitError> {
+    fragment_kernel_specialised(module, info, bindings, opts, &Specialisation::default())
+}
+
+/// Compile the module's fragment entry point with the texture state of `spec` baked in: each
+/// listed sampler calls the sampling entry of its unit and texture class directly. The kernel
+/// is correct only for draws whose sampler uniforms hold the listed units (the texture class
+/// is only an assumption, checked per lookup); with an empty `spec` it is the generic kernel.
+pub fn fragment_kernel_specialised(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+    spec: &Specialisation,
+) -> Result<Arc<dyn FragmentKernel>, JitError> {
     let q = check_quads(opts.quads)?;
-    let c = compile(module, info, bindings, ShaderStage::Fragment, q)?;
+    let c = compile(module, info, bindings, spec, ShaderStage::Fragment, q)?;
     Ok(Arc::new(JitFragment { c, quads: q }))
 }
 
@@ -340,5 +395,13 @@ pub fn dump_clif(
         ShaderStage::Vertex => check_lanes(opts.lanes)?,
         _ => check_quads(opts.quads)?,
     };
-    Ok(compile(module, info, bindings, ep.stage, q)?.clif)
+    Ok(compile(
+        module,
+        info,
+        bindings,
+        &Specialisation::default(),
+        ep.stage,
+        q,
+    )?
+    .clif)
 }

@@ -362,3 +362,127 @@ impl MinFilter {
         !matches!(self, MinFilter::Nearest | MinFilter::Linear)
     }
 }
+
+/// What a specialised lookup may assume about the texture a sampler reads (the "texture
+/// class" of a JIT specialisation key): nothing (`General`), that it is absent or incomplete
+/// (`Incomplete`), or that the four-lane fast path covers it (`Fast`). The specialised entries
+/// ([`sample_quad_soa_incomplete`], [`sample_quad_soa_fast`]) check the assumption cheaply
+/// and take the general path when it does not hold, so a stale class costs time, never
+/// correctness.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum TexClass {
+    Incomplete,
+    Fast,
+    General,
+}
+
+/// The class of the texture a sampler of `kind` reads on `unit` (`None`: a unit number out of
+/// range, which samples as incomplete). Fills the unit's cache slot as a lookup would.
+pub fn texture_class(unit: Option<&TextureUnit>, kind: SamplerKind) -> TexClass {
+    let Some(unit) = unit else {
+        return TexClass::Incomplete;
+    };
+    let Some(tex) = unit.texture_for(kind) else {
+        return TexClass::Incomplete;
+    };
+    let fresh;
+    let info = match unit.cache.get(tex, kind) {
+        Some(info) => info,
+        None => {
+            fresh = cache::Info::new(tex, kind);
+            &fresh
+        }
+    };
+    if info.shape.is_none() {
+        TexClass::Incomplete
+    } else if info.fast.is_some() && !compares(tex, kind) {
+        TexClass::Fast
+    } else {
+        TexClass::General
+    }
+}
+
+/// The four lanes' texels `aos[lane]` into SoA `out[comp * 4 + lane]`.
+#[inline(always)]
+fn to_soa(aos: &[[f32; 4]; 4], out: &mut [f32; 16]) {
+    for (lane, texel) in aos.iter().enumerate() {
+        for (comp, v) in texel.iter().enumerate() {
+            out[comp * 4 + lane] = *v;
+        }
+    }
+}
+
+/// [`sample_quad`] on SoA buffers: `coords[comp * 4 + lane]` in, `out[comp * 4 + lane]` out
+/// (the layout of the JIT's lane values). Same results bit for bit.
+pub fn sample_quad_soa(
+    unit: Option<&TextureUnit>,
+    kind: SamplerKind,
+    coords: &[f32; 16],
+    lod: Lod,
+    out: &mut [f32; 16],
+) {
+    let mut c = [[0.0f32; 4]; 4];
+    for (lane, cl) in c.iter_mut().enumerate() {
+        for (comp, v) in cl.iter_mut().enumerate() {
+            *v = coords[comp * 4 + lane];
+        }
+    }
+    let mut o = [[0.0f32; 4]; 4];
+    sample_quad(unit, kind, &c, lod, &mut o);
+    to_soa(&o, out);
+}
+
+/// [`sample_quad_soa`] for a lookup classed [`TexClass::Incomplete`]: (0, 0, 0, 1) after
+/// checking that the texture is indeed absent or incomplete (else the general entry).
+#[inline(always)]
+pub fn sample_quad_soa_incomplete(
+    unit: &TextureUnit,
+    kind: SamplerKind,
+    coords: &[f32; 16],
+    lod: Lod,
+    out: &mut [f32; 16],
+) {
+    let incomplete = match unit.texture_for(kind) {
+        None => true,
+        Some(tex) => matches!(unit.cache.get(tex, kind), Some(info) if info.shape.is_none()),
+    };
+    if incomplete {
+        to_soa(&[INCOMPLETE_TEXEL; 4], out);
+    } else {
+        sample_quad_soa(Some(unit), kind, coords, lod, out);
+    }
+}
+
+/// [`sample_quad_soa`] for a lookup classed [`TexClass::Fast`]: straight to the four-lane
+/// path from the SoA coordinates (no completeness or comparison decisions beyond checking the
+/// class still holds: the unit's memoised plan is there and `kind` does not compare). Meant
+/// to be inlined with a constant `kind`. Falls back to the general entry when the class does
+/// not hold or the quad's lanes need different levels.
+#[inline(always)]
+pub fn sample_quad_soa_fast(
+    unit: &TextureUnit,
+    kind: SamplerKind,
+    coords: &[f32; 16],
+    lod: Lod,
+    out: &mut [f32; 16],
+) {
+    if let Some(tex) = unit.texture_for(kind)
+        && let Some(info) = unit.cache.get(tex, kind)
+        && let Some(plan) = &info.fast
+        && !compares(tex, kind)
+    {
+        let s: &[f32; 4] = coords[0..4].try_into().unwrap_or(&[0.0; 4]);
+        let t: &[f32; 4] = coords[4..8].try_into().unwrap_or(&[0.0; 4]);
+        let mut o = [[0.0f32; 4]; 4];
+        if plan.sample_quad_st(tex, unit.lod_bias, s, t, lod, &mut o) {
+            if tex.format == BaseFormat::DepthComponent {
+                for texel in o.iter_mut() {
+                    *texel = depth_texel(tex.params.depth_mode, texel[0]);
+                }
+            }
+            to_soa(&o, out);
+            return;
+        }
+    }
+    sample_quad_soa(Some(unit), kind, coords, lod, out);
+}

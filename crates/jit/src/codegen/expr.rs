@@ -429,10 +429,18 @@ impl<'a> Gen<'a, '_> {
             .iter()
             .position(|&k| k == kind)
             .unwrap_or(1) as i64;
-        let helper = self
-            .b
-            .ins()
-            .iconst(self.ptr, env::sample_helper as *const () as usize as i64);
+        // A baked unit and texture class: a direct call to the entry for this kind, LOD mode
+        // and class, with the unit number as its first argument (no arena read, no dispatch).
+        let baked = self
+            .spec
+            .iter()
+            .find(|s| s.binding == rb.binding)
+            .map(|s| (s.unit, env::specialised_helper(kind, mode, s.class)));
+        let (helper_fn, first_arg) = match baked {
+            Some((unit, f)) => (f, unit as i64),
+            None => (env::sample_helper as *const (), unit_offset as i64),
+        };
+        let helper = self.b.ins().iconst(self.ptr, helper_fn as usize as i64);
         let flags = MemFlagsData::trusted();
         let zero = self.f_const(0.0);
         let mut out: Vec<Comp> = (0..4)
@@ -457,7 +465,7 @@ impl<'a> Gen<'a, '_> {
             }
             let l = lod.map_or(zero, |x| x.0[0].q[q]);
             self.b.ins().store(flags, l, buf, env::SB_LOD * 4);
-            let uo = self.b.ins().iconst(I32, unit_offset as i64);
+            let uo = self.b.ins().iconst(I32, first_arg);
             let kn = self.b.ins().iconst(I32, kind_no);
             let md = self.b.ins().iconst(I32, mode as i64);
             self.b

@@ -136,11 +136,24 @@ impl Plan {
         out: &mut [[f32; 4]; 4],
     ) -> bool {
         let s = [coords[0][0], coords[1][0], coords[2][0], coords[3][0]];
-        let t = if self.two_d {
-            [coords[0][1], coords[1][1], coords[2][1], coords[3][1]]
-        } else {
-            [0.0; 4]
-        };
+        let t = [coords[0][1], coords[1][1], coords[2][1], coords[3][1]];
+        self.sample_quad_st(tex, unit_bias, &s, &t, lod, out)
+    }
+
+    /// [`Plan::sample_quad`] from the s and t coordinates of the four lanes (SoA; `t` is
+    /// ignored by a 1D lookup).
+    #[inline]
+    pub(super) fn sample_quad_st(
+        &self,
+        tex: &Texture,
+        unit_bias: f32,
+        s: &[f32; 4],
+        t: &[f32; 4],
+        lod: Lod,
+        out: &mut [[f32; 4]; 4],
+    ) -> bool {
+        let s = *s;
+        let t = if self.two_d { *t } else { [0.0; 4] };
         let pk = match self.fixed {
             Some(pk) => pk,
             None => {
