@@ -144,3 +144,33 @@ fn dump_clif_shows_the_jit_kernels() {
         "{out}"
     );
 }
+
+#[test]
+fn closed_stdout_stops_quietly() {
+    // `vitrail check --dump clif … | head -1`: the reader goes away after one line.
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_vitrail"))
+        .current_dir(root())
+        .args([
+            "check",
+            "--dump",
+            "clif",
+            "shaders/course/phong.vert",
+            "shaders/course/phong.frag",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(!first.is_empty());
+    // The pipe's read end is dropped here; the dump is far longer than the pipe buffer.
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.code(), Some(141), "{stderr}");
+}
