@@ -138,43 +138,30 @@ pub fn run_in_process(opts: &Options, emit: &mut dyn FnMut(&str)) -> Result<Outc
         }
         let name = scene_name(path);
         let mut v = Vitrail::new(opts.threads, opts.executor);
-        let lines = match &mesa {
-            Some(m) => {
-                let mut l = m.renderer();
-                let r = if run_vitrail {
-                    harness::run_scene(
-                        &name,
-                        &scene,
-                        opts.plan,
-                        opts.threads,
-                        opts.executor,
-                        &mut [&mut v, &mut l],
-                    )
-                } else {
-                    harness::run_scene(
-                        &name,
-                        &scene,
-                        opts.plan,
-                        opts.threads,
-                        opts.executor,
-                        &mut [&mut l],
-                    )
-                };
-                if !mesa_reported && !l.version.is_empty() {
-                    emit(&format!("# mesa {} | {}", l.version, l.renderer));
-                    mesa_reported = true;
-                }
-                r
-            }
-            None => harness::run_scene(
-                &name,
-                &scene,
-                opts.plan,
-                opts.threads,
-                opts.executor,
-                &mut [&mut v],
-            ),
-        };
+        let mut l = mesa.as_ref().map(llvmpipe::Llvmpipe::renderer);
+        let mut sides: Vec<&mut dyn Renderer> = Vec::new();
+        if run_vitrail {
+            sides.push(&mut v);
+        }
+        if let Some(l) = l.as_mut() {
+            sides.push(l);
+        }
+        let lines = harness::run_scene(
+            &name,
+            &scene,
+            opts.plan,
+            opts.threads,
+            opts.executor,
+            &mut sides,
+        );
+        drop(sides);
+        if let Some(l) = &l
+            && !mesa_reported
+            && !l.version.is_empty()
+        {
+            emit(&format!("# mesa {} | {}", l.version, l.renderer));
+            mesa_reported = true;
+        }
         match lines {
             Ok(mut lines) => {
                 if opts.peak_rss {

@@ -268,6 +268,23 @@ fn run_in_process_printing(opts: &Options) -> Result<(), String> {
 mod tests {
     use super::*;
 
+    /// `bench a.toml b.toml --llvmpipe --memory --threads 2` as parsed, other options default.
+    fn two_scenes() -> Args {
+        Args {
+            scenes: vec!["a.toml".into(), "b.toml".into()],
+            frames: 9,
+            warmup: 2,
+            threads: vec![2],
+            size: None,
+            llvmpipe: true,
+            executor: ExecutorArg::Jit,
+            write_results: None,
+            memory: true,
+            only: None,
+            peak_rss: false,
+        }
+    }
+
     #[test]
     fn sizes_parse_and_bad_ones_say_why() {
         assert_eq!(parse_size("1024x768"), Ok([1024, 768]));
@@ -279,17 +296,13 @@ mod tests {
     #[test]
     fn child_gets_one_thread_count_and_no_results_file() {
         let args = Args {
-            scenes: vec!["a.toml".into(), "b.toml".into()],
             frames: 5,
             warmup: 1,
             threads: vec![1, 2],
             size: Some([64, 32]),
-            llvmpipe: true,
             executor: ExecutorArg::Interp,
             write_results: Some("R.md".into()),
-            memory: true,
-            only: None,
-            peak_rss: false,
+            ..two_scenes()
         };
         let cmd = child_command(&args, 2).unwrap();
         let argv: Vec<String> = cmd
@@ -319,19 +332,7 @@ mod tests {
 
     #[test]
     fn memory_child_runs_one_scene_on_one_side() {
-        let args = Args {
-            scenes: vec!["a.toml".into(), "b.toml".into()],
-            frames: 9,
-            warmup: 2,
-            threads: vec![2],
-            size: None,
-            llvmpipe: true,
-            executor: ExecutorArg::Jit,
-            write_results: None,
-            memory: true,
-            only: None,
-            peak_rss: false,
-        };
+        let args = two_scenes();
         let cmd =
             memory_command(&args, std::path::Path::new("b.toml"), SideArg::Llvmpipe, 2).unwrap();
         let argv: Vec<String> = cmd
