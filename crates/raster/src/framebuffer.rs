@@ -22,14 +22,14 @@ pub fn float_to_unorm8(c: f32) -> u8 {
     ((clamp01(c) * 255.0 + 8_388_608.0).to_bits() & 0xff) as u8
 }
 
-/// Clamp to [0, 1], NaN to 0 (GL's colour clamps must not let a NaN through).
+/// Clamp to [0, 1], NaN to 0 (GL's colour clamps must not let a NaN through), -0.0 to +0.0.
+/// Written with comparisons, not `f32::max`/`min`: those may return either zero for
+/// `max(-0.0, 0.0)`, and did differ between the scalar and the vectorised (F4) code in
+/// release builds (x86 `maxss`/`minss` compute exactly these selects).
 #[inline]
-#[allow(
-    clippy::manual_clamp,
-    reason = "f32::clamp keeps NaN; max/min turn it into 0"
-)]
 pub(crate) fn clamp01(x: f32) -> f32 {
-    x.max(0.0).min(1.0)
+    let x = if x > 0.0 { x } else { 0.0 };
+    if x < 1.0 { x } else { 1.0 }
 }
 
 impl Framebuffer {
@@ -169,6 +169,24 @@ impl Framebuffer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clamp01_is_deterministic_on_signed_zero_and_nan() {
+        let bits = |x: f32| super::clamp01(x).to_bits();
+        assert_eq!(bits(-0.0), 0);
+        assert_eq!(bits(0.0), 0);
+        assert_eq!(bits(f32::NAN), 0);
+        assert_eq!(bits(-f32::NAN), 0);
+        assert_eq!(bits(-1e-30), 0);
+        assert_eq!(bits(f32::NEG_INFINITY), 0);
+        assert_eq!(bits(f32::INFINITY), 1.0f32.to_bits());
+        assert_eq!(bits(1.5), 1.0f32.to_bits());
+        assert_eq!(bits(0.25), 0.25f32.to_bits());
+        // The four-lane form gives the same bits lane by lane.
+        let v = [-0.0, f32::NAN, 0.75, 3.0];
+        let f = crate::fragment_ops::F4::new(v).clamp01().to_array();
+        assert_eq!(f.map(f32::to_bits), v.map(bits));
+    }
 
     #[test]
     fn unorm8_rounds_half_to_even() {
