@@ -10,8 +10,9 @@ use std::sync::Arc;
 use support::*;
 use vitrail_kernel::SamplerKind;
 use vitrail_kernel::texture::{
-    BaseFormat, CompareFunc, DepthMode, Image, Lod, MagFilter, MinFilter, SamplerParams, Texture,
-    TextureTarget, TextureUnit, Wrap, build_mipmaps, sample_quad, sample_quad_reference,
+    BaseFormat, CompareFunc, DepthMode, Image, Lod, MagFilter, MinFilter, SamplerParams, TexClass,
+    Texture, TextureTarget, TextureUnit, Wrap, build_mipmaps, sample_quad, sample_quad_reference,
+    sample_quad_soa, sample_quad_soa_fast, sample_quad_soa_incomplete, texture_class,
 };
 
 /// xorshift64*: deterministic, no dependency.
@@ -468,4 +469,73 @@ fn a_shared_unit_is_deterministic_across_threads() {
             });
         }
     });
+}
+
+/// The SoA entries the JIT's specialised kernels call (generic, fast-class and
+/// incomplete-class) give `sample_quad`'s results bit for bit on every texture, whatever the
+/// class the caller assumed; `texture_class` sees every class.
+#[test]
+fn soa_entries_match_sample_quad_for_every_class() {
+    let mut rng = Rng(0x5EED_50A0);
+    let mut seen = [0usize; 3];
+    for case in 0..1500 {
+        let (target, kinds): (_, &[SamplerKind]) = if case % 3 == 0 {
+            (TextureTarget::D1, &[SamplerKind::D1, SamplerKind::Shadow1D])
+        } else {
+            (TextureTarget::D2, &[SamplerKind::D2, SamplerKind::Shadow2D])
+        };
+        let tex = Arc::new(random_texture(&mut rng, target));
+        let mut unit = TextureUnit {
+            lod_bias: rng.range(-1.0, 1.0),
+            ..TextureUnit::default()
+        };
+        if case % 17 != 5 {
+            match target {
+                TextureTarget::D1 => unit.tex_1d = Some(tex),
+                _ => unit.tex_2d = Some(tex),
+            }
+        }
+        for _ in 0..12 {
+            let kind = rng.pick(kinds);
+            seen[texture_class(Some(&unit), kind) as usize] += 1;
+            let coords = random_coords(&mut rng);
+            let lod = random_lod(&mut rng);
+            let mut want = [[f32::NAN; 4]; 4];
+            sample_quad(Some(&unit), kind, &coords, lod, &mut want);
+            let mut soa = [0.0f32; 16];
+            for l in 0..4 {
+                for c in 0..4 {
+                    soa[c * 4 + l] = coords[l][c];
+                }
+            }
+            let entries: [(
+                &str,
+                fn(&TextureUnit, SamplerKind, &[f32; 16], Lod, &mut [f32; 16]),
+            ); 3] = [
+                ("generic", |u, k, c, l, o| {
+                    sample_quad_soa(Some(u), k, c, l, o)
+                }),
+                ("fast", sample_quad_soa_fast),
+                ("incomplete", sample_quad_soa_incomplete),
+            ];
+            for (name, entry) in entries {
+                let mut out = [f32::NAN; 16];
+                entry(&unit, kind, &soa, lod, &mut out);
+                let mut got = [[0.0f32; 4]; 4];
+                for l in 0..4 {
+                    for c in 0..4 {
+                        got[l][c] = out[c * 4 + l];
+                    }
+                }
+                assert_bits_eq(&got, &want, &|| {
+                    format!("{name} entry, {kind:?} {coords:?} {lod:?}")
+                });
+            }
+        }
+    }
+    assert!(
+        seen.iter().all(|&n| n > 100),
+        "classes seen (incomplete, fast, general): {seen:?}"
+    );
+    assert_eq!(texture_class(None, SamplerKind::D2), TexClass::Incomplete);
 }
