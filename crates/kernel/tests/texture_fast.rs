@@ -471,6 +471,8 @@ fn a_shared_unit_is_deterministic_across_threads() {
     });
 }
 
+type SoaEntry = fn(&TextureUnit, SamplerKind, &[f32; 16], Lod, &mut [f32; 16]);
+
 /// The SoA entries the JIT's specialised kernels call (generic, fast-class and
 /// incomplete-class) give `sample_quad`'s results bit for bit on every texture, whatever the
 /// class the caller assumed; `texture_class` sees every class.
@@ -508,10 +510,7 @@ fn soa_entries_match_sample_quad_for_every_class() {
                     soa[c * 4 + l] = coords[l][c];
                 }
             }
-            let entries: [(
-                &str,
-                fn(&TextureUnit, SamplerKind, &[f32; 16], Lod, &mut [f32; 16]),
-            ); 3] = [
+            let entries: [(&str, SoaEntry); 3] = [
                 ("generic", |u, k, c, l, o| {
                     sample_quad_soa(Some(u), k, c, l, o)
                 }),
