@@ -249,7 +249,7 @@ fn setup_share(
     b.arena.clear();
     let most = part.len() * prims_per_slot(mode);
     b.prims.reserve(most);
-    b.arena.reserve(most * b.ctx.plan.varying_index.len() * 12);
+    b.arena.reserve(most * b.ctx.plan.attr_floats);
     let mut assembled = 0;
     assemble_range(mode, el, part, |a| {
         assembled += 1;

@@ -36,9 +36,13 @@ pub(crate) enum InSource {
 pub(crate) struct IoPlan {
     /// One entry per FS input slot.
     pub(crate) fs_inputs: Vec<InSource>,
-    /// For each FS input slot, its index among the varyings (the attribute arena layout), or
-    /// `usize::MAX` for built-ins.
-    pub(crate) varying_index: Vec<usize>,
+    /// For each FS input slot that is a varying, where its components sit in a primitive's
+    /// attribute table (the arena layout, see `setup::Prim::attrs`): `(offset, n)`, the
+    /// offset in floats and the components the fragment kernel declares (1..=4; the others
+    /// it never reads, so they are neither stored nor interpolated). `(0, 0)` for built-ins.
+    pub(crate) varying_at: Vec<(usize, usize)>,
+    /// Floats of one primitive's attribute table: `3 n` per varying.
+    pub(crate) attr_floats: usize,
     pub(crate) vs_position: Option<usize>,
     pub(crate) vs_point_size: Option<usize>,
     pub(crate) vs_clip_vertex: Option<usize>,
@@ -52,8 +56,8 @@ pub(crate) struct IoPlan {
 impl IoPlan {
     pub(crate) fn new(vs: &StageIo, fs: &StageIo, state: &RasterState) -> Self {
         let mut fs_inputs = Vec::with_capacity(fs.inputs.len());
-        let mut varying_index = Vec::with_capacity(fs.inputs.len());
-        let mut n_varyings = 0;
+        let mut varying_at = Vec::with_capacity(fs.inputs.len());
+        let mut attr_floats = 0;
         for slot in &fs.inputs {
             let src = match slot.kind {
                 IoKind::Location(loc) => {
@@ -78,10 +82,11 @@ impl IoPlan {
                 IoKind::Position | IoKind::PointSize | IoKind::FragDepth => InSource::Zero,
             };
             if matches!(src, InSource::Varying { .. }) {
-                varying_index.push(n_varyings);
-                n_varyings += 1;
+                let n = usize::from(slot.components).clamp(1, 4);
+                varying_at.push((attr_floats, n));
+                attr_floats += 3 * n;
             } else {
-                varying_index.push(usize::MAX);
+                varying_at.push((0, 0));
             }
             fs_inputs.push(src);
         }
@@ -94,7 +99,8 @@ impl IoPlan {
             .collect();
         IoPlan {
             fs_inputs,
-            varying_index,
+            varying_at,
+            attr_floats,
             vs_position: vs.output(IoKind::Position),
             vs_point_size: vs.output(IoKind::PointSize),
             vs_clip_vertex: vs.output(IoKind::Location(LOC_CLIP_VERTEX)),

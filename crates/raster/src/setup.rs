@@ -138,8 +138,9 @@ pub(crate) enum PrimKind {
 pub(crate) struct Prim {
     /// Pixels it may cover, already clipped to the viewport, scissor and framebuffer.
     pub(crate) bbox: PixRect,
-    /// Offset of its attribute table in the arena: for varying k, component c,
-    /// `[v0, v1 - v0, v2 - v0]` at `attrs + (k * 4 + c) * 3`.
+    /// Offset of its attribute table in the arena: for a varying at `(offset, n)`
+    /// (`IoPlan::varying_at`), component c < n, `[v0, v1 - v0, v2 - v0]` at
+    /// `attrs + offset + 3 c`.
     pub(crate) attrs: u32,
     pub(crate) front: bool,
     pub(crate) kind: PrimKind,
@@ -311,7 +312,7 @@ impl<'a> SetupCtx<'a> {
     ) -> u32 {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
         let base = arena.len() as u32;
-        for src in &self.plan.fs_inputs {
+        for (src, &(_, n)) in self.plan.fs_inputs.iter().zip(&self.plan.varying_at) {
             let InSource::Varying {
                 front: f_slot,
                 back: b_slot,
@@ -327,7 +328,9 @@ impl<'a> SetupCtx<'a> {
             } else {
                 verts.map(val)
             };
-            for ((&v0, &v1), &v2) in vals[0].iter().zip(&vals[1]).zip(&vals[2]) {
+            let [a, b, c] = vals;
+            // Only the components the fragment kernel declares (n <= 4).
+            for ((&v0, &v1), &v2) in a.iter().zip(&b).zip(&c).take(n) {
                 arena.extend_from_slice(&[v0, v1 - v0, v2 - v0]);
             }
         }

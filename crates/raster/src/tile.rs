@@ -376,18 +376,20 @@ impl<'a> Worker<'a> {
             let w = quad_weights(prim, quad.x, quad.y, self.varyings);
             // Slot j's component c for this quad's lanes is group `(4 j + c) quads + q`; one
             // match per slot gives all four components, stored together.
-            let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_index);
-            for (j, (src, &vi)) in slots.enumerate() {
+            let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_at);
+            for (j, (src, &(off, n))) in slots.enumerate() {
+                let at = j * 4 * quads + q;
                 let v = match *src {
                     InSource::Varying { .. } => {
-                        let base = prim.attrs as usize + vi * 12;
-                        let t: &[f32; 12] = arena[base..base + 12].try_into().expect("12 floats");
-                        [
-                            lerp4(t[0], t[1], t[2], &w),
-                            lerp4(t[3], t[4], t[5], &w),
-                            lerp4(t[6], t[7], t[8], &w),
-                            lerp4(t[9], t[10], t[11], &w),
-                        ]
+                        // Only the n components the kernel reads (e.g. not a vec3's fourth).
+                        let t = &arena[prim.attrs as usize + off..];
+                        match n {
+                            1 => lerp_slot::<1>(t, &w, fs_in, at, quads),
+                            2 => lerp_slot::<2>(t, &w, fs_in, at, quads),
+                            3 => lerp_slot::<3>(t, &w, fs_in, at, quads),
+                            _ => lerp_slot::<4>(t, &w, fs_in, at, quads),
+                        }
+                        continue;
                     }
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
                     InSource::FragCoord => {
@@ -405,7 +407,6 @@ impl<'a> Worker<'a> {
                     }
                     InSource::Zero => [F4::splat(0.0); 4],
                 };
-                let at = j * 4 * quads + q;
                 for (c, v) in v.into_iter().enumerate() {
                     fs_in[at + c * quads] = v.to_array();
                 }
@@ -529,6 +530,26 @@ fn write_quad(
 #[inline(always)]
 fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> F4 {
     F4::splat(v0) + w.p1 * F4::splat(d1) + w.p2 * F4::splat(d2)
+}
+
+/// Interpolate the N components of a varying whose table (`[v0, v1 - v0, v2 - v0]` per
+/// component) starts `t`, into groups `at + c quads` of the fragment input buffer.
+#[inline(always)]
+fn lerp_slot<const N: usize>(
+    t: &[f32],
+    w: &QuadWeights,
+    fs_in: &mut [[f32; 4]],
+    at: usize,
+    quads: usize,
+) {
+    let t: &[[f32; 3]; N] = t
+        .as_chunks::<3>()
+        .0
+        .first_chunk::<N>()
+        .expect("the attribute table holds N components");
+    for (c, t) in t.iter().enumerate() {
+        fs_in[at + c * quads] = lerp4(t[0], t[1], t[2], w).to_array();
+    }
 }
 
 /// Lanes of the quad at (qx, qy) inside `r`.
