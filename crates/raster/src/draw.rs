@@ -159,6 +159,7 @@ fn draw_with(
                         prims: std::mem::take(&mut s.prims),
                         arena: std::mem::take(&mut s.arena),
                         codes: &verts.codes,
+                        win: &verts.win,
                     },
                     bins,
                     assembled: 0,

@@ -17,6 +17,8 @@ pub(crate) struct PrimBuilder<'a> {
     /// Per shaded vertex: its clip outcode, or [`NON_FINITE`] (computed once per vertex, not
     /// once per triangle using it).
     pub(crate) codes: &'a [u32],
+    /// Per shaded vertex: its window coordinates when its outcode is 0.
+    pub(crate) win: &'a [WinVertex],
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
@@ -54,8 +56,9 @@ impl PrimBuilder<'_> {
                     verts.get(provoking),
                 ) {
                     let first = verts.first;
-                    let codes = v.map(|i| self.codes[i as usize - first]);
-                    self.triangle([a, b, c], codes, p, edges);
+                    let at = v.map(|i| i as usize - first);
+                    let codes = at.map(|i| self.codes[i]);
+                    self.triangle([a, b, c], codes, at, p, edges);
                 }
             }
         }
@@ -136,6 +139,7 @@ impl PrimBuilder<'_> {
         &mut self,
         v: [&[[f32; 4]]; 3],
         codes: [u32; 3],
+        at: [usize; 3],
         provoking: &[[f32; 4]],
         edges: u8,
     ) {
@@ -150,7 +154,8 @@ impl PrimBuilder<'_> {
             if !v.iter().all(|v| v[pos][3] > 0.0) {
                 return;
             }
-            let w = v.map(|v| self.ctx.to_window(v[pos]));
+            // Outcode 0: the vertex stage has the window coordinates.
+            let w = at.map(|i| self.win[i]);
             let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else {
                 return;
             };

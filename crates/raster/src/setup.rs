@@ -147,7 +147,7 @@ pub(crate) struct Prim {
 }
 
 /// A vertex after the perspective divide and viewport transform.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct WinVertex {
     pub(crate) x: f32,
     pub(crate) y: f32,
@@ -211,6 +211,44 @@ fn fixed3(w: &[WinVertex; 3]) -> [(i64, i64); 3] {
     [(r[0], r[3]), (r[1], r[4]), (r[2], r[5])]
 }
 
+/// The perspective divide and viewport transform of a draw (GL 2.1 §2.11.1). The vertex
+/// stage applies it once per vertex inside the view volume, setup to clipped vertices: the
+/// same function, so the same bits.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ToWindow {
+    scale: [f32; 3],
+    offset: [f32; 3],
+}
+
+impl ToWindow {
+    pub(crate) fn new(state: &RasterState) -> Self {
+        let vp = state.viewport;
+        // Clamped to [0, 1] (GL 2.1 §2.11.1); NaN becomes 0.
+        let (n, f) = (clamp01(state.depth_range.0), clamp01(state.depth_range.1));
+        ToWindow {
+            // x_w = (p_x / 2) x_d + o_x, z_w = ((f - n) / 2) z_d + (n + f) / 2.
+            scale: [vp.w as f32 * 0.5, vp.h as f32 * 0.5, (f - n) * 0.5],
+            offset: [
+                vp.x as f32 + vp.w as f32 * 0.5,
+                vp.y as f32 + vp.h as f32 * 0.5,
+                (n + f) * 0.5,
+            ],
+        }
+    }
+
+    /// A clip-space position in window coordinates (w > 0 assumed).
+    #[inline(always)]
+    pub(crate) fn apply(&self, p: [f32; 4]) -> WinVertex {
+        let inv_w = 1.0 / p[3];
+        WinVertex {
+            x: p[0] * inv_w * self.scale[0] + self.offset[0],
+            y: p[1] * inv_w * self.scale[1] + self.offset[1],
+            z: p[2] * inv_w * self.scale[2] + self.offset[2],
+            inv_w,
+        }
+    }
+}
+
 /// Per-draw constants of setup.
 pub(crate) struct SetupCtx<'a> {
     pub(crate) state: &'a RasterState,
@@ -219,8 +257,7 @@ pub(crate) struct SetupCtx<'a> {
     pub(crate) tri_clip: PixRect,
     /// Scissor ∩ framebuffer: points and wide lines may leave the viewport (GL 2.1 §2.12).
     pub(crate) wide_clip: PixRect,
-    vp_scale: [f32; 3],
-    vp_offset: [f32; 3],
+    window: ToWindow,
     /// Whether counter-clockwise (positive window area) / clockwise triangles are culled.
     cull_ccw: bool,
     cull_cw: bool,
@@ -229,8 +266,6 @@ pub(crate) struct SetupCtx<'a> {
 impl<'a> SetupCtx<'a> {
     pub(crate) fn new(state: &'a RasterState, plan: &'a IoPlan, fb: (u32, u32)) -> Self {
         let vp = state.viewport;
-        // Clamped to [0, 1] (GL 2.1 §2.11.1); NaN becomes 0.
-        let (n, f) = (clamp01(state.depth_range.0), clamp01(state.depth_range.1));
         let fb_rect = PixRect {
             x0: 0,
             y0: 0,
@@ -262,13 +297,7 @@ impl<'a> SetupCtx<'a> {
             plan,
             tri_clip: wide_clip.intersect(vp_rect),
             wide_clip,
-            // GL 2.1 §2.11.1: x_w = (p_x / 2) x_d + o_x, z_w = ((f - n) / 2) z_d + (n + f) / 2.
-            vp_scale: [vp.w as f32 * 0.5, vp.h as f32 * 0.5, (f - n) * 0.5],
-            vp_offset: [
-                vp.x as f32 + vp.w as f32 * 0.5,
-                vp.y as f32 + vp.h as f32 * 0.5,
-                (n + f) * 0.5,
-            ],
+            window: ToWindow::new(state),
             cull_ccw: culled(ccw_front),
             cull_cw: culled(!ccw_front),
         }
@@ -277,13 +306,7 @@ impl<'a> SetupCtx<'a> {
     /// Perspective divide and viewport transform of a clip-space position (w > 0 assumed).
     #[inline]
     pub(crate) fn to_window(&self, p: [f32; 4]) -> WinVertex {
-        let inv_w = 1.0 / p[3];
-        WinVertex {
-            x: p[0] * inv_w * self.vp_scale[0] + self.vp_offset[0],
-            y: p[1] * inv_w * self.vp_scale[1] + self.vp_offset[1],
-            z: p[2] * inv_w * self.vp_scale[2] + self.vp_offset[2],
-            inv_w,
-        }
+        self.window.apply(p)
     }
 
     /// Whether a polygon with this facing is culled (GL 2.1 §3.5.1).

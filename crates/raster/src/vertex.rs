@@ -15,6 +15,7 @@ use crate::framebuffer::clamp01;
 use crate::interface::IoPlan;
 use crate::pool::Pool;
 use crate::primitive::NON_FINITE;
+use crate::setup::{ToWindow, WinVertex};
 
 /// Shaded vertices `first..first + count`: vertex `v`'s output slot `s` is
 /// `data[(v - first) * n_out + s]`, its clip outcode `codes[v - first]`. Kept by the renderer
@@ -27,6 +28,10 @@ pub(crate) struct ShadedVertices {
     pub(crate) data: Vec<[f32; 4]>,
     /// Per vertex: its clip outcode, or [`NON_FINITE`].
     pub(crate) codes: Vec<u32>,
+    /// Per vertex with outcode 0 (inside the view volume and every clip plane): its window
+    /// coordinates (`ToWindow::apply`, once per vertex rather than once per triangle using
+    /// it). Unspecified for other vertices.
+    pub(crate) win: Vec<WinVertex>,
 }
 
 impl ShadedVertices {
@@ -45,7 +50,7 @@ const MIN_VERTICES_PER_THREAD: usize = 1024;
 const CHUNK_VERTICES: usize = 512;
 
 /// A work item: the outputs and outcodes of one chunk of vertices, taken by one thread.
-type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32])>>;
+type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32], &'a mut [WinVertex])>>;
 
 /// Shade vertices `first..first + count` into `out` (its buffers are reused).
 pub(crate) fn shade(
@@ -66,6 +71,7 @@ pub(crate) fn shade(
     // Every slot of every vertex is written below: no need to clear what is reused.
     out.data.resize(count * n_out, [0.0; 4]);
     out.codes.resize(count, 0);
+    out.win.resize(count, WinVertex::default());
     if count == 0 || n_out == 0 {
         out.codes.fill(NON_FINITE);
         return Ok(());
@@ -75,7 +81,8 @@ pub(crate) fn shade(
         .data
         .chunks_mut(chunk * n_out)
         .zip(out.codes.chunks_mut(chunk))
-        .map(|p| Mutex::new(Some(p)))
+        .zip(out.win.chunks_mut(chunk))
+        .map(|((d, c), w)| Mutex::new(Some((d, c, w))))
         .collect();
     let threads = pool
         .threads()
@@ -95,7 +102,9 @@ pub(crate) fn shade(
                 return;
             }
             let taken = items[i].lock().map_or(None, |mut g| g.take());
-            let Some((data, codes)) = taken else { continue };
+            let Some((data, codes, win)) = taken else {
+                continue;
+            };
             let start = first + i * chunk;
             if let Err(e) = shade_range(
                 call,
@@ -103,7 +112,7 @@ pub(crate) fn shade(
                 clipper,
                 start,
                 data,
-                codes,
+                (codes, win),
                 &mut soa_in,
                 &mut soa_out,
             ) {
@@ -126,7 +135,7 @@ pub(crate) fn shade(
 }
 
 /// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each) and
-/// their outcodes into `codes`.
+/// their outcodes and window coordinates into `codes`, `win`.
 #[allow(clippy::too_many_arguments)]
 fn shade_range(
     call: &DrawCall<'_>,
@@ -134,7 +143,7 @@ fn shade_range(
     clipper: &Clipper,
     start: usize,
     out: &mut [[f32; 4]],
-    codes: &mut [u32],
+    (codes, win): (&mut [u32], &mut [WinVertex]),
     soa_in: &mut [f32],
     soa_out: &mut [f32],
 ) -> Result<(), KernelError> {
@@ -143,6 +152,8 @@ fn shade_range(
     let n_out = vs.io().outputs.len();
     let lanes = vs.lanes();
     let vertices = out.len() / n_out;
+    let to_window = ToWindow::new(call.state);
+    let pos = plan.vs_position;
     let mut done = 0;
     while done < vertices {
         let n = lanes.min(vertices - done);
@@ -195,11 +206,15 @@ fn shade_range(
                     dst[s] = dst[s].map(clamp01);
                 }
             }
-            codes[done + l] = if clipper.finite(dst) {
+            let code = if clipper.finite(dst) {
                 clipper.outcode_finite(dst)
             } else {
                 NON_FINITE
             };
+            codes[done + l] = code;
+            if let (0, Some(p)) = (code, pos) {
+                win[done + l] = to_window.apply(dst[p]);
+            }
         }
         done += n;
     }
