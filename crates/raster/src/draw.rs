@@ -160,6 +160,7 @@ fn draw_with(
                         arena: std::mem::take(&mut s.arena),
                         codes: &verts.codes,
                         win: &verts.win,
+                        fixed: &verts.fixed,
                     },
                     bins,
                     assembled: 0,

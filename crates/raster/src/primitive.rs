@@ -19,6 +19,8 @@ pub(crate) struct PrimBuilder<'a> {
     pub(crate) codes: &'a [u32],
     /// Per shaded vertex: its window coordinates when its outcode is 0.
     pub(crate) win: &'a [WinVertex],
+    /// Their snapped x, y.
+    pub(crate) fixed: &'a [[i32; 2]],
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
@@ -156,7 +158,8 @@ impl PrimBuilder<'_> {
             }
             // Outcode 0: the vertex stage has the window coordinates.
             let w = at.map(|i| self.win[i]);
-            let Some((tri, bbox, swapped)) = self.ctx.triangle(w) else {
+            let f = at.map(|i| self.fixed[i].map(i64::from).into());
+            let Some((tri, bbox, swapped)) = self.ctx.triangle_snapped(w, f) else {
                 return;
             };
             // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).

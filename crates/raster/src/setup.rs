@@ -366,7 +366,17 @@ impl<'a> SetupCtx<'a> {
     /// zero-area triangle or one outside the viewport/scissor.
     #[inline]
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
-        let f = fixed3(&w);
+        self.triangle_snapped(w, fixed3(&w))
+    }
+
+    /// [`triangle`](Self::triangle) given the vertices' `WinVertex::fixed` coordinates
+    /// (snapped once per vertex by the vertex stage).
+    #[inline]
+    pub(crate) fn triangle_snapped(
+        &self,
+        w: [WinVertex; 3],
+        f: [(i64, i64); 3],
+    ) -> Option<(TriSetup, PixRect, bool)> {
         let area2 = (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
         if area2 == 0 {
             return None;

@@ -32,6 +32,8 @@ pub(crate) struct ShadedVertices {
     /// coordinates (`ToWindow::apply`, once per vertex rather than once per triangle using
     /// it). Unspecified for other vertices.
     pub(crate) win: Vec<WinVertex>,
+    /// The same vertices' snapped x, y (`WinVertex::fixed`, which is within ±2^28).
+    pub(crate) fixed: Vec<[i32; 2]>,
 }
 
 impl ShadedVertices {
@@ -50,7 +52,10 @@ const MIN_VERTICES_PER_THREAD: usize = 1024;
 const CHUNK_VERTICES: usize = 512;
 
 /// A work item: the outputs and outcodes of one chunk of vertices, taken by one thread.
-type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32], &'a mut [WinVertex])>>;
+type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32], Window<'a>)>>;
+
+/// Per-vertex window coordinates and their snapped x, y.
+type Window<'a> = (&'a mut [WinVertex], &'a mut [[i32; 2]]);
 
 /// Shade vertices `first..first + count` into `out` (its buffers are reused).
 pub(crate) fn shade(
@@ -72,6 +77,7 @@ pub(crate) fn shade(
     out.data.resize(count * n_out, [0.0; 4]);
     out.codes.resize(count, 0);
     out.win.resize(count, WinVertex::default());
+    out.fixed.resize(count, [0; 2]);
     if count == 0 || n_out == 0 {
         out.codes.fill(NON_FINITE);
         return Ok(());
@@ -82,7 +88,8 @@ pub(crate) fn shade(
         .chunks_mut(chunk * n_out)
         .zip(out.codes.chunks_mut(chunk))
         .zip(out.win.chunks_mut(chunk))
-        .map(|((d, c), w)| Mutex::new(Some((d, c, w))))
+        .zip(out.fixed.chunks_mut(chunk))
+        .map(|(((d, c), w), f)| Mutex::new(Some((d, c, (w, f)))))
         .collect();
     let threads = pool
         .threads()
@@ -112,7 +119,7 @@ pub(crate) fn shade(
                 clipper,
                 start,
                 data,
-                (codes, win),
+                (codes, win.0, win.1),
                 &mut soa_in,
                 &mut soa_out,
             ) {
@@ -135,7 +142,7 @@ pub(crate) fn shade(
 }
 
 /// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each) and
-/// their outcodes and window coordinates into `codes`, `win`.
+/// their outcodes, window coordinates and snapped x, y into `codes`, `win`, `fixed`.
 #[allow(clippy::too_many_arguments)]
 fn shade_range(
     call: &DrawCall<'_>,
@@ -143,7 +150,7 @@ fn shade_range(
     clipper: &Clipper,
     start: usize,
     out: &mut [[f32; 4]],
-    (codes, win): (&mut [u32], &mut [WinVertex]),
+    (codes, win, fixed): (&mut [u32], &mut [WinVertex], &mut [[i32; 2]]),
     soa_in: &mut [f32],
     soa_out: &mut [f32],
 ) -> Result<(), KernelError> {
@@ -213,7 +220,10 @@ fn shade_range(
             };
             codes[done + l] = code;
             if let (0, Some(p)) = (code, pos) {
-                win[done + l] = to_window.apply(dst[p]);
+                let w = to_window.apply(dst[p]);
+                let (x, y) = w.fixed();
+                win[done + l] = w;
+                fixed[done + l] = [x as i32, y as i32];
             }
         }
         done += n;
