@@ -546,91 +546,10 @@ impl<'a> Gen<'a, '_> {
             let x = xs[if xs.len() == 1 { 0 } else { i }];
             let y = ys[if ys.len() == 1 { 0 } else { i }];
             let k = a.0[if a.0.len() == 1 { 0 } else { i }].kind;
-            let r = self.binary_scalar(op, k, x, y);
+            let r = self.binary_op(op, k, x, y);
             out.push(self.uni_comp(kind.unwrap_or(k), r));
         }
         Some(Val(out))
-    }
-
-    /// The scalar twin of `binary_lane` (same operations, same order).
-    fn binary_scalar(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
-        match (op, k) {
-            (Bo::Add, Kind::F) => self.b.ins().fadd(x, y),
-            (Bo::Add, _) => self.b.ins().iadd(x, y),
-            (Bo::Subtract, Kind::F) => self.b.ins().fsub(x, y),
-            (Bo::Subtract, _) => self.b.ins().isub(x, y),
-            (Bo::Multiply, Kind::F) => self.b.ins().fmul(x, y),
-            (Bo::Multiply, _) => self.b.ins().imul(x, y),
-            (Bo::Divide, Kind::F) => self.b.ins().fdiv(x, y),
-            (Bo::Divide, _) => self.int_div_scalar(k, x, y),
-            (Bo::Modulo, Kind::F) => {
-                let d = self.b.ins().fdiv(x, y);
-                let t = self.b.ins().trunc(d);
-                let p = self.b.ins().fmul(y, t);
-                self.b.ins().fsub(x, p)
-            }
-            (Bo::Modulo, _) => {
-                let d = self.int_div_scalar(k, x, y);
-                let p = self.b.ins().imul(d, y);
-                self.b.ins().isub(x, p)
-            }
-            (
-                Bo::Equal
-                | Bo::NotEqual
-                | Bo::Less
-                | Bo::LessEqual
-                | Bo::Greater
-                | Bo::GreaterEqual,
-                Kind::F,
-            ) => {
-                let c = self.b.ins().fcmp(fcc(op), x, y);
-                self.scalar_mask(c)
-            }
-            (
-                Bo::Equal
-                | Bo::NotEqual
-                | Bo::Less
-                | Bo::LessEqual
-                | Bo::Greater
-                | Bo::GreaterEqual,
-                _,
-            ) => {
-                let c = self.b.ins().icmp(icc(op, k == Kind::U), x, y);
-                self.scalar_mask(c)
-            }
-            (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
-            (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
-            (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
-            (Bo::ShiftLeft | Bo::ShiftRight, _) => {
-                let n = self.b.ins().band_imm_u(y, 31);
-                match (op, k) {
-                    (Bo::ShiftLeft, _) => self.b.ins().ishl(x, n),
-                    (_, Kind::U) => self.b.ins().ushr(x, n),
-                    _ => self.b.ins().sshr(x, n),
-                }
-            }
-        }
-    }
-
-    fn int_div_scalar(&mut self, k: Kind, x: Value, y: Value) -> Value {
-        let (fx, fy) = if k == Kind::U {
-            (
-                self.b.ins().fcvt_from_uint(F32, x),
-                self.b.ins().fcvt_from_uint(F32, y),
-            )
-        } else {
-            (
-                self.b.ins().fcvt_from_sint(F32, x),
-                self.b.ins().fcvt_from_sint(F32, y),
-            )
-        };
-        let d = self.b.ins().fdiv(fx, fy);
-        let t = self.b.ins().trunc(d);
-        if k == Kind::U {
-            self.b.ins().fcvt_to_uint_sat(I32, t)
-        } else {
-            self.b.ins().fcvt_to_sint_sat(I32, t)
-        }
     }
 
     /// The scalar twin of `convert` (booleans are 0/-1 masks).
@@ -815,7 +734,7 @@ impl<'a> Gen<'a, '_> {
         if matches!(op, Bo::ShiftLeft | Bo::ShiftRight) {
             return Ok(self.map2(a, b, None, |g, k, x, y| g.shift_lane(op, k, x, y)));
         }
-        Ok(self.map2(a, b, out_kind, |g, k, x, y| g.binary_lane(op, k, x, y)))
+        Ok(self.map2(a, b, out_kind, |g, k, x, y| g.binary_op(op, k, x, y)))
     }
 
     /// `<<` / `>>` per lane. Cranelift's vector shifts take one scalar count for all lanes, so
@@ -838,7 +757,11 @@ impl<'a> Gen<'a, '_> {
         out
     }
 
-    fn binary_lane(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
+    /// `x op y` on one vector per quad or, for uniform values, on scalars: the same
+    /// operations in the same order either way; comparisons give 0/-1 masks of the operands'
+    /// width (scalar booleans as i32).
+    fn binary_op(&mut self, op: Bo, k: Kind, x: Value, y: Value) -> Value {
+        let scalar = !self.b.func.dfg.value_type(x).is_vector();
         match (op, k) {
             (Bo::Add, Kind::F) => self.b.ins().fadd(x, y),
             (Bo::Add, _) => self.b.ins().iadd(x, y),
@@ -868,7 +791,10 @@ impl<'a> Gen<'a, '_> {
                 | Bo::Greater
                 | Bo::GreaterEqual,
                 Kind::F,
-            ) => self.b.ins().fcmp(fcc(op), x, y),
+            ) => {
+                let c = self.b.ins().fcmp(fcc(op), x, y);
+                if scalar { self.scalar_mask(c) } else { c }
+            }
             (
                 Bo::Equal
                 | Bo::NotEqual
@@ -877,34 +803,51 @@ impl<'a> Gen<'a, '_> {
                 | Bo::Greater
                 | Bo::GreaterEqual,
                 _,
-            ) => self.b.ins().icmp(icc(op, k == Kind::U), x, y),
+            ) => {
+                let c = self.b.ins().icmp(icc(op, k == Kind::U), x, y);
+                if scalar { self.scalar_mask(c) } else { c }
+            }
             (Bo::And | Bo::LogicalAnd, _) => self.b.ins().band(x, y),
             (Bo::InclusiveOr | Bo::LogicalOr, _) => self.b.ins().bor(x, y),
             (Bo::ExclusiveOr, _) => self.b.ins().bxor(x, y),
+            (Bo::ShiftLeft | Bo::ShiftRight, _) if scalar => {
+                let n = self.b.ins().band_imm_u(y, 31);
+                match (op, k) {
+                    (Bo::ShiftLeft, _) => self.b.ins().ishl(x, n),
+                    (_, Kind::U) => self.b.ins().ushr(x, n),
+                    _ => self.b.ins().sshr(x, n),
+                }
+            }
             (Bo::ShiftLeft | Bo::ShiftRight, _) => self.shift_lane(op, k, x, y),
         }
     }
 
     /// Integer division through f32: exact for |x| < 2^24, which covers GLSL 1.10's 16-bit
     /// integer precision (GLSL 1.10 §4.1.3); Cranelift has no i32x4 division.
+    /// Scalars (uniform values) or one vector per quad, as `x` is.
     fn int_div(&mut self, k: Kind, x: Value, y: Value) -> Value {
+        let (ft, it) = if self.b.func.dfg.value_type(x).is_vector() {
+            (F32X4, I32X4)
+        } else {
+            (F32, I32)
+        };
         let (fx, fy) = if k == Kind::U {
             (
-                self.b.ins().fcvt_from_uint(F32X4, x),
-                self.b.ins().fcvt_from_uint(F32X4, y),
+                self.b.ins().fcvt_from_uint(ft, x),
+                self.b.ins().fcvt_from_uint(ft, y),
             )
         } else {
             (
-                self.b.ins().fcvt_from_sint(F32X4, x),
-                self.b.ins().fcvt_from_sint(F32X4, y),
+                self.b.ins().fcvt_from_sint(ft, x),
+                self.b.ins().fcvt_from_sint(ft, y),
             )
         };
         let d = self.b.ins().fdiv(fx, fy);
         let t = self.b.ins().trunc(d);
         if k == Kind::U {
-            self.b.ins().fcvt_to_uint_sat(I32X4, t)
+            self.b.ins().fcvt_to_uint_sat(it, t)
         } else {
-            self.b.ins().fcvt_to_sint_sat(I32X4, t)
+            self.b.ins().fcvt_to_sint_sat(it, t)
         }
     }
 
