@@ -26,6 +26,9 @@ pub(crate) enum Dump {
     Ir,
     /// The Cranelift IR the JIT generates (needs both stages: bindings come from linking).
     Clif,
+    /// The machine code the JIT emits, as Cranelift lists it after register allocation (needs
+    /// both stages).
+    Asm,
 }
 
 /// Arguments of `vitrail check`.
@@ -111,20 +114,26 @@ fn dump(m: &StageModule, d: Dump, bindings: Option<&vitrail_glsl::BindingMap>) {
     match d {
         Dump::Lowered => println!("{}", m.lowered),
         Dump::Ir => println!("{:#?}", m.module),
-        Dump::Clif => match bindings {
+        Dump::Clif | Dump::Asm => match bindings {
             Some(b) => {
-                match vitrail_jit::dump_clif(
-                    &m.module,
-                    &m.info,
-                    b,
-                    &vitrail_jit::JitOptions::default(),
-                ) {
-                    Ok(clif) => println!("{clif}"),
+                let opts = vitrail_jit::JitOptions::default();
+                let text = if matches!(d, Dump::Clif) {
+                    vitrail_jit::dump_clif(&m.module, &m.info, b, &opts)
+                } else {
+                    vitrail_jit::dump_asm(&m.module, &m.info, b, &opts)
+                };
+                match text {
+                    Ok(t) => println!("{t}"),
                     Err(e) => println!("// the JIT cannot compile this stage: {e}"),
                 }
             }
             None => println!(
-                "// --dump clif needs a vertex and a fragment shader: resource bindings come from linking"
+                "// --dump {} needs a vertex and a fragment shader: resource bindings come from linking",
+                if matches!(d, Dump::Clif) {
+                    "clif"
+                } else {
+                    "asm"
+                }
             ),
         },
     }

@@ -146,6 +146,25 @@ fn dump_clif_shows_the_jit_kernels() {
 }
 
 #[test]
+fn dump_asm_lists_the_machine_code() {
+    let (code, out, err) = vitrail(&[
+        "check",
+        "--dump",
+        "asm",
+        "shaders/course/phong.vert",
+        "shaders/course/phong.frag",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("---- fragment stage (Asm) ----"), "{out}");
+    // A listing per stage, with the kernel's return among the machine instructions.
+    assert_eq!(out.matches("; ---- kernel ----").count(), 2, "{out}");
+    assert!(out.contains("ret"), "{out}");
+    if cfg!(target_arch = "x86_64") {
+        assert!(out.contains("mulps"), "{out}");
+    }
+}
+
+#[test]
 fn closed_stdout_stops_quietly() {
     // `vitrail check --dump clif … | head -1`: the reader goes away after one line.
     use std::io::{BufRead, BufReader};

@@ -124,6 +124,8 @@ struct Compiled {
     max_unit: Option<u32>,
     desc: codegen::StageDesc,
     clif: String,
+    /// Cranelift's machine code listing (VCode after register allocation), when asked for.
+    asm: String,
 }
 
 fn compile(
@@ -133,6 +135,7 @@ fn compile(
     spec: &Specialisation,
     stage: ShaderStage,
     q: usize,
+    want_asm: bool,
 ) -> Result<Compiled, JitError> {
     let cg = |e: &dyn std::fmt::Display| JitError::Codegen(e.to_string());
     let mut flags = settings::builder();
@@ -171,9 +174,12 @@ fn compile(
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
     let mut clif = ctx.func.display().to_string();
+    let mut asm = String::new();
+    ctx.set_disasm(want_asm);
     ol.jm
         .define_function(id, &mut ctx)
         .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+    take_asm(&ctx, "kernel", &mut asm);
     // Out-of-line functions, including those their bodies request.
     let mut next = 0;
     while next < ol.pending.len() {
@@ -186,9 +192,11 @@ fn compile(
         desc.arena_bytes = desc.arena_bytes.max(bytes);
         clif.push('\n');
         clif.push_str(&ctx.func.display().to_string());
+        ctx.set_disasm(want_asm);
         ol.jm
             .define_function(which.id, &mut ctx)
             .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
+        take_asm(&ctx, &format!("{}", which.id), &mut asm);
     }
     let mut jm = ol.jm;
     jm.finalize_definitions().map_err(|e| cg(&e))?;
@@ -204,7 +212,15 @@ fn compile(
         max_unit: spec.textures.iter().map(|t| t.unit).max(),
         desc,
         clif,
+        asm,
     })
+}
+
+/// Appends the listing of the function just compiled in `ctx` (if disassembly was on).
+fn take_asm(ctx: &cranelift_codegen::Context, name: &str, out: &mut String) {
+    if let Some(v) = ctx.compiled_code().and_then(|c| c.vcode.as_ref()) {
+        out.push_str(&format!("; ---- {name} ----\n{v}\n"));
+    }
 }
 
 fn check_buffers(what: &str, have: usize, need: usize) -> Result<(), KernelError> {
@@ -346,6 +362,7 @@ pub fn vertex_kernel(
         &Specialisation::default(),
         ShaderStage::Vertex,
         q,
+        false,
     )?;
     Ok(Arc::new(JitVertex {
         c,
@@ -375,7 +392,15 @@ pub fn fragment_kernel_specialised(
     spec: &Specialisation,
 ) -> Result<Arc<dyn FragmentKernel>, JitError> {
     let q = check_quads(opts.quads)?;
-    let c = compile(module, info, bindings, spec, ShaderStage::Fragment, q)?;
+    let c = compile(
+        module,
+        info,
+        bindings,
+        spec,
+        ShaderStage::Fragment,
+        q,
+        false,
+    )?;
     Ok(Arc::new(JitFragment { c, quads: q }))
 }
 
@@ -387,6 +412,28 @@ pub fn dump_clif(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<String, JitError> {
+    Ok(dump(module, info, bindings, opts, false)?.clif)
+}
+
+/// The machine code Cranelift emits for the module's first entry point (its VCode listing after
+/// register allocation, kernel first, then out-of-line functions), for `vitrail check --dump
+/// asm`: what to read when counting a kernel's instructions.
+pub fn dump_asm(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+) -> Result<String, JitError> {
+    Ok(dump(module, info, bindings, opts, true)?.asm)
+}
+
+fn dump(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+    want_asm: bool,
+) -> Result<Compiled, JitError> {
     let ep = module
         .entry_points
         .first()
@@ -395,13 +442,13 @@ pub fn dump_clif(
         ShaderStage::Vertex => check_lanes(opts.lanes)?,
         _ => check_quads(opts.quads)?,
     };
-    Ok(compile(
+    compile(
         module,
         info,
         bindings,
         &Specialisation::default(),
         ep.stage,
         q,
-    )?
-    .clif)
+        want_asm,
+    )
 }
