@@ -137,7 +137,11 @@ fn fragment_options(m: &naga::Module) -> vitrail_jit::JitOptions {
 
 /// Builds both kernels of a linked front-end program with `executor`; with the JIT, a stage
 /// it cannot compile runs on the interpreter instead (DESIGN.md: never a crash, a warning).
-pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKernels, String> {
+pub(crate) fn build_kernels(
+    executor: Executor,
+    p: &Program,
+    parallel: bool,
+) -> Result<BuiltKernels, String> {
     let b = &p.interface.bindings;
     let iopts = vitrail_interp::InterpOptions::default();
     let interp_vs = || {
@@ -158,20 +162,31 @@ pub(crate) fn build_kernels(executor: Executor, p: &Program) -> Result<BuiltKern
         Executor::Jit => {
             let jopts = vitrail_jit::JitOptions::default();
             let fs_opts = fragment_options(&p.fragment.module);
-            let vertex =
-                match vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts) {
-                    Ok(k) => k,
-                    Err(e) => {
-                        warnings.push(format!("vertex stage runs on the interpreter: {e}"));
-                        interp_vs()?
-                    }
-                };
-            let fragment = match vitrail_jit::fragment_kernel(
-                &p.fragment.module,
-                &p.fragment.info,
-                b,
-                &fs_opts,
-            ) {
+            let jit_vs = || vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts);
+            let jit_fs =
+                || vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &fs_opts);
+            // The two stages compile independently: with a second thread to spare, the fragment
+            // stage compiles beside the vertex stage (compile + first draw is what a new shader
+            // pair waits for). Same kernels either way.
+            let (vs, fs) = if parallel {
+                std::thread::scope(|s| {
+                    let fs = s.spawn(jit_fs);
+                    let vs = jit_vs();
+                    // A panic there is a compiler bug: it propagates as it would unthreaded.
+                    let fs = fs.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+                    (vs, fs)
+                })
+            } else {
+                (jit_vs(), jit_fs())
+            };
+            let vertex = match vs {
+                Ok(k) => k,
+                Err(e) => {
+                    warnings.push(format!("vertex stage runs on the interpreter: {e}"));
+                    interp_vs()?
+                }
+            };
+            let fragment = match fs {
                 Ok(k) => {
                     fragment_jit = Some(fs_opts);
                     k
@@ -560,7 +575,7 @@ impl Context {
             items: linked.warnings.clone(),
         });
         let fragment_jit;
-        let kernels = match build_kernels(self.executor, &linked) {
+        let kernels = match build_kernels(self.executor, &linked, self.renderer.threads() > 1) {
             Ok(k) => {
                 for w in &k.warnings {
                     log.push_str(&format!("warning: {w}\n"));

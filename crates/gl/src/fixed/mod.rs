@@ -198,7 +198,7 @@ impl Context {
         let (vs, fs) = generate(key, vs, fs);
         let p = vitrail_glsl::link_program(&vs, &fs, opts)
             .map_err(|d| format!("fixed-function stage failed to compile (a vitrail bug):\n{d}"))?;
-        let built = build_kernels(self.executor, &p)?;
+        let built = build_kernels(self.executor, &p, self.renderer.threads() > 1)?;
         let mut arena = vec![0u8; p.interface.arena_size as usize];
         for u in &p.interface.uniforms {
             if let GlslType::Sampler(_) = u.ty
