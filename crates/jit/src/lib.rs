@@ -148,11 +148,12 @@ fn compile(
     let ptr = isa.pointer_type();
     let call_conv = isa.default_call_conv();
     let frontend = isa.frontend_config();
+    let fma = native_fma(&*isa);
     let jm = JITModule::new(JITBuilder::with_isa(
         isa,
         cranelift_module::default_libcall_names(),
     ));
-    let mut ol = codegen::Outlines::new(jm);
+    let mut ol = codegen::Outlines::new(jm)?;
     let mut ctx = ol.jm.make_context();
     ctx.func.signature = codegen::kernel_signature(ptr, call_conv);
     let id = ol
@@ -170,6 +171,7 @@ fn compile(
         ptr,
         call_conv,
         frontend,
+        fma,
     };
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
@@ -198,6 +200,7 @@ fn compile(
             .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
         take_asm(&ctx, &format!("{}", which.id), &mut asm);
     }
+    ol.define_pool()?;
     let mut jm = ol.jm;
     jm.finalize_definitions().map_err(|e| cg(&e))?;
     let p = jm.get_finalized_function(id);
@@ -214,6 +217,20 @@ fn compile(
         clif,
         asm,
     })
+}
+
+/// Whether `isa` lowers CLIF `fma` on `f32x4` to one instruction (x64: `vfmadd*` with AVX and
+/// FMA; otherwise Cranelift would call `fmaf` once per lane).
+fn native_fma(isa: &dyn cranelift_codegen::isa::TargetIsa) -> bool {
+    if isa.name() != "x64" {
+        return false;
+    }
+    let flag = |name: &str| {
+        isa.isa_flags()
+            .iter()
+            .any(|v| v.name == name && v.as_bool() == Some(true))
+    };
+    flag("has_avx") && flag("has_fma")
 }
 
 /// Appends the listing of the function just compiled in `ctx` (if disassembly was on).

@@ -2,8 +2,8 @@
 //! one instruction exists, short inline sequences for the composed ones, a Rust helper for the
 //! transcendental functions (notes §3.4 item 6, phase 1).
 
-use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::types::{F32X4, I32X4};
+use cranelift_codegen::ir::condcodes::{FloatCC, IntCC};
+use cranelift_codegen::ir::types::{F32X4, I32, I32X4};
 use cranelift_codegen::ir::{InstBuilder, MemFlagsData, Value};
 use cranelift_frontend::Variable;
 use naga::{MathFunction as Mf, TypeInner};
@@ -70,18 +70,24 @@ impl Gen<'_, '_> {
         }
     }
 
-    /// sin or cos inline (notes §3.4 item 6, phase 2): Cody–Waite reduction by π/4 in three
-    /// parts and Cephes' single-precision minimax polynomials (≈1 ULP for |x| ≤ 8192). Lanes
-    /// beyond that range (or ±∞) take the Rust helper for the whole component, so the result
-    /// never depends on a reduction that has run out of precision.
+    /// sin or cos inline (notes §3.4 item 6, phase 2): x = j·π/2 + r with j = round(x·2/π)
+    /// and |r| ≤ π/4 (Cody–Waite reduction in Cephes' three parts of π, doubled), then Cephes'
+    /// single-precision minimax polynomials for sin r and cos r, chosen and signed by j mod 4
+    /// (≈1 ULP for |x| ≤ 8192). Lanes beyond that range (or ±∞, NaN) take the Rust helper for
+    /// the whole component, so the result never depends on a reduction that has run out of
+    /// precision.
     fn sin_cos(&mut self, x: &Comp, cos: bool) -> Comp {
         let q: Vec<Value> = x.q.iter().map(|&v| self.sin_cos_lane(v, cos)).collect();
+        // |x| > 8192 as an integer compare of the magnitude bits (the same order for
+        // non-negative floats; NaN is above +∞): one `pand` and one `pcmpgtd`.
         let big: Vec<Value> =
             x.q.iter()
                 .map(|&v| {
-                    let a = self.b.ins().fabs(v);
-                    let lim = self.f_const(8192.0);
-                    self.b.ins().fcmp(FloatCC::GreaterThan, a, lim)
+                    let xi = self.bitcast(I32X4, v);
+                    let m = self.ki(i32::MAX);
+                    let a = self.b.ins().band(xi, m);
+                    let lim = self.ki(8192f32.to_bits() as i32);
+                    self.b.ins().icmp(IntCC::SignedGreaterThan, a, lim)
                 })
                 .collect();
         let vars: Vec<Variable> = q
@@ -110,82 +116,50 @@ impl Gen<'_, '_> {
     }
 
     fn sin_cos_lane(&mut self, x: Value, cos: bool) -> Value {
-        let xi = self.bitcast(I32X4, x);
-        let sign_mask = self.i_const(i32::MIN);
-        let mut sign = self.b.ins().band(xi, sign_mask);
-        let ax = self.b.ins().fabs(x);
-        let fopi = self.f_const(1.273_239_5 /* 4/π */);
-        let y = self.b.ins().fmul(ax, fopi);
-        // y = |x|·4/π ≤ 10431 on every lane whose inline result is kept (|x| ≤ 8192; the others
-        // and ±∞ take the helper), where truncation needs no saturation fix-up. On x86 the plain
-        // `cvttps2dq` gives NaN lanes 0x80000000 instead of 0: the same octant bits below
-        // ((j + 1) & !1 clears bits 1 and 2 in both), and r stays the NaN of |x|; so the result
-        // is bit-identical to `fcvt_to_sint_sat`, at 1 instruction instead of 7.
-        let j = if cfg!(target_arch = "x86_64") {
-            self.b.ins().x86_cvtt2dq(I32X4, y)
-        } else {
-            self.b.ins().fcvt_to_sint_sat(I32X4, y)
-        };
-        let one = self.i_const(1);
-        let j = self.b.ins().iadd(j, one);
-        let not1 = self.i_const(!1);
-        let mut j = self.b.ins().band(j, not1);
-        let yf = self.b.ins().fcvt_from_sint(F32X4, j);
-        let four = self.i_const(4);
-        let two = self.i_const(2);
-        if cos {
-            // cos(x) = sin(x + π/2): shift the octant by 2 and flip the sign rule.
-            j = self.b.ins().isub(j, two);
-            let nj = self.b.ins().bnot(j);
-            let t = self.b.ins().band(nj, four);
-            let sh = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 29);
-            sign = self.b.ins().ishl(t, sh);
-        } else {
-            let t = self.b.ins().band(j, four);
-            let sh = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 29);
-            let t = self.b.ins().ishl(t, sh);
-            sign = self.b.ins().bxor(sign, t);
-        }
-        // Octants where (j & 2) != 0 use the cosine polynomial (for cos, after the shift): bit 1
-        // moved to the sign and spread over the lane, the same mask as `(j & 2) != 0`.
-        let s30 = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 30);
-        let s31 = self.b.ins().iconst(cranelift_codegen::ir::types::I32, 31);
-        let jm = self.b.ins().ishl(j, s30);
-        let use_cos_poly = self.b.ins().sshr(jm, s31);
-        let mut r = ax;
+        // t = x·2/π + 1.5·2²³ rounds x·2/π to the nearest integer j, which then sits in the low
+        // bits of t (|j| ≤ 5216 < 2²² on every lane whose inline result is kept), and
+        // t − 1.5·2²³ = j exactly: no float/int conversions.
+        const MAGIC: f32 = 12_582_912.0;
+        let c = self.kf(std::f32::consts::FRAC_2_PI);
+        let m = self.kf(MAGIC);
+        let t = self.mad(x, c, m);
+        let jf = self.b.ins().fsub(t, m);
+        // r = x − j·π/2 in three parts; j·DPᵢ is exact for |j| < 2¹³ (Cephes' π/4 split).
+        let mut r = x;
         for dp in [-0.785_156_25f32, -2.418_756_5e-4, -3.774_895e-8] {
-            let c = self.f_const(dp);
-            let t = self.b.ins().fmul(yf, c);
-            r = self.b.ins().fadd(r, t);
+            let k = self.kf(2.0 * dp);
+            r = self.mad(jf, k, r);
         }
         let z = self.b.ins().fmul(r, r);
-        // cos polynomial: 1 - z/2 + z² (c0 z² + c1 z + c2)
-        let c0 = self.f_const(2.443_315_7e-5);
-        let c1 = self.f_const(-1.388_731_6e-3);
-        let c2 = self.f_const(4.166_664_6e-2);
-        let p = self.b.ins().fmul(c0, z);
-        let p = self.b.ins().fadd(p, c1);
-        let p = self.b.ins().fmul(p, z);
-        let p = self.b.ins().fadd(p, c2);
-        let zz = self.b.ins().fmul(z, z);
-        let p = self.b.ins().fmul(p, zz);
-        let half = self.f_const(0.5);
-        let hz = self.b.ins().fmul(z, half);
-        let p = self.b.ins().fsub(p, hz);
-        let onef = self.f_const(1.0);
-        let pc = self.b.ins().fadd(p, onef);
-        // sin polynomial: r + r z (s0 z² + s1 z + s2)
-        let s0 = self.f_const(-1.951_529_6e-4);
-        let s1 = self.f_const(8.332_161e-3);
-        let s2 = self.f_const(-1.666_665_5e-1);
-        let p = self.b.ins().fmul(s0, z);
-        let p = self.b.ins().fadd(p, s1);
-        let p = self.b.ins().fmul(p, z);
-        let p = self.b.ins().fadd(p, s2);
-        let p = self.b.ins().fmul(p, z);
-        let p = self.b.ins().fmul(p, r);
-        let ps = self.b.ins().fadd(p, r);
-        let v = self.blend(use_cos_poly, pc, ps);
+        // cos r ≈ 1 + z (−1/2 + z (c2 + z (c1 + z c0)))
+        let mut pc = self.kf(2.443_315_7e-5);
+        for k in [-1.388_731_6e-3, 4.166_664_6e-2, -0.5, 1.0] {
+            let k = self.kf(k);
+            pc = self.mad(pc, z, k);
+        }
+        // sin r ≈ r + r z (s2 + z (s1 + z s0))
+        let s0 = self.kf(-1.951_529_6e-4);
+        let s1 = self.kf(8.332_161e-3);
+        let p = self.mad(z, s0, s1);
+        let s2 = self.kf(-1.666_665_5e-1);
+        let p = self.mad(p, z, s2);
+        let rz = self.b.ins().fmul(r, z);
+        let ps = self.mad(p, rz, r);
+        // sin(j·π/2 + r) is ±sin r for even j, ±cos r for odd j, negative when j & 2; and
+        // cos x = sin(x + π/2): quadrant j + 1.
+        let ti = self.bitcast(I32X4, t);
+        let s31 = self.b.ins().iconst(I32, 31);
+        let odd = self.b.ins().ishl(ti, s31);
+        let (v, q) = if cos {
+            let one = self.ki(1);
+            (self.blend_sign(odd, ps, pc), self.b.ins().iadd(ti, one))
+        } else {
+            (self.blend_sign(odd, pc, ps), ti)
+        };
+        let s30 = self.b.ins().iconst(I32, 30);
+        let q2 = self.b.ins().ishl(q, s30);
+        let sm = self.ki(i32::MIN);
+        let sign = self.b.ins().band(q2, sm);
         let vi = self.bitcast(I32X4, v);
         let vi = self.b.ins().bxor(vi, sign);
         self.bitcast(F32X4, vi)

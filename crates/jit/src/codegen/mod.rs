@@ -29,12 +29,12 @@ use std::rc::Rc;
 
 use cranelift_codegen::ir::types::{F32, F32X4, I8X16, I32, I32X4, I64};
 use cranelift_codegen::ir::{
-    AbiParam, Block, Endianness, InstBuilder, MemFlagsData, SigRef, Signature, StackSlot,
-    StackSlotData, StackSlotKind, Type, Value,
+    AbiParam, Block, Endianness, GlobalValueData, InstBuilder, MemFlagsData, SigRef, Signature,
+    StackSlot, StackSlotData, StackSlotKind, Type, Value,
 };
 use cranelift_codegen::isa::CallConv;
 use cranelift_frontend::{FunctionBuilder, Variable};
-use cranelift_module::FuncId;
+use cranelift_module::{DataDescription, DataId, FuncId, Module as _};
 use naga::{Handle, Module, ShaderStage, TypeInner};
 use vitrail_kernel::{BindingMap, StageIo};
 
@@ -191,6 +191,12 @@ pub(crate) struct Gen<'a, 'b> {
     /// Out-of-line functions of this kernel (and the module that will hold them).
     ol: &'b mut Outlines,
     call_conv: CallConv,
+    /// The ISA has fused multiply-add (`fma` lowers to one `vfmadd`): inline math uses it.
+    fma: bool,
+    /// Address of this kernel's constant pool (`Outlines::pool`), defined in the entry block.
+    kbase: Value,
+    /// The pool address loaded in each block of this function so far (`block_kbase`).
+    kblocks: HashMap<Block, Value>,
 }
 
 /// An out-of-line function: the callee and the globals bound to its image arguments.
@@ -207,6 +213,19 @@ pub(crate) struct Outlines {
     ids: HashMap<OutlineKey, FuncId>,
     /// Calls made by fully inlining a function (saturating), memoised.
     weights: HashMap<Handle<naga::Function>, usize>,
+    /// The constant pool's data object and contents: one splatted 32-bit constant per 16-byte
+    /// slot (`Gen::k_const`), shared by every function of the kernel, defined by `define_pool`.
+    pub(crate) pool_id: DataId,
+    pub(crate) pool: Vec<PoolEntry>,
+}
+
+/// A 16-byte slot of the constant pool.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum PoolEntry {
+    /// A 32-bit constant in all four lanes.
+    Splat(u32),
+    /// The pool's own address (then 8 zero bytes).
+    SelfAddress,
 }
 
 #[derive(Clone, Debug)]
@@ -217,13 +236,45 @@ pub(crate) struct Outlined {
 }
 
 impl Outlines {
-    pub(crate) fn new(jm: cranelift_jit::JITModule) -> Outlines {
-        Outlines {
+    pub(crate) fn new(mut jm: cranelift_jit::JITModule) -> Result<Outlines, JitError> {
+        let pool_id = jm
+            .declare_anonymous_data(false, false)
+            .map_err(|e| JitError::Codegen(e.to_string()))?;
+        Ok(Outlines {
             jm,
             pending: Vec::new(),
             ids: HashMap::new(),
             weights: HashMap::new(),
+            pool_id,
+            pool: Vec::new(),
+        })
+    }
+
+    /// Define the constant pool's contents (after every function of the kernel is translated).
+    pub(crate) fn define_pool(&mut self) -> Result<(), JitError> {
+        let mut d = DataDescription::new();
+        let me = self.jm.declare_data_in_data(self.pool_id, &mut d);
+        let mut bytes = Vec::with_capacity(16 * self.pool.len().max(1));
+        for &e in &self.pool {
+            match e {
+                PoolEntry::Splat(k) => {
+                    for _ in 0..4 {
+                        bytes.extend_from_slice(&k.to_le_bytes());
+                    }
+                }
+                PoolEntry::SelfAddress => {
+                    d.write_data_addr(bytes.len() as u32, me, 0);
+                    bytes.extend_from_slice(&[0; 16]);
+                }
+            }
         }
+        // Never empty (a zero-size object has no address to point at).
+        bytes.resize(bytes.len().max(16), 0);
+        d.define(bytes.into_boxed_slice());
+        d.set_align(16);
+        self.jm
+            .define_data(self.pool_id, &d)
+            .map_err(|e| JitError::Codegen(e.to_string()))
     }
 }
 
@@ -266,6 +317,8 @@ pub(crate) struct Target<'a> {
     pub(crate) ptr: Type,
     pub(crate) call_conv: CallConv,
     pub(crate) frontend: cranelift_codegen::isa::TargetFrontendConfig,
+    /// The ISA has a native fused multiply-add (`fma` is one instruction, not a libcall).
+    pub(crate) fma: bool,
 }
 
 /// Open the entry block of the function `b` builds and set up the per-function state. The
@@ -285,6 +338,13 @@ fn start<'a, 'b>(
     let legacy_ptr = b.ins().load(ptr, flags, params[0], env::OFF_LEGACY);
     let arena_ptr = b.ins().load(ptr, flags, params[0], env::OFF_UNIFORMS);
     let budget = b.ins().load(I64, flags, params[0], env::OFF_LOOP_BUDGET);
+    // The constant pool's address: an absolute relocation (not PC-relative: the JIT may place
+    // data and code far apart). Pure, so the egraph keeps one copy (or drops it if unused).
+    let pool_gv = ol.jm.declare_data_in_func(ol.pool_id, b.func);
+    if let GlobalValueData::Symbol { colocated, .. } = &mut b.func.global_values[pool_gv] {
+        *colocated = false;
+    }
+    let kbase = b.ins().symbol_value(ptr, pool_gv);
     let loop_count = b.declare_var(I64);
     let zero64 = b.ins().iconst(I64, 0);
     b.def_var(loop_count, zero64);
@@ -347,6 +407,9 @@ fn start<'a, 'b>(
         uni_cache: HashMap::new(),
         ol,
         call_conv,
+        fma: t.fma,
+        kbase,
+        kblocks: HashMap::new(),
         desc: StageDesc {
             io: StageIo::default(),
             may_discard: t.info.get_entry_point(ep_index).may_kill,
@@ -489,6 +552,76 @@ impl<'a> Gen<'a, '_> {
         self.uni_splat(Kind::I, s)
     }
 
+    /// A splatted 32-bit constant of vector type `ty` for the internals of inline math, as a
+    /// load from the kernel's constant pool instead of a `vconst`. Cranelift hoists a `vconst`
+    /// out of loops and, with the dozen a sin/cos needs, regalloc spills them and reloads each
+    /// one from the stack before its use. Here every use gets its own pool slot, loaded
+    /// (`readonly`, movable: the egraph places it right before its one user) from a base
+    /// address loaded in the current block (`block_kbase`), so nothing hoists it; the x64 back
+    /// end then folds the single-use load into its user as a memory operand
+    /// (`vfmadd213ps k(%r), …`): no register, no extra instruction.
+    fn k_const(&mut self, ty: Type, bits: u32) -> Value {
+        let Some(kb) = self.block_kbase() else {
+            return self.k_vconst(ty, bits);
+        };
+        let slot = self.ol.pool.len();
+        self.ol.pool.push(PoolEntry::Splat(bits));
+        let flags = MemFlagsData::trusted().with_readonly().with_can_move();
+        self.b.ins().load(ty, flags, kb, 16 * slot as i32)
+    }
+
+    /// The constant pool's address as loaded in the current block (once per block): a plain
+    /// load of a pool slot that holds the pool's own address, one slot per block so that no
+    /// two of these loads are merged (a merge would hoist every constant load out of loops).
+    fn block_kbase(&mut self) -> Option<Value> {
+        const MAX_SLOTS: usize = 1 << 20;
+        let blk = self.b.current_block()?;
+        if let Some(&kb) = self.kblocks.get(&blk) {
+            return Some(kb);
+        }
+        if self.ol.pool.len() >= MAX_SLOTS {
+            return None;
+        }
+        let slot = self.ol.pool.len();
+        self.ol.pool.push(PoolEntry::SelfAddress);
+        let kb = self.b.ins().load(
+            self.ptr,
+            MemFlagsData::trusted(),
+            self.kbase,
+            16 * slot as i32,
+        );
+        self.kblocks.insert(blk, kb);
+        Some(kb)
+    }
+
+    fn k_vconst(&mut self, ty: Type, bits: u32) -> Value {
+        let v = self.i_const(bits as i32);
+        self.bitcast(ty, v)
+    }
+
+    /// `f32x4` splat of `x` from the constant pool (`k_const`).
+    fn kf(&mut self, x: f32) -> Value {
+        self.k_const(F32X4, x.to_bits())
+    }
+
+    /// `i32x4` splat of `x` from the constant pool (`k_const`).
+    fn ki(&mut self, x: i32) -> Value {
+        self.k_const(I32X4, x as u32)
+    }
+
+    /// `a · b + c` for the internals of inline math: one rounding (`fma`) when the ISA has a
+    /// native fused multiply-add, else `fmul` then `fadd`. Never for arithmetic the shader
+    /// wrote (the interpreter does not fuse it, and both executors must agree bit for bit).
+    /// Put a `k_const` in `b` (or `c`): the load then folds into the instruction.
+    fn mad(&mut self, a: Value, b: Value, c: Value) -> Value {
+        if self.fma {
+            self.b.ins().fma(a, b, c)
+        } else {
+            let t = self.b.ins().fmul(a, b);
+            self.b.ins().fadd(t, c)
+        }
+    }
+
     fn comp_const(&mut self, kind: Kind, bits: u32) -> Comp {
         let v = match kind {
             Kind::F => self.f_const(f32::from_bits(bits)),
@@ -523,6 +656,17 @@ impl<'a> Gen<'a, '_> {
         }
         let m = self.bitcast(ty, mask);
         self.b.ins().bitselect(m, a, b)
+    }
+
+    /// `a` where the sign bit of `mask`'s lane is set, else `b` (`mask` is an `i32x4` whose
+    /// other bits are arbitrary): `blendvps` reads only that bit; elsewhere spread it first.
+    fn blend_sign(&mut self, mask: Value, a: Value, b: Value) -> Value {
+        if has_blendv() {
+            return self.blend(mask, a, b);
+        }
+        let s31 = self.b.ins().iconst(I32, 31);
+        let m = self.b.ins().sshr(mask, s31);
+        self.blend(m, a, b)
     }
 
     fn any_lane(&mut self, masks: &[Value]) -> Value {
