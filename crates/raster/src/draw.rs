@@ -1,16 +1,17 @@
-//! One draw, end to end: vertex stage with clip outcodes (parallel) → assembly (sequential) →
-//! passes of up to `pass_prims` primitives, pipelined: while pass k is rasterized by bands of
-//! tiles, pass k + 1 is clipped, set up and binned in contiguous shares, all as work items on
-//! the renderer's pool.
+//! One draw, end to end: vertex stage with clip outcodes (parallel) → passes of up to
+//! `pass_prims` primitives, each cut into work items on the renderer's pool: shares (assemble,
+//! clip, set up and bin a contiguous range of the pass) and bands (rasterize the pass in one
+//! tile row). A thread takes the earliest item whose inputs are ready, so while bands
+//! rasterize pass k, passes k + 1 and k + 2 may be set up ([`SETS`] passes in flight), and no
+//! barrier makes every thread wait for the slowest item of a step.
 //!
 //! Determinism: setting up a primitive depends on that primitive alone; each share bins its own
-//! primitives and a tile reads the shares' bins in share order (so in draw order); a band of
-//! tiles runs pass k + 1 only after pass k (the step barrier); and a pixel's value depends only
-//! on its window coordinates and that order. So neither the thread count, nor the scheduling,
-//! nor the tile size can change a single byte.
+//! primitives and a tile reads the shares' bins in share order (so in draw order); a band
+//! rasterizes pass k + 1 only after pass k; and a pixel's value depends only on its window
+//! coordinates and that order. So neither the thread count, nor the scheduling, nor the tile
+//! size can change a single byte.
 
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex, RwLock};
 
 use vitrail_kernel::KernelError;
 use vitrail_kernel::state::MAX_CLIP_PLANES;
@@ -30,8 +31,8 @@ use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 #[derive(Default)]
 pub(crate) struct Scratch {
     verts: ShadedVertices,
-    /// Two sets of per-share buffers: the pass being rasterized and the one being set up.
-    sets: [Vec<ShareBufs>; 2],
+    /// Per-share buffers of the passes in flight (pass k uses set k % SETS).
+    sets: [Vec<ShareBufs>; SETS],
 }
 
 #[derive(Default)]
@@ -49,6 +50,10 @@ struct Share<'a> {
     /// Primitives assembled (before clipping and culling) in the last pass set up.
     assembled: usize,
 }
+
+/// Passes whose buffers are alive at once: while bands rasterize pass k, passes k + 1 and
+/// k + 2 may be set up.
+const SETS: usize = 3;
 
 /// Below this many primitives per share, a pass is set up as one share.
 const MIN_PRIMS_PER_SHARE: usize = 2048;
@@ -142,7 +147,7 @@ fn draw_with(
         1
     };
     // Builders own the reused buffers for the draw and give them back at the end.
-    let mut sets: [Vec<Share<'_>>; 2] = std::array::from_fn(|k| {
+    let sets: [Vec<RwLock<Share<'_>>>; SETS] = std::array::from_fn(|k| {
         let bufs = &mut scratch.sets[k];
         bufs.resize_with(n_shares, ShareBufs::default);
         bufs.iter_mut()
@@ -150,7 +155,7 @@ fn draw_with(
                 let mut bins = std::mem::take(&mut s.bins);
                 bins.resize_with(n_tiles, Vec::new);
                 bins.truncate(n_tiles);
-                Share {
+                RwLock::new(Share {
                     b: PrimBuilder {
                         ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
                         clipper: clipper(),
@@ -164,13 +169,14 @@ fn draw_with(
                     },
                     bins,
                     assembled: 0,
-                }
+                })
             })
             .collect()
     });
-    let result = run_passes(r, fb, call, &plan, &grid, &el, &mut sets, &mut stats);
+    let result = run_passes(r, fb, call, &plan, &grid, &el, &sets, &mut stats);
     for (k, set) in sets.into_iter().enumerate() {
         for (bufs, s) in scratch.sets[k].iter_mut().zip(set) {
+            let s = s.into_inner().unwrap_or_else(|p| p.into_inner());
             bufs.prims = s.b.prims;
             bufs.arena = s.b.arena;
             bufs.bins = s.bins;
@@ -187,6 +193,104 @@ struct Grid {
     tiles_y: i32,
 }
 
+/// What one work item of a draw does: rasterize pass `pass` in band `band` (one tile row),
+/// or set up share `share` of pass `pass`.
+#[derive(Clone, Copy)]
+enum Item {
+    Raster { pass: usize, band: usize },
+    Setup { pass: usize, share: usize },
+}
+
+/// How a pass is cut into shares.
+#[derive(Clone)]
+struct PassPlan {
+    slots: std::ops::Range<usize>,
+    /// Shares used, primitive slots per share.
+    shares: usize,
+    per_share: usize,
+}
+
+/// Progress of a draw's work items, under the scheduler's lock. An item may start once the
+/// items it reads have finished: setting up pass k reuses the buffers of pass k - SETS (all
+/// its bands rasterized), rasterizing band b of pass k reads every share of pass k and must
+/// follow pass k - 1 in that band. Every dependency is on an earlier item of `items`, so the
+/// earliest item not yet taken can always start once the running ones finish.
+struct Progress {
+    taken: Vec<bool>,
+    /// Items before this one are all taken.
+    first_open: usize,
+    /// Per pass: shares not yet set up, bands not yet rasterized.
+    setup_left: Vec<usize>,
+    raster_left: Vec<usize>,
+    /// Per band: the next pass it may rasterize.
+    band_next: Vec<usize>,
+    /// An item failed or a worker panicked: everyone stops.
+    failed: bool,
+}
+
+impl Progress {
+    fn ready(&self, it: Item) -> bool {
+        match it {
+            Item::Raster { pass, band } => {
+                self.setup_left[pass] == 0 && self.band_next[band] == pass
+            }
+            Item::Setup { pass, .. } => pass < SETS || self.raster_left[pass - SETS] == 0,
+        }
+    }
+
+    /// The earliest item not taken that may start, taken.
+    fn take(&mut self, items: &[Item]) -> Option<usize> {
+        while self.first_open < items.len() && self.taken[self.first_open] {
+            self.first_open += 1;
+        }
+        for (i, &it) in items.iter().enumerate().skip(self.first_open) {
+            if self.taken[i] {
+                continue;
+            }
+            if self.ready(it) {
+                self.taken[i] = true;
+                return Some(i);
+            }
+            // Items after a set-up that cannot start belong to its pass or later ones, which
+            // wait for it (or for what it waits for).
+            if matches!(it, Item::Setup { .. }) {
+                break;
+            }
+        }
+        None
+    }
+
+    fn done(&mut self, it: Item) {
+        match it {
+            Item::Raster { pass, band } => {
+                self.raster_left[pass] -= 1;
+                self.band_next[band] = pass + 1;
+            }
+            Item::Setup { pass, .. } => self.setup_left[pass] -= 1,
+        }
+    }
+}
+
+/// Marks the draw failed if a worker unwinds, so that the others stop waiting.
+struct PanicGuard<'a> {
+    progress: &'a Mutex<Progress>,
+    wake: &'a Condvar,
+}
+
+impl Drop for PanicGuard<'_> {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            let mut g = self.progress.lock().unwrap_or_else(|p| p.into_inner());
+            g.failed = true;
+            self.wake.notify_all();
+        }
+    }
+}
+
+/// Set up, bin and rasterize the draw's passes as work items on the pool: each thread takes
+/// the earliest item whose inputs are ready (see [`Progress`]), so set-up of later passes fills
+/// the time a band of an earlier pass leaves idle, and a thread held up elsewhere delays only
+/// what depends on its item.
 #[allow(clippy::too_many_arguments)]
 fn run_passes(
     r: &Renderer,
@@ -195,47 +299,254 @@ fn run_passes(
     plan: &IoPlan,
     grid: &Grid,
     el: &Elements<'_>,
-    sets: &mut [Vec<Share<'_>>; 2],
+    sets: &[Vec<RwLock<Share<'_>>>; SETS],
     stats: &mut DrawStats,
 ) -> Result<(), KernelError> {
     // Passes are ranges of primitive slots (assembly runs inside the setup shares).
     let mode = call.mode;
     let n_slots = slots(mode, el.len);
     let per_pass = (r.pass_prims() / prims_per_slot(mode)).max(1);
-    let passes: Vec<std::ops::Range<usize>> = (0..n_slots)
+    let n_shares = sets[0].len();
+    let passes: Vec<PassPlan> = (0..n_slots)
         .step_by(per_pass)
-        .map(|k| k..(k + per_pass).min(n_slots))
-        .collect();
-    // Shares used by the pass last set up into each set.
-    let mut used = [0usize; 2];
-    // Step k rasterizes pass k - 1 (if any) while setting up pass k (if any).
-    for k in 0..=passes.len() {
-        let (first, second) = sets.split_at_mut(1);
-        let (setup_set, raster_set) = if k % 2 == 0 {
-            (&mut first[0], &second[0])
-        } else {
-            (&mut second[0], &first[0])
-        };
-        let raster = (k > 0).then(|| &raster_set[..used[(k + 1) % 2]]);
-        let setup = passes.get(k).map(|p| {
-            let n = if p.len() >= 2 * MIN_PRIMS_PER_SHARE {
-                setup_set.len()
+        .map(|k| {
+            let slots = k..(k + per_pass).min(n_slots);
+            let n = if slots.len() >= 2 * MIN_PRIMS_PER_SHARE {
+                n_shares
             } else {
                 1
             };
-            let share = p.len().div_ceil(n);
-            used[k % 2] = p.len().div_ceil(share);
-            (&mut setup_set[..used[k % 2]], p.clone(), share)
-        });
-        if let Some(rs) = raster {
-            stats.primitives_in += rs.iter().map(|s| s.assembled as u64).sum::<u64>();
-            stats.primitives_out += rs.iter().map(|s| s.b.prims.len() as u64).sum::<u64>();
-        }
-        let (shaded, written) = step(r, fb, call, plan, grid, el, raster, setup)?;
-        stats.fragments_shaded += shaded;
-        stats.fragments_written += written;
+            let per_share = slots.len().div_ceil(n);
+            PassPlan {
+                shares: slots.len().div_ceil(per_share),
+                slots,
+                per_share,
+            }
+        })
+        .collect();
+    if passes.is_empty() {
+        return Ok(());
     }
+    let ts = grid.ts;
+    let tiles_x = grid.tiles_x;
+    // Bands of one tile row each: disjoint slices of the framebuffer.
+    let band_px = (ts * grid.w) as usize;
+    let bands: Vec<Mutex<Option<Band<'_>>>> = fb
+        .color
+        .chunks_mut(band_px)
+        .zip(fb.depth.chunks_mut(band_px))
+        .enumerate()
+        .map(|(i, (color, depth))| {
+            Mutex::new(Some(Band {
+                y0: i as i32 * ts,
+                color,
+                depth,
+            }))
+        })
+        .collect();
+    // Step k: the bands of pass k - 1, then the shares of pass k.
+    let mut items = Vec::new();
+    for k in 0..=passes.len() {
+        if k > 0 {
+            items.extend((0..bands.len()).map(|band| Item::Raster { pass: k - 1, band }));
+        }
+        if let Some(p) = passes.get(k) {
+            items.extend((0..p.shares).map(|share| Item::Setup { pass: k, share }));
+        }
+    }
+    let progress = Mutex::new(Progress {
+        taken: vec![false; items.len()],
+        first_open: 0,
+        setup_left: passes.iter().map(|p| p.shares).collect(),
+        raster_left: vec![bands.len(); passes.len()],
+        band_next: vec![0; bands.len()],
+        failed: false,
+    });
+    let wake = Condvar::new();
+    let error: Mutex<Option<(usize, KernelError)>> = Mutex::new(None);
+    let totals = Mutex::new((0u64, 0u64));
+    let counts = Mutex::new((0u64, 0u64));
+    let fs = &*call.kernels.fragment;
+    let ops = FragOps::new(call.state);
+    let early_z = ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth();
+    let run = |_id: usize| {
+        let _guard = PanicGuard {
+            progress: &progress,
+            wake: &wake,
+        };
+        let mut merged: Vec<u32> = Vec::new();
+        let mut finished: Option<Item> = None;
+        loop {
+            let i = {
+                let mut g = progress.lock().unwrap_or_else(|p| p.into_inner());
+                if let Some(it) = finished.take() {
+                    g.done(it);
+                    wake.notify_all();
+                }
+                loop {
+                    if g.failed {
+                        return;
+                    }
+                    if let Some(i) = g.take(&items) {
+                        break i;
+                    }
+                    if g.first_open >= items.len() {
+                        return;
+                    }
+                    g = wake.wait(g).unwrap_or_else(|p| p.into_inner());
+                }
+            };
+            let it = items[i];
+            let outcome = match it {
+                Item::Setup { pass, share } => {
+                    let p = &passes[pass];
+                    let mut s = sets[pass % SETS][share]
+                        .write()
+                        .unwrap_or_else(|p| p.into_inner());
+                    let lo = (p.slots.start + share * p.per_share).min(p.slots.end);
+                    let hi = (lo + p.per_share).min(p.slots.end);
+                    setup_share(&mut s, mode, el, lo..hi, grid);
+                    let mut c = counts.lock().unwrap_or_else(|p| p.into_inner());
+                    c.0 += s.assembled as u64;
+                    c.1 += s.b.prims.len() as u64;
+                    Ok(())
+                }
+                Item::Raster { pass, band } => {
+                    let shares: Vec<_> = sets[pass % SETS][..passes[pass].shares]
+                        .iter()
+                        .map(|s| s.read().unwrap_or_else(|p| p.into_inner()))
+                        .collect();
+                    let ty = band as i32;
+                    let row = (ty * tiles_x) as usize..((ty + 1) * tiles_x) as usize;
+                    let busy = shares
+                        .iter()
+                        .any(|s| s.bins[row.clone()].iter().any(|b| !b.is_empty()));
+                    if busy {
+                        raster_band(
+                            call,
+                            plan,
+                            ops,
+                            early_z,
+                            r.tile_size(),
+                            grid,
+                            &shares,
+                            &bands[band],
+                            &mut merged,
+                            &totals,
+                        )
+                    } else {
+                        Ok(())
+                    }
+                }
+            };
+            match outcome {
+                Ok(()) => finished = Some(it),
+                Err(e) => {
+                    let mut g = error.lock().unwrap_or_else(|p| p.into_inner());
+                    if g.as_ref().is_none_or(|(j, _)| i < *j) {
+                        *g = Some((i, e));
+                    }
+                    drop(g);
+                    let mut g = progress.lock().unwrap_or_else(|p| p.into_inner());
+                    g.failed = true;
+                    wake.notify_all();
+                    return;
+                }
+            }
+        }
+    };
+    let threads = r.pool.threads().min(items.len());
+    if r.pool.broadcast(threads, run).is_err() {
+        return Err(KernelError::Internal("raster worker panicked".into()));
+    }
+    if let Some((_, e)) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    let (shaded, written) = totals.into_inner().unwrap_or_else(|p| p.into_inner());
+    let (assembled, out) = counts.into_inner().unwrap_or_else(|p| p.into_inner());
+    stats.fragments_shaded += shaded;
+    stats.fragments_written += written;
+    stats.primitives_in += assembled;
+    stats.primitives_out += out;
     Ok(())
+}
+
+/// Rasterize one band (tile row) of a pass from its shares' bins, in draw order.
+#[allow(clippy::too_many_arguments)]
+fn raster_band(
+    call: &DrawCall<'_>,
+    plan: &IoPlan,
+    ops: FragOps,
+    early_z: bool,
+    tile_size: u32,
+    grid: &Grid,
+    shares: &[std::sync::RwLockReadGuard<'_, Share<'_>>],
+    band: &Mutex<Option<Band<'_>>>,
+    merged: &mut Vec<u32>,
+    totals: &Mutex<(u64, u64)>,
+) -> Result<(), KernelError> {
+    let ts = grid.ts;
+    let tiles_x = grid.tiles_x;
+    let prims = PrimSet::new(
+        shares
+            .iter()
+            .map(|s| (&s.b.prims[..], &s.b.arena[..]))
+            .collect(),
+    );
+    let starts = prims.starts.clone();
+    debug_assert_eq!(
+        prims.iter().count(),
+        shares.iter().map(|s| s.b.prims.len()).sum::<usize>()
+    );
+    let job = RasterJob {
+        call,
+        plan,
+        ops,
+        prims,
+        early_z,
+        fb_width: grid.w as usize,
+        tile_size,
+    };
+    let mut slot = band.lock().unwrap_or_else(|p| p.into_inner());
+    let Some(band) = slot.as_mut() else {
+        return Err(KernelError::Internal("raster band missing".into()));
+    };
+    let mut worker = Worker::new(&job);
+    let ty = band.y0 / ts;
+    let rows = (band.color.len() / job.fb_width) as i32;
+    let mut result = Ok(());
+    for tx in 0..tiles_x {
+        let t = (ty * tiles_x + tx) as usize;
+        let mut full = shares
+            .iter()
+            .zip(&starts)
+            .filter(|(s, _)| !s.bins[t].is_empty());
+        let bin: &[u32] = match (full.next(), full.next()) {
+            (None, _) => continue,
+            (Some((s, 0)), None) => &s.bins[t],
+            _ => {
+                merged.clear();
+                for (s, &base) in shares.iter().zip(&starts) {
+                    merged.extend(s.bins[t].iter().map(|&l| l + base));
+                }
+                merged
+            }
+        };
+        let tile = PixRect {
+            x0: tx * ts,
+            y0: ty * ts,
+            x1: ((tx + 1) * ts).min(grid.w),
+            y1: ty * ts + rows,
+        };
+        if let Err(e) = worker.tile(band, tile, bin) {
+            result = Err(e);
+            break;
+        }
+    }
+    let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
+    t.0 += worker.shaded;
+    t.1 += worker.written;
+    result
 }
 
 /// Assemble, clip, set up and bin the primitive slots `part` of `el` into `s`.
@@ -270,148 +581,4 @@ fn setup_share(
             }
         }
     }
-}
-
-/// One pipeline step: rasterize the pass in `raster` (its shares, in draw order) by bands of
-/// one tile row, and set up `setup` (shares, the pass, primitives per share), as work items on
-/// the pool. Returns (fragments shaded, fragments written) of the rasterized pass.
-fn step(
-    r: &Renderer,
-    fb: &mut Framebuffer,
-    call: &DrawCall<'_>,
-    plan: &IoPlan,
-    grid: &Grid,
-    el: &Elements<'_>,
-    raster: Option<&[Share<'_>]>,
-    setup: Option<(&mut [Share<'_>], std::ops::Range<usize>, usize)>,
-) -> Result<(u64, u64), KernelError> {
-    let ts = grid.ts;
-    let tiles_x = grid.tiles_x;
-    let shares = raster.unwrap_or(&[]);
-    let prims = PrimSet::new(
-        shares
-            .iter()
-            .map(|s| (&s.b.prims[..], &s.b.arena[..]))
-            .collect(),
-    );
-    let starts = prims.starts.clone();
-    debug_assert_eq!(
-        prims.iter().count(),
-        shares.iter().map(|s| s.b.prims.len()).sum::<usize>()
-    );
-    let busy = |ty: i32| {
-        (0..tiles_x).any(|tx| {
-            let t = (ty * tiles_x + tx) as usize;
-            shares.iter().any(|s| !s.bins[t].is_empty())
-        })
-    };
-    let fs = &*call.kernels.fragment;
-    let ops = FragOps::new(call.state);
-    let job = RasterJob {
-        call,
-        plan,
-        ops,
-        prims,
-        early_z: ops.depth_enabled() && !fs.may_discard() && !fs.writes_depth(),
-        fb_width: fb.width as usize,
-        tile_size: r.tile_size(),
-    };
-    // Bands of one tile row each: disjoint slices of the framebuffer.
-    let band_px = (ts * grid.w) as usize;
-    let bands: Vec<Mutex<Option<Band<'_>>>> = fb
-        .color
-        .chunks_mut(band_px)
-        .zip(fb.depth.chunks_mut(band_px))
-        .enumerate()
-        .filter(|&(i, _)| busy(i as i32))
-        .map(|(i, (color, depth))| {
-            Mutex::new(Some(Band {
-                y0: i as i32 * ts,
-                color,
-                depth,
-            }))
-        })
-        .collect();
-    let (setup_items, part, per_share): (Vec<Mutex<Option<&mut Share<'_>>>>, _, usize) = match setup
-    {
-        Some((s, p, n)) => (s.iter_mut().map(|s| Mutex::new(Some(s))).collect(), p, n),
-        None => (Vec::new(), 0..0, 1),
-    };
-    let n_items = bands.len() + setup_items.len();
-    if n_items == 0 {
-        return Ok((0, 0));
-    }
-    let next = AtomicUsize::new(0);
-    let failed = AtomicBool::new(false);
-    let error: Mutex<Option<(usize, KernelError)>> = Mutex::new(None);
-    let totals = Mutex::new((0u64, 0u64));
-    let run = |_id: usize| {
-        let mut worker: Option<Worker<'_>> = None;
-        let mut merged: Vec<u32> = Vec::new();
-        loop {
-            let i = next.fetch_add(1, Ordering::Relaxed);
-            if i >= n_items || failed.load(Ordering::Relaxed) {
-                break;
-            }
-            if let Some(j) = i.checked_sub(bands.len()) {
-                let taken = setup_items[j].lock().map_or(None, |mut g| g.take());
-                if let Some(s) = taken {
-                    let lo = (part.start + j * per_share).min(part.end);
-                    let hi = (lo + per_share).min(part.end);
-                    setup_share(s, call.mode, el, lo..hi, grid);
-                }
-                continue;
-            }
-            let taken = bands[i].lock().map_or(None, |mut g| g.take());
-            let Some(mut band) = taken else { continue };
-            let worker = worker.get_or_insert_with(|| Worker::new(&job));
-            let ty = band.y0 / ts;
-            let rows = (band.color.len() / job.fb_width) as i32;
-            for tx in 0..tiles_x {
-                let t = (ty * tiles_x + tx) as usize;
-                let mut full = shares
-                    .iter()
-                    .zip(&starts)
-                    .filter(|(s, _)| !s.bins[t].is_empty());
-                let bin: &[u32] = match (full.next(), full.next()) {
-                    (None, _) => continue,
-                    (Some((s, 0)), None) => &s.bins[t],
-                    _ => {
-                        merged.clear();
-                        for (s, &base) in shares.iter().zip(&starts) {
-                            merged.extend(s.bins[t].iter().map(|&l| l + base));
-                        }
-                        &merged
-                    }
-                };
-                let tile = PixRect {
-                    x0: tx * ts,
-                    y0: ty * ts,
-                    x1: ((tx + 1) * ts).min(grid.w),
-                    y1: ty * ts + rows,
-                };
-                if let Err(e) = worker.tile(&mut band, tile, bin) {
-                    failed.store(true, Ordering::Relaxed);
-                    let mut g = error.lock().unwrap_or_else(|p| p.into_inner());
-                    if g.as_ref().is_none_or(|(j, _)| i < *j) {
-                        *g = Some((i, e));
-                    }
-                    break;
-                }
-            }
-        }
-        if let Some(w) = worker {
-            let mut t = totals.lock().unwrap_or_else(|p| p.into_inner());
-            t.0 += w.shaded;
-            t.1 += w.written;
-        }
-    };
-    let threads = r.pool.threads().min(n_items);
-    if r.pool.broadcast(threads, run).is_err() {
-        return Err(KernelError::Internal("raster worker panicked".into()));
-    }
-    if let Some((_, e)) = error.into_inner().unwrap_or_else(|p| p.into_inner()) {
-        return Err(e);
-    }
-    Ok(totals.into_inner().unwrap_or_else(|p| p.into_inner()))
 }
