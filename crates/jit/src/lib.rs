@@ -149,11 +149,12 @@ fn compile(
     let call_conv = isa.default_call_conv();
     let frontend = isa.frontend_config();
     let fma = native_fma(&*isa);
+    let preserve_all = isa.name() == "x64";
     let jm = JITModule::new(JITBuilder::with_isa(
         isa,
         cranelift_module::default_libcall_names(),
     ));
-    let mut ol = codegen::Outlines::new(jm)?;
+    let mut ol = codegen::Outlines::new(jm)?.with_preserve_all(preserve_all);
     let mut ctx = ol.jm.make_context();
     ctx.func.signature = codegen::kernel_signature(ptr, call_conv);
     let id = ol
@@ -200,6 +201,7 @@ fn compile(
             .map_err(|e| JitError::Codegen(format!("{e:?}")))?;
         take_asm(&ctx, &format!("{}", which.id), &mut asm);
     }
+    ol.define_trampolines(&mut ctx, &mut fctx, ptr, call_conv, frontend)?;
     ol.define_pool()?;
     let mut jm = ol.jm;
     jm.finalize_definitions().map_err(|e| cg(&e))?;

@@ -19,32 +19,34 @@ impl Gen<'_, '_> {
         self.blend(c, a, b)
     }
 
+    /// Horner's scheme, `coeffs` from the highest degree down.
     fn poly(&mut self, x: Value, coeffs: &[f32]) -> Value {
-        let mut y = self.f_const(coeffs[0]);
+        let mut y = self.kf(coeffs[0]);
         for &c in &coeffs[1..] {
-            let k = self.f_const(c);
-            let t = self.b.ins().fmul(y, x);
-            y = self.b.ins().fadd(t, k);
+            let k = self.kf(c);
+            y = self.mad(y, x, k);
         }
         y
     }
 
     pub(super) fn exp_lane(&mut self, x0: Value) -> Value {
-        let hi = self.f_const(88.376_26);
-        let lo = self.f_const(-88.376_26);
+        let hi = self.kf(88.376_26);
         let x = self.fsel(FloatCC::GreaterThan, x0, hi, hi, x0);
+        let lo = self.kf(-88.376_26);
         let x = self.fsel(FloatCC::LessThan, x, lo, lo, x);
-        let log2e = self.f_const(std::f32::consts::LOG2_E);
-        let half = self.f_const(0.5);
-        let fx = self.b.ins().fmul(x, log2e);
-        let fx = self.b.ins().fadd(fx, half);
-        let fx = self.b.ins().floor(fx);
-        let c1 = self.f_const(0.693_359_4);
-        let c2 = self.f_const(-2.121_944_4e-4);
-        let t = self.b.ins().fmul(fx, c1);
-        let x = self.b.ins().fsub(x, t);
-        let t = self.b.ins().fmul(fx, c2);
-        let x = self.b.ins().fsub(x, t);
+        // t = x·log2(e) + 1.5·2²³ + 127 rounds x·log2(e) to the nearest integer n, which sits
+        // in the low bits of t as n + 127 ∈ [0, 255] (x is clamped above): t − (1.5·2²³ + 127)
+        // is n exactly, and t's bits shifted left by 23 are those of 2ⁿ (the bits above the
+        // ninth shift out). A NaN lane stays NaN through the polynomial.
+        const MAGIC: f32 = 12_583_039.0;
+        let log2e = self.kf(std::f32::consts::LOG2_E);
+        let m = self.kf(MAGIC);
+        let t = self.mad(x, log2e, m);
+        let fx = self.b.ins().fsub(t, m);
+        let c1 = self.kf(-0.693_359_4);
+        let x = self.mad(fx, c1, x);
+        let c2 = self.kf(2.121_944_4e-4);
+        let x = self.mad(fx, c2, x);
         let z = self.b.ins().fmul(x, x);
         let y = self.poly(
             x,
@@ -57,55 +59,47 @@ impl Gen<'_, '_> {
                 0.5,
             ],
         );
-        let y = self.b.ins().fmul(y, z);
-        let y = self.b.ins().fadd(y, x);
-        let one = self.f_const(1.0);
+        let y = self.mad(y, z, x);
+        let one = self.kf(1.0);
         let y = self.b.ins().fadd(y, one);
-        // fx ∈ [−127, 128] (x was clamped above) or NaN: plain truncation needs no saturation
-        // fix-up. On x86 `cvttps2dq` gives NaN lanes 0x80000000 instead of 0, and
-        // (0x80000000 + 0x7f) << 23 == 0x7f << 23 (the top bit shifts out): the same 2ⁿ, so the
-        // result is bit-identical to `fcvt_to_sint_sat`, at 1 instruction instead of 7.
-        let n = if cfg!(target_arch = "x86_64") {
-            self.b.ins().x86_cvtt2dq(I32X4, fx)
-        } else {
-            self.b.ins().fcvt_to_sint_sat(I32X4, fx)
-        };
-        let bias = self.i_const(0x7f);
-        let n = self.b.ins().iadd(n, bias);
+        let ti = self.bitcast(I32X4, t);
         let sh = self.b.ins().iconst(I32, 23);
-        let n = self.b.ins().ishl(n, sh);
+        let n = self.b.ins().ishl(ti, sh);
         let p2 = self.bitcast(F32X4, n);
         let y = self.b.ins().fmul(y, p2);
-        let inf = self.f_const(f32::INFINITY);
-        let zero = self.f_const(0.0);
-        let over = self.f_const(88.722_84);
-        let under = self.f_const(-87.336_55);
+        let over = self.kf(88.722_84);
+        let inf = self.kf(f32::INFINITY);
         let y = self.fsel(FloatCC::GreaterThan, x0, over, inf, y);
+        let under = self.kf(-87.336_55);
+        let zero = self.kf(0.0);
         self.fsel(FloatCC::LessThan, x0, under, zero, y)
     }
 
     pub(super) fn ln_lane(&mut self, x0: Value) -> Value {
-        let min_norm = self.f_const(f32::MIN_POSITIVE);
+        let min_norm = self.kf(f32::MIN_POSITIVE);
         let x = self.fsel(FloatCC::LessThan, x0, min_norm, min_norm, x0);
         let xi = self.bitcast(I32X4, x);
         let sh = self.b.ins().iconst(I32, 23);
         let e = self.b.ins().ushr(xi, sh);
-        let bias = self.i_const(0x7f);
+        let bias = self.ki(0x7f);
         let e = self.b.ins().isub(e, bias);
-        let mant_mask = self.i_const(!0x7f80_0000);
+        let mant_mask = self.ki(!0x7f80_0000);
         let m = self.b.ins().band(xi, mant_mask);
-        let half_bits = self.i_const(0x3f00_0000);
+        let half_bits = self.ki(0x3f00_0000);
         let m = self.b.ins().bor(m, half_bits);
         let mut x = self.bitcast(F32X4, m);
-        let one = self.f_const(1.0);
         let ef = self.b.ins().fcvt_from_sint(F32X4, e);
+        let one = self.kf(1.0);
         let mut ef = self.b.ins().fadd(ef, one);
         // m in [0.5, 1): below √½ use 2m − 1 and one less in the exponent.
-        let sqrthf = self.f_const(std::f32::consts::FRAC_1_SQRT_2);
+        let sqrthf = self.kf(std::f32::consts::FRAC_1_SQRT_2);
         let small = self.b.ins().fcmp(FloatCC::LessThan, x, sqrthf);
-        let zero = self.f_const(0.0);
+        let zero = self.kf(0.0);
         let tmp = self.blend(small, x, zero);
+        let one = self.kf(1.0);
         x = self.b.ins().fsub(x, one);
+        let zero = self.kf(0.0);
+        let one = self.kf(1.0);
         let dec = self.blend(small, one, zero);
         ef = self.b.ins().fsub(ef, dec);
         x = self.b.ins().fadd(x, tmp);
@@ -125,22 +119,21 @@ impl Gen<'_, '_> {
             ],
         );
         let y = self.b.ins().fmul(y, x);
-        let mut y = self.b.ins().fmul(y, z);
-        let q1 = self.f_const(-2.121_944_4e-4);
-        let t = self.b.ins().fmul(ef, q1);
-        y = self.b.ins().fadd(y, t);
-        let half = self.f_const(0.5);
-        let t = self.b.ins().fmul(z, half);
-        y = self.b.ins().fsub(y, t);
-        let q2 = self.f_const(0.693_359_4);
-        let t = self.b.ins().fmul(ef, q2);
+        let y = self.b.ins().fmul(y, z);
+        let q1 = self.kf(-2.121_944_4e-4);
+        let y = self.mad(ef, q1, y);
+        let mhalf = self.kf(-0.5);
+        let y = self.mad(z, mhalf, y);
         let r = self.b.ins().fadd(x, y);
-        let r = self.b.ins().fadd(r, t);
-        let nan = self.f_const(f32::NAN);
-        let ninf = self.f_const(f32::NEG_INFINITY);
-        let inf = self.f_const(f32::INFINITY);
+        let q2 = self.kf(0.693_359_4);
+        let r = self.mad(ef, q2, r);
+        let inf = self.kf(f32::INFINITY);
         let r = self.fsel(FloatCC::Equal, x0, inf, inf, r);
+        let zero = self.kf(0.0);
+        let ninf = self.kf(f32::NEG_INFINITY);
         let r = self.fsel(FloatCC::Equal, x0, zero, ninf, r);
+        let zero = self.kf(0.0);
+        let nan = self.kf(f32::NAN);
         let r = self.fsel(FloatCC::LessThan, x0, zero, nan, r);
         self.fsel(FloatCC::Unordered, x0, x0, x0, r)
     }
@@ -149,11 +142,13 @@ impl Gen<'_, '_> {
         let l = self.ln_lane(x);
         let t = self.b.ins().fmul(y, l);
         let r = self.exp_lane(t);
-        let one = self.f_const(1.0);
-        let zero = self.f_const(0.0);
+        let zero = self.kf(0.0);
+        let one = self.kf(1.0);
         let r = self.fsel(FloatCC::Equal, y, zero, one, r);
+        let one = self.kf(1.0);
         let r = self.fsel(FloatCC::Equal, x, one, one, r);
-        let nan = self.f_const(f32::NAN);
+        let zero = self.kf(0.0);
+        let nan = self.kf(f32::NAN);
         self.fsel(FloatCC::LessThan, x, zero, nan, r)
     }
 }

@@ -54,13 +54,17 @@ impl Gen<'_, '_> {
             .b
             .ins()
             .iconst(cranelift_codegen::ir::types::I32, 4 * q as i64);
-        let f = self
-            .b
-            .ins()
-            .iconst(self.ptr, env::math_helper as *const () as usize as i64);
-        self.b
-            .ins()
-            .call_indirect(self.math_sig, f, &[opv, buf, pb, po, n]);
+        if let Some(fref) = self.math_trampoline() {
+            self.b.ins().call(fref, &[opv, buf, pb, po, n]);
+        } else {
+            let f = self
+                .b
+                .ins()
+                .iconst(self.ptr, env::math_helper as *const () as usize as i64);
+            self.b
+                .ins()
+                .call_indirect(self.math_sig, f, &[opv, buf, pb, po, n]);
+        }
         let out = (0..self.q)
             .map(|i| self.b.ins().load(F32X4, flags, buf, 32 * q + 16 * i as i32))
             .collect();
@@ -124,10 +128,19 @@ impl Gen<'_, '_> {
         let m = self.kf(MAGIC);
         let t = self.mad(x, c, m);
         let jf = self.b.ins().fsub(t, m);
-        // r = x − j·π/2 in three parts; j·DPᵢ is exact for |j| < 2¹³ (Cephes' π/4 split).
+        // r = x − j·π/2. With fma, in two parts: P1 = f32(π/2) and P2 = f32(π/2 − P1); the
+        // first step x − j·P1 is exact (its exact value is a multiple of min(ulp x, 2⁻²³) below
+        // 1 in magnitude), the second rounds once, and the neglected j·(π/2 − P1 − P2) is below
+        // 10⁻¹¹. Without fma, Cephes' three parts (of π/4, doubled), where each j·DPᵢ is exact
+        // for |j| < 2¹³.
+        let parts: &[f32] = if self.fma {
+            &[-1.570_796_4, 4.371_139e-8]
+        } else {
+            &[-1.570_312_5, -4.837_513e-4, -7.549_79e-8]
+        };
         let mut r = x;
-        for dp in [-0.785_156_25f32, -2.418_756_5e-4, -3.774_895e-8] {
-            let k = self.kf(2.0 * dp);
+        for &dp in parts {
+            let k = self.kf(dp);
             r = self.mad(jf, k, r);
         }
         let z = self.b.ins().fmul(r, r);

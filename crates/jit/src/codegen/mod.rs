@@ -29,12 +29,12 @@ use std::rc::Rc;
 
 use cranelift_codegen::ir::types::{F32, F32X4, I8X16, I32, I32X4, I64};
 use cranelift_codegen::ir::{
-    AbiParam, Block, Endianness, GlobalValueData, InstBuilder, MemFlagsData, SigRef, Signature,
-    StackSlot, StackSlotData, StackSlotKind, Type, Value,
+    AbiParam, Block, Endianness, FuncRef, GlobalValueData, InstBuilder, MemFlagsData, SigRef,
+    Signature, StackSlot, StackSlotData, StackSlotKind, Type, Value,
 };
 use cranelift_codegen::isa::CallConv;
 use cranelift_frontend::{FunctionBuilder, Variable};
-use cranelift_module::{DataDescription, DataId, FuncId, Module as _};
+use cranelift_module::{DataDescription, DataId, FuncId, Linkage, Module as _};
 use naga::{Handle, Module, ShaderStage, TypeInner};
 use vitrail_kernel::{BindingMap, StageIo};
 
@@ -197,6 +197,8 @@ pub(crate) struct Gen<'a, 'b> {
     kbase: Value,
     /// The pool address loaded in each block of this function so far (`block_kbase`).
     kblocks: HashMap<Block, Value>,
+    /// This function's reference to the math helper's preserve-all trampoline, once used.
+    math_fref: Option<FuncRef>,
 }
 
 /// An out-of-line function: the callee and the globals bound to its image arguments.
@@ -217,6 +219,10 @@ pub(crate) struct Outlines {
     /// slot (`Gen::k_const`), shared by every function of the kernel, defined by `define_pool`.
     pub(crate) pool_id: DataId,
     pub(crate) pool: Vec<PoolEntry>,
+    /// `math_helper` behind a `preserve_all` trampoline (`Gen::math_trampoline`), if used.
+    math_pa: Option<FuncId>,
+    /// The ISA supports the `preserve_all` calling convention for the trampoline (x64).
+    preserve_all: bool,
 }
 
 /// A 16-byte slot of the constant pool.
@@ -247,7 +253,49 @@ impl Outlines {
             weights: HashMap::new(),
             pool_id,
             pool: Vec::new(),
+            math_pa: None,
+            preserve_all: false,
         })
+    }
+
+    /// Allow `preserve_all` trampolines (the ISA implements the calling convention).
+    pub(crate) fn with_preserve_all(mut self, yes: bool) -> Outlines {
+        self.preserve_all = yes;
+        self
+    }
+
+    /// Define the math helper's trampoline if a function called it: a `preserve_all` function
+    /// (it saves every register it clobbers, including those the helper call clobbers) whose
+    /// body calls `env::math_helper` under the platform convention.
+    pub(crate) fn define_trampolines(
+        &mut self,
+        ctx: &mut cranelift_codegen::Context,
+        fctx: &mut cranelift_frontend::FunctionBuilderContext,
+        ptr: Type,
+        call_conv: CallConv,
+        frontend: cranelift_codegen::isa::TargetFrontendConfig,
+    ) -> Result<(), JitError> {
+        let Some(id) = self.math_pa else {
+            return Ok(());
+        };
+        self.jm.clear_context(ctx);
+        ctx.func.signature = math_signature(ptr, CallConv::PreserveAll);
+        let mut b = FunctionBuilder::new(&mut ctx.func, fctx);
+        let entry = b.create_block();
+        b.append_block_params_for_function_params(entry);
+        b.switch_to_block(entry);
+        let params = b.block_params(entry).to_vec();
+        let sig = b.import_signature(math_signature(ptr, call_conv));
+        let f = b
+            .ins()
+            .iconst(ptr, env::math_helper as *const () as usize as i64);
+        b.ins().call_indirect(sig, f, &params);
+        b.ins().return_(&[]);
+        b.seal_all_blocks();
+        b.finalize(frontend);
+        self.jm
+            .define_function(id, ctx)
+            .map_err(|e| JitError::Codegen(format!("{e:?}")))
     }
 
     /// Define the constant pool's contents (after every function of the kernel is translated).
@@ -276,6 +324,19 @@ impl Outlines {
             .define_data(self.pool_id, &d)
             .map_err(|e| JitError::Codegen(e.to_string()))
     }
+}
+
+/// `math_helper(op, a, b, out, n)`.
+fn math_signature(ptr: Type, call_conv: CallConv) -> Signature {
+    let mut math = Signature::new(call_conv);
+    math.params.extend([
+        AbiParam::new(I32),
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(ptr),
+        AbiParam::new(I32),
+    ]);
+    math
 }
 
 /// Whether the host (the JIT's target) has SSE4.1's `blendvps`.
@@ -348,15 +409,7 @@ fn start<'a, 'b>(
     let loop_count = b.declare_var(I64);
     let zero64 = b.ins().iconst(I64, 0);
     b.def_var(loop_count, zero64);
-    let mut math = Signature::new(call_conv);
-    math.params.extend([
-        AbiParam::new(I32),
-        AbiParam::new(ptr),
-        AbiParam::new(ptr),
-        AbiParam::new(ptr),
-        AbiParam::new(I32),
-    ]);
-    let math_sig = b.import_signature(math);
+    let math_sig = b.import_signature(math_signature(ptr, call_conv));
     let mut sample = Signature::new(call_conv);
     sample.params.extend([
         AbiParam::new(ptr),
@@ -410,6 +463,7 @@ fn start<'a, 'b>(
         fma: t.fma,
         kbase,
         kblocks: HashMap::new(),
+        math_fref: None,
         desc: StageDesc {
             io: StageIo::default(),
             may_discard: t.info.get_entry_point(ep_index).may_kill,
@@ -656,6 +710,35 @@ impl<'a> Gen<'a, '_> {
         }
         let m = self.bitcast(ty, mask);
         self.b.ins().bitselect(m, a, b)
+    }
+
+    /// A call of `env::math_helper` that clobbers no register (the `preserve_all` trampoline):
+    /// values live across a cold helper call (the sin/cos slow path in a loop) may then stay
+    /// in registers instead of being spilled around the whole loop. `None` where the ISA has
+    /// no such convention (call the helper directly).
+    fn math_trampoline(&mut self) -> Option<FuncRef> {
+        if let Some(f) = self.math_fref {
+            return Some(f);
+        }
+        if !self.ol.preserve_all {
+            return None;
+        }
+        let id = match self.ol.math_pa {
+            Some(id) => id,
+            None => {
+                let sig = math_signature(self.ptr, CallConv::PreserveAll);
+                let id = self
+                    .ol
+                    .jm
+                    .declare_function("math_preserve_all", Linkage::Local, &sig)
+                    .ok()?;
+                self.ol.math_pa = Some(id);
+                id
+            }
+        };
+        let f = self.ol.jm.declare_func_in_func(id, self.b.func);
+        self.math_fref = Some(f);
+        Some(f)
     }
 
     /// `a` where the sign bit of `mask`'s lane is set, else `b` (`mask` is an `i32x4` whose
