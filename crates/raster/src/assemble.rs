@@ -154,11 +154,28 @@ pub(crate) fn assemble_range(
         | PrimitiveMode::Lines
         | PrimitiveMode::LineStrip
         | PrimitiveMode::LineLoop => {}
-        PrimitiveMode::Triangles => {
-            for k in range {
-                tri(3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 2, 0b111);
+        PrimitiveMode::Triangles => match el.indices {
+            // The common indexed case: whole triples of indices (the provoking vertex is the
+            // third), no per-element lookup of the index slice.
+            Some(ix) if 3 * range.end <= ix.len() => {
+                let (triples, _) = ix[3 * range.start..3 * range.end].as_chunks::<3>();
+                let count = el.vertex_count;
+                for &[a, b, c] in triples {
+                    if [a, b, c].iter().all(|&v| (v as usize) < count) {
+                        emit(Assembled::Tri {
+                            v: [a, b, c],
+                            provoking: c,
+                            edges: 0b111,
+                        });
+                    }
+                }
             }
-        }
+            _ => {
+                for k in range {
+                    tri(3 * k, 3 * k + 1, 3 * k + 2, 3 * k + 2, 0b111);
+                }
+            }
+        },
         PrimitiveMode::TriangleStrip => {
             for k in range {
                 // Odd triangles swap their first two vertices so every triangle keeps the

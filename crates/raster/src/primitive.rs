@@ -3,7 +3,7 @@
 
 use crate::assemble::Assembled;
 use crate::clip::{Clipper, MAX_PLANES};
-use crate::setup::{Prim, PrimKind, SetupCtx, WinVertex};
+use crate::setup::{PixRect, Prim, PrimKind, SetupCtx, WinVertex};
 use crate::state::PolygonMode;
 use crate::vertex::ShadedVertices;
 
@@ -14,17 +14,29 @@ pub(crate) struct PrimBuilder<'a> {
     pub(crate) pos: usize,
     pub(crate) prims: Vec<Prim>,
     pub(crate) arena: Vec<f32>,
-    /// Per shaded vertex: its clip outcode, or [`NON_FINITE`] (computed once per vertex, not
-    /// once per triangle using it).
-    pub(crate) codes: &'a [u32],
+    /// Per shaded vertex: its clip outcode and snapped position (computed once per vertex,
+    /// not once per triangle using it); as long as the shaded vertices.
+    pub(crate) snap: &'a [Snap],
     /// Per shaded vertex: its window coordinates when its outcode is 0.
     pub(crate) win: &'a [WinVertex],
-    /// Their snapped x, y.
-    pub(crate) fixed: &'a [[i32; 2]],
+}
+
+/// What set-up reads first of a shaded vertex: its clip outcode (a bit per plane it is
+/// outside of, or [`NON_FINITE`], or [`W_NOT_POSITIVE`]) and, when that is 0, its
+/// `WinVertex::fixed` x, y.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Snap {
+    pub(crate) code: u32,
+    pub(crate) x: i32,
+    pub(crate) y: i32,
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
 pub(crate) const NON_FINITE: u32 = 1 << 31;
+/// Outcode of a vertex inside every plane but with w = 0 (the point (0, 0, 0, 0), which has no
+/// window position): a triangle with only such vertices and unclipped ones is dropped, one
+/// also crossing a plane is clipped (this bit is not a plane).
+pub(crate) const W_NOT_POSITIVE: u32 = 1 << 30;
 
 /// Most vertices of a clipped triangle.
 const MAX_POLY: usize = 3 + MAX_PLANES;
@@ -50,6 +62,36 @@ impl PrimBuilder<'_> {
                 provoking,
                 edges,
             } => {
+                // Vertex v is shaded if v - first < count (= snap.len()).
+                let first = self.verts.first;
+                let at = v.map(|i| (i as usize).wrapping_sub(first));
+                let pv = (provoking as usize).wrapping_sub(first);
+                let (Some(&s0), Some(&s1), Some(&s2)) = (
+                    self.snap.get(at[0]),
+                    self.snap.get(at[1]),
+                    self.snap.get(at[2]),
+                ) else {
+                    return;
+                };
+                if pv >= self.snap.len() {
+                    return;
+                }
+                let codes = [s0.code, s1.code, s2.code];
+                let or = codes[0] | codes[1] | codes[2];
+                if or & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0 {
+                    return;
+                }
+                if or == 0 {
+                    let f = [s0, s1, s2].map(|s| (i64::from(s.x), i64::from(s.y)));
+                    if let Some((area2, bbox)) = self.ctx.triangle_box(f) {
+                        self.unclipped(at, pv, f, area2, bbox, edges);
+                    }
+                    return;
+                }
+                if or == W_NOT_POSITIVE {
+                    // Inside every plane, but a vertex at w = 0: nothing to project.
+                    return;
+                }
                 let verts = self.verts;
                 if let (Some(a), Some(b), Some(c), Some(p)) = (
                     verts.get(v[0]),
@@ -57,10 +99,7 @@ impl PrimBuilder<'_> {
                     verts.get(v[2]),
                     verts.get(provoking),
                 ) {
-                    let first = verts.first;
-                    let at = v.map(|i| i as usize - first);
-                    let codes = at.map(|i| self.codes[i]);
-                    self.triangle([a, b, c], codes, at, p, edges);
+                    self.clipped([a, b, c], or & !W_NOT_POSITIVE, p, edges);
                 }
             }
         }
@@ -137,47 +176,47 @@ impl PrimBuilder<'_> {
         }
     }
 
-    fn triangle(
+    /// A triangle inside every plane (shaded vertex indices `at`, provoking `pv`) whose
+    /// snapped positions `f` may cover a pixel of `bbox` (`SetupCtx::triangle_box`).
+    #[inline(never)]
+    fn unclipped(
         &mut self,
-        v: [&[[f32; 4]]; 3],
-        codes: [u32; 3],
         at: [usize; 3],
-        provoking: &[[f32; 4]],
+        pv: usize,
+        f: [(i64, i64); 3],
+        area2: i64,
+        bbox: PixRect,
         edges: u8,
     ) {
-        if (codes[0] | codes[1] | codes[2]) & NON_FINITE != 0 || codes[0] & codes[1] & codes[2] != 0
-        {
+        // Outcode 0: the vertex stage has the window coordinates.
+        let w = at.map(|i| self.win[i]);
+        let Some((tri, bbox, swapped)) = self.ctx.triangle_setup(w, f, area2, bbox) else {
+            return;
+        };
+        let verts = self.verts;
+        let n = verts.n_out;
+        let vert = |i: usize| &verts.data[i * n..(i + 1) * n];
+        let (v, provoking) = (at.map(vert), vert(pv));
+        // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
+        let front = self.ctx.is_front(if swapped { -1 } else { 1 });
+        let filled = self.ctx.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill);
+        if self.ctx.culled(front) || (!filled && self.non_fill(v, provoking, edges, front)) {
             return;
         }
-        let clip_mask = codes[0] | codes[1] | codes[2];
+        let vs = if swapped { [v[0], v[2], v[1]] } else { v };
+        let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
+        self.prims.push(Prim {
+            bbox,
+            attrs,
+            front,
+            kind: PrimKind::Tri(tri),
+        });
+    }
+
+    /// A triangle crossing the planes of `clip_mask` (and none with all three vertices
+    /// outside).
+    fn clipped(&mut self, v: [&[[f32; 4]]; 3], clip_mask: u32, provoking: &[[f32; 4]], edges: u8) {
         let pos = self.pos;
-        if clip_mask == 0 {
-            // Inside every plane but w = 0 (the point (0, 0, 0, 0)): nothing to project.
-            if !v.iter().all(|v| v[pos][3] > 0.0) {
-                return;
-            }
-            // Outcode 0: the vertex stage has the window coordinates.
-            let w = at.map(|i| self.win[i]);
-            let f = at.map(|i| self.fixed[i].map(i64::from).into());
-            let Some((tri, bbox, swapped)) = self.ctx.triangle_snapped(w, f) else {
-                return;
-            };
-            // A counter-clockwise triangle was not swapped (GL 2.1 §2.14.1 eq. 2.6).
-            let front = self.ctx.is_front(if swapped { -1 } else { 1 });
-            let filled = self.ctx.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill);
-            if self.ctx.culled(front) || (!filled && self.non_fill(v, provoking, edges, front)) {
-                return;
-            }
-            let vs = if swapped { [v[0], v[2], v[1]] } else { v };
-            let attrs = self.ctx.push_attrs(&mut self.arena, vs, provoking, front);
-            self.prims.push(Prim {
-                bbox,
-                attrs,
-                front,
-                kind: PrimKind::Tri(tri),
-            });
-            return;
-        }
         // Clip, then fan the convex polygon from its first vertex.
         let n = self.verts.n_out;
         let poly = self.clipper.clip_polygon(&v, clip_mask);

@@ -261,6 +261,18 @@ pub(crate) struct SetupCtx<'a> {
     /// Whether counter-clockwise (positive window area) / clockwise triangles are culled.
     cull_ccw: bool,
     cull_cw: bool,
+    /// The fragment kernel's varying inputs, in attribute-table order.
+    varyings: Vec<VaryingSrc>,
+}
+
+/// Where a varying of the attribute table comes from (`InSource::Varying`), and its
+/// component count `n` in 1..=4 (`IoPlan::varying_at`).
+#[derive(Clone, Copy)]
+struct VaryingSrc {
+    front: Option<usize>,
+    back: Option<usize>,
+    flat: bool,
+    n: usize,
 }
 
 impl<'a> SetupCtx<'a> {
@@ -300,6 +312,20 @@ impl<'a> SetupCtx<'a> {
             window: ToWindow::new(state),
             cull_ccw: culled(ccw_front),
             cull_cw: culled(!ccw_front),
+            varyings: plan
+                .fs_inputs
+                .iter()
+                .zip(&plan.varying_at)
+                .filter_map(|(src, &(_, n))| match *src {
+                    InSource::Varying { front, back, flat } => Some(VaryingSrc {
+                        front,
+                        back,
+                        flat,
+                        n: n.clamp(1, 4),
+                    }),
+                    _ => None,
+                })
+                .collect(),
         }
     }
 
@@ -334,30 +360,37 @@ impl<'a> SetupCtx<'a> {
         front: bool,
     ) -> u32 {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
-        let base = arena.len() as u32;
-        for (src, &(_, n)) in self.plan.fs_inputs.iter().zip(&self.plan.varying_at) {
-            let InSource::Varying {
-                front: f_slot,
-                back: b_slot,
-                flat,
-            } = *src
-            else {
-                continue;
+        let base = arena.len();
+        // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`).
+        arena.reserve(self.plan.attr_floats);
+        for a in &self.varyings {
+            let slot = if front { a.front } else { a.back };
+            let val = |v: &[[f32; 4]]| match slot {
+                Some(s) => v.get(s).copied().unwrap_or(MISSING),
+                None => MISSING,
             };
-            let slot = if front { f_slot } else { b_slot };
-            let val = |v: &[[f32; 4]]| slot.map_or(MISSING, |s| v[s]);
-            let vals = if flat {
-                [val(provoking); 3]
+            let (v0, v1, v2) = if a.flat {
+                let p = val(provoking);
+                (p, p, p)
             } else {
-                verts.map(val)
+                (val(verts[0]), val(verts[1]), val(verts[2]))
             };
-            let [a, b, c] = vals;
-            // Only the components the fragment kernel declares (n <= 4).
-            for ((&v0, &v1), &v2) in a.iter().zip(&b).zip(&c).take(n) {
-                arena.extend_from_slice(&[v0, v1 - v0, v2 - v0]);
+            // Component c at 3 c: [v0, v1 - v0, v2 - v0].
+            let t: [f32; 12] = std::array::from_fn(|k| match k % 3 {
+                0 => v0[k / 3],
+                1 => v1[k / 3] - v0[k / 3],
+                _ => v2[k / 3] - v0[k / 3],
+            });
+            // Only the components the fragment kernel declares (each length a constant: a few
+            // moves, no copy loop).
+            match a.n {
+                1 => arena.extend_from_slice(&t[..3]),
+                2 => arena.extend_from_slice(&t[..6]),
+                3 => arena.extend_from_slice(&t[..9]),
+                _ => arena.extend_from_slice(&t),
             }
         }
-        base
+        base as u32
     }
 
     /// Set up one triangle of window vertices (any winding). Returns the setup, its pixel
@@ -366,17 +399,16 @@ impl<'a> SetupCtx<'a> {
     /// zero-area triangle or one outside the viewport/scissor.
     #[inline]
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
-        self.triangle_snapped(w, fixed3(&w))
+        let f = fixed3(&w);
+        let (area2, bbox) = self.triangle_box(f)?;
+        self.triangle_setup(w, f, area2, bbox)
     }
 
-    /// [`triangle`](Self::triangle) given the vertices' `WinVertex::fixed` coordinates
-    /// (snapped once per vertex by the vertex stage).
-    #[inline]
-    pub(crate) fn triangle_snapped(
-        &self,
-        w: [WinVertex; 3],
-        f: [(i64, i64); 3],
-    ) -> Option<(TriSetup, PixRect, bool)> {
+    /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
+    /// coordinates alone: zero area, culling, no candidate pixel centre in the viewport and
+    /// scissor. Returns the doubled signed area and the pixel bounds otherwise.
+    #[inline(always)]
+    pub(crate) fn triangle_box(&self, f: [(i64, i64); 3]) -> Option<(i64, PixRect)> {
         let area2 = (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
         if area2 == 0 {
             return None;
@@ -412,13 +444,13 @@ impl<'a> SetupCtx<'a> {
         if bbox.is_empty() {
             return None;
         }
-        self.triangle_setup(w, f, area2, bbox)
+        Some((area2, bbox))
     }
 
-    /// The rest of [`triangle`](Self::triangle) once it may cover a pixel (out of line: most
-    /// triangles of a dense mesh never get here).
+    /// The rest of [`triangle`](Self::triangle) once [`triangle_box`](Self::triangle_box)
+    /// passed (out of line: most triangles of a dense mesh never get here).
     #[inline(never)]
-    fn triangle_setup(
+    pub(crate) fn triangle_setup(
         &self,
         mut w: [WinVertex; 3],
         mut f: [(i64, i64); 3],

@@ -14,11 +14,11 @@ use crate::clip::Clipper;
 use crate::framebuffer::clamp01;
 use crate::interface::IoPlan;
 use crate::pool::Pool;
-use crate::primitive::NON_FINITE;
+use crate::primitive::{NON_FINITE, Snap, W_NOT_POSITIVE};
 use crate::setup::{ToWindow, WinVertex};
 
 /// Shaded vertices `first..first + count`: vertex `v`'s output slot `s` is
-/// `data[(v - first) * n_out + s]`, its clip outcode `codes[v - first]`. Kept by the renderer
+/// `data[(v - first) * n_out + s]`, its clip outcode `snap[v - first].code`. Kept by the renderer
 /// across draws so big meshes do not allocate (and fault in) fresh memory every frame.
 #[derive(Default)]
 pub(crate) struct ShadedVertices {
@@ -26,14 +26,14 @@ pub(crate) struct ShadedVertices {
     pub(crate) count: usize,
     pub(crate) n_out: usize,
     pub(crate) data: Vec<[f32; 4]>,
-    /// Per vertex: its clip outcode, or [`NON_FINITE`].
-    pub(crate) codes: Vec<u32>,
+    /// Per vertex: its clip outcode (with [`NON_FINITE`], [`W_NOT_POSITIVE`]) and, when the
+    /// outcode is 0, its snapped x, y (`WinVertex::fixed`, within ±2^28): what set-up reads of
+    /// every triangle, most of which (in a dense mesh) go no further.
+    pub(crate) snap: Vec<Snap>,
     /// Per vertex with outcode 0 (inside the view volume and every clip plane): its window
     /// coordinates (`ToWindow::apply`, once per vertex rather than once per triangle using
     /// it). Unspecified for other vertices.
     pub(crate) win: Vec<WinVertex>,
-    /// The same vertices' snapped x, y (`WinVertex::fixed`, which is within ±2^28).
-    pub(crate) fixed: Vec<[i32; 2]>,
 }
 
 impl ShadedVertices {
@@ -51,11 +51,9 @@ const MIN_VERTICES_PER_THREAD: usize = 1024;
 /// Vertices per work item (rounded to whole batches).
 const CHUNK_VERTICES: usize = 512;
 
-/// A work item: the outputs and outcodes of one chunk of vertices, taken by one thread.
-type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [u32], Window<'a>)>>;
-
-/// Per-vertex window coordinates and their snapped x, y.
-type Window<'a> = (&'a mut [WinVertex], &'a mut [[i32; 2]]);
+/// A work item: the outputs, outcodes and window coordinates of one chunk of vertices,
+/// taken by one thread.
+type Item<'a> = Mutex<Option<(&'a mut [[f32; 4]], &'a mut [Snap], &'a mut [WinVertex])>>;
 
 /// Shade vertices `first..first + count` into `out` (its buffers are reused).
 pub(crate) fn shade(
@@ -75,21 +73,23 @@ pub(crate) fn shade(
     out.n_out = n_out;
     // Every slot of every vertex is written below: no need to clear what is reused.
     out.data.resize(count * n_out, [0.0; 4]);
-    out.codes.resize(count, 0);
+    out.snap.resize(count, Snap::default());
     out.win.resize(count, WinVertex::default());
-    out.fixed.resize(count, [0; 2]);
     if count == 0 || n_out == 0 {
-        out.codes.fill(NON_FINITE);
+        out.snap.fill(Snap {
+            code: NON_FINITE,
+            x: 0,
+            y: 0,
+        });
         return Ok(());
     }
     let chunk = CHUNK_VERTICES.next_multiple_of(lanes);
     let items: Vec<Item<'_>> = out
         .data
         .chunks_mut(chunk * n_out)
-        .zip(out.codes.chunks_mut(chunk))
+        .zip(out.snap.chunks_mut(chunk))
         .zip(out.win.chunks_mut(chunk))
-        .zip(out.fixed.chunks_mut(chunk))
-        .map(|(((d, c), w), f)| Mutex::new(Some((d, c, (w, f)))))
+        .map(|((d, c), w)| Mutex::new(Some((d, c, w))))
         .collect();
     let threads = pool
         .threads()
@@ -119,7 +119,7 @@ pub(crate) fn shade(
                 clipper,
                 start,
                 data,
-                (codes, win.0, win.1),
+                (codes, win),
                 &mut soa_in,
                 &mut soa_out,
             ) {
@@ -142,7 +142,7 @@ pub(crate) fn shade(
 }
 
 /// Shade vertices `start..` into `out` (a whole number of vertices, `n_out` slots each) and
-/// their outcodes, window coordinates and snapped x, y into `codes`, `win`, `fixed`.
+/// their outcodes and snapped x, y into `snap`, their window coordinates into `win`.
 #[allow(clippy::too_many_arguments)]
 fn shade_range(
     call: &DrawCall<'_>,
@@ -150,7 +150,7 @@ fn shade_range(
     clipper: &Clipper,
     start: usize,
     out: &mut [[f32; 4]],
-    (codes, win, fixed): (&mut [u32], &mut [WinVertex], &mut [[i32; 2]]),
+    (snap, win): (&mut [Snap], &mut [WinVertex]),
     soa_in: &mut [f32],
     soa_out: &mut [f32],
 ) -> Result<(), KernelError> {
@@ -218,13 +218,19 @@ fn shade_range(
             } else {
                 NON_FINITE
             };
-            codes[done + l] = code;
+            let mut s = Snap { code, x: 0, y: 0 };
             if let (0, Some(p)) = (code, pos) {
-                let w = to_window.apply(dst[p]);
-                let (x, y) = w.fixed();
-                win[done + l] = w;
-                fixed[done + l] = [x as i32, y as i32];
+                // Inside every plane, so w >= |z| >= 0: only (0, 0, 0, 0) has no projection.
+                if dst[p][3] > 0.0 {
+                    let w = to_window.apply(dst[p]);
+                    let (x, y) = w.fixed();
+                    win[done + l] = w;
+                    (s.x, s.y) = (x as i32, y as i32);
+                } else {
+                    s.code = W_NOT_POSITIVE;
+                }
             }
+            snap[done + l] = s;
         }
         done += n;
     }
