@@ -38,7 +38,7 @@ fn a_vertex_at_w_zero_drops_its_triangle_whether_or_not_another_vertex_is_clippe
         win(0.0, 16.0, w, h),
     ];
     let reference = hits(w, h, &full, None);
-    assert!(reference.iter().any(|&r| r == 1));
+    assert!(reference.contains(&1));
     for third in [inside[1], behind, far_right] {
         let mut pos = vec![origin, inside[0], third];
         pos.extend_from_slice(&full);
