@@ -184,7 +184,11 @@ impl Gen<'_, '_> {
             self.arena_ptr
         };
         let sty = if kind == Kind::F { F32 } else { I32 };
-        let flags = MemFlagsData::trusted().with_readonly();
+        // Uniform and legacy state memory is never written during a call, and every address is
+        // in bounds (clamped indices; `call` checks the arena size): the load may move, so the
+        // egraph drops unused ones (a whole `gl_LightSource[0]` read for one field), merges
+        // repeated ones and hoists them out of loops.
+        let flags = MemFlagsData::trusted().with_readonly().with_can_move();
         // Uniform indices: one scalar load for the whole batch.
         let scalar_idx: Option<Vec<Value>> = dyns
             .iter()
