@@ -215,13 +215,7 @@ impl<'a> Worker<'a> {
     ) -> Result<(), KernelError> {
         // Small triangles (the common case of dense meshes): per-quad tests straight away.
         if (r.x1 - r.x0) <= SMALL && (r.y1 - r.y0) <= SMALL {
-            for qy in (r.y0 & !1..r.y1).step_by(2) {
-                for qx in (r.x0 & !1..r.x1).step_by(2) {
-                    let live = rect_mask(r, qx, qy) & edge_mask(t, qx, qy);
-                    self.emit(band, prim, qx, qy, live)?;
-                }
-            }
-            return Ok(());
+            return self.quads_of(band, prim, t, r);
         }
         for by in (r.y0 & !(BLOCK - 1)..r.y1).step_by(BLOCK as usize) {
             'block: for bx in (r.x0 & !(BLOCK - 1)..r.x1).step_by(BLOCK as usize) {
@@ -245,15 +239,53 @@ impl<'a> Worker<'a> {
                     }
                     full &= v.iter().all(|&v| v > e.thresh);
                 }
+                if !full {
+                    self.quads_of(band, prim, t, c)?;
+                    continue;
+                }
                 for qy in (c.y0 & !1..c.y1).step_by(2) {
                     for qx in (c.x0 & !1..c.x1).step_by(2) {
-                        let mut live = rect_mask(c, qx, qy);
-                        if !full {
-                            live &= edge_mask(t, qx, qy);
-                        }
-                        self.emit(band, prim, qx, qy, live)?;
+                        self.emit(band, prim, qx, qy, rect_mask(c, qx, qy))?;
                     }
                 }
+            }
+        }
+        Ok(())
+    }
+
+    /// The quads of `r` (at most `SMALL` or `BLOCK` pixels square) with per-quad edge tests:
+    /// in 32-bit lanes stepped from the rectangle's corner when the edge values there fit
+    /// (always, for the small triangles of dense meshes), else from the 64-bit edge functions.
+    /// Same coverage either way: integer steps are exact.
+    #[inline(always)]
+    fn quads_of(
+        &mut self,
+        band: &mut Band<'_>,
+        prim: PrimRef<'a>,
+        t: &TriSetup,
+        r: PixRect,
+    ) -> Result<(), KernelError> {
+        let (ox, oy) = (r.x0 & !1, r.y0 & !1);
+        let Some(mut rows) = EdgeLanes::new(t, ox, oy, r.x1 - ox, r.y1 - oy) else {
+            for qy in (oy..r.y1).step_by(2) {
+                for qx in (ox..r.x1).step_by(2) {
+                    let live = rect_mask(r, qx, qy) & edge_mask(t, qx, qy);
+                    self.emit(band, prim, qx, qy, live)?;
+                }
+            }
+            return Ok(());
+        };
+        for qy in (oy..r.y1).step_by(2) {
+            let mut cur = rows.v;
+            for qx in (ox..r.x1).step_by(2) {
+                let live = rect_mask(r, qx, qy) & covered4(&cur);
+                self.emit(band, prim, qx, qy, live)?;
+                for (v, &s) in cur.iter_mut().zip(&rows.step_x) {
+                    *v = v.add(s);
+                }
+            }
+            for (v, &s) in rows.v.iter_mut().zip(&rows.step_y) {
+                *v = v.add(s);
             }
         }
         Ok(())
@@ -571,6 +603,72 @@ fn rect_mask(r: PixRect, qx: i32, qy: i32) -> u32 {
     m
 }
 
+/// Four i32 lanes (one per pixel of a quad), in one SSE register (`wide`: safe SIMD).
+#[derive(Clone, Copy)]
+struct I4(wide::i32x4);
+
+impl I4 {
+    #[inline(always)]
+    fn new(a: [i32; 4]) -> I4 {
+        I4(wide::i32x4::new(a))
+    }
+    #[inline(always)]
+    fn add(self, o: I4) -> I4 {
+        I4(self.0 + o.0)
+    }
+    #[inline(always)]
+    fn or(self, o: I4) -> I4 {
+        I4(self.0 | o.0)
+    }
+    /// Bit i set where lane i is negative.
+    #[inline(always)]
+    fn negative(self) -> u32 {
+        self.0.move_mask() as u32
+    }
+}
+
+/// The three edge functions of a triangle on the four pixels of the quad at a rectangle's
+/// corner, as `E - thresh - 1` (a pixel is inside iff all three are >= 0), with their steps to
+/// the next quad right and up. Only built when no value over the rectangle can leave i32.
+struct EdgeLanes {
+    v: [I4; 3],
+    step_x: [I4; 3],
+    step_y: [I4; 3],
+}
+
+impl EdgeLanes {
+    /// Edge lanes for quads from (ox, oy) over `w` x `h` pixels, or `None` if some value
+    /// might not fit in an i32 (huge triangles' far edges: the 64-bit path takes those).
+    #[inline(always)]
+    fn new(t: &TriSetup, ox: i32, oy: i32, w: i32, h: i32) -> Option<EdgeLanes> {
+        let mut v = [I4::new([0; 4]); 3];
+        let mut step_x = v;
+        let mut step_y = v;
+        // Every value computed (the steps past the last quad of a row or column included) is
+        // base + i a + j b with 0 <= i <= w + 2, 0 <= j <= h + 2.
+        let (w, h) = (i64::from(w) + 2, i64::from(h) + 2);
+        for (k, e) in t.edges.iter().enumerate() {
+            let base = e.at(ox, oy) - e.thresh - 1;
+            let reach = base.abs() + e.a.abs() * w + e.b.abs() * h;
+            if reach > i64::from(i32::MAX) {
+                return None;
+            }
+            // Each of these is at most `reach` in magnitude.
+            let (b0, a, b) = (base as i32, e.a as i32, e.b as i32);
+            v[k] = I4::new([b0, b0 + a, b0 + b, b0 + a + b]);
+            step_x[k] = I4::new([2 * a; 4]);
+            step_y[k] = I4::new([2 * b; 4]);
+        }
+        Some(EdgeLanes { v, step_x, step_y })
+    }
+}
+
+/// Lanes inside all three edges: those where no edge value is negative (sign bit of the OR).
+#[inline(always)]
+fn covered4(v: &[I4; 3]) -> u32 {
+    !v[0].or(v[1]).or(v[2]).negative() & 0xf
+}
+
 /// Lanes of the quad at (qx, qy) inside all three edges (the fill rule of `setup`).
 #[inline]
 fn edge_mask(t: &TriSetup, qx: i32, qy: i32) -> u32 {
@@ -670,4 +768,95 @@ fn other_weights(prim: &Prim, qx: i32, qy: i32) -> (QuadWeights, F4) {
         point: pc.map(F4::new),
     };
     (w, F4::new(z))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::setup::Edge;
+
+    /// A small xorshift generator: the test is reproducible without a dependency.
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn range(&mut self, lo: i64, hi: i64) -> i64 {
+            lo + (self.next() % (hi - lo) as u64) as i64
+        }
+    }
+
+    fn tri(edges: [Edge; 3]) -> TriSetup {
+        TriSetup {
+            edges,
+            ref_px: (0, 0),
+            q1: Default::default(),
+            q2: Default::default(),
+            s: Default::default(),
+            z: Default::default(),
+        }
+    }
+
+    /// The 32-bit stepped lanes give the 64-bit edge functions' coverage on every quad of the
+    /// rectangle, and decline (64-bit path) only when a value could leave i32.
+    #[test]
+    fn stepped_i32_lanes_match_the_i64_edge_functions() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let (mut stepped, mut declined) = (0, 0);
+        for case in 0..20_000 {
+            // Coefficients from tiny to large, so both paths are exercised.
+            let scale = [1 << 6, 1 << 12, 1 << 20, 1 << 28][case % 4];
+            let edge = |rng: &mut Rng| Edge {
+                a: rng.range(-scale, scale),
+                b: rng.range(-scale, scale),
+                c: rng.range(-scale * 64, scale * 64),
+                thresh: rng.range(-2, 1),
+            };
+            let t = tri([edge(&mut rng), edge(&mut rng), edge(&mut rng)]);
+            let x0 = rng.range(-20, 40) as i32;
+            let y0 = rng.range(-20, 40) as i32;
+            let r = PixRect {
+                x0,
+                y0,
+                x1: x0 + rng.range(1, 17) as i32,
+                y1: y0 + rng.range(1, 17) as i32,
+            };
+            let (ox, oy) = (r.x0 & !1, r.y0 & !1);
+            let Some(mut rows) = EdgeLanes::new(&t, ox, oy, r.x1 - ox, r.y1 - oy) else {
+                declined += 1;
+                // Declining is only allowed when some value really is out of i32's range.
+                let far = t.edges.iter().any(|e| {
+                    let v = e.at(ox, oy) - e.thresh - 1;
+                    v.abs() + (e.a.abs() + e.b.abs()) * 20 > i64::from(i32::MAX) / 4
+                });
+                assert!(far, "case {case}: small values declined");
+                continue;
+            };
+            stepped += 1;
+            for qy in (oy..r.y1).step_by(2) {
+                let mut cur = rows.v;
+                for qx in (ox..r.x1).step_by(2) {
+                    assert_eq!(
+                        covered4(&cur),
+                        edge_mask(&t, qx, qy),
+                        "case {case}, quad ({qx}, {qy})"
+                    );
+                    for (v, &s) in cur.iter_mut().zip(&rows.step_x) {
+                        *v = v.add(s);
+                    }
+                }
+                for (v, &s) in rows.v.iter_mut().zip(&rows.step_y) {
+                    *v = v.add(s);
+                }
+            }
+        }
+        assert!(
+            stepped > 5_000 && declined > 1_000,
+            "{stepped} stepped, {declined} declined"
+        );
+    }
 }
