@@ -130,6 +130,13 @@ pub(crate) struct Worker<'a> {
     stamp_stride: usize,
     /// Some fragment input is a varying: the perspective weights are needed.
     varyings: bool,
+    /// The interpolated components the fragment kernel reads: (component index in a
+    /// primitive's attribute table, which holds `[v0, v1 - v0, v2 - v0]` per component;
+    /// fragment input group of its lanes for the batch's first quad).
+    comps: Vec<(u32, u32)>,
+    /// The built-in input slots (`gl_FragCoord`, `gl_FrontFacing`, `gl_PointCoord`) and
+    /// their slot numbers. Zero slots are not listed: their lanes stay 0.
+    builtins: Vec<(InSource, usize)>,
     /// The fragment kernel's depth output slot, if it writes depth.
     depth_slot: Option<usize>,
     pub(crate) shaded: u64,
@@ -143,6 +150,18 @@ impl<'a> Worker<'a> {
         let quads = fs.quads();
         let lanes = 4 * quads;
         let stamp_stride = job.tile_size as usize / 2;
+        let mut comps = Vec::new();
+        let mut builtins = Vec::new();
+        let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_at);
+        for (j, (&src, &(off, n))) in slots.enumerate() {
+            match src {
+                // Only the n components the kernel reads (e.g. not a vec3's fourth).
+                InSource::Varying { .. } => comps
+                    .extend((0..n).map(|c| ((off / 3 + c) as u32, ((4 * j + c) * quads) as u32))),
+                InSource::Zero => {}
+                _ => builtins.push((src, j)),
+            }
+        }
         Worker {
             job,
             lanes,
@@ -164,6 +183,8 @@ impl<'a> Worker<'a> {
                 .fs_inputs
                 .iter()
                 .any(|s| matches!(s, InSource::Varying { .. })),
+            comps,
+            builtins,
             depth_slot: if fs.writes_depth() {
                 job.plan.fs_depth
             } else {
@@ -406,23 +427,21 @@ impl<'a> Worker<'a> {
             self.shaded += live4(quad.live);
             let (prim, arena) = quad.prim;
             let w = quad_weights(prim, quad.x, quad.y, self.varyings);
-            // Slot j's component c for this quad's lanes is group `(4 j + c) quads + q`; one
-            // match per slot gives all four components, stored together.
-            let slots = job.plan.fs_inputs.iter().zip(&job.plan.varying_at);
-            for (j, (src, &(off, n))) in slots.enumerate() {
+            // Component c of slot j for this quad's lanes is group `(4 j + c) quads + q`.
+            if !self.comps.is_empty() {
+                let t = arena
+                    .get(prim.attrs as usize..)
+                    .and_then(|t| t.get(..job.plan.attr_floats))
+                    .expect("the arena holds the primitive's attribute table");
+                let (t, _) = t.as_chunks::<3>();
+                for &(k, g) in &self.comps {
+                    let [v0, d1, d2] = t[k as usize];
+                    fs_in[g as usize + q] = lerp4(v0, d1, d2, &w).to_array();
+                }
+            }
+            for &(src, j) in &self.builtins {
                 let at = j * 4 * quads + q;
-                let v = match *src {
-                    InSource::Varying { .. } => {
-                        // Only the n components the kernel reads (e.g. not a vec3's fourth).
-                        let t = &arena[prim.attrs as usize + off..];
-                        match n {
-                            1 => lerp_slot::<1>(t, &w, fs_in, at, quads),
-                            2 => lerp_slot::<2>(t, &w, fs_in, at, quads),
-                            3 => lerp_slot::<3>(t, &w, fs_in, at, quads),
-                            _ => lerp_slot::<4>(t, &w, fs_in, at, quads),
-                        }
-                        continue;
-                    }
+                let v = match src {
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
                     InSource::FragCoord => {
                         let (x, y) = lanes_xy(quad.x as f32 + 0.5, quad.y as f32 + 0.5);
@@ -437,7 +456,8 @@ impl<'a> Worker<'a> {
                     InSource::PointCoord => {
                         [w.point[0], w.point[1], F4::splat(0.0), F4::splat(0.0)]
                     }
-                    InSource::Zero => [F4::splat(0.0); 4],
+                    // Varyings are in `comps`; zero slots stay as `new` wrote them.
+                    InSource::Varying { .. } | InSource::Zero => continue,
                 };
                 for (c, v) in v.into_iter().enumerate() {
                     fs_in[at + c * quads] = v.to_array();
@@ -562,26 +582,6 @@ fn write_quad(
 #[inline(always)]
 fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> F4 {
     F4::splat(v0) + w.p1 * F4::splat(d1) + w.p2 * F4::splat(d2)
-}
-
-/// Interpolate the N components of a varying whose table (`[v0, v1 - v0, v2 - v0]` per
-/// component) starts `t`, into groups `at + c quads` of the fragment input buffer.
-#[inline(always)]
-fn lerp_slot<const N: usize>(
-    t: &[f32],
-    w: &QuadWeights,
-    fs_in: &mut [[f32; 4]],
-    at: usize,
-    quads: usize,
-) {
-    let t: &[[f32; 3]; N] = t
-        .as_chunks::<3>()
-        .0
-        .first_chunk::<N>()
-        .expect("the attribute table holds N components");
-    for (c, t) in t.iter().enumerate() {
-        fs_in[at + c * quads] = lerp4(t[0], t[1], t[2], w).to_array();
-    }
 }
 
 /// Lanes of the quad at (qx, qy) inside `r`.
