@@ -398,9 +398,9 @@ impl Context {
         if indices.is_empty() || !self.has_vertex_array() {
             return Ok(());
         }
-        let (lo, hi) = indices
-            .iter()
-            .fold((u32::MAX, 0), |(lo, hi), &i| (lo.min(i), hi.max(i)));
+        let Some((lo, hi)) = vitrail_raster::index_bounds(indices) else {
+            return Ok(());
+        };
         let res = self.resolve_program(call)?;
         let n = (hi - lo) as usize + 1;
         self.fetch(call, &res.kernels, lo as usize, n, &mut bufs.attribs)?;

@@ -44,6 +44,14 @@ impl Elements<'_> {
         match self.indices {
             None => (self.len > 0).then(|| (0, self.len - 1)),
             Some(ix) => {
+                // Usually every index is valid: the plain bounds, without the per-index filter.
+                match index_bounds(&ix[..self.len]) {
+                    None => return None,
+                    Some((lo, hi)) if (hi as usize) < self.vertex_count => {
+                        return Some((lo as usize, hi as usize));
+                    }
+                    Some(_) => {}
+                }
                 let valid = ix[..self.len]
                     .iter()
                     .map(|&v| v as usize)
@@ -53,6 +61,27 @@ impl Elements<'_> {
             }
         }
     }
+}
+
+/// The smallest and largest of `ix` (`None` if empty), in lanes of 16 that the compiler can
+/// keep in vector registers (a big mesh has millions of indices, scanned once per draw).
+pub fn index_bounds(ix: &[u32]) -> Option<(u32, u32)> {
+    const L: usize = 16;
+    let (chunks, rest) = ix.as_chunks::<L>();
+    let mut lo = [u32::MAX; L];
+    let mut hi = [0u32; L];
+    for c in chunks {
+        for k in 0..L {
+            lo[k] = lo[k].min(c[k]);
+            hi[k] = hi[k].max(c[k]);
+        }
+    }
+    let fold = |(a, b): (u32, u32), &v: &u32| (a.min(v), b.max(v));
+    let init = (
+        lo.iter().fold(u32::MAX, |a, &v| a.min(v)),
+        hi.iter().fold(0, |a, &v| a.max(v)),
+    );
+    (!ix.is_empty()).then(|| rest.iter().fold(init, fold))
 }
 
 /// How many primitive *slots* `mode` has over `n` elements: slot k is the k-th primitive of
@@ -358,5 +387,41 @@ mod tests {
         assemble(PrimitiveMode::Triangles, &el, |p| out.push(p));
         assert_eq!(out.len(), 1);
         assert_eq!(el.range(), Some((0, 2)));
+    }
+
+    #[test]
+    fn index_bounds_and_ranges_match_a_plain_scan() {
+        let mut seed = 12345u32;
+        let mut next = move || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            seed
+        };
+        assert_eq!(super::index_bounds(&[]), None);
+        for len in [1, 2, 15, 16, 17, 31, 32, 33, 100, 1000] {
+            for spread in [1u32, 7, 1000, u32::MAX] {
+                let ix: Vec<u32> = (0..len).map(|_| next() % spread.max(1)).collect();
+                let lo = *ix.iter().min().unwrap();
+                let hi = *ix.iter().max().unwrap();
+                assert_eq!(super::index_bounds(&ix), Some((lo, hi)), "{len} {spread}");
+                // Vertex counts around the largest index: the valid ones only.
+                for vc in [hi as usize + 1, hi as usize, 3, 0] {
+                    let el = Elements {
+                        indices: Some(&ix),
+                        len: ix.len(),
+                        vertex_count: vc,
+                    };
+                    let valid: Vec<usize> = ix
+                        .iter()
+                        .map(|&v| v as usize)
+                        .filter(|&v| v < vc)
+                        .collect();
+                    let want = valid
+                        .iter()
+                        .min()
+                        .map(|&lo| (lo, *valid.iter().max().unwrap()));
+                    assert_eq!(el.range(), want, "{len} {spread} {vc}");
+                }
+            }
+        }
     }
 }

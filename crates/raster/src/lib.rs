@@ -44,6 +44,7 @@ mod state;
 mod tile;
 mod vertex;
 
+pub use assemble::index_bounds;
 pub use framebuffer::{Framebuffer, float_to_unorm8};
 pub use state::{
     Blend, BlendEquation, BlendFactor, CompareFunc, Face, FrontFace, PolygonMode, PrimitiveMode,
