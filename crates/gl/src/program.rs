@@ -123,15 +123,15 @@ pub(crate) struct BuiltKernels {
     pub(crate) fragment_jit: Option<vitrail_jit::JitOptions>,
 }
 
-/// The JIT options of a fragment stage.
-fn fragment_options(m: &naga::Module) -> vitrail_jit::JitOptions {
-    let jopts = vitrail_jit::JitOptions::default();
-    // Loops are where 4 quads per call pay (64-iteration sin/cos: -18 % time per frame
-    // against 2 quads, measured side by side); straight-line shaders, whose batches are
-    // often partial at triangle edges, are as fast or faster with 2.
+/// The JIT options of a fragment stage: 4 quads per call. A batch gathers quads of several
+/// primitives, so it is full but at a tile's end, and the per-call work (uniform values,
+/// prologue, the rasterizer's batch bookkeeping) is shared by more pixels. Measured in
+/// instructions at 512x384, 1 thread, against 2 quads: trivial full-screen shader −12 %, Phong
+/// 20k −0.9 %, jour/nuit −0.4 % (whole run); 64-iteration sin/cos −18 % time per frame.
+fn fragment_options() -> vitrail_jit::JitOptions {
     vitrail_jit::JitOptions {
-        quads: if has_loop(m) { 4 } else { jopts.quads },
-        ..jopts
+        quads: 4,
+        ..vitrail_jit::JitOptions::default()
     }
 }
 
@@ -161,7 +161,7 @@ pub(crate) fn build_kernels(
         },
         Executor::Jit => {
             let jopts = vitrail_jit::JitOptions::default();
-            let fs_opts = fragment_options(&p.fragment.module);
+            let fs_opts = fragment_options();
             let jit_vs = || vitrail_jit::vertex_kernel(&p.vertex.module, &p.vertex.info, b, &jopts);
             let jit_fs =
                 || vitrail_jit::fragment_kernel(&p.fragment.module, &p.fragment.info, b, &fs_opts);
@@ -204,21 +204,6 @@ pub(crate) fn build_kernels(
         warnings,
         fragment_jit,
     })
-}
-
-/// Whether any function of `m` contains a loop.
-fn has_loop(m: &naga::Module) -> bool {
-    fn block(b: &naga::Block) -> bool {
-        b.iter().any(|s| match s {
-            naga::Statement::Loop { .. } => true,
-            naga::Statement::Block(b) => block(b),
-            naga::Statement::If { accept, reject, .. } => block(accept) || block(reject),
-            naga::Statement::Switch { cases, .. } => cases.iter().any(|c| block(&c.body)),
-            _ => false,
-        })
-    }
-    m.functions.iter().any(|(_, f)| block(&f.body))
-        || m.entry_points.iter().any(|e| block(&e.function.body))
 }
 
 fn log_of(d: &Diagnostics) -> String {
