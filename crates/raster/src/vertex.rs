@@ -166,18 +166,24 @@ fn shade_range(
         let n = lanes.min(vertices - done);
         let v0 = start + done;
         match call.attribs.get(v0 * n_in..(v0 + n) * n_in) {
-            Some(src) => {
-                // Slot s of the batch is 4 rows of `lanes` floats, one per component.
-                for (s, rows) in soa_in.chunks_exact_mut(4 * lanes).take(n_in).enumerate() {
-                    let (c0, rest) = rows.split_at_mut(lanes);
-                    let (c1, rest) = rest.split_at_mut(lanes);
-                    let (c2, c3) = rest.split_at_mut(lanes);
-                    let lanes_of = c0.iter_mut().zip(c1).zip(c2).zip(c3);
-                    for ((((x, y), z), w), a) in lanes_of.zip(src.iter().skip(s).step_by(n_in)) {
-                        (*x, *y, *z, *w) = (a[0], a[1], a[2], a[3]);
+            Some(src) => match lanes {
+                4 => gather::<4>(src, n_in, soa_in),
+                8 => gather::<8>(src, n_in, soa_in),
+                16 => gather::<16>(src, n_in, soa_in),
+                _ => {
+                    // Slot s of the batch is 4 rows of `lanes` floats, one per component.
+                    for (s, rows) in soa_in.chunks_exact_mut(4 * lanes).take(n_in).enumerate() {
+                        let (c0, rest) = rows.split_at_mut(lanes);
+                        let (c1, rest) = rest.split_at_mut(lanes);
+                        let (c2, c3) = rest.split_at_mut(lanes);
+                        let lanes_of = c0.iter_mut().zip(c1).zip(c2).zip(c3);
+                        for ((((x, y), z), w), a) in lanes_of.zip(src.iter().skip(s).step_by(n_in))
+                        {
+                            (*x, *y, *z, *w) = (a[0], a[1], a[2], a[3]);
+                        }
                     }
                 }
-            }
+            },
             None => {
                 for l in 0..n {
                     let v = v0 + l;
@@ -197,13 +203,22 @@ fn shade_range(
         }
         vs.run(&call.env, soa_in, soa_out, n)?;
         let batch = &mut out[done * n_out..(done + n) * n_out];
-        for (s, rows) in soa_out.chunks_exact(4 * lanes).take(n_out).enumerate() {
-            let (c0, rest) = rows.split_at(lanes);
-            let (c1, rest) = rest.split_at(lanes);
-            let (c2, c3) = rest.split_at(lanes);
-            let lanes_of = c0.iter().zip(c1).zip(c2).zip(c3);
-            for ((((&x, &y), &z), &w), o) in lanes_of.zip(batch.iter_mut().skip(s).step_by(n_out)) {
-                *o = [x, y, z, w];
+        match lanes {
+            4 => scatter::<4>(soa_out, n_out, batch),
+            8 => scatter::<8>(soa_out, n_out, batch),
+            16 => scatter::<16>(soa_out, n_out, batch),
+            _ => {
+                for (s, rows) in soa_out.chunks_exact(4 * lanes).take(n_out).enumerate() {
+                    let (c0, rest) = rows.split_at(lanes);
+                    let (c1, rest) = rest.split_at(lanes);
+                    let (c2, c3) = rest.split_at(lanes);
+                    let lanes_of = c0.iter().zip(c1).zip(c2).zip(c3);
+                    for ((((&x, &y), &z), &w), o) in
+                        lanes_of.zip(batch.iter_mut().skip(s).step_by(n_out))
+                    {
+                        *o = [x, y, z, w];
+                    }
+                }
             }
         }
         for l in 0..n {
@@ -235,4 +250,29 @@ fn shade_range(
         done += n;
     }
     Ok(())
+}
+
+/// AoS attributes of up to `L` vertices (`n_in` slots each) into the kernel's SoA input batch
+/// (slot s, component c, lane l at `(4 s + c) L + l`), with the batch width a constant.
+fn gather<const L: usize>(src: &[[f32; 4]], n_in: usize, soa: &mut [f32]) {
+    let (rows, _) = soa.as_chunks_mut::<L>();
+    let (slots, _) = rows.as_chunks_mut::<4>();
+    for (l, attrs) in (0..L).zip(src.chunks_exact(n_in)) {
+        for (a, slot) in attrs.iter().zip(slots.iter_mut()) {
+            for (c, row) in slot.iter_mut().enumerate() {
+                row[l] = a[c];
+            }
+        }
+    }
+}
+
+/// The kernel's SoA output batch back to AoS (`n_out` slots per vertex), batch width `L`.
+fn scatter<const L: usize>(soa: &[f32], n_out: usize, out: &mut [[f32; 4]]) {
+    let (rows, _) = soa.as_chunks::<L>();
+    let (slots, _) = rows.as_chunks::<4>();
+    for (l, dst) in (0..L).zip(out.chunks_exact_mut(n_out)) {
+        for (o, slot) in dst.iter_mut().zip(slots) {
+            *o = [slot[0][l], slot[1][l], slot[2][l], slot[3][l]];
+        }
+    }
 }
