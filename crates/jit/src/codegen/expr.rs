@@ -221,9 +221,8 @@ impl<'a> Gen<'a, '_> {
                     Some(match (op, k) {
                         (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
                         (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
-                        (UnaryOperator::LogicalNot | UnaryOperator::BitwiseNot, _) => {
-                            g.b.ins().bnot(x)
-                        }
+                        (UnaryOperator::LogicalNot, _) => g.scalar_not(x),
+                        (UnaryOperator::BitwiseNot, _) => g.b.ins().bnot(x),
                     })
                 }) {
                     return Ok(out);

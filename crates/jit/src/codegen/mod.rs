@@ -199,6 +199,8 @@ pub(crate) struct Gen<'a, 'b> {
     kblocks: HashMap<Block, Value>,
     /// This function's reference to the math helper's preserve-all trampoline, once used.
     math_fref: Option<FuncRef>,
+    /// Scalar masks made from an `i8` comparison: (comparison, negated) (`brif_mask`).
+    cond_of: HashMap<Value, (Value, bool)>,
 }
 
 /// An out-of-line function: the callee and the globals bound to its image arguments.
@@ -464,6 +466,7 @@ fn start<'a, 'b>(
         kbase,
         kblocks: HashMap::new(),
         math_fref: None,
+        cond_of: HashMap::new(),
         desc: StageDesc {
             io: StageIo::default(),
             may_discard: t.info.get_entry_point(ep_index).may_kill,
@@ -588,7 +591,47 @@ impl<'a> Gen<'a, '_> {
     /// `i8` comparison result -> `i32` mask (0 or -1).
     fn scalar_mask(&mut self, c: Value) -> Value {
         let w = self.b.ins().uextend(I32, c);
-        self.b.ins().ineg(w)
+        let m = self.b.ins().ineg(w);
+        self.cond_of.insert(m, (c, false));
+        m
+    }
+
+    /// The logical not of a scalar mask (`bnot`), remembering the comparison it came from.
+    fn scalar_not(&mut self, m: Value) -> Value {
+        let r = self.b.ins().bnot(m);
+        if let Some(&(c, neg)) = self.cond_of.get(&m) {
+            self.cond_of.insert(r, (c, !neg));
+        }
+        r
+    }
+
+    /// `brif` on a uniform scalar mask: on the `i8` comparison it was made from when known
+    /// (`cmp; jcc` instead of materialising the mask, inverting it and testing it).
+    fn brif_mask(&mut self, m: Value, yes: Block, no: Block) {
+        let c = match self.cond_of.get(&m) {
+            Some(&(c, false)) => c,
+            Some(&(c, true)) => self.complement(c).unwrap_or(m),
+            None => m,
+        };
+        self.b.ins().brif(c, yes, &[], no, &[]);
+    }
+
+    /// The comparison that is true exactly when comparison `c` is false (same operands).
+    fn complement(&mut self, c: Value) -> Option<Value> {
+        use cranelift_codegen::ir::condcodes::CondCode as _;
+        use cranelift_codegen::ir::{InstructionData, ValueDef};
+        let ValueDef::Result(inst, 0) = self.b.func.dfg.value_def(c) else {
+            return None;
+        };
+        match self.b.func.dfg.insts[inst] {
+            InstructionData::IntCompare { cond, args, .. } => {
+                Some(self.b.ins().icmp(cond.complement(), args[0], args[1]))
+            }
+            InstructionData::FloatCompare { cond, args, .. } => {
+                Some(self.b.ins().fcmp(cond.complement(), args[0], args[1]))
+            }
+            _ => None,
+        }
     }
 
     fn mask_const(&mut self, v: bool) -> Value {

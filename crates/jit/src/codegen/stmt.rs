@@ -167,7 +167,7 @@ impl<'a> Gen<'a, '_> {
                 let yes = self.b.create_block();
                 let no = self.b.create_block();
                 let after = self.b.create_block();
-                self.b.ins().brif(c, yes, &[], no, &[]);
+                self.brif_mask(c, yes, no);
                 for (blk, body) in [(yes, accept), (no, reject)] {
                     self.b.switch_to_block(blk);
                     self.full = saved_full;
@@ -203,7 +203,7 @@ impl<'a> Gen<'a, '_> {
                     Some(cond) => {
                         let c = self.eval(fr, *cond)?;
                         let c = self.force_scalar(&c.0[0]);
-                        self.b.ins().brif(c, exit, &[], header, &[]);
+                        self.brif_mask(c, exit, header);
                     }
                     None => {
                         self.b.ins().jump(header, &[]);
