@@ -128,6 +128,14 @@ struct Compiled {
     asm: String,
 }
 
+/// Which listing a compile keeps for the `vitrail check --dump` options (none for kernels).
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Listing {
+    None,
+    Clif,
+    Asm,
+}
+
 fn compile(
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
@@ -135,11 +143,21 @@ fn compile(
     spec: &Specialisation,
     stage: ShaderStage,
     q: usize,
-    want_asm: bool,
+    listing: Listing,
 ) -> Result<Compiled, JitError> {
+    let want_asm = listing == Listing::Asm;
     let cg = |e: &dyn std::fmt::Display| JitError::Codegen(e.to_string());
     let mut flags = settings::builder();
     flags.set("opt_level", "speed").map_err(|e| cg(&e))?;
+    // Cranelift's IR verifier is a third of a kernel's compile time: it runs in debug builds
+    // (every test), where a codegen bug shows as an error and the interpreter takes over,
+    // and not in release builds, where compile time is what a new shader pair waits for.
+    let verify = if cfg!(debug_assertions) {
+        "true"
+    } else {
+        "false"
+    };
+    flags.set("enable_verifier", verify).map_err(|e| cg(&e))?;
     flags.set("is_pic", "false").map_err(|e| cg(&e))?;
     let isa = cranelift_native::builder()
         .map_err(|e| JitError::Codegen(e.to_string()))?
@@ -176,7 +194,12 @@ fn compile(
     };
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
-    let mut clif = ctx.func.display().to_string();
+    // The CLIF text only for `dump_clif`: printing it costs a tenth of a compile.
+    let mut clif = if listing == Listing::Clif {
+        ctx.func.display().to_string()
+    } else {
+        String::new()
+    };
     let mut asm = String::new();
     ctx.set_disasm(want_asm);
     ol.jm
@@ -193,8 +216,10 @@ fn compile(
         let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
         let bytes = codegen::translate_outlined(&t, b, &mut ol, &which)?;
         desc.arena_bytes = desc.arena_bytes.max(bytes);
-        clif.push('\n');
-        clif.push_str(&ctx.func.display().to_string());
+        if !clif.is_empty() {
+            clif.push('\n');
+            clif.push_str(&ctx.func.display().to_string());
+        }
         ctx.set_disasm(want_asm);
         ol.jm
             .define_function(which.id, &mut ctx)
@@ -381,7 +406,7 @@ pub fn vertex_kernel(
         &Specialisation::default(),
         ShaderStage::Vertex,
         q,
-        false,
+        Listing::None,
     )?;
     Ok(Arc::new(JitVertex {
         c,
@@ -418,7 +443,7 @@ pub fn fragment_kernel_specialised(
         spec,
         ShaderStage::Fragment,
         q,
-        false,
+        Listing::None,
     )?;
     Ok(Arc::new(JitFragment { c, quads: q }))
 }
@@ -431,7 +456,7 @@ pub fn dump_clif(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<String, JitError> {
-    Ok(dump(module, info, bindings, opts, false)?.clif)
+    Ok(dump(module, info, bindings, opts, Listing::Clif)?.clif)
 }
 
 /// The machine code Cranelift emits for the module's first entry point (its VCode listing after
@@ -443,7 +468,7 @@ pub fn dump_asm(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<String, JitError> {
-    Ok(dump(module, info, bindings, opts, true)?.asm)
+    Ok(dump(module, info, bindings, opts, Listing::Asm)?.asm)
 }
 
 fn dump(
@@ -451,7 +476,7 @@ fn dump(
     info: &naga::valid::ModuleInfo,
     bindings: &BindingMap,
     opts: &JitOptions,
-    want_asm: bool,
+    listing: Listing,
 ) -> Result<Compiled, JitError> {
     let ep = module
         .entry_points
@@ -468,6 +493,6 @@ fn dump(
         &Specialisation::default(),
         ep.stage,
         q,
-        want_asm,
+        listing,
     )
 }
