@@ -675,3 +675,55 @@ void main() { o = vec4(exp(a.x), log(a.y), pow(a.z, a.w), 0.0); }";
         }
     }
 }
+
+#[test]
+fn min_max_against_constants_and_negation_keep_their_nan_and_zero_rules() {
+    // max(x, 0.0) / min(x, 1.0) with a constant second operand skip the NaN fix-up for it: a
+    // NaN x still gives the constant (minNum/maxNum), as with a variable operand; -x flips
+    // the sign bit only (-0.0, NaN stays NaN).
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+void main() { o = vec4(max(a.x, 0.0), min(a.x, 1.0), clamp(a.x, -0.5, 0.5), -a.x); }";
+    let vals = [
+        f32::NAN,
+        -0.0,
+        0.0,
+        -3.0,
+        0.25,
+        7.0,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+    ];
+    for q in [1, 2, 4] {
+        let k = fs(src, &BindingMap::default(), q);
+        let io = k.io().clone();
+        let lanes = 4 * q;
+        let x = |l: usize| vals[l % vals.len()];
+        let inp = inputs(&io, lanes, |_, _, l| x(l));
+        let mut out = vec![0.0; 4 * lanes];
+        let env = Env::new(Vec::new());
+        k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+            .unwrap();
+        for l in 0..lanes {
+            let v = x(l);
+            let got = |c| output(&io, &out, IoKind::Location(0), c, l, lanes);
+            // f32::max/min ignore a NaN operand (IEEE maxNum/minNum), as GLSL GPUs do.
+            let want = [
+                v.max(0.0),
+                v.min(1.0),
+                vitrail_kernel::math::clamp(v, -0.5, 0.5),
+            ];
+            for (c, w) in want.iter().enumerate() {
+                let g = got(c);
+                assert!(g == *w, "q={q} x={v} comp {c}: got {g} want {w}");
+            }
+            let n = got(3);
+            assert!(
+                n.to_bits() == (-v).to_bits() || (v.is_nan() && n.is_nan()),
+                "q={q} x={v}: -x gave {n}"
+            );
+            assert!(!got(0).is_nan() && !got(1).is_nan() && !got(2).is_nan());
+        }
+    }
+}

@@ -219,7 +219,7 @@ impl<'a> Gen<'a, '_> {
                 let v = self.eval(fr, expr)?;
                 if let Some(out) = self.scalar_map(&v, None, |g, k, x| {
                     Some(match (op, k) {
-                        (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
+                        (UnaryOperator::Negate, Kind::F) => g.fneg_v(x),
                         (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
                         (UnaryOperator::LogicalNot, _) => g.scalar_not(x),
                         (UnaryOperator::BitwiseNot, _) => g.b.ins().bnot(x),
@@ -228,7 +228,7 @@ impl<'a> Gen<'a, '_> {
                     return Ok(out);
                 }
                 self.map1(&v, |g, k, x| match (op, k) {
-                    (UnaryOperator::Negate, Kind::F) => g.b.ins().fneg(x),
+                    (UnaryOperator::Negate, Kind::F) => g.fneg_v(x),
                     (UnaryOperator::Negate, _) => g.b.ins().ineg(x),
                     (UnaryOperator::LogicalNot | UnaryOperator::BitwiseNot, _) => g.b.ins().bnot(x),
                 })

@@ -21,6 +21,9 @@ impl Gen<'_, '_> {
     fn fmin(&mut self, a: Value, b: Value) -> Value {
         let c = self.b.ins().fcmp(FloatCC::LessThan, a, b);
         let r = self.blend(c, a, b);
+        if self.is_number_const(b) {
+            return r;
+        }
         let nan_b = self.b.ins().fcmp(FloatCC::Unordered, b, b);
         self.blend(nan_b, a, r)
     }
@@ -28,8 +31,30 @@ impl Gen<'_, '_> {
     fn fmax(&mut self, a: Value, b: Value) -> Value {
         let c = self.b.ins().fcmp(FloatCC::LessThan, b, a);
         let r = self.blend(c, a, b);
+        if self.is_number_const(b) {
+            return r;
+        }
         let nan_b = self.b.ins().fcmp(FloatCC::Unordered, b, b);
         self.blend(nan_b, a, r)
+    }
+
+    /// `v` is a splat of a float constant that is not NaN (`max(x, 0.0)` then needs no NaN
+    /// fix-up for its second operand: the comparison alone gives the same result).
+    fn is_number_const(&self, v: Value) -> bool {
+        use cranelift_codegen::ir::{InstructionData, Opcode, ValueDef};
+        let Some(&s) = self.scal.get(&v) else {
+            return false;
+        };
+        let ValueDef::Result(inst, 0) = self.b.func.dfg.value_def(s) else {
+            return false;
+        };
+        match self.b.func.dfg.insts[inst] {
+            InstructionData::UnaryIeee32 {
+                opcode: Opcode::F32const,
+                imm,
+            } => !f32::from_bits(imm.bits()).is_nan(),
+            _ => false,
+        }
     }
 
     fn call_math(&mut self, op: MathOp, a: &Comp, b: Option<&Comp>) -> Comp {

@@ -696,6 +696,16 @@ impl<'a> Gen<'a, '_> {
         self.bitcast(ty, v)
     }
 
+    /// `-x`: a sign flip, as `fneg` (which x64 lowers to three instructions, making the sign
+    /// mask each time) for scalars, as an `xor` with the pool's sign mask for vectors.
+    fn fneg_v(&mut self, x: Value) -> Value {
+        if self.b.func.dfg.value_type(x) != F32X4 {
+            return self.b.ins().fneg(x);
+        }
+        let m = self.kf(-0.0);
+        self.b.ins().bxor(x, m)
+    }
+
     /// `f32x4` splat of `x` from the constant pool (`k_const`).
     fn kf(&mut self, x: f32) -> Value {
         self.k_const(F32X4, x.to_bits())
