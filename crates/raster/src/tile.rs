@@ -296,18 +296,53 @@ impl<'a> Worker<'a> {
             }
             return Ok(());
         };
-        for qy in (oy..r.y1).step_by(2) {
-            let mut cur = rows.v;
-            for qx in (ox..r.x1).step_by(2) {
-                let live = rect_mask(r, qx, qy) & covered4(&cur);
-                self.emit(band, prim, qx, qy, live)?;
-                for (v, &s) in cur.iter_mut().zip(&rows.step_x) {
-                    *v = v.add(s);
+        // Quads per row: qx = ox, ox + 2, … < x1 (at most 5 for the callers' 8-pixel squares).
+        let n = (r.x1 - ox + 1) / 2;
+        if n > 16 {
+            for qy in (oy..r.y1).step_by(2) {
+                let mut cur = rows.v;
+                for qx in (ox..r.x1).step_by(2) {
+                    let live = rect_mask(r, qx, qy) & covered4(&cur);
+                    self.emit(band, prim, qx, qy, live)?;
+                    step(&mut cur, &rows.step_x);
                 }
+                step(&mut rows.v, &rows.step_y);
             }
-            for (v, &s) in rows.v.iter_mut().zip(&rows.step_y) {
-                *v = v.add(s);
+            return Ok(());
+        }
+        // The rectangle's left and right pixel columns, as masks on a row's 4-bit quad masks
+        // packed in a word (quad i in bits 4 i..4 i + 4).
+        let mut cols = (1u64 << (4 * n)) - 1;
+        if ox < r.x0 {
+            cols &= !0b0101;
+        }
+        if ox + 2 * (n - 1) + 1 >= r.x1 {
+            cols &= !(0b1010 << (4 * (n - 1)));
+        }
+        for qy in (oy..r.y1).step_by(2) {
+            // A whole row's coverage first, without branches, then only its covered quads.
+            let mut cur = rows.v;
+            let mut word = 0u64;
+            for i in 0..n {
+                word |= u64::from(covered4(&cur)) << (4 * i);
+                step(&mut cur, &rows.step_x);
             }
+            // The bottom and top pixel rows, the same for the row's quads (`rect_mask`).
+            let mut rows_in = 0b1111u64;
+            if qy < r.y0 {
+                rows_in &= 0b1100;
+            }
+            if qy + 1 >= r.y1 {
+                rows_in &= 0b0011;
+            }
+            word &= cols & (rows_in * 0x1111_1111_1111_1111);
+            while word != 0 {
+                let i = word.trailing_zeros() / 4;
+                let live = (word >> (4 * i)) as u32 & 0xf;
+                word &= !(0xf << (4 * i));
+                self.emit(band, prim, ox + 2 * i as i32, qy, live)?;
+            }
+            step(&mut rows.v, &rows.step_y);
         }
         Ok(())
     }
@@ -660,6 +695,14 @@ impl EdgeLanes {
             step_y[k] = I4::new([2 * b; 4]);
         }
         Some(EdgeLanes { v, step_x, step_y })
+    }
+}
+
+/// The three edges' lanes moved by one quad (`d`: a row's or a column's step).
+#[inline(always)]
+fn step(v: &mut [I4; 3], d: &[I4; 3]) {
+    for (v, &d) in v.iter_mut().zip(d) {
+        *v = v.add(d);
     }
 }
 
