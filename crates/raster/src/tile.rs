@@ -506,6 +506,7 @@ impl<'a> Worker<'a> {
         let (out, _) = self.fs_out.as_chunks::<4>();
         let w = job.fb_width;
         let plain = job.ops.is_plain();
+        let pairs = plain && w % 2 == 0;
         let color_base = job.plan.fs_color.map(|s| s * 4 * quads);
         if plain {
             // All lanes' colours at once: one contiguous run of `lanes` floats per channel.
@@ -532,7 +533,23 @@ impl<'a> Worker<'a> {
             };
             let x = quad.x as usize;
             let row0 = (quad.y - band.y0) as usize * w;
-            if plain {
+            if pairs {
+                // An even width and an even x: the quad's rows are pixel pairs `p0` and
+                // `p0 + w / 2` of the band seen two pixels at a time.
+                let p0 = (row0 + x) / 2;
+                let (cp, _) = band.color.as_chunks_mut::<2>();
+                let (dp, _) = band.depth.as_chunks_mut::<2>();
+                if let (Ok([c0, c1]), Ok([d0, d1])) = (
+                    cp.get_disjoint_mut([p0, p0 + w / 2]),
+                    dp.get_disjoint_mut([p0, p0 + w / 2]),
+                ) {
+                    let (px, _) = self.px.as_chunks::<4>();
+                    self.written +=
+                        job.ops
+                            .plain_quad(px[q], z, mask, [c0, c1], [d0, d1], job.early_z);
+                    continue;
+                }
+            } else if plain {
                 // Both rows hold two pixels from x on (the second may be the next row's first
                 // pixel when x + 1 is the right edge: that lane is not live and not touched).
                 let (lo_c, hi_c) = band.color.split_at_mut(row0 + w);
