@@ -506,7 +506,7 @@ impl<'a> Worker<'a> {
         let (out, _) = self.fs_out.as_chunks::<4>();
         let w = job.fb_width;
         let plain = job.ops.is_plain();
-        let pairs = plain && w % 2 == 0;
+        let pairs = plain && w.is_multiple_of(2);
         let color_base = job.plan.fs_color.map(|s| s * 4 * quads);
         if plain {
             // All lanes' colours at once: one contiguous run of `lanes` floats per channel.
