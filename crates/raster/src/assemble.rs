@@ -64,24 +64,27 @@ impl Elements<'_> {
 }
 
 /// The smallest and largest of `ix` (`None` if empty), in lanes of 16 that the compiler can
-/// keep in vector registers (a big mesh has millions of indices, scanned once per draw).
+/// keep in vector registers (a big mesh has millions of indices, scanned once per draw). The
+/// values are compared as i32 with the sign bit flipped (the order of u32): baseline x86-64
+/// (SSE2) has a signed 32-bit vector compare but no unsigned min/max.
 pub fn index_bounds(ix: &[u32]) -> Option<(u32, u32)> {
     const L: usize = 16;
+    const FLIP: u32 = 1 << 31;
+    let key = |v: u32| (v ^ FLIP) as i32;
     let (chunks, rest) = ix.as_chunks::<L>();
-    let mut lo = [u32::MAX; L];
-    let mut hi = [0u32; L];
+    let mut lo = [i32::MAX; L];
+    let mut hi = [i32::MIN; L];
     for c in chunks {
         for k in 0..L {
-            lo[k] = lo[k].min(c[k]);
-            hi[k] = hi[k].max(c[k]);
+            let x = key(c[k]);
+            lo[k] = if x < lo[k] { x } else { lo[k] };
+            hi[k] = if x > hi[k] { x } else { hi[k] };
         }
     }
-    let fold = |(a, b): (u32, u32), &v: &u32| (a.min(v), b.max(v));
-    let init = (
-        lo.iter().fold(u32::MAX, |a, &v| a.min(v)),
-        hi.iter().fold(0, |a, &v| a.max(v)),
-    );
-    (!ix.is_empty()).then(|| rest.iter().fold(init, fold))
+    let lo = rest.iter().map(|&v| key(v)).chain(lo).min()?;
+    let hi = rest.iter().map(|&v| key(v)).chain(hi).max()?;
+    let unkey = |x: i32| x as u32 ^ FLIP;
+    (!ix.is_empty()).then(|| (unkey(lo), unkey(hi)))
 }
 
 /// How many primitive *slots* `mode` has over `n` elements: slot k is the k-th primitive of
@@ -397,6 +400,12 @@ mod tests {
             seed
         };
         assert_eq!(super::index_bounds(&[]), None);
+        assert_eq!(super::index_bounds(&[u32::MAX, 0, 7]), Some((0, u32::MAX)));
+        let top = [u32::MAX; 40];
+        assert_eq!(super::index_bounds(&top), Some((u32::MAX, u32::MAX)));
+        let mut wide = [1u32 << 31; 40];
+        wide[33] = (1 << 31) - 1;
+        assert_eq!(super::index_bounds(&wide), Some(((1 << 31) - 1, 1 << 31)));
         for len in [1, 2, 15, 16, 17, 31, 32, 33, 100, 1000] {
             for spread in [1u32, 7, 1000, u32::MAX] {
                 let ix: Vec<u32> = (0..len).map(|_| next() % spread.max(1)).collect();
@@ -410,11 +419,8 @@ mod tests {
                         len: ix.len(),
                         vertex_count: vc,
                     };
-                    let valid: Vec<usize> = ix
-                        .iter()
-                        .map(|&v| v as usize)
-                        .filter(|&v| v < vc)
-                        .collect();
+                    let valid: Vec<usize> =
+                        ix.iter().map(|&v| v as usize).filter(|&v| v < vc).collect();
                     let want = valid
                         .iter()
                         .min()
