@@ -75,7 +75,8 @@ impl Gen<'_, '_> {
         self.fsel(FloatCC::LessThan, x0, under, zero, y)
     }
 
-    pub(super) fn ln_lane(&mut self, x0: Value) -> Value {
+    /// Natural log; `negative_nan: false` leaves lanes x < 0 unspecified (pow overrides them).
+    pub(super) fn ln_lane(&mut self, x0: Value, negative_nan: bool) -> Value {
         let min_norm = self.kf(f32::MIN_POSITIVE);
         let x = self.fsel(FloatCC::LessThan, x0, min_norm, min_norm, x0);
         let xi = self.bitcast(I32X4, x);
@@ -132,14 +133,19 @@ impl Gen<'_, '_> {
         let zero = self.kf(0.0);
         let ninf = self.kf(f32::NEG_INFINITY);
         let r = self.fsel(FloatCC::Equal, x0, zero, ninf, r);
-        let zero = self.kf(0.0);
-        let nan = self.kf(f32::NAN);
-        let r = self.fsel(FloatCC::LessThan, x0, zero, nan, r);
+        let r = if negative_nan {
+            let zero = self.kf(0.0);
+            let nan = self.kf(f32::NAN);
+            self.fsel(FloatCC::LessThan, x0, zero, nan, r)
+        } else {
+            r
+        };
         self.fsel(FloatCC::Unordered, x0, x0, x0, r)
     }
 
     pub(super) fn pow_lane(&mut self, x: Value, y: Value) -> Value {
-        let l = self.ln_lane(x);
+        // x < 0 gives NaN below whatever ln says.
+        let l = self.ln_lane(x, false);
         let t = self.b.ins().fmul(y, l);
         let r = self.exp_lane(t);
         let zero = self.kf(0.0);

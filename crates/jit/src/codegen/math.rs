@@ -309,7 +309,7 @@ impl Gen<'_, '_> {
             Mf::Atan2 => self.helper2(MathOp::Atan2, x, arg(1)?),
             Mf::Pow => self.map2(x, arg(1)?, None, |g, _, a, b| g.pow_lane(a, b)),
             Mf::Exp => self.map1(x, |g, _, v| g.exp_lane(v)),
-            Mf::Log => self.map1(x, |g, _, v| g.ln_lane(v)),
+            Mf::Log => self.map1(x, |g, _, v| g.ln_lane(v, true)),
             Mf::Abs => self.map1(x, |g, k, v| {
                 if k == Kind::F {
                     g.b.ins().fabs(v)
