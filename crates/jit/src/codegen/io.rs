@@ -40,7 +40,7 @@ impl Gen<'_, '_> {
         }
     }
 
-    /// Entry arguments → input slots (entry order), loaded once in the entry block.
+    /// Entry arguments → input slots (entry order), each loaded once, where first used.
     pub(super) fn load_inputs(
         &mut self,
         ep: &naga::Function,
@@ -62,10 +62,12 @@ impl Gen<'_, '_> {
                 let mut qs = Vec::new();
                 for q in 0..self.q {
                     let idx = vitrail_kernel::soa_index(slot, c, 4 * q, self.lanes);
-                    let v =
-                        self.b
-                            .ins()
-                            .load(F32X4, MemFlagsData::trusted(), inputs, (idx * 4) as i32);
+                    // The input buffer is read-only for the call and `call` checks its length:
+                    // the load may move, so the egraph places it at its first use (folded into
+                    // the instruction when it is the only one) instead of loading every input
+                    // up front and spilling what does not fit in registers.
+                    let flags = MemFlagsData::trusted().with_readonly().with_can_move();
+                    let v = self.b.ins().load(F32X4, flags, inputs, (idx * 4) as i32);
                     let v = match k {
                         Kind::F => v,
                         // gl_FrontFacing: 1.0 / 0.0 in component 0.
