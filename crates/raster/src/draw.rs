@@ -58,8 +58,10 @@ const SETS: usize = 3;
 /// Below this many primitives per share, a pass is set up as one share.
 const MIN_PRIMS_PER_SHARE: usize = 2048;
 
-/// Primitives set up, binned and rasterized together, by default.
-pub(crate) const PRIMS_PER_PASS: usize = 1 << 15;
+/// Primitives set up, binned and rasterized together, by default: small enough that a pass's
+/// records and attribute tables (~280 bytes per triangle) are still in a core's L2 cache when
+/// its bands are rasterized right after its set-up.
+pub(crate) const PRIMS_PER_PASS: usize = 1 << 13;
 
 pub(crate) fn draw(
     r: &Renderer,
