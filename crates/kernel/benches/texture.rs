@@ -4,8 +4,9 @@
 //!
 //! `cargo bench -p vitrail-kernel --bench texture` runs criterion. For instruction counts:
 //! `VITRAIL_TEXBENCH=trilinear valgrind --tool=callgrind target/release/deps/texture-…` runs
-//! one case (`<case>` or `<case>/reference`) over its quads `ROUNDS` times and exits; divide
-//! `sample_quad`'s inclusive count by `ROUNDS × quads × 4` for instructions per lane.
+//! one case (`<case>`, `<case>/reference`, or `<case>/soa`: the JIT's entry for a lookup classed
+//! fast, `sample_quad_soa_fast`, on SoA buffers) over its quads `ROUNDS` times and exits; divide
+//! the entry's inclusive count by `ROUNDS × quads × 4` for instructions per lane.
 
 use std::hint::black_box;
 use std::sync::Arc;
@@ -14,7 +15,7 @@ use criterion::{Criterion, Throughput};
 use vitrail_kernel::SamplerKind;
 use vitrail_kernel::texture::{
     BaseFormat, Image, Lod, MagFilter, MinFilter, SamplerParams, Texture, TextureTarget,
-    TextureUnit, Wrap, build_mipmaps, sample_quad, sample_quad_reference,
+    TextureUnit, Wrap, build_mipmaps, sample_quad, sample_quad_reference, sample_quad_soa_fast,
 };
 
 const ROUNDS: usize = 10;
@@ -125,15 +126,36 @@ fn cases() -> Vec<Case> {
     ]
 }
 
-fn run(unit: &TextureUnit, quads: &[[[f32; 4]; 4]], reference: bool) -> f32 {
+/// Which entry a run goes through.
+#[derive(Clone, Copy)]
+enum Entry {
+    Aos,
+    Reference,
+    SoaFast,
+}
+
+fn run(unit: &TextureUnit, quads: &[[[f32; 4]; 4]], entry: Entry) -> f32 {
     let mut acc = 0.0;
     let mut out = [[0.0f32; 4]; 4];
     let lod = Lod::Implicit { bias: [0.0; 4] };
     for q in quads {
-        if reference {
-            sample_quad_reference(Some(unit), SamplerKind::D2, black_box(q), lod, &mut out);
-        } else {
-            sample_quad(Some(unit), SamplerKind::D2, black_box(q), lod, &mut out);
+        match entry {
+            Entry::Reference => {
+                sample_quad_reference(Some(unit), SamplerKind::D2, black_box(q), lod, &mut out)
+            }
+            Entry::Aos => sample_quad(Some(unit), SamplerKind::D2, black_box(q), lod, &mut out),
+            Entry::SoaFast => {
+                let mut c = [0.0f32; 16];
+                for (lane, v) in q.iter().enumerate() {
+                    for comp in 0..4 {
+                        c[comp * 4 + lane] = v[comp];
+                    }
+                }
+                let mut o = [0.0f32; 16];
+                sample_quad_soa_fast(unit, SamplerKind::D2, black_box(&c), lod, &mut o);
+                out[0][0] = o[0];
+                out[3][2] = o[11];
+            }
         }
         acc += out[0][0] + out[3][2];
     }
@@ -142,19 +164,22 @@ fn run(unit: &TextureUnit, quads: &[[[f32; 4]; 4]], reference: bool) -> f32 {
 
 fn main() {
     if let Ok(which) = std::env::var("VITRAIL_TEXBENCH") {
-        let (name, reference) = match which.strip_suffix("/reference") {
-            Some(n) => (n.to_string(), true),
-            None => (which.clone(), false),
+        let (name, entry) = if let Some(n) = which.strip_suffix("/reference") {
+            (n.to_string(), Entry::Reference)
+        } else if let Some(n) = which.strip_suffix("/soa") {
+            (n.to_string(), Entry::SoaFast)
+        } else {
+            (which.clone(), Entry::Aos)
         };
         let all = cases();
         let Some(case) = all.iter().find(|c| c.name == name) else {
             let names: Vec<_> = all.iter().map(|c| c.name).collect();
-            eprintln!("unknown case {which}; cases: {names:?} (optionally /reference)");
+            eprintln!("unknown case {which}; cases: {names:?} (optionally /reference or /soa)");
             std::process::exit(2);
         };
         let mut acc = 0.0;
         for _ in 0..ROUNDS {
-            acc += run(&case.unit, &case.quads, reference);
+            acc += run(&case.unit, &case.quads, entry);
         }
         println!(
             "{which}: {} quads x {ROUNDS} rounds = {} lanes (checksum {acc})",
@@ -168,10 +193,13 @@ fn main() {
         let mut g = c.benchmark_group(format!("texture/{}", case.name));
         g.throughput(Throughput::Elements(case.quads.len() as u64 * 4));
         g.bench_function("sample_quad", |b| {
-            b.iter(|| run(&case.unit, &case.quads, false))
+            b.iter(|| run(&case.unit, &case.quads, Entry::Aos))
+        });
+        g.bench_function("soa_fast", |b| {
+            b.iter(|| run(&case.unit, &case.quads, Entry::SoaFast))
         });
         g.bench_function("reference", |b| {
-            b.iter(|| run(&case.unit, &case.quads, true))
+            b.iter(|| run(&case.unit, &case.quads, Entry::Reference))
         });
         g.finish();
     }

@@ -21,6 +21,7 @@ mod cube;
 mod fast;
 mod filter;
 mod format;
+mod lanes;
 mod lod;
 
 use std::sync::Arc;
@@ -454,10 +455,10 @@ pub fn sample_quad_soa_incomplete(
 }
 
 /// [`sample_quad_soa`] for a lookup classed [`TexClass::Fast`]: straight to the four-lane
-/// path from the SoA coordinates (no completeness or comparison decisions beyond checking the
-/// class still holds: the unit's memoised plan is there and `kind` does not compare). Meant
-/// to be inlined with a constant `kind`. Falls back to the general entry when the class does
-/// not hold or the quad's lanes need different levels.
+/// path from the SoA coordinates into `out` (no completeness or comparison decisions beyond
+/// checking the class still holds: the unit's memoised plan is there and `kind` does not
+/// compare). Meant to be inlined with a constant `kind`. Falls back to the general entry when
+/// the class does not hold or the quad's lanes need different levels.
 #[inline(always)]
 pub fn sample_quad_soa_fast(
     unit: &TextureUnit,
@@ -473,16 +474,26 @@ pub fn sample_quad_soa_fast(
     {
         let s: &[f32; 4] = coords[0..4].try_into().unwrap_or(&[0.0; 4]);
         let t: &[f32; 4] = coords[4..8].try_into().unwrap_or(&[0.0; 4]);
-        let mut o = [[0.0f32; 4]; 4];
-        if plan.sample_quad_st(tex, unit.lod_bias, s, t, lod, &mut o) {
+        if plan.sample_quad_soa(tex, unit.lod_bias, s, t, lod, out) {
             if tex.format == BaseFormat::DepthComponent {
-                for texel in o.iter_mut() {
-                    *texel = depth_texel(tex.params.depth_mode, texel[0]);
-                }
+                depth_soa(tex.params.depth_mode, out);
             }
-            to_soa(&o, out);
             return;
         }
     }
     sample_quad_soa(Some(unit), kind, coords, lod, out);
+}
+
+/// [`depth_texel`] of the depths in component 0 of SoA `out`, in place.
+#[inline]
+fn depth_soa(mode: DepthMode, out: &mut [f32; 16]) {
+    let d: [f32; 4] = out[0..4].try_into().unwrap_or([0.0; 4]);
+    let comps = match mode {
+        DepthMode::Luminance => [d, d, d, [1.0; 4]],
+        DepthMode::Intensity => [d, d, d, d],
+        DepthMode::Alpha => [[0.0; 4], [0.0; 4], [0.0; 4], d],
+    };
+    for (c, v) in comps.iter().enumerate() {
+        out[c * 4..c * 4 + 4].copy_from_slice(v);
+    }
 }

@@ -7,49 +7,64 @@
 //! It computes exactly what the general path ([`super::filter`]) computes — the same f32
 //! operations in the same order, so the results are bit-identical (the kernel tests compare the
 //! two on random inputs) — but lane-parallel: the coordinate, wrap and weight arithmetic runs on
-//! `[f32; 4]` / `[i32; 4]` with selects instead of branches (so it compiles to SSE), each mode
-//! decision (filter, wrap per axis, power-of-two size) is taken once per quad outside the lane
-//! loops, and the per-level sizes come precomputed from the texture unit's cache
-//! ([`super::cache`]). Anything else returns `false` and the caller takes the general path.
+//! four-lane vectors ([`super::lanes`]) with selects instead of branches, a texel is one
+//! four-component vector, and the result comes out in the SoA layout of the JIT's lane values.
+//! What depends on the texture alone is decided when the plan is built (in the unit's cache,
+//! [`super::cache`]): the per-level sizes, and a kernel monomorphised on the filter (NEAREST
+//! or LINEAR with λ irrelevant, or λ-dependent) and on each axis' wrap (REPEAT of power-of-two
+//! sizes, REPEAT, CLAMP_TO_EDGE, unused). Anything else returns `false` and the caller takes
+//! the general path.
+
+use wide::{CmpEq, f32x4, i32x4};
 
 use super::complete::Levels;
-use super::filter::{Pick, lerp4, pick_in};
-use super::lod::{lambda_matters, lambdas_2d};
+use super::filter::{Pick, pick_in};
+use super::lanes::{self, EDGE, Extent, INT_RANGE, REPEAT, REPEAT_POW2, UNUSED, lerp};
+use super::lod::{lambda_2d_uniform, lambda_matters, lambdas_2d};
 use super::{Lod, SamplerParams, Texture, Wrap, expand_texel};
 use crate::abi::SamplerKind;
+
+#[cfg(test)]
+use super::lanes::{MAGIC, MAGIC_BITS, TWO_23};
 
 /// Size of one level of face 0, as the fast path reads it.
 #[derive(Clone, Copy, Debug)]
 struct Geom {
-    /// Texels along s and t (t: 1 for a 1D lookup) and the same as f32.
-    w: i32,
-    h: i32,
-    wf: f32,
-    hf: f32,
-    /// `size − 1` when the size is a power of two (REPEAT wraps with a mask), else `None`.
-    wmask: Option<i32>,
-    hmask: Option<i32>,
-    /// Row stride in texels (the image's own width).
+    /// Along s and t (t: 1 texel for a 1D lookup).
+    s: Extent,
+    t: Extent,
+    /// Row stride in texels (the image's own width), and its log2 when it is a power of two
+    /// (the row offset is then a shift: SSE2 has no 32-bit vector multiply).
     row: i32,
+    row_shift: Option<u32>,
 }
 
-/// How one used axis wraps on the fast path.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Axis {
-    Repeat,
-    Edge,
+impl Geom {
+    /// Offsets of rows `j` (four lanes).
+    #[inline(always)]
+    fn rows(&self, j: i32x4) -> i32x4 {
+        match self.row_shift {
+            Some(sh) => j << sh,
+            None => j * i32x4::splat(self.row),
+        }
+    }
 }
+
+/// A plan's per-quad kernel: [`quad`] for its filter and wrap modes. Writes the four lanes'
+/// RGBA in SoA (`out[comp * 4 + lane]`), or returns `false` with nothing written.
+type Kernel = fn(&Plan, &Texture, f32, &[f32; 4], &[f32; 4], Lod, &mut [f32; 16]) -> bool;
+
+/// The kernel's filter: λ cannot change the result and the base level is read with NEAREST
+/// or LINEAR (`lod::lambda_matters`), or the level choice and filter follow λ per quad.
+const NEAREST: u8 = 0;
+const LINEAR: u8 = 1;
+const MIPMAP: u8 = 2;
 
 /// The fast path's view of a texture for one lookup dimensionality (1 or 2).
 #[derive(Clone, Debug)]
 pub(super) struct Plan {
     base: usize,
     q: usize,
-    two_d: bool,
-    s: Axis,
-    t: Axis,
-    /// The level choice when λ cannot change it (LINEAR/LINEAR, NEAREST/NEAREST).
-    fixed: Option<Pick>,
     /// (w_t, h_t) of level_base for λ, h_t = 0 in 1D (`LevelView::scale`).
     scale: [f32; 2],
     params: SamplerParams,
@@ -59,6 +74,10 @@ pub(super) struct Plan {
     border: [f32; 4],
     /// Levels base..=q.
     geoms: Vec<Geom>,
+    kernel: Kernel,
+    /// The kernel's (filter, wrap s, wrap t), for the tests.
+    #[cfg(test)]
+    variant: [u8; 3],
 }
 
 impl Plan {
@@ -70,19 +89,21 @@ impl Plan {
         if kind == SamplerKind::Cube {
             return None;
         }
-        let axis = |w: Wrap| match w {
-            Wrap::Repeat => Some(Axis::Repeat),
-            Wrap::ClampToEdge => Some(Axis::Edge),
-            _ => None,
-        };
         let two_d = match levels.dims {
             1 => false,
             2 => true,
             _ => return None,
         };
-        let s = axis(p.wrap_s)?;
-        let t = if two_d { axis(p.wrap_t)? } else { Axis::Edge };
-        let mask = |n: i32| (n > 0 && n & (n - 1) == 0).then_some(n - 1);
+        let fast_wrap = |w: Wrap| matches!(w, Wrap::Repeat | Wrap::ClampToEdge);
+        if !fast_wrap(p.wrap_s) || (two_d && !fast_wrap(p.wrap_t)) {
+            return None;
+        }
+        let extent = |n: i32| Extent {
+            n,
+            nf: n as f32,
+            last: n - 1,
+        };
+        let pow2 = |n: i32| n > 0 && n & (n - 1) == 0;
         let geoms = (levels.base..=levels.q)
             .map(|level| {
                 let v = levels.image(0, level);
@@ -92,34 +113,47 @@ impl Plan {
                 let fits = v.width <= limit
                     && v.height <= limit
                     && (v.row() as u64) * (v.height as u64) <= i32::MAX as u64;
+                let row = v.row() as i32;
                 fits.then(|| Geom {
-                    w: v.width,
-                    h: v.height,
-                    wf: v.width as f32,
-                    hf: v.height as f32,
-                    wmask: mask(v.width),
-                    hmask: mask(v.height),
-                    row: v.row() as i32,
+                    s: extent(v.width),
+                    t: extent(v.height),
+                    row,
+                    row_shift: pow2(row).then(|| row.trailing_zeros()),
                 })
             })
             .collect::<Option<Vec<_>>>()?;
+        let axis = |w: Wrap, all_pow2: bool| match w {
+            Wrap::Repeat if all_pow2 => REPEAT_POW2,
+            Wrap::Repeat => REPEAT,
+            _ => EDGE,
+        };
+        let s = axis(p.wrap_s, geoms.iter().all(|g| pow2(g.s.n)));
+        let t = if two_d {
+            axis(p.wrap_t, geoms.iter().all(|g| pow2(g.t.n)))
+        } else {
+            UNUSED
+        };
         // λ cannot change the result (`lod::lambda_matters`): `lod::lambdas` gives 0 and the
-        // pick is always this one.
-        let fixed = (!lambda_matters(p.min_filter, p.mag_filter))
-            .then(|| pick_in(p, levels.base, levels.q, 0.0));
+        // pick is always this one, level_base with one filter.
+        let filter = if lambda_matters(p.min_filter, p.mag_filter) {
+            MIPMAP
+        } else if pick_in(p, levels.base, levels.q, 0.0).linear {
+            LINEAR
+        } else {
+            NEAREST
+        };
         let base = geoms.first()?;
-        let scale = [base.wf, if two_d { base.hf } else { 0.0 }];
+        let scale = [base.s.nf, if two_d { base.t.nf } else { 0.0 }];
         Some(Plan {
             base: levels.base,
             q: levels.q,
-            two_d,
-            s,
-            t,
-            fixed,
             scale,
             params: *p,
             border: expand_texel(tex.format, p.border_color),
             geoms,
+            kernel: kernel(filter, s, t),
+            #[cfg(test)]
+            variant: [filter, s, t],
         })
     }
 
@@ -137,333 +171,289 @@ impl Plan {
     ) -> bool {
         let s = [coords[0][0], coords[1][0], coords[2][0], coords[3][0]];
         let t = [coords[0][1], coords[1][1], coords[2][1], coords[3][1]];
-        self.sample_quad_st(tex, unit_bias, &s, &t, lod, out)
+        let mut soa = [0.0f32; 16];
+        if !self.sample_quad_soa(tex, unit_bias, &s, &t, lod, &mut soa) {
+            return false;
+        }
+        for (lane, texel) in out.iter_mut().enumerate() {
+            for (comp, v) in texel.iter_mut().enumerate() {
+                *v = soa[comp * 4 + lane];
+            }
+        }
+        true
     }
 
     /// [`Plan::sample_quad`] from the s and t coordinates of the four lanes (SoA; `t` is
-    /// ignored by a 1D lookup).
-    #[inline]
-    pub(super) fn sample_quad_st(
+    /// ignored by a 1D lookup) into SoA `out[comp * 4 + lane]`.
+    #[inline(always)]
+    pub(super) fn sample_quad_soa(
         &self,
         tex: &Texture,
         unit_bias: f32,
         s: &[f32; 4],
         t: &[f32; 4],
         lod: Lod,
-        out: &mut [[f32; 4]; 4],
+        out: &mut [f32; 16],
     ) -> bool {
-        let s = *s;
-        let t = if self.two_d { *t } else { [0.0; 4] };
-        let pk = match self.fixed {
+        (self.kernel)(self, tex, unit_bias, s, t, lod, out)
+    }
+
+    /// The level choice of a quad whose λ matters, or `None` when its lanes differ (the general
+    /// path picks per lane). `t` is zero in 1D.
+    #[inline(always)]
+    fn pick(&self, unit_bias: f32, s: &[f32; 4], t: &[f32; 4], lod: Lod) -> Option<Pick> {
+        // The general path's λ (same value, see `lambdas_2d`), once for the usual quad.
+        if let Some(lambda) = lambda_2d_uniform(lod, s, t, self.scale, &self.params, unit_bias) {
+            return Some(pick_in(&self.params, self.base, self.q, lambda));
+        }
+        let lambdas = lambdas_2d(lod, s, t, self.scale, &self.params, unit_bias);
+        let pk = pick_in(&self.params, self.base, self.q, lambdas[0]);
+        let same = lambdas[1..]
+            .iter()
+            .all(|l| l.to_bits() == lambdas[0].to_bits());
+        if !same
+            && lambdas[1..]
+                .iter()
+                .any(|&l| pick_in(&self.params, self.base, self.q, l) != pk)
+        {
+            return None;
+        }
+        Some(pk)
+    }
+
+    /// Level `d`'s geometry and texels (`None`: not a level of the plan, never for a pick).
+    #[inline(always)]
+    fn level<'t>(
+        &self,
+        chain: &'t [Option<super::Image>],
+        d: usize,
+    ) -> Option<(&Geom, &'t [[f32; 4]])> {
+        let g = self.geoms.get(d.checked_sub(self.base)?)?;
+        let img = chain.get(d)?.as_ref()?;
+        Some((g, &img.texels))
+    }
+}
+
+/// The kernel for a filter ([`NEAREST`], [`LINEAR`], [`MIPMAP`]) and wrap per axis
+/// (`lanes::REPEAT_POW2` …, t [`UNUSED`] in 1D).
+fn kernel(filter: u8, s: u8, t: u8) -> Kernel {
+    match filter {
+        NEAREST => kernel_f::<NEAREST>(s, t),
+        LINEAR => kernel_f::<LINEAR>(s, t),
+        _ => kernel_f::<MIPMAP>(s, t),
+    }
+}
+
+fn kernel_f<const F: u8>(s: u8, t: u8) -> Kernel {
+    match s {
+        REPEAT_POW2 => kernel_fs::<F, REPEAT_POW2>(t),
+        REPEAT => kernel_fs::<F, REPEAT>(t),
+        _ => kernel_fs::<F, EDGE>(t),
+    }
+}
+
+fn kernel_fs<const F: u8, const S: u8>(t: u8) -> Kernel {
+    match t {
+        REPEAT_POW2 => quad::<F, S, REPEAT_POW2>,
+        REPEAT => quad::<F, S, REPEAT>,
+        EDGE => quad::<F, S, EDGE>,
+        _ => quad::<F, S, UNUSED>,
+    }
+}
+
+/// One quad with filter `F` and wraps `S`, `T` (see [`Kernel`]).
+fn quad<const F: u8, const S: u8, const T: u8>(
+    plan: &Plan,
+    tex: &Texture,
+    unit_bias: f32,
+    s: &[f32; 4],
+    t: &[f32; 4],
+    lod: Lod,
+    out: &mut [f32; 16],
+) -> bool {
+    let pk = if F == MIPMAP {
+        let t = if T == UNUSED { &[0.0; 4] } else { t };
+        match plan.pick(unit_bias, s, t, lod) {
             Some(pk) => pk,
-            None => {
-                // The general path's λ (same value, see `lambdas_2d`).
-                let lambdas = lambdas_2d(lod, &s, &t, self.scale, &self.params, unit_bias);
-                let pk = pick_in(&self.params, self.base, self.q, lambdas[0]);
-                let same = lambdas[1..]
-                    .iter()
-                    .all(|l| l.to_bits() == lambdas[0].to_bits());
-                if !same
-                    && lambdas[1..]
-                        .iter()
-                        .any(|&l| pick_in(&self.params, self.base, self.q, l) != pk)
-                {
-                    return false;
-                }
-                pk
-            }
-        };
-        self.sample_pick(tex, pk, &s, &t, out)
-    }
-
-    /// The quad's lookup with the level choice `pk` shared by its lanes.
-    #[inline(always)]
-    fn sample_pick(
-        &self,
-        tex: &Texture,
-        pk: Pick,
-        s: &[f32; 4],
-        t: &[f32; 4],
-        out: &mut [[f32; 4]; 4],
-    ) -> bool {
-        let chain = match tex.faces.first() {
-            Some(c) => c,
             None => return false,
-        };
-        let level = |d: usize| -> Option<(&Geom, &[[f32; 4]])> {
-            let g = self.geoms.get(d.checked_sub(self.base)?)?;
-            let img = chain.get(d)?.as_ref()?;
-            Some((g, &img.texels))
-        };
-        let Some((g1, t1)) = level(pk.d1) else {
-            return false;
-        };
-        // What does not depend on the level: the finite coordinate, and its fraction for
-        // REPEAT.
-        let s = self.s.prepare(s);
-        let t = if self.two_d {
-            self.t.prepare(t)
-        } else {
-            [0.0; 4]
-        };
-        if pk.f == 0.0 {
-            *out = self.level(g1, t1, pk.linear, &s, &t);
-            return true;
         }
-        let Some((g2, t2)) = level(pk.d2) else {
+    } else {
+        Pick {
+            d1: plan.base,
+            d2: plan.base,
+            f: 0.0,
+            linear: F == LINEAR,
+        }
+    };
+    let Some(chain) = tex.faces.first() else {
+        return false;
+    };
+    let Some((g1, t1)) = plan.level(chain, pk.d1) else {
+        return false;
+    };
+    // What does not depend on the level: the finite coordinate, and its fraction for REPEAT.
+    let sv = lanes::prepare::<S>(f32x4::new(*s));
+    let tv = if T == UNUSED {
+        f32x4::ZERO
+    } else {
+        lanes::prepare::<T>(f32x4::new(*t))
+    };
+    let b = &plan.border;
+    let texels = if F == MIPMAP && pk.f != 0.0 {
+        let Some((g2, t2)) = plan.level(chain, pk.d2) else {
             return false;
         };
-        let lo = self.level(g1, t1, pk.linear, &s, &t);
-        let hi = self.level(g2, t2, pk.linear, &s, &t);
+        let (lo, hi) = if pk.linear {
+            (
+                level::<true, S, T>(b, g1, t1, sv, tv),
+                level::<true, S, T>(b, g2, t2, sv, tv),
+            )
+        } else {
+            (
+                level::<false, S, T>(b, g1, t1, sv, tv),
+                level::<false, S, T>(b, g2, t2, sv, tv),
+            )
+        };
         let f = pk.f;
-        *out = [
-            lerp4(lo[0], hi[0], f),
-            lerp4(lo[1], hi[1], f),
-            lerp4(lo[2], hi[2], f),
-            lerp4(lo[3], hi[3], f),
-        ];
-        true
-    }
-
-    /// NEAREST or LINEAR of the four lanes on one level, from coordinates prepared by
-    /// [`Axis::prepare`]. Each lane is written out (not a loop) so the lanes stay in registers.
-    #[inline(always)]
-    fn level(
-        &self,
-        g: &Geom,
-        texels: &[[f32; 4]],
-        linear: bool,
-        s: &[f32; 4],
-        t: &[f32; 4],
-    ) -> [[f32; 4]; 4] {
-        let tx = Texels {
-            texels,
-            border: &self.border,
-        };
-        if linear {
-            let (i0, i1, a) = axis_linear(s, g.wf, g.w, g.wmask, self.s);
-            if !self.two_d {
-                return [
-                    lerp4(tx.fetch(i0[0]), tx.fetch(i1[0]), a[0]),
-                    lerp4(tx.fetch(i0[1]), tx.fetch(i1[1]), a[1]),
-                    lerp4(tx.fetch(i0[2]), tx.fetch(i1[2]), a[2]),
-                    lerp4(tx.fetch(i0[3]), tx.fetch(i1[3]), a[3]),
-                ];
-            }
-            let (j0, j1, b) = axis_linear(t, g.hf, g.h, g.hmask, self.t);
-            let (mut k00, mut k10, mut k01, mut k11) = ([0i32; 4], [0i32; 4], [0i32; 4], [0i32; 4]);
-            for l in 0..4 {
-                let (r0, r1) = (j0[l] * g.row, j1[l] * g.row);
-                (k00[l], k10[l]) = (r0 + i0[l], r0 + i1[l]);
-                (k01[l], k11[l]) = (r1 + i0[l], r1 + i1[l]);
-            }
-            let k = [k00, k10, k01, k11];
-            [
-                tx.bilinear(&k, 0, a[0], b[0]),
-                tx.bilinear(&k, 1, a[1], b[1]),
-                tx.bilinear(&k, 2, a[2], b[2]),
-                tx.bilinear(&k, 3, a[3], b[3]),
-            ]
-        } else {
-            let i = axis_nearest(s, g.wf, g.w, g.wmask, self.s);
-            if !self.two_d {
-                return [
-                    tx.fetch(i[0]),
-                    tx.fetch(i[1]),
-                    tx.fetch(i[2]),
-                    tx.fetch(i[3]),
-                ];
-            }
-            let j = axis_nearest(t, g.hf, g.h, g.hmask, self.t);
-            let mut k = [0i32; 4];
-            for l in 0..4 {
-                k[l] = j[l] * g.row + i[l];
-            }
-            [
-                tx.fetch(k[0]),
-                tx.fetch(k[1]),
-                tx.fetch(k[2]),
-                tx.fetch(k[3]),
-            ]
-        }
-    }
+        [
+            lerp(lo[0], hi[0], f),
+            lerp(lo[1], hi[1], f),
+            lerp(lo[2], hi[2], f),
+            lerp(lo[3], hi[3], f),
+        ]
+    } else if F == LINEAR || (F == MIPMAP && pk.linear) {
+        level::<true, S, T>(b, g1, t1, sv, tv)
+    } else {
+        level::<false, S, T>(b, g1, t1, sv, tv)
+    };
+    let [c0, c1, c2, c3] = f32x4::transpose(texels);
+    out[0..4].copy_from_slice(c0.as_array_ref());
+    out[4..8].copy_from_slice(c1.as_array_ref());
+    out[8..12].copy_from_slice(c2.as_array_ref());
+    out[12..16].copy_from_slice(c3.as_array_ref());
+    true
 }
 
-/// One level's texels and the border a missing index reads.
-#[derive(Clone, Copy)]
-struct Texels<'a> {
-    texels: &'a [[f32; 4]],
-    border: &'a [f32; 4],
-}
-
-impl Texels<'_> {
-    /// The texel at index `k`. Indices are in range by construction (and < 2³¹, see
-    /// `Plan::new`); a miss would read the border rather than panic.
-    #[inline(always)]
-    fn fetch(self, k: i32) -> [f32; 4] {
-        *self.texels.get(k as u32 as usize).unwrap_or(self.border)
-    }
-
-    /// Lane `l` of LINEAR in 2D from the tap indices `k` = [k00, k10, k01, k11]
-    /// (`filter::quad_linear_2d`: rows blended by α, then the two rows by β).
-    #[inline(always)]
-    fn bilinear(self, k: &[[i32; 4]; 4], l: usize, a: f32, b: f32) -> [f32; 4] {
-        let top = lerp4(self.fetch(k[0][l]), self.fetch(k[1][l]), a);
-        let bottom = lerp4(self.fetch(k[2][l]), self.fetch(k[3][l]), a);
-        lerp4(top, bottom, b)
-    }
-}
-
-impl Axis {
-    /// The level-independent part of the wrap: the coordinate with non-finite values read as
-    /// 0, and for REPEAT its fraction f − ⌊f⌋ (`filter::fract`).
-    #[inline(always)]
-    fn prepare(self, x: &[f32; 4]) -> [f32; 4] {
-        let x = finite4(x);
-        match self {
-            Axis::Repeat => fract4(&x),
-            Axis::Edge => x,
-        }
-    }
-}
-
-/// A non-finite coordinate reads as 0 (as in the general path).
+/// NEAREST (`LIN` false) or LINEAR of the four lanes on one level, from coordinates prepared
+/// by [`lanes::prepare`]: each lane's RGBA. Each lane is written out (not a loop or `map`) so
+/// the lanes stay in registers.
 #[inline(always)]
-fn finite4(x: &[f32; 4]) -> [f32; 4] {
-    let mut r = [0.0f32; 4];
-    for l in 0..4 {
-        r[l] = if x[l].is_finite() { x[l] } else { 0.0 };
+fn level<const LIN: bool, const S: u8, const T: u8>(
+    border: &[f32; 4],
+    g: &Geom,
+    texels: &[[f32; 4]],
+    s: f32x4,
+    t: f32x4,
+) -> [f32x4; 4] {
+    // Indices are in range by construction (and < 2³¹, see `Plan::new`); a miss would read
+    // the border rather than panic.
+    let fetch = |k: i32| f32x4::from(fetch(texels, border, k));
+    if LIN {
+        let (i0, i1, a) = lanes::linear::<S>(s, g.s);
+        let a = a.to_array();
+        if T == UNUSED {
+            let (i0, i1) = (i0.to_array(), i1.to_array());
+            return [
+                lerp(fetch(i0[0]), fetch(i1[0]), a[0]),
+                lerp(fetch(i0[1]), fetch(i1[1]), a[1]),
+                lerp(fetch(i0[2]), fetch(i1[2]), a[2]),
+                lerp(fetch(i0[3]), fetch(i1[3]), a[3]),
+            ];
+        }
+        let (j0, j1, b) = lanes::linear::<T>(t, g.t);
+        let (r0, r1) = (g.rows(j0), g.rows(j1));
+        let b = b.to_array();
+        let k00 = (r0 + i0).to_array();
+        // Away from the wrap and clamp edges (the usual case) each lane's four taps are
+        // texels k, k + 1, k + row, k + row + 1: one bounds check of k..k + row + 2 covers them.
+        let one = i32x4::splat(1);
+        if ((i1 - i0).cmp_eq(one) & (j1 - j0).cmp_eq(one)).all() {
+            let row = g.row as u32 as usize;
+            let blocks = (
+                block(texels, k00[0], row),
+                block(texels, k00[1], row),
+                block(texels, k00[2], row),
+                block(texels, k00[3], row),
+            );
+            if let (Some(b0), Some(b1), Some(b2), Some(b3)) = blocks {
+                return [
+                    bilinear(b0.0, b0.1, a[0], b[0]),
+                    bilinear(b1.0, b1.1, a[1], b[1]),
+                    bilinear(b2.0, b2.1, a[2], b[2]),
+                    bilinear(b3.0, b3.1, a[3], b[3]),
+                ];
+            }
+        }
+        let k = [
+            k00,
+            (r0 + i1).to_array(),
+            (r1 + i0).to_array(),
+            (r1 + i1).to_array(),
+        ];
+        let taps = |l: usize| {
+            let top = [fetch(k[0][l]), fetch(k[1][l])];
+            let bottom = [fetch(k[2][l]), fetch(k[3][l])];
+            bilinear(&top, &bottom, a[l], b[l])
+        };
+        [taps(0), taps(1), taps(2), taps(3)]
+    } else {
+        let i = lanes::nearest::<S>(s, g.s);
+        let k = if T == UNUSED {
+            i
+        } else {
+            g.rows(lanes::nearest::<T>(t, g.t)) + i
+        };
+        let k = k.to_array();
+        [fetch(k[0]), fetch(k[1]), fetch(k[2]), fetch(k[3])]
     }
-    r
 }
 
-/// 1.5 · 2²³: adding it to an f32 of magnitude ≤ 2²² rounds it to an integer whose value sits
-/// in the low mantissa bits (`bits − 0x4B40_0000`).
-const MAGIC: f32 = 12_582_912.0;
-const MAGIC_BITS: i32 = 0x4B40_0000;
-/// 2²³: every f32 at least this large in magnitude is an integer.
-const TWO_23: f32 = 8_388_608.0;
-/// Bound of the integer conversions: |x| ≤ 2²² (the fast path's sizes are far below it).
-pub(super) const INT_RANGE: f32 = 4_194_304.0;
+/// The texel at index `k`, or the border for an index outside the level.
+#[inline(always)]
+fn fetch(texels: &[[f32; 4]], border: &[f32; 4], k: i32) -> [f32; 4] {
+    *texels.get(k as u32 as usize).unwrap_or(border)
+}
 
+/// Two horizontally adjacent texels.
+type Pair<'a> = &'a [[f32; 4]; 2];
+
+/// Texels k, k + 1 and k + row, k + row + 1 of a level: a 2x2 LINEAR footprint away from the
+/// edges, with one bounds check (`None` past the end of the level, never for a footprint).
+#[inline(always)]
+fn block(texels: &[[f32; 4]], k: i32, row: usize) -> Option<(Pair<'_>, Pair<'_>)> {
+    let k = k as u32 as usize;
+    let rows = texels.get(k..k + row + 2)?;
+    Some((rows.first_chunk()?, rows.last_chunk()?))
+}
+
+/// LINEAR in 2D from the taps (`filter::quad_linear_2d`): the rows blended by α, then the
+/// two rows by β.
+#[inline(always)]
+fn bilinear<T: Copy + Into<f32x4>>(top: &[T; 2], bottom: &[T; 2], a: f32, b: f32) -> f32x4 {
+    let top = lerp(top[0].into(), top[1].into(), a);
+    let bottom = lerp(bottom[0].into(), bottom[1].into(), a);
+    lerp(top, bottom, b)
+}
+
+/// The scalar form of [`lanes::floor`] (its tests compare the two):
 /// `filter::floor` with no float-to-int conversion (Rust's saturating `as` does not vectorise
 /// on SSE2): the same value for every input, +0 for a zero result as there (the unit tests
 /// check bit equality). For |x| < 2²³, (|x| + 2²³) − 2²³ rounds |x| to an integer exactly;
 /// with x's sign back that is x rounded, one less if it rounded up; `+ 0.0` turns −0 into +0.
-#[inline(always)]
+#[cfg(test)]
 pub(super) fn floor_sel(x: f32) -> f32 {
     let r = ((x.abs() + TWO_23) - TWO_23).copysign(x);
     let fl = if r > x { r - 1.0 } else { r } + 0.0;
     if x.abs() < TWO_23 { fl } else { x }
 }
 
-/// `filter::ifloor` for |x| ≤ 2²² (the caller clamps), with no float-to-int conversion: the
-/// rounded value comes out of the bits of x + 1.5 · 2²³, one less if it rounded up.
-#[inline(always)]
+/// The scalar form of [`lanes::ifloor`]: `filter::ifloor` for |x| ≤ 2²² (the caller clamps),
+/// with no float-to-int conversion: the rounded value comes out of the bits of x + 1.5 · 2²³, one less if it rounded up.
+#[cfg(test)]
 pub(super) fn ifloor_sel(x: f32) -> i32 {
     let m = x + MAGIC;
     let i = m.to_bits() as i32 - MAGIC_BITS;
     if m - MAGIC > x { i - 1 } else { i }
-}
-
-/// f − ⌊f⌋ (`filter::fract`).
-#[inline(always)]
-fn fract4(x: &[f32; 4]) -> [f32; 4] {
-    let mut r = [0.0f32; 4];
-    for l in 0..4 {
-        r[l] = x[l] - floor_sel(x[l]);
-    }
-    r
-}
-
-/// `filter::wrap_nearest` for REPEAT or CLAMP_TO_EDGE on four lanes, `x` prepared by
-/// [`Axis::prepare`] (REPEAT: the fraction).
-#[inline(always)]
-fn axis_nearest(x: &[f32; 4], n: f32, size: i32, mask: Option<i32>, axis: Axis) -> [i32; 4] {
-    let mut i = [0i32; 4];
-    match axis {
-        Axis::Repeat => {
-            let fr = x;
-            for l in 0..4 {
-                i[l] = ifloor_sel(fr[l] * n);
-            }
-            // frac(s)·size ∈ [0, size]: only `size` itself wraps (to 0).
-            match mask {
-                Some(m) => {
-                    for v in &mut i {
-                        *v &= m;
-                    }
-                }
-                None => {
-                    for v in &mut i {
-                        *v = if *v >= size { 0 } else { *v };
-                    }
-                }
-            }
-        }
-        Axis::Edge => {
-            for l in 0..4 {
-                // Clamping u to ±2²² first changes nothing once ⌊u⌋ is clamped to the size.
-                let u = (x[l] * n).clamp(-INT_RANGE, INT_RANGE);
-                i[l] = ifloor_sel(u).clamp(0, size - 1);
-            }
-        }
-    }
-    i
-}
-
-/// `filter::wrap_linear` for REPEAT or CLAMP_TO_EDGE on four lanes: (i0, i1, α), `x`
-/// prepared by [`Axis::prepare`].
-#[inline(always)]
-fn axis_linear(
-    x: &[f32; 4],
-    n: f32,
-    size: i32,
-    mask: Option<i32>,
-    axis: Axis,
-) -> ([i32; 4], [i32; 4], [f32; 4]) {
-    let mut u = [0.0f32; 4];
-    match axis {
-        Axis::Repeat => {
-            for l in 0..4 {
-                u[l] = x[l] * n;
-            }
-        }
-        Axis::Edge => {
-            for l in 0..4 {
-                u[l] = (x[l] * n).clamp(0.5, n - 0.5);
-            }
-        }
-    }
-    let (mut i0, mut i1, mut a) = ([0i32; 4], [0i32; 4], [0.0f32; 4]);
-    for l in 0..4 {
-        let xm = u[l] - 0.5;
-        i0[l] = ifloor_sel(xm);
-        a[l] = xm - i0[l] as f32;
-    }
-    match (axis, mask) {
-        // i0 ∈ [−1, size − 1], i0 + 1 ∈ [0, size].
-        (Axis::Repeat, Some(m)) => {
-            for l in 0..4 {
-                i1[l] = (i0[l] + 1) & m;
-                i0[l] &= m;
-            }
-        }
-        (Axis::Repeat, None) => {
-            for l in 0..4 {
-                let w0 = if i0[l] < 0 { i0[l] + size } else { i0[l] };
-                let n1 = w0 + 1;
-                i0[l] = w0;
-                i1[l] = if n1 >= size { n1 - size } else { n1 };
-            }
-        }
-        (Axis::Edge, _) => {
-            for l in 0..4 {
-                i1[l] = (i0[l] + 1).min(size - 1);
-            }
-        }
-    }
-    (i0, i1, a)
 }
 
 #[cfg(test)]
@@ -569,6 +559,121 @@ mod tests {
             },
         };
         assert!(Info::new(&tex3, SamplerKind::D3).fast.is_none());
+    }
+
+    /// Every kernel — each filter kind, wrap per axis (REPEAT of power-of-two sizes, REPEAT,
+    /// CLAMP_TO_EDGE; t unused in 1D) — is chosen for its textures and gives the general
+    /// path's results bit for bit, on quads inside the texture (the one-check 2x2 footprints)
+    /// and across its wrap and clamp edges (the per-tap reads).
+    #[test]
+    fn every_kernel_matches_the_general_path() {
+        use super::{LINEAR, MIPMAP, NEAREST};
+        use crate::texture::lanes::{EDGE, REPEAT, REPEAT_POW2, UNUSED};
+        use crate::texture::{TextureUnit, sample_quad, sample_quad_reference};
+        use std::sync::Arc;
+        let mut x = 0x0DDB_1A5E_5BAD_5EEDu64;
+        let mut rand = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let filters = [
+            (MinFilter::Nearest, MagFilter::Nearest, NEAREST),
+            (MinFilter::Linear, MagFilter::Linear, LINEAR),
+            (MinFilter::LinearMipmapLinear, MagFilter::Linear, MIPMAP),
+            (MinFilter::NearestMipmapNearest, MagFilter::Nearest, MIPMAP),
+            (MinFilter::Linear, MagFilter::Nearest, MIPMAP),
+        ];
+        let mut seen = std::collections::HashSet::new();
+        // (kind, w, h): both axes powers of two, neither, s only, t only; 1D.
+        let shapes = [
+            (SamplerKind::D2, 16, 8),
+            (SamplerKind::D2, 12, 5),
+            (SamplerKind::D2, 16, 5),
+            (SamplerKind::D2, 6, 32),
+            (SamplerKind::D1, 32, 1),
+            (SamplerKind::D1, 7, 1),
+        ];
+        for (kind, w, h) in shapes {
+            let base = Image {
+                width: w,
+                height: h,
+                depth: 1,
+                texels: (0..w * h)
+                    .map(|k| [k as f32 / 7.0, (k % 5) as f32, 0.25 * k as f32, 1.0])
+                    .collect(),
+            };
+            let mut levels = vec![Some(base.clone())];
+            levels.extend(build_mipmaps(&base).into_iter().map(Some));
+            for (min, mag, filter) in filters {
+                for (wrap_s, wrap_t) in [
+                    (Wrap::Repeat, Wrap::Repeat),
+                    (Wrap::Repeat, Wrap::ClampToEdge),
+                    (Wrap::ClampToEdge, Wrap::Repeat),
+                    (Wrap::ClampToEdge, Wrap::ClampToEdge),
+                ] {
+                    let tex = Texture {
+                        target: if kind == SamplerKind::D1 {
+                            TextureTarget::D1
+                        } else {
+                            TextureTarget::D2
+                        },
+                        format: BaseFormat::Rgba,
+                        faces: vec![levels.clone()],
+                        params: SamplerParams {
+                            min_filter: min,
+                            mag_filter: mag,
+                            wrap_s,
+                            wrap_t,
+                            ..SamplerParams::default()
+                        },
+                    };
+                    let axis = |w: Wrap, n: u32| match w {
+                        Wrap::Repeat if n.is_power_of_two() => REPEAT_POW2,
+                        Wrap::Repeat => REPEAT,
+                        _ => EDGE,
+                    };
+                    let t_axis = if kind == SamplerKind::D1 {
+                        UNUSED
+                    } else {
+                        axis(wrap_t, h)
+                    };
+                    let want = [filter, axis(wrap_s, w), t_axis];
+                    let info = Info::new(&tex, kind);
+                    let plan = info.fast.as_ref().expect("a fast lookup");
+                    assert_eq!(plan.variant, want, "{kind:?} {w}x{h} {min:?} {mag:?}");
+                    seen.insert(want);
+                    let unit = TextureUnit {
+                        tex_1d: (kind == SamplerKind::D1).then(|| Arc::new(tex.clone())),
+                        tex_2d: (kind == SamplerKind::D2).then(|| Arc::new(tex.clone())),
+                        ..TextureUnit::default()
+                    };
+                    for q in 0..600 {
+                        // Inside, or straddling an edge of the [0, 1] square (and beyond).
+                        let (s, t) = if q % 3 == 0 {
+                            (rand() * 3.0 - 1.0, rand() * 3.0 - 1.0)
+                        } else {
+                            (0.1 + 0.8 * rand(), 0.1 + 0.8 * rand())
+                        };
+                        let d = 2f32.powf(rand() * 9.0 - 7.0) / w as f32;
+                        let c = |i: f32, j: f32| [s + i * d, t + j * d * 0.7, 0.0, 0.0];
+                        let coords = [c(0.0, 0.0), c(1.0, 0.0), c(0.0, 1.0), c(1.0, 1.0)];
+                        let lod = Lod::Implicit { bias: [0.0; 4] };
+                        let (mut fast, mut slow) = ([[0.0f32; 4]; 4], [[0.0f32; 4]; 4]);
+                        sample_quad(Some(&unit), kind, &coords, lod, &mut fast);
+                        sample_quad_reference(Some(&unit), kind, &coords, lod, &mut slow);
+                        assert_eq!(
+                            fast.map(|l| l.map(f32::to_bits)),
+                            slow.map(|l| l.map(f32::to_bits)),
+                            "{kind:?} {w}x{h} {min:?} {mag:?} {wrap_s:?} {wrap_t:?} {coords:?}"
+                        );
+                    }
+                }
+            }
+        }
+        // 3 filters × (9 wrap pairs in 2D + 3 in 1D).
+        assert_eq!(seen.len(), 36, "{seen:?}");
     }
 
     /// Every 4099th bit pattern (all exponents, signs, NaNs and infinities) plus the edges

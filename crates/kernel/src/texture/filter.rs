@@ -385,7 +385,7 @@ fn mirror(f: f32) -> f32 {
 /// Clamping u to [½, size − ½] (CLAMP_TO_EDGE) or [0, size] (CLAMP) and then flooring is the
 /// same as clamping ⌊u⌋ to [0, size − 1], which is what is done here.
 #[inline(always)]
-fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
+pub(super) fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
     let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
     match wrap {
@@ -406,7 +406,7 @@ fn wrap_nearest(s: f32, size: i32, wrap: Wrap) -> i32 {
 /// (GL 2.1 eq. 3.20: i0 = ⌊u − ½⌋, i1 = i0 + 1, both mod size for REPEAT; α = frac(u − ½)).
 /// Indices outside [0, size) are border texels (CLAMP and CLAMP_TO_BORDER reach them).
 #[inline(always)]
-fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
+pub(super) fn wrap_linear(s: f32, size: i32, wrap: Wrap) -> (i32, i32, f32) {
     let s = if s.is_finite() { s } else { 0.0 };
     let n = size as f32;
     let u = match wrap {

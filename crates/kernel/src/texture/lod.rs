@@ -90,19 +90,59 @@ pub(super) fn lambdas_2d(
     biased(base, shader_bias, fixed_bias, p)
 }
 
+/// [`lambdas_2d`] of a quad whose four lanes are sure to get one λ — an implicit λ with the
+/// same shader bias (bit for bit) on every lane, or explicit λs all equal — computed once,
+/// with the same operations as each lane there; `None` for any other quad.
+#[inline(always)]
+pub(super) fn lambda_2d_uniform(
+    lod: Lod,
+    s: &[f32; 4],
+    t: &[f32; 4],
+    scale: [f32; 2],
+    p: &SamplerParams,
+    unit_bias: f32,
+) -> Option<f32> {
+    let uniform = |v: &[f32; 4]| v[1..].iter().all(|x| x.to_bits() == v[0].to_bits());
+    let fixed_bias = p.lod_bias + unit_bias;
+    let (base, shader_bias) = match lod {
+        Lod::Implicit { bias } => {
+            if !uniform(&bias) {
+                return None;
+            }
+            let (dsx, dtx) = ((s[1] - s[0]) * scale[0], (t[1] - t[0]) * scale[1]);
+            let (dsy, dty) = ((s[2] - s[0]) * scale[0], (t[2] - t[0]) * scale[1]);
+            let dx2 = dsx * dsx + dtx * dtx;
+            let dy2 = dsy * dsy + dty * dty;
+            (0.5 * dx2.max(dy2).log2(), bias[0])
+        }
+        Lod::Explicit(l) => {
+            if !uniform(&l) {
+                return None;
+            }
+            (l[0], 0.0)
+        }
+    };
+    Some(biased_lane(base, shader_bias, fixed_bias, p))
+}
+
 /// λ' = λ_base + the clamped sum of the biases, clamped to [min_lod, max_lod].
 #[inline(always)]
 fn biased(base: [f32; 4], shader_bias: [f32; 4], fixed_bias: f32, p: &SamplerParams) -> [f32; 4] {
     let mut out = [0.0f32; 4];
     for lane in 0..4 {
-        let bias =
-            (fixed_bias + shader_bias[lane]).clamp(-MAX_TEXTURE_LOD_BIAS, MAX_TEXTURE_LOD_BIAS);
-        let bias = if bias.is_nan() { 0.0 } else { bias };
-        // `max` ignores a NaN operand, `min` too: NaN λ' → min_lod; no `clamp` (it panics when
-        // min_lod > max_lod, which a GL application may set).
-        out[lane] = (base[lane] + bias).max(p.min_lod).min(p.max_lod);
+        out[lane] = biased_lane(base[lane], shader_bias[lane], fixed_bias, p);
     }
     out
+}
+
+/// [`biased`] of one lane.
+#[inline(always)]
+fn biased_lane(base: f32, shader_bias: f32, fixed_bias: f32, p: &SamplerParams) -> f32 {
+    let bias = (fixed_bias + shader_bias).clamp(-MAX_TEXTURE_LOD_BIAS, MAX_TEXTURE_LOD_BIAS);
+    let bias = if bias.is_nan() { 0.0 } else { bias };
+    // `max` ignores a NaN operand, `min` too: NaN λ' → min_lod; no `clamp` (it panics when
+    // min_lod > max_lod, which a GL application may set).
+    (base + bias).max(p.min_lod).min(p.max_lod)
 }
 
 /// The minification/magnification switch-over point c (GL 2.1 §3.8.9): 0.5 when the
@@ -149,7 +189,7 @@ pub(super) fn linear_levels(lambda: f32, base: usize, q: usize) -> (usize, usize
 
 #[cfg(test)]
 mod tests {
-    use super::{Lod, lambdas, lambdas_2d};
+    use super::{Lod, lambda_2d_uniform, lambdas, lambdas_2d};
     use crate::texture::{MagFilter, MinFilter, SamplerParams};
 
     /// `lambdas_2d` against `lambdas` on the (s, t, 0) lanes it stands for, bit for bit, over
@@ -180,6 +220,7 @@ mod tests {
             max_lod: 9.0,
             ..SamplerParams::default()
         };
+        let mut uniform = 0;
         for case in 0..20_000 {
             let two_d = case % 2 == 0;
             let s = [coord(), coord(), coord(), coord()];
@@ -192,12 +233,14 @@ mod tests {
                 (1 + case % 300) as f32,
                 if two_d { (1 + case % 70) as f32 } else { 0.0 },
             );
-            let lod = match case % 3 {
+            let lod = match case % 5 {
                 0 => Lod::Implicit { bias: [0.0; 4] },
                 1 => Lod::Implicit {
                     bias: [coord(), 0.5, -1.0, coord()],
                 },
-                _ => Lod::Explicit([coord(), coord(), coord(), coord()]),
+                2 => Lod::Explicit([coord(), coord(), coord(), coord()]),
+                3 => Lod::Implicit { bias: [coord(); 4] },
+                _ => Lod::Explicit([coord(); 4]),
             };
             let stp = [0, 1, 2, 3].map(|l| [s[l], t[l], 0.0]);
             let want = lambdas(lod, &stp, [w, h, 0.0], &p, -0.5);
@@ -207,6 +250,24 @@ mod tests {
                 want.map(f32::to_bits),
                 "s {s:?} t {t:?} size {w}x{h} {lod:?}: {got:?} vs {want:?}"
             );
+            // The once-per-quad form: lane 0's λ whenever it answers, and it answers for a
+            // uniform bias.
+            let one = lambda_2d_uniform(lod, &s, &t, [w, h], &p, -0.5);
+            let uniform_lod = match lod {
+                Lod::Implicit { bias } | Lod::Explicit(bias) => {
+                    bias.map(f32::to_bits) == [bias[0].to_bits(); 4]
+                }
+            };
+            assert_eq!(one.is_some(), uniform_lod, "{lod:?}");
+            if let Some(l) = one {
+                uniform += 1;
+                assert_eq!(
+                    got.map(f32::to_bits),
+                    [l.to_bits(); 4],
+                    "s {s:?} t {t:?} size {w}x{h} {lod:?}: {got:?} vs {l:?}"
+                );
+            }
         }
+        assert!(uniform > 8_000, "{uniform} uniform quads");
     }
 }
