@@ -554,13 +554,14 @@ impl Context {
         options.attrib_bindings = p.attrib_bindings.clone();
         // The missing stage, if any, as the fixed-function state is now.
         let (vs_full, fs_full) = self.complete_stages(&vs, &fs);
-        let linked =
-            vitrail_glsl::link_program(&vs_full, &fs_full, &options).map_err(|d| log_of(&d))?;
+        let parallel = self.renderer.threads() > 1;
+        let linked = vitrail_glsl::link_program_threads(&vs_full, &fs_full, &options, parallel)
+            .map_err(|d| log_of(&d))?;
         let mut log = log_of(&Diagnostics {
             items: linked.warnings.clone(),
         });
         let fragment_jit;
-        let kernels = match build_kernels(self.executor, &linked, self.renderer.threads() > 1) {
+        let kernels = match build_kernels(self.executor, &linked, parallel) {
             Ok(k) => {
                 for w in &k.warnings {
                     log.push_str(&format!("warning: {w}\n"));

@@ -252,6 +252,18 @@ pub fn link_program(
     fragment: &[SourceUnit],
     opts: &Options,
 ) -> Result<Program, Diagnostics> {
+    link_program_threads(vertex, fragment, opts, false)
+}
+
+/// [`link_program`], parsing and validating the fragment stage on a second thread beside the
+/// vertex stage when `parallel` (what a caller with a core to spare asks for: a new program's
+/// compile time). The result is the same.
+pub fn link_program_threads(
+    vertex: &[SourceUnit],
+    fragment: &[SourceUnit],
+    opts: &Options,
+    parallel: bool,
+) -> Result<Program, Diagnostics> {
     let vs = Front::new(Stage::Vertex, vertex, opts);
     let fs = Front::new(Stage::Fragment, fragment, opts);
     let map = link::assign(&[&vs.scan, &fs.scan], opts);
@@ -285,8 +297,16 @@ pub fn link_program(
     link_errors.extend(link::repeated_initialisers(
         &fs.toks, &fs.items, &fs.scan, &fat,
     ));
-    let v = vs.back(&map, false);
-    let f = fs.back(&map, false);
+    let (v, f) = if parallel {
+        std::thread::scope(|s| {
+            let f = s.spawn(|| fs.back(&map, false));
+            let v = vs.back(&map, false);
+            // A panic there is a bug: it propagates as it would unthreaded.
+            (v, f.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+        })
+    } else {
+        (vs.back(&map, false), fs.back(&map, false))
+    };
     let (v, f) = match (v, f) {
         (Ok((v, wv)), Ok((f, wf))) => {
             diags.extend(wv);
