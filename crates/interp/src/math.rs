@@ -278,11 +278,12 @@ pub(crate) fn eval(
             }
             regs[o] = dot_lanes(&d, &d, a.size as usize).map(|s| fb(fm::sqrt(s)));
         }
+        // x · (1 / |x|), as the JIT computes it (one division per vector).
         M::Normalize => {
             let v = vec(regs, a);
-            let len = dot_lanes(&v, &v, a.size as usize).map(fm::sqrt);
+            let inv = dot_lanes(&v, &v, a.size as usize).map(|d| 1.0 / fm::sqrt(d));
             for k in 0..a.size as usize {
-                regs[o + k] = l4(|l| fb(v[k][l] / len[l]));
+                regs[o + k] = l4(|l| fb(v[k][l] * inv[l]));
             }
         }
         M::Cross => {

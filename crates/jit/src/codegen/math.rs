@@ -384,9 +384,15 @@ impl Gen<'_, '_> {
                 let d = self.map2(x, arg(1)?, None, |g, _, a, b| g.b.ins().fsub(a, b));
                 Val(vec![self.length(&d)])
             }
+            // x · (1 / |x|): one division per vector instead of one per component (the
+            // interpreter computes the same two roundings).
             Mf::Normalize => {
                 let l = self.length(x);
-                self.map2(x, &Val(vec![l]), None, |g, _, a, b| g.b.ins().fdiv(a, b))
+                let inv = self.map1_kind(&Val(vec![l]), Kind::F, |g, l| {
+                    let one = g.f_const(1.0);
+                    g.b.ins().fdiv(one, l)
+                });
+                self.map2(x, &inv, None, |g, _, a, b| g.b.ins().fmul(a, b))
             }
             Mf::Cross => {
                 let (a, b) = (x, arg(1)?);
