@@ -18,7 +18,7 @@
 use wide::{CmpEq, f32x4, i32x4};
 
 use super::complete::Levels;
-use super::filter::{Pick, pick_in};
+use super::filter::{Pick, Picker, pick_in};
 use super::lanes::{self, EDGE, Extent, INT_RANGE, REPEAT, REPEAT_POW2, UNUSED, lerp};
 use super::lod::{lambda_2d_uniform, lambda_matters, lambdas_2d};
 use super::{Lod, SamplerParams, Texture, Wrap, expand_texel};
@@ -64,10 +64,11 @@ const MIPMAP: u8 = 2;
 #[derive(Clone, Debug)]
 pub(super) struct Plan {
     base: usize,
-    q: usize,
     /// (w_t, h_t) of level_base for λ, h_t = 0 in 1D (`LevelView::scale`).
     scale: [f32; 2],
     params: SamplerParams,
+    /// `filter::pick_in` for these parameters and levels.
+    picker: Picker,
     /// `TEXTURE_BORDER_COLOR` in the base format. REPEAT and CLAMP_TO_EDGE never read the
     /// border; a texel fetch that misses (impossible by construction) reads it, as the general
     /// path would.
@@ -98,12 +99,8 @@ impl Plan {
         if !fast_wrap(p.wrap_s) || (two_d && !fast_wrap(p.wrap_t)) {
             return None;
         }
-        let extent = |n: i32| Extent {
-            n,
-            nf: n as f32,
-            last: n - 1,
-        };
         let pow2 = |n: i32| n > 0 && n & (n - 1) == 0;
+        let (mut all_pow2_w, mut all_pow2_h) = (true, true);
         let geoms = (levels.base..=levels.q)
             .map(|level| {
                 let v = levels.image(0, level);
@@ -114,9 +111,11 @@ impl Plan {
                     && v.height <= limit
                     && (v.row() as u64) * (v.height as u64) <= i32::MAX as u64;
                 let row = v.row() as i32;
+                all_pow2_w &= pow2(v.width);
+                all_pow2_h &= pow2(v.height);
                 fits.then(|| Geom {
-                    s: extent(v.width),
-                    t: extent(v.height),
+                    s: Extent::new(v.width),
+                    t: Extent::new(v.height),
                     row,
                     row_shift: pow2(row).then(|| row.trailing_zeros()),
                 })
@@ -127,9 +126,9 @@ impl Plan {
             Wrap::Repeat => REPEAT,
             _ => EDGE,
         };
-        let s = axis(p.wrap_s, geoms.iter().all(|g| pow2(g.s.n)));
+        let s = axis(p.wrap_s, all_pow2_w);
         let t = if two_d {
-            axis(p.wrap_t, geoms.iter().all(|g| pow2(g.t.n)))
+            axis(p.wrap_t, all_pow2_h)
         } else {
             UNUSED
         };
@@ -142,13 +141,16 @@ impl Plan {
         } else {
             NEAREST
         };
-        let base = geoms.first()?;
-        let scale = [base.s.nf, if two_d { base.t.nf } else { 0.0 }];
+        let base = levels.image(0, levels.base);
+        let scale = [
+            base.width as f32,
+            if two_d { base.height as f32 } else { 0.0 },
+        ];
         Some(Plan {
             base: levels.base,
-            q: levels.q,
             scale,
             params: *p,
+            picker: Picker::new(p, levels.base, levels.q),
             border: expand_texel(tex.format, p.border_color),
             geoms,
             kernel: kernel(filter, s, t),
@@ -204,18 +206,14 @@ impl Plan {
     fn pick(&self, unit_bias: f32, s: &[f32; 4], t: &[f32; 4], lod: Lod) -> Option<Pick> {
         // The general path's λ (same value, see `lambdas_2d`), once for the usual quad.
         if let Some(lambda) = lambda_2d_uniform(lod, s, t, self.scale, &self.params, unit_bias) {
-            return Some(pick_in(&self.params, self.base, self.q, lambda));
+            return Some(self.picker.pick(lambda));
         }
         let lambdas = lambdas_2d(lod, s, t, self.scale, &self.params, unit_bias);
-        let pk = pick_in(&self.params, self.base, self.q, lambdas[0]);
+        let pk = self.picker.pick(lambdas[0]);
         let same = lambdas[1..]
             .iter()
             .all(|l| l.to_bits() == lambdas[0].to_bits());
-        if !same
-            && lambdas[1..]
-                .iter()
-                .any(|&l| pick_in(&self.params, self.base, self.q, l) != pk)
-        {
+        if !same && lambdas[1..].iter().any(|&l| self.picker.pick(l) != pk) {
             return None;
         }
         Some(pk)
@@ -349,7 +347,7 @@ fn level<const LIN: bool, const S: u8, const T: u8>(
     // the border rather than panic.
     let fetch = |k: i32| f32x4::from(fetch(texels, border, k));
     if LIN {
-        let (i0, i1, a) = lanes::linear::<S>(s, g.s);
+        let (i0, i1, a) = lanes::linear::<S>(s, &g.s);
         let a = a.to_array();
         if T == UNUSED {
             let (i0, i1) = (i0.to_array(), i1.to_array());
@@ -360,7 +358,7 @@ fn level<const LIN: bool, const S: u8, const T: u8>(
                 lerp(fetch(i0[3]), fetch(i1[3]), a[3]),
             ];
         }
-        let (j0, j1, b) = lanes::linear::<T>(t, g.t);
+        let (j0, j1, b) = lanes::linear::<T>(t, &g.t);
         let (r0, r1) = (g.rows(j0), g.rows(j1));
         let b = b.to_array();
         let k00 = (r0 + i0).to_array();
@@ -397,11 +395,11 @@ fn level<const LIN: bool, const S: u8, const T: u8>(
         };
         [taps(0), taps(1), taps(2), taps(3)]
     } else {
-        let i = lanes::nearest::<S>(s, g.s);
+        let i = lanes::nearest::<S>(s, &g.s);
         let k = if T == UNUSED {
             i
         } else {
-            g.rows(lanes::nearest::<T>(t, g.t)) + i
+            g.rows(lanes::nearest::<T>(t, &g.t)) + i
         };
         let k = k.to_array();
         [fetch(k[0]), fetch(k[1]), fetch(k[2]), fetch(k[3])]

@@ -290,6 +290,124 @@ pub(super) fn pick_in(p: &SamplerParams, base: usize, q: usize, lambda: f32) -> 
     }
 }
 
+/// [`pick_in`] for one sampler state and level range, with everything that does not depend
+/// on λ decided once (the fast path keeps one per plan): the same [`Pick`] for every λ, with
+/// cheaper arithmetic for the λ a lookup meets (|λ| ≤ 2²⁰; others go through `pick_in`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Picker {
+    base: usize,
+    q: usize,
+    /// The switch-over point c and the magnification filter (λ ≤ c).
+    switch: f32,
+    mag_linear: bool,
+    /// The minification filter: the level rule and whether each level is read LINEAR.
+    rule: LevelRule,
+    min_linear: bool,
+    /// q − level_base, as `linear_levels` and `nearest_level` compare λ with it.
+    span: f32,
+    params: SamplerParams,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum LevelRule {
+    /// NEAREST, LINEAR: level_base.
+    Base,
+    /// *_MIPMAP_NEAREST (`nearest_level`).
+    Nearest,
+    /// *_MIPMAP_LINEAR (`linear_levels`).
+    Linear,
+}
+
+impl Picker {
+    pub(super) fn new(p: &SamplerParams, base: usize, q: usize) -> Picker {
+        let (rule, min_linear) = match p.min_filter {
+            MinFilter::Nearest => (LevelRule::Base, false),
+            MinFilter::Linear => (LevelRule::Base, true),
+            MinFilter::NearestMipmapNearest => (LevelRule::Nearest, false),
+            MinFilter::LinearMipmapNearest => (LevelRule::Nearest, true),
+            MinFilter::NearestMipmapLinear => (LevelRule::Linear, false),
+            MinFilter::LinearMipmapLinear => (LevelRule::Linear, true),
+        };
+        Picker {
+            base,
+            q,
+            switch: switch_point(p.mag_filter, p.min_filter),
+            mag_linear: p.mag_filter == MagFilter::Linear,
+            rule,
+            min_linear,
+            span: (q - base) as f32,
+            params: *p,
+        }
+    }
+
+    /// `pick_in(p, base, q, lambda)`.
+    #[inline(always)]
+    pub(super) fn pick(&self, lambda: f32) -> Pick {
+        let single = |d: usize, linear: bool| Pick {
+            d1: d,
+            d2: d,
+            f: 0.0,
+            linear,
+        };
+        // NaN, huge: the general form.
+        let small = lambda.abs() <= 1_048_576.0;
+        if !small {
+            return pick_in(&self.params, self.base, self.q, lambda);
+        }
+        if lambda <= self.switch {
+            return single(self.base, self.mag_linear);
+        }
+        match self.rule {
+            LevelRule::Base => single(self.base, self.min_linear),
+            LevelRule::Nearest => {
+                // `nearest_level`: ⌈λ + ½⌉ − 1 levels above level_base for λ > ½, at most q.
+                if lambda <= 0.5 {
+                    return single(self.base, self.min_linear);
+                }
+                let up = ceil_small(lambda + 0.5);
+                let d = (up - 1).min(self.q - self.base);
+                single(self.base + d, self.min_linear)
+            }
+            LevelRule::Linear => {
+                // `linear_levels`, and `pick_in`'s d1 = d2 case (λ at or past q).
+                let lambda = lambda.max(0.0);
+                if lambda >= self.span {
+                    return single(self.q, self.min_linear);
+                }
+                let (fl, d) = floor_small(lambda);
+                Pick {
+                    d1: self.base + d,
+                    d2: self.base + d + 1,
+                    f: lambda - fl,
+                    linear: self.min_linear,
+                }
+            }
+        }
+    }
+}
+
+/// 1.5 · 2²³: x + this rounds x (|x| ≤ 2²²) to an integer, in the low mantissa bits.
+const MAGIC: f32 = 12_582_912.0;
+const MAGIC_BITS: u32 = 0x4B40_0000;
+
+/// ⌊x⌋ (as `floor` gives it, +0 for 0) and as an integer, for 0 ≤ x < 2²² (no float-to-int
+/// conversion).
+#[inline(always)]
+fn floor_small(x: f32) -> (f32, usize) {
+    let m = x + MAGIC;
+    let r = m - MAGIC;
+    let i = (m.to_bits() - MAGIC_BITS) as usize;
+    if r > x { (r - 1.0, i - 1) } else { (r, i) }
+}
+
+/// ⌈x⌉ as an integer for 1 < x < 2²².
+#[inline(always)]
+fn ceil_small(x: f32) -> usize {
+    let m = x + MAGIC;
+    let i = (m.to_bits() - MAGIC_BITS) as usize;
+    if m - MAGIC < x { i + 1 } else { i }
+}
+
 /// One lane's lookup per its [`Pick`].
 #[inline(always)]
 fn apply<T: Tap>(
@@ -504,6 +622,53 @@ mod tests {
             [x, x.next_up(), x.next_down()]
         });
         sweep.chain(edges).filter(|x| !x.is_nan())
+    }
+
+    /// `Picker::pick` is `pick_in` for every filter pair and level range, on λ around every
+    /// integer and half (where the level rules switch) and across the whole range.
+    #[test]
+    fn picker_is_pick_in() {
+        use super::{Picker, pick_in};
+        use crate::texture::{MagFilter, MinFilter, SamplerParams};
+        let mut lambdas = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 0.0, -0.0, 3.0e9];
+        for k in -80..80 {
+            let mut x = k as f32 * 0.25;
+            for _ in 0..40 {
+                x = x.next_down();
+            }
+            for _ in 0..80 {
+                lambdas.push(x);
+                x = x.next_up();
+            }
+        }
+        lambdas.extend(samples().filter(|x| x.abs() < 1.0e7).step_by(7));
+        for min in [
+            MinFilter::Nearest,
+            MinFilter::Linear,
+            MinFilter::NearestMipmapNearest,
+            MinFilter::LinearMipmapNearest,
+            MinFilter::NearestMipmapLinear,
+            MinFilter::LinearMipmapLinear,
+        ] {
+            for mag in [MagFilter::Nearest, MagFilter::Linear] {
+                let p = SamplerParams {
+                    min_filter: min,
+                    mag_filter: mag,
+                    ..SamplerParams::default()
+                };
+                for (base, q) in [(0, 0), (0, 9), (2, 5), (3, 4), (1, 30)] {
+                    let picker = Picker::new(&p, base, q);
+                    for &l in &lambdas {
+                        let (got, want) = (picker.pick(l), pick_in(&p, base, q, l));
+                        assert_eq!(
+                            (got.d1, got.d2, got.f.to_bits(), got.linear),
+                            (want.d1, want.d2, want.f.to_bits(), want.linear),
+                            "{min:?} {mag:?} levels {base}..={q} λ {l:e}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

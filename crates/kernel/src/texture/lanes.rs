@@ -33,21 +33,21 @@ pub(super) fn finite(x: f32x4) -> f32x4 {
 
 /// `filter::floor` with no float-to-int conversion: the same value for every input, +0 for a
 /// zero result (see [`super::fast::floor_sel`], its scalar form).
-#[inline(always)]
+#[cfg(test)]
 pub(super) fn floor(x: f32x4) -> f32x4 {
-    let a = x.abs();
-    let two23 = f32x4::splat(TWO_23);
-    // (|x| + 2²³) − 2²³ is |x| rounded, never −0; or-ing x's sign bit in is `copysign`.
-    let r = ((a + two23) - two23) | (x & f32x4::splat(-0.0));
-    // r − 1 where r > x, r − (+0) = r elsewhere; + 0 turns −0 into +0.
-    let fl = (r - (r.cmp_gt(x) & f32x4::ONE)) + f32x4::ZERO;
-    a.cmp_lt(two23).blend(fl, x)
+    x.abs()
+        .cmp_lt(f32x4::splat(TWO_23))
+        .blend(floor_small(x), x)
 }
 
-/// f − ⌊f⌋ (`filter::fract`).
+/// [`floor`] where |x| < 2²³ (elsewhere anything).
 #[inline(always)]
-pub(super) fn fract(x: f32x4) -> f32x4 {
-    x - floor(x)
+fn floor_small(x: f32x4) -> f32x4 {
+    let two23 = f32x4::splat(TWO_23);
+    // (|x| + 2²³) − 2²³ is |x| rounded, never −0; or-ing x's sign bit in is `copysign`.
+    let r = ((x.abs() + two23) - two23) | (x & f32x4::splat(-0.0));
+    // r − 1 where r > x, r − (+0) = r elsewhere; + 0 turns −0 into +0.
+    (r - (r.cmp_gt(x) & f32x4::ONE)) + f32x4::ZERO
 }
 
 /// `filter::ifloor` for |x| ≤ 2²² (the callers clamp or know the range): the rounded value
@@ -68,72 +68,85 @@ pub(super) const EDGE: u8 = 2;
 /// The axis is not used (t of a 1D lookup).
 pub(super) const UNUSED: u8 = 3;
 
-/// One level's extent along an axis, as the wraps read it.
+/// One level's extent along an axis, as the wraps read it (in all four lanes).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Extent {
-    /// Texels along the axis, as an integer and as f32.
-    pub(super) n: i32,
-    pub(super) nf: f32,
+    /// Texels along the axis, as integers and as f32.
+    pub(super) n: i32x4,
+    pub(super) nf: f32x4,
     /// `n − 1`: the REPEAT mask when n is a power of two, the CLAMP_TO_EDGE limit.
-    pub(super) last: i32,
+    pub(super) last: i32x4,
+    /// `n − ½`: the upper clamp of CLAMP_TO_EDGE LINEAR.
+    pub(super) top: f32x4,
+}
+
+impl Extent {
+    pub(super) fn new(n: i32) -> Extent {
+        let nf = n as f32;
+        Extent {
+            n: i32x4::splat(n),
+            nf: f32x4::splat(nf),
+            last: i32x4::splat(n - 1),
+            top: f32x4::splat(nf - 0.5),
+        }
+    }
 }
 
 /// The level-independent part of the wrap: the coordinate with non-finite values read as 0,
 /// and for REPEAT its fraction.
 #[inline(always)]
 pub(super) fn prepare<const A: u8>(x: f32x4) -> f32x4 {
-    let x = finite(x);
     match A {
-        REPEAT_POW2 | REPEAT => fract(x),
-        _ => x,
+        // f − ⌊f⌋ (`filter::fract`) of the finite f: a non-finite x and any |x| ≥ 2²³ (an
+        // integer) have fraction +0, which is what masking with |x| < 2²³ (false for NaN)
+        // leaves; below it `floor` is `floor_small`.
+        REPEAT_POW2 | REPEAT => (x - floor_small(x)) & x.abs().cmp_lt(f32x4::splat(TWO_23)),
+        _ => finite(x),
     }
 }
 
 /// `filter::wrap_nearest` for REPEAT or CLAMP_TO_EDGE, `x` from [`prepare`].
 #[inline(always)]
-pub(super) fn nearest<const A: u8>(x: f32x4, e: Extent) -> i32x4 {
+pub(super) fn nearest<const A: u8>(x: f32x4, e: &Extent) -> i32x4 {
     match A {
         // frac(s)·size ∈ [0, size]: only `size` itself wraps (to 0).
-        REPEAT_POW2 => ifloor(x * f32x4::splat(e.nf)) & i32x4::splat(e.last),
+        REPEAT_POW2 => ifloor(x * e.nf) & e.last,
         REPEAT => {
-            let i = ifloor(x * f32x4::splat(e.nf));
-            i & !i.cmp_gt(i32x4::splat(e.last))
+            let i = ifloor(x * e.nf);
+            i & !i.cmp_gt(e.last)
         }
         _ => {
             // Clamping u to ±2²² first changes nothing once ⌊u⌋ is clamped to the size; u is
             // finite or ±∞, never NaN, so min/max are the scalar clamp.
             let r = f32x4::splat(INT_RANGE);
-            let u = (x * f32x4::splat(e.nf)).fast_max(-r).fast_min(r);
-            ifloor(u).max(i32x4::ZERO).min(i32x4::splat(e.last))
+            let u = (x * e.nf).fast_max(-r).fast_min(r);
+            ifloor(u).max(i32x4::ZERO).min(e.last)
         }
     }
 }
 
 /// `filter::wrap_linear` for REPEAT or CLAMP_TO_EDGE: (i0, i1, α), `x` from [`prepare`].
 #[inline(always)]
-pub(super) fn linear<const A: u8>(x: f32x4, e: Extent) -> (i32x4, i32x4, f32x4) {
-    let n = f32x4::splat(e.nf);
+pub(super) fn linear<const A: u8>(x: f32x4, e: &Extent) -> (i32x4, i32x4, f32x4) {
     let half = f32x4::splat(0.5);
     let u = match A {
-        REPEAT_POW2 | REPEAT => x * n,
+        REPEAT_POW2 | REPEAT => x * e.nf,
         // n − ½ ≥ ½ and u is never NaN: the scalar clamp.
-        _ => (x * n).fast_max(half).fast_min(n - half),
+        _ => (x * e.nf).fast_max(half).fast_min(e.top),
     };
     let xm = u - half;
     let i0 = ifloor(xm);
     let a = xm - f32x4::from_i32x4(i0);
     let one = i32x4::splat(1);
-    let last = i32x4::splat(e.last);
     match A {
         // i0 ∈ [−1, size − 1], i0 + 1 ∈ [0, size].
-        REPEAT_POW2 => ((i0 & last), (i0 + one) & last, a),
+        REPEAT_POW2 => ((i0 & e.last), (i0 + one) & e.last, a),
         REPEAT => {
-            let size = i32x4::splat(e.n);
-            let w0 = i0 + (i0.cmp_lt(i32x4::ZERO) & size);
+            let w0 = i0 + (i0.cmp_lt(i32x4::ZERO) & e.n);
             let n1 = w0 + one;
-            (w0, n1 - (n1.cmp_gt(last) & size), a)
+            (w0, n1 - (n1.cmp_gt(e.last) & e.n), a)
         }
-        _ => (i0, (i0 + one).min(last), a),
+        _ => (i0, (i0 + one).min(e.last), a),
     }
 }
 
@@ -192,6 +205,13 @@ mod tests {
                 let want = if q[l].is_finite() { q[l] } else { 0.0 };
                 assert_eq!(fin[l].to_bits(), want.to_bits(), "finite({:e})", q[l]);
             }
+            // The REPEAT preparation is fract(finite(x)).
+            let fr = prepare::<REPEAT>(x).to_array();
+            for l in 0..4 {
+                let f = if q[l].is_finite() { q[l] } else { 0.0 };
+                let want = f - floor_sel(f);
+                assert_eq!(fr[l].to_bits(), want.to_bits(), "fract({:e})", q[l]);
+            }
             let clamped = q.map(|x| if x.abs() <= INT_RANGE { x } else { 0.25 });
             let i = ifloor(f32x4::new(clamped)).to_array();
             for l in 0..4 {
@@ -214,11 +234,7 @@ mod tests {
             }
             xs.extend([f32::NAN, f32::INFINITY, -1.0e30, 3.0e9, -0.0, 1.0 - 1.0e-7]);
             let pow2 = n & (n - 1) == 0;
-            let e = Extent {
-                n,
-                nf: n as f32,
-                last: n - 1,
-            };
+            let e = &Extent::new(n);
             for q in quads(&xs) {
                 let x = f32x4::new(q);
                 for (wrap, a) in [
