@@ -446,7 +446,8 @@ pub(super) fn floor_sel(x: f32) -> f32 {
 }
 
 /// The scalar form of [`lanes::ifloor`]: `filter::ifloor` for |x| ≤ 2²² (the caller clamps),
-/// with no float-to-int conversion: the rounded value comes out of the bits of x + 1.5 · 2²³, one less if it rounded up.
+/// with no float-to-int conversion: the rounded value comes out of the bits of x + 1.5 · 2²³,
+/// one less if it rounded up.
 #[cfg(test)]
 pub(super) fn ifloor_sel(x: f32) -> i32 {
     let m = x + MAGIC;
