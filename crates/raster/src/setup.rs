@@ -47,13 +47,14 @@ impl PixRect {
 }
 
 /// An edge function `E(x, y) = a x + b y + c` evaluated at the centre of pixel (x, y), in
-/// fixed-point area units; the pixel is inside when `E > thresh` for all three edges.
+/// fixed-point area units, with the fill rule's tie threshold folded into `c` (`c = c_E −
+/// thresh − 1` for the edge's true function `E_true > thresh`): the pixel is inside when
+/// `E >= 0` for all three edges.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Edge {
     pub(crate) a: i64,
     pub(crate) b: i64,
     pub(crate) c: i64,
-    pub(crate) thresh: i64,
 }
 
 impl Edge {
@@ -189,11 +190,11 @@ fn to_fixed(v: f32) -> i64 {
 /// Bounding boxes of at most this many pixel centres are tested for coverage in setup.
 const TINY_CANDIDATES: i32 = 4;
 
-/// Whether any pixel centre of `r` is inside all three edges (the fill rule `E > thresh`,
+/// Whether any pixel centre of `r` is inside all three edges (the fill rule `E >= 0`,
 /// as the tile walk tests it).
 #[inline]
 fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
-    (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) > e.thresh)))
+    (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) >= 0)))
 }
 
 /// [`WinVertex::fixed`] of a triangle's three vertices. When all six coordinates take
@@ -472,14 +473,23 @@ impl<'a> SetupCtx<'a> {
             // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
             // counter-clockwise triangle with y up: those include their ties.
             let inclusive = dy < 0 || (dy == 0 && dx > 0);
-            Edge {
-                a: ea * ONE,
-                b: eb * ONE,
-                c: c0 + HALF * (ea + eb),
-                thresh: if inclusive { -1 } else { 0 },
-            }
+            let thresh = if inclusive { -1 } else { 0 };
+            (
+                Edge {
+                    a: ea * ONE,
+                    b: eb * ONE,
+                    c: c0 + HALF * (ea + eb),
+                },
+                thresh,
+            )
         };
-        let edges = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
+        // The true edge functions (their values are the barycentrics' numerators) and, for
+        // coverage, the same with the threshold folded in.
+        let raw = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
+        let edges = raw.map(|(e, thresh)| Edge {
+            c: e.c - thresh - 1,
+            ..e
+        });
         // Tiny triangles (dense meshes) often cover no pixel centre at all: test the few
         // candidates before the planes (and, in the caller, the attribute table and binning).
         // Only when filled: a polygon mode of lines or points draws its edges or vertices.
@@ -493,7 +503,7 @@ impl<'a> SetupCtx<'a> {
         // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
         let ref_px = (bbox.x0, bbox.y0);
         let inv_a = 1.0 / area2 as f64;
-        let bary: [[f64; 3]; 3] = edges.map(|e| {
+        let bary: [[f64; 3]; 3] = raw.map(|(e, _)| {
             [
                 e.at(ref_px.0, ref_px.1) as f64 * inv_a,
                 e.a as f64 * inv_a,
@@ -632,7 +642,15 @@ impl<'a> SetupCtx<'a> {
 
 #[cfg(test)]
 mod tests {
-    use super::to_fixed;
+    use super::{Prim, to_fixed};
+
+    /// Every set-up primitive is copied into its pass's list and read back by each tile it
+    /// touches (1M-triangle meshes: a record per triangle). Keep it within 160 bytes (three
+    /// edges of 24 bytes with the tie threshold folded into `c`, four planes, the box).
+    #[test]
+    fn primitive_records_stay_small() {
+        assert!(std::mem::size_of::<Prim>() <= 160, "{}", std::mem::size_of::<Prim>());
+    }
 
     #[test]
     fn fixed_point_rounds_half_to_even() {

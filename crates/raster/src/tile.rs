@@ -255,10 +255,10 @@ impl<'a> Worker<'a> {
                         e.at(c.x0, c.y1 - 1),
                         e.at(c.x1 - 1, c.y1 - 1),
                     ];
-                    if v.iter().all(|&v| v <= e.thresh) {
+                    if v.iter().all(|&v| v < 0) {
                         continue 'block;
                     }
-                    full &= v.iter().all(|&v| v > e.thresh);
+                    full &= v.iter().all(|&v| v >= 0);
                 }
                 if !full {
                     self.quads_of(band, prim, t, c)?;
@@ -680,7 +680,7 @@ impl I4 {
 }
 
 /// The three edge functions of a triangle on the four pixels of the quad at a rectangle's
-/// corner, as `E - thresh - 1` (a pixel is inside iff all three are >= 0), with their steps to
+/// corner (a pixel is inside iff all three are >= 0: the threshold is in `Edge::c`), with their steps to
 /// the next quad right and up. Only built when no value over the rectangle can leave i32.
 struct EdgeLanes {
     v: [I4; 3],
@@ -700,7 +700,7 @@ impl EdgeLanes {
         // base + i a + j b with 0 <= i <= w + 2, 0 <= j <= h + 2.
         let (w, h) = (i64::from(w) + 2, i64::from(h) + 2);
         for (k, e) in t.edges.iter().enumerate() {
-            let base = e.at(ox, oy) - e.thresh - 1;
+            let base = e.at(ox, oy);
             let reach = base.abs() + e.a.abs() * w + e.b.abs() * h;
             if reach > i64::from(i32::MAX) {
                 return None;
@@ -735,7 +735,7 @@ fn edge_mask(t: &TriSetup, qx: i32, qy: i32) -> u32 {
     let mut m = 0b1111;
     for e in &t.edges {
         let v0 = e.at(qx, qy);
-        let out = |v: i64, bit: u32| u32::from(v <= e.thresh) << bit;
+        let out = |v: i64, bit: u32| u32::from(v < 0) << bit;
         m &= !(out(v0, 0) | out(v0 + e.a, 1) | out(v0 + e.b, 2) | out(v0 + e.a + e.b, 3));
     }
     m
@@ -874,7 +874,6 @@ mod tests {
                 a: rng.range(-scale, scale),
                 b: rng.range(-scale, scale),
                 c: rng.range(-scale * 64, scale * 64),
-                thresh: rng.range(-2, 1),
             };
             let t = tri([edge(&mut rng), edge(&mut rng), edge(&mut rng)]);
             let x0 = rng.range(-20, 40) as i32;
@@ -890,7 +889,7 @@ mod tests {
                 declined += 1;
                 // Declining is only allowed when some value really is out of i32's range.
                 let far = t.edges.iter().any(|e| {
-                    let v = e.at(ox, oy) - e.thresh - 1;
+                    let v = e.at(ox, oy);
                     v.abs() + (e.a.abs() + e.b.abs()) * 20 > i64::from(i32::MAX) / 4
                 });
                 assert!(far, "case {case}: small values declined");
