@@ -649,7 +649,11 @@ mod tests {
     /// edges of 24 bytes with the tie threshold folded into `c`, four planes, the box).
     #[test]
     fn primitive_records_stay_small() {
-        assert!(std::mem::size_of::<Prim>() <= 160, "{}", std::mem::size_of::<Prim>());
+        assert!(
+            std::mem::size_of::<Prim>() <= 160,
+            "{}",
+            std::mem::size_of::<Prim>()
+        );
     }
 
     #[test]
