@@ -312,7 +312,7 @@ impl<'a> Worker<'a> {
         }
         // The rectangle's left and right pixel columns, as masks on a row's 4-bit quad masks
         // packed in a word (quad i in bits 4 i..4 i + 4).
-        let mut cols = (1u64 << (4 * n)) - 1;
+        let mut cols = u64::MAX >> (64 - 4 * n);
         if ox < r.x0 {
             cols &= !0b0101;
         }
