@@ -77,14 +77,7 @@ pub(super) fn lambdas_2d(
 ) -> [f32; 4] {
     let fixed_bias = p.lod_bias + unit_bias;
     let (base, shader_bias) = match lod {
-        Lod::Implicit { bias } => {
-            let (dsx, dtx) = ((s[1] - s[0]) * scale[0], (t[1] - t[0]) * scale[1]);
-            let (dsy, dty) = ((s[2] - s[0]) * scale[0], (t[2] - t[0]) * scale[1]);
-            let dx2 = dsx * dsx + dtx * dtx;
-            let dy2 = dsy * dsy + dty * dty;
-            let lambda = 0.5 * dx2.max(dy2).log2();
-            ([lambda; 4], bias)
-        }
+        Lod::Implicit { bias } => ([implicit_2d(s, t, scale); 4], bias),
         Lod::Explicit(l) => (l, [0.0; 4]),
     };
     biased(base, shader_bias, fixed_bias, p)
@@ -109,11 +102,7 @@ pub(super) fn lambda_2d_uniform(
             if !uniform(&bias) {
                 return None;
             }
-            let (dsx, dtx) = ((s[1] - s[0]) * scale[0], (t[1] - t[0]) * scale[1]);
-            let (dsy, dty) = ((s[2] - s[0]) * scale[0], (t[2] - t[0]) * scale[1]);
-            let dx2 = dsx * dsx + dtx * dtx;
-            let dy2 = dsy * dsy + dty * dty;
-            (0.5 * dx2.max(dy2).log2(), bias[0])
+            (implicit_2d(s, t, scale), bias[0])
         }
         Lod::Explicit(l) => {
             if !uniform(&l) {
@@ -123,6 +112,17 @@ pub(super) fn lambda_2d_uniform(
         }
     };
     Some(biased_lane(base, shader_bias, fixed_bias, p))
+}
+
+/// The implicit λ of a 1D or 2D quad (one value for its four lanes): half the log2 of the larger
+/// squared screen-space derivative of (s, t) in texels, from lanes 1 − 0 (x) and 2 − 0 (y).
+#[inline(always)]
+fn implicit_2d(s: &[f32; 4], t: &[f32; 4], scale: [f32; 2]) -> f32 {
+    let (dsx, dtx) = ((s[1] - s[0]) * scale[0], (t[1] - t[0]) * scale[1]);
+    let (dsy, dty) = ((s[2] - s[0]) * scale[0], (t[2] - t[0]) * scale[1]);
+    let dx2 = dsx * dsx + dtx * dtx;
+    let dy2 = dsy * dsy + dty * dty;
+    0.5 * dx2.max(dy2).log2()
 }
 
 /// λ' = λ_base + the clamped sum of the biases, clamped to [min_lod, max_lod].
