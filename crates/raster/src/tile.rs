@@ -8,6 +8,7 @@
 //! flushes it first, so every pixel still sees its fragments in primitive order.
 
 use vitrail_kernel::KernelError;
+use wide::f32x4;
 
 use crate::DrawCall;
 use crate::fragment_ops::{F4, FragOps, QuadOut, live4, pack_lanes};
@@ -97,6 +98,9 @@ fn lanes_xy(x: f32, y: f32) -> (F4, F4) {
         F4::splat(y) + F4::new(LANE_DY),
     )
 }
+/// The most quads a fragment kernel runs per call (`draw` checks it: the live mask is a
+/// `u32`).
+const MAX_QUADS: usize = 8;
 /// Triangles are classified per block of this many pixels square before per-quad tests.
 const BLOCK: i32 = 8;
 /// Triangles whose clipped box is at most this many pixels square skip the block
@@ -457,39 +461,86 @@ impl<'a> Worker<'a> {
         // check per 4-lane store or load instead of a range check.
         let quads = lanes / 4;
         let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
-        for (q, quad) in self.batch.iter().enumerate() {
-            live_mask |= quad.live << (4 * q);
-            self.shaded += live4(quad.live);
-            let (prim, arena) = quad.prim;
-            let w = quad_weights(prim, quad.x, quad.y, self.varyings);
-            // Component c of slot j for this quad's lanes is group `(4 j + c) quads + q`.
+        let n = self.batch.len();
+        // Per run of consecutive quads of one primitive (most of a batch, for meshes of small
+        // triangles): its planes and its varyings' table values are loaded and splatted once
+        // per run, and a varying component's lanes for the run are contiguous in `fs_in`.
+        // (`f32x4`: explicit vector operations, which LLVM does not re-vectorise across quads.)
+        let mut p1 = [f32x4::ZERO; MAX_QUADS];
+        let mut p2 = [f32x4::ZERO; MAX_QUADS];
+        let mut inv_w = [f32x4::ZERO; MAX_QUADS];
+        let mut point = [[F4::splat(0.0); 2]; MAX_QUADS];
+        let mut q0 = 0;
+        while q0 < n {
+            let (prim, arena) = self.batch[q0].prim;
+            let q1 = q0
+                + 1
+                + self.batch[q0 + 1..]
+                    .iter()
+                    .take_while(|b| std::ptr::eq(b.prim.0, prim))
+                    .count();
+            let run = &self.batch[q0..q1];
+            if let PrimKind::Tri(t) = &prim.kind {
+                let s = Planes4::new(&t.s);
+                let (a, b) = (Planes4::new(&t.q1), Planes4::new(&t.q2));
+                for (q, quad) in (q0..).zip(run) {
+                    let (fx, fy) = ((quad.x - t.ref_px.0) as f32, (quad.y - t.ref_px.1) as f32);
+                    let (x, y) = (f32x4::splat(fx) + LANES_DX, f32x4::splat(fy) + LANES_DY);
+                    let sw = s.at(x, y);
+                    inv_w[q] = sw;
+                    if self.varyings {
+                        let inv_s = f32x4::ONE / sw;
+                        p1[q] = a.at(x, y) * inv_s;
+                        p2[q] = b.at(x, y) * inv_s;
+                    }
+                }
+            } else {
+                for (q, quad) in (q0..).zip(run) {
+                    let w = other_weights(prim, quad.x, quad.y).0;
+                    p1[q] = f32x4::new(w.p1.to_array());
+                    p2[q] = f32x4::new(w.p2.to_array());
+                    inv_w[q] = f32x4::new(w.inv_w.to_array());
+                    point[q] = w.point;
+                }
+            }
             if !self.comps.is_empty() {
                 let t = arena
                     .get(prim.attrs as usize..)
                     .and_then(|t| t.get(..job.plan.attr_floats))
                     .expect("the arena holds the primitive's attribute table");
                 let (t, _) = t.as_chunks::<3>();
+                let (p1, p2) = (&p1[q0..q1], &p2[q0..q1]);
                 for &(k, g) in &self.comps {
                     let [v0, d1, d2] = t[k as usize];
-                    fs_in[g as usize + q] = lerp4(v0, d1, d2, &w).to_array();
+                    let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
+                    let g = g as usize;
+                    for ((dst, &a), &b) in fs_in[g + q0..g + q1].iter_mut().zip(p1).zip(p2) {
+                        // `v0 + p1 d1 + p2 d2`, in this order (exact for constant varyings).
+                        *dst = (v0 + a * d1 + b * d2).to_array();
+                    }
                 }
             }
+            q0 = q1;
+        }
+        for (q, quad) in self.batch.iter().enumerate() {
+            live_mask |= quad.live << (4 * q);
+            self.shaded += live4(quad.live);
             for &(src, j) in &self.builtins {
                 let at = j * 4 * quads + q;
                 let v = match src {
                     // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
                     InSource::FragCoord => {
                         let (x, y) = lanes_xy(quad.x as f32 + 0.5, quad.y as f32 + 0.5);
-                        [x, y, quad.z, w.inv_w]
+                        [x, y, quad.z, F4::new(inv_w[q].to_array())]
                     }
                     InSource::FrontFacing => [
-                        F4::splat(if prim.front { 1.0 } else { 0.0 }),
+                        F4::splat(if quad.prim.0.front { 1.0 } else { 0.0 }),
                         F4::splat(0.0),
                         F4::splat(0.0),
                         F4::splat(0.0),
                     ],
                     InSource::PointCoord => {
-                        [w.point[0], w.point[1], F4::splat(0.0), F4::splat(0.0)]
+                        [point[q][0], point[q][1], F4::splat(0.0), F4::splat(0.0)]
                     }
                     // Varyings are in `comps`; zero slots stay as `new` wrote them.
                     InSource::Varying { .. } | InSource::Zero => continue,
@@ -630,12 +681,6 @@ fn write_quad(
     )
 }
 
-/// `v0 + p1 d1 + p2 d2` on the four lanes (exact for constant varyings: d1 = d2 = 0).
-#[inline(always)]
-fn lerp4(v0: f32, d1: f32, d2: f32, w: &QuadWeights) -> F4 {
-    F4::splat(v0) + w.p1 * F4::splat(d1) + w.p2 * F4::splat(d2)
-}
-
 /// Lanes of the quad at (qx, qy) inside `r`.
 #[inline]
 fn rect_mask(r: PixRect, qx: i32, qy: i32) -> u32 {
@@ -752,6 +797,34 @@ fn line_covers(l: &LineSetup, x: i32, y: i32) -> bool {
     n >= n0 && n < n0 + l.width
 }
 
+/// Lane offsets of a quad as vectors (see [`LANE_DX`]).
+const LANES_DX: f32x4 = f32x4::new(LANE_DX);
+const LANES_DY: f32x4 = f32x4::new(LANE_DY);
+
+/// A plane's three coefficients splatted, for evaluating it at several quads.
+struct Planes4 {
+    r: f32x4,
+    dx: f32x4,
+    dy: f32x4,
+}
+
+impl Planes4 {
+    #[inline(always)]
+    fn new(p: &Plane) -> Self {
+        Planes4 {
+            r: f32x4::splat(p.r),
+            dx: f32x4::splat(p.dx),
+            dy: f32x4::splat(p.dy),
+        }
+    }
+    /// The plane at lanes `(x, y)` from the reference pixel: the same operations, in the same
+    /// order, as [`plane4`].
+    #[inline(always)]
+    fn at(&self, x: f32x4, y: f32x4) -> f32x4 {
+        self.r + self.dx * x + self.dy * y
+    }
+}
+
 /// A plane at the four lanes of a quad whose lane 0 is `(fx, fy)` from the reference pixel:
 /// lane by lane the scalar `Plane::at` (lanes 1 and 3 at `fx + 1`, lanes 2 and 3 at `fy + 1`).
 #[inline(always)]
@@ -770,26 +843,6 @@ fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> F4 {
         }
         _ => other_weights(prim, qx, qy).1,
     }
-}
-
-/// Interpolation weights of the quad at (qx, qy); `p1`, `p2` only with `varyings`.
-#[inline(always)]
-fn quad_weights(prim: &Prim, qx: i32, qy: i32, varyings: bool) -> QuadWeights {
-    if let PrimKind::Tri(t) = &prim.kind {
-        let (fx, fy) = ((qx - t.ref_px.0) as f32, (qy - t.ref_px.1) as f32);
-        let s = plane4(&t.s, fx, fy);
-        let mut w = QuadWeights {
-            inv_w: s,
-            ..QuadWeights::default()
-        };
-        if varyings {
-            let inv_s = F4::splat(1.0) / s;
-            w.p1 = plane4(&t.q1, fx, fy) * inv_s;
-            w.p2 = plane4(&t.q2, fx, fy) * inv_s;
-        }
-        return w;
-    }
-    other_weights(prim, qx, qy).0
 }
 
 /// Weights and depth of a line's or point's quad (scalar: these are rare).
