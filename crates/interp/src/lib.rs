@@ -94,6 +94,7 @@ pub fn vertex_kernel(
     Ok(Arc::new(Kernel {
         prog,
         width: opts.lanes,
+        needs_quads: false,
         pool: Mutex::new(Vec::new()),
     }))
 }
@@ -115,6 +116,7 @@ pub fn fragment_kernel(
     Ok(Arc::new(Kernel {
         prog,
         width: opts.quads * 4,
+        needs_quads: vitrail_kernel::needs_helper_lanes(module),
         pool: Mutex::new(Vec::new()),
     }))
 }
@@ -123,6 +125,8 @@ struct Kernel {
     prog: Program,
     /// Lanes per call.
     width: usize,
+    /// A fragment stage that reads its quad's other lanes (`FragmentKernel::needs_quads`).
+    needs_quads: bool,
     /// Scratch buffers reused across calls (one per concurrent caller).
     pool: Mutex<Vec<Scratch>>,
 }
@@ -273,6 +277,9 @@ impl FragmentKernel for Kernel {
     }
     fn writes_depth(&self) -> bool {
         self.prog.writes_depth
+    }
+    fn needs_quads(&self) -> bool {
+        self.needs_quads
     }
     fn run(
         &self,

@@ -345,6 +345,8 @@ impl VertexKernel for JitVertex {
 struct JitFragment {
     c: Compiled,
     quads: usize,
+    /// The stage reads its quad's other lanes (`FragmentKernel::needs_quads`).
+    needs_quads: bool,
 }
 
 impl FragmentKernel for JitFragment {
@@ -359,6 +361,9 @@ impl FragmentKernel for JitFragment {
     }
     fn writes_depth(&self) -> bool {
         self.c.desc.writes_depth
+    }
+    fn needs_quads(&self) -> bool {
+        self.needs_quads
     }
     fn run(
         &self,
@@ -445,7 +450,11 @@ pub fn fragment_kernel_specialised(
         q,
         Listing::None,
     )?;
-    Ok(Arc::new(JitFragment { c, quads: q }))
+    Ok(Arc::new(JitFragment {
+        c,
+        quads: q,
+        needs_quads: vitrail_kernel::needs_helper_lanes(module),
+    }))
 }
 
 /// The CLIF text (before Cranelift's optimisation passes) of the module's first entry point,

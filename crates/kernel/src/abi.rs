@@ -189,6 +189,13 @@ pub trait FragmentKernel: Send + Sync {
     fn may_discard(&self) -> bool;
     /// Whether the shader writes `gl_FragDepth` (no early depth test then).
     fn writes_depth(&self) -> bool;
+    /// Whether a lane's result may depend on the other lanes of its 2x2 quad (derivatives,
+    /// texture lookups with an implicit level of detail). When it is false, the rasterizer may
+    /// put any covered fragments side by side in a batch instead of whole quads with their
+    /// helper lanes. The default is the safe answer.
+    fn needs_quads(&self) -> bool {
+        true
+    }
     /// Shade one batch. Bit `l` of `live` is set for lanes that are covered; uncovered lanes of a
     /// quad are still computed (helper lanes, for derivatives) but their outputs are ignored.
     /// Returns the lanes that survive `discard` (a subset of `live`).
@@ -199,6 +206,31 @@ pub trait FragmentKernel: Send + Sync {
         outputs: &mut [f32],
         live: u32,
     ) -> Result<u32, KernelError>;
+}
+
+/// Whether a lowered fragment module reads the other lanes of a 2x2 quad: a derivative
+/// (`dFdx`, `dFdy`, `fwidth`) or a texture lookup whose level of detail is implicit (with or
+/// without a bias). Every function of the module counts, called or not, so the answer is
+/// conservative. Executors report it through [`FragmentKernel::needs_quads`].
+pub fn needs_helper_lanes(module: &naga::Module) -> bool {
+    use naga::{Expression, SampleLevel};
+    let reads_neighbours = |f: &naga::Function| {
+        f.expressions.iter().any(|(_, e)| {
+            matches!(
+                e,
+                Expression::Derivative { .. }
+                    | Expression::ImageSample {
+                        level: SampleLevel::Auto | SampleLevel::Bias(_),
+                        ..
+                    }
+            )
+        })
+    };
+    module.functions.iter().any(|(_, f)| reads_neighbours(f))
+        || module
+            .entry_points
+            .iter()
+            .any(|ep| reads_neighbours(&ep.function))
 }
 
 /// A linked program's two kernels, shared between threads.

@@ -259,6 +259,34 @@ impl FragOps {
         live4(mask)
     }
 
+    /// The plain path for one fragment of a packed batch (see `tile.rs`): `px` its colour as
+    /// [`pack_lanes`] converted it. Same result as [`apply_quad`](Self::apply_quad) on a quad
+    /// whose only live lane it is; returns 1 if it was written.
+    #[inline(always)]
+    pub(crate) fn plain_lane(
+        &self,
+        px: u32,
+        z: f32,
+        color: &mut [u8; 4],
+        depth: &mut f32,
+        depth_tested: bool,
+    ) -> u64 {
+        debug_assert!(self.plain);
+        if (depth_tested || self.depth.is_none()) && !self.depth_write {
+            *color = px.to_le_bytes();
+            return 1;
+        }
+        let z = clamp01(z);
+        if !depth_tested && !self.depth_pass(z, *depth) {
+            return 0;
+        }
+        if self.depth_write {
+            *depth = z;
+        }
+        *color = px.to_le_bytes();
+        1
+    }
+
     /// The fragments of one quad: lane i is pixel `row0[i]` (i < 2) or `row1[i - 2]`.
     /// Returns how many were written. `depth_tested` as for [`apply`](Self::apply).
     #[inline]
@@ -585,6 +613,23 @@ mod tests {
                                 let [bc0, bc1] = &mut b_c;
                                 let [bd0, bd1] = &mut b_d;
                                 let nb = o.apply_quad(&q, [bc0, bc1], [bd0, bd1], tested);
+                                // The same fragments one at a time, as a packed batch
+                                // writes them.
+                                let (mut c_c, mut c_d) = (
+                                    [[[7u8; 4]; 2]; 2],
+                                    [[stored[0], stored[1]], [stored[2], stored[3]]],
+                                );
+                                let (px, zs) = (packed(color), z.to_array());
+                                let mut nc = 0;
+                                for i in (0..4).filter(|i| mask & (1 << i) != 0) {
+                                    let (c, d) = (&mut c_c[i / 2][i % 2], &mut c_d[i / 2][i % 2]);
+                                    nc += o.plain_lane(px[i], zs[i], c, d, tested);
+                                }
+                                assert_eq!((nc, c_c), (nb, b_c), "lanes {func:?} {mask}");
+                                assert_eq!(
+                                    c_d.map(|r| r.map(f32::to_bits)),
+                                    b_d.map(|r| r.map(f32::to_bits))
+                                );
                                 assert_eq!(
                                     (na, a_c),
                                     (nb, b_c),

@@ -101,6 +101,7 @@ fn lanes_xy(x: f32, y: f32) -> (F4, F4) {
 /// The most quads a fragment kernel runs per call (`draw` checks it: the live mask is a
 /// `u32`).
 const MAX_QUADS: usize = 8;
+const MAX_LANES: usize = 4 * MAX_QUADS;
 /// Triangles are classified per block of this many pixels square before per-quad tests.
 const BLOCK: i32 = 8;
 /// Triangles whose clipped box is at most this many pixels square skip the block
@@ -127,7 +128,8 @@ pub(crate) struct Worker<'a> {
     /// The batch's colours as RGBA8 (plain path), one per lane.
     px: [u32; 32],
     batch: Vec<QuadRef<'a>>,
-    /// `stamp[q] == generation`: quad q of the current tile is in the batch.
+    /// `stamp[q] == generation`: quad q of the current tile is in the batch (pixel q, for
+    /// packed batches).
     stamp: Vec<u32>,
     generation: u32,
     tile: PixRect,
@@ -143,6 +145,19 @@ pub(crate) struct Worker<'a> {
     builtins: Vec<(InSource, usize)>,
     /// The fragment kernel's depth output slot, if it writes depth.
     depth_slot: Option<usize>,
+    /// The fragment kernel reads no other lane of a quad (no derivatives, no implicit level of
+    /// detail): a batch may hold covered fragments side by side ([`Lanes`]), not whole quads
+    /// with their uncovered lanes.
+    can_pack: bool,
+    /// The current tile's batches are packed. Chosen per tile from the occupancy of the quads
+    /// shaded so far: packing costs more per fragment and pays when quads are mostly empty
+    /// (meshes of triangles about a pixel big). Both ways give the same bits.
+    packed: bool,
+    /// (quads, covered fragments) shaded by this worker in this draw.
+    occupancy: (u64, u64),
+    /// `pixel_stamp[p] == generation`: pixel p of the current tile is in the packed batch.
+    pixel_stamp: Vec<u32>,
+    lanes_in: Lanes<'a>,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
 }
@@ -174,6 +189,11 @@ impl<'a> Worker<'a> {
             px: [0; 32],
             batch: Vec::with_capacity(quads),
             stamp: vec![0; stamp_stride * stamp_stride],
+            pixel_stamp: if fs.needs_quads() {
+                Vec::new()
+            } else {
+                vec![0; 4 * stamp_stride * stamp_stride]
+            },
             generation: 1,
             tile: PixRect {
                 x0: 0,
@@ -194,6 +214,17 @@ impl<'a> Worker<'a> {
             } else {
                 None
             },
+            can_pack: !fs.needs_quads(),
+            packed: false,
+            occupancy: (0, 0),
+            lanes_in: Lanes {
+                x: [0; MAX_LANES],
+                y: [0; MAX_LANES],
+                z: [0.0; MAX_LANES],
+                quad_lane: [0; MAX_LANES],
+                len: 0,
+                runs: Vec::with_capacity(MAX_LANES),
+            },
             shaded: 0,
             written: 0,
         }
@@ -209,6 +240,11 @@ impl<'a> Worker<'a> {
     ) -> Result<(), KernelError> {
         self.tile = tile;
         self.next_generation();
+        // Packed when fewer than 2 of a quad's 4 lanes are covered on average. Measured per
+        // frame, all tiles packed against none: the 1M-triangle Phong sphere (1.3 lanes per
+        // quad) −9 % instructions, the 20k one (2.9 per quad) +2 %.
+        let (quads, frags) = self.occupancy;
+        self.packed = self.can_pack && quads > 0 && frags < 2 * quads;
         for &i in bin {
             let pr = self.job.prims.get(i);
             let prim = pr.0;
@@ -388,6 +424,7 @@ impl<'a> Worker<'a> {
         self.generation = self.generation.wrapping_add(1);
         if self.generation == 0 {
             self.stamp.fill(0);
+            self.pixel_stamp.fill(0);
             self.generation = 1;
         }
     }
@@ -406,11 +443,28 @@ impl<'a> Worker<'a> {
             return Ok(());
         }
         // Tiles start at even coordinates and contain the quad: the offsets are even, >= 0.
-        let q = ((qy - self.tile.y0) >> 1) as usize * self.stamp_stride
-            + ((qx - self.tile.x0) >> 1) as usize;
-        if self.stamp[q] == self.generation {
-            self.flush(band)?;
-        }
+        let (sx, sy) = ((qx - self.tile.x0) as usize, (qy - self.tile.y0) as usize);
+        let pixel_stride = 2 * self.stamp_stride;
+        let q = if self.packed {
+            // A stamp per pixel: tiny triangles that share a quad rarely share a pixel.
+            let p = sy * pixel_stride + sx;
+            let mut m = live;
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                if self.pixel_stamp[p + (i >> 1) * pixel_stride + (i & 1)] == self.generation {
+                    self.flush(band)?;
+                    break;
+                }
+            }
+            p
+        } else {
+            let q = (sy >> 1) * self.stamp_stride + (sx >> 1);
+            if self.stamp[q] == self.generation {
+                self.flush(band)?;
+            }
+            q
+        };
         let job = self.job;
         let z = quad_depth(prim.0, qx, qy);
         if job.early_z {
@@ -434,6 +488,22 @@ impl<'a> Worker<'a> {
                 return Ok(());
             }
         }
+        self.occupancy.0 += 1;
+        self.occupancy.1 += live4(live);
+        if self.packed {
+            let zs = z.to_array();
+            while live != 0 {
+                let i = live.trailing_zeros() as usize;
+                live &= live - 1;
+                self.pixel_stamp[q + (i >> 1) * pixel_stride + (i & 1)] = self.generation;
+                let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
+                self.lanes_in.push(prim, x, y, zs[i], i as u8);
+                if self.lanes_in.len == self.lanes {
+                    self.flush(band)?;
+                }
+            }
+            return Ok(());
+        }
         self.stamp[q] = self.generation;
         self.batch.push(QuadRef {
             x: qx,
@@ -451,6 +521,9 @@ impl<'a> Worker<'a> {
     /// Interpolate, shade and write the batched quads.
     #[inline(never)]
     fn flush(&mut self, band: &mut Band<'_>) -> Result<(), KernelError> {
+        if self.lanes_in.len > 0 {
+            return self.flush_lanes(band);
+        }
         if self.batch.is_empty() {
             return Ok(());
         }
@@ -640,6 +713,214 @@ impl<'a> Worker<'a> {
         self.batch.clear();
         self.next_generation();
         Ok(())
+    }
+}
+
+impl Worker<'_> {
+    /// Interpolate, shade and write a packed batch ([`Lanes`]). Every lane gets the same
+    /// operations, in the same order, as in a quad batch: the images are the same bits.
+    #[inline(never)]
+    fn flush_lanes(&mut self, band: &mut Band<'_>) -> Result<(), KernelError> {
+        let n = self.lanes_in.len;
+        if n == 0 {
+            return Ok(());
+        }
+        let job = self.job;
+        let lanes = self.lanes;
+        let quads = lanes / 4;
+        let li = &mut self.lanes_in;
+        // The unused lanes repeat the last fragment: defined inputs, and they are not live.
+        for l in n..lanes {
+            li.x[l] = li.x[n - 1];
+            li.y[l] = li.y[n - 1];
+            li.z[l] = li.z[n - 1];
+            li.quad_lane[l] = li.quad_lane[n - 1];
+        }
+        let li = &self.lanes_in;
+        let live_mask = u32::MAX >> (32 - n);
+        self.shaded += n as u64;
+        let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
+        // Per 4-lane group: perspective weights, 1/w, facing and point coordinates.
+        let mut p1 = [[0.0f32; 4]; MAX_QUADS];
+        let mut p2 = [[0.0f32; 4]; MAX_QUADS];
+        let mut inv_w = [[0.0f32; 4]; MAX_QUADS];
+        let mut front = [[0.0f32; 4]; MAX_QUADS];
+        let mut point = [[[0.0f32; 4]; 2]; MAX_QUADS];
+        for (k, &(l0, (prim, arena))) in li.runs.iter().enumerate() {
+            let l1 = li.runs.get(k + 1).map_or(lanes, |r| r.0);
+            // Groups g0..g1 hold the run. They are written whole, in run order: the next run
+            // rewrites its lanes of the last one, and only the first one, when the previous
+            // run ends inside it, is blended (`first` selects the run's lanes there).
+            let (g0, g1) = (l0 / 4, l1.div_ceil(4));
+            let first = (l0 % 4 != 0).then(|| {
+                f32x4::new(std::array::from_fn(|i| {
+                    if i >= l0 % 4 {
+                        f32::from_bits(u32::MAX)
+                    } else {
+                        0.0
+                    }
+                }))
+            });
+            let put = |dst: &mut [f32; 4], v: f32x4, g: usize| {
+                *dst = match first {
+                    Some(m) if g == g0 => m.blend(v, f32x4::new(*dst)),
+                    _ => v,
+                }
+                .to_array();
+            };
+            if let PrimKind::Tri(t) = &prim.kind {
+                let s = Planes4::new(&t.s);
+                let (pa, pb) = (Planes4::new(&t.q1), Planes4::new(&t.q2));
+                for g in g0..g1 {
+                    let at = |v: &[i32; MAX_LANES], r: i32| {
+                        f32x4::new(std::array::from_fn(|i| (v[4 * g + i] - r) as f32))
+                    };
+                    let (x, y) = (at(&li.x, t.ref_px.0), at(&li.y, t.ref_px.1));
+                    let sw = s.at(x, y);
+                    put(&mut inv_w[g], sw, g);
+                    if self.varyings {
+                        let inv_s = f32x4::ONE / sw;
+                        put(&mut p1[g], pa.at(x, y) * inv_s, g);
+                        put(&mut p2[g], pb.at(x, y) * inv_s, g);
+                    }
+                }
+            } else {
+                for l in l0..l1 {
+                    let i = usize::from(li.quad_lane[l]);
+                    let (qx, qy) = (li.x[l] - (i as i32 & 1), li.y[l] - (i as i32 >> 1));
+                    let w = other_weights(prim, qx, qy).0;
+                    let (g, j) = (l / 4, l % 4);
+                    p1[g][j] = w.p1.to_array()[i];
+                    p2[g][j] = w.p2.to_array()[i];
+                    inv_w[g][j] = w.inv_w.to_array()[i];
+                    point[g][0][j] = w.point[0].to_array()[i];
+                    point[g][1][j] = w.point[1].to_array()[i];
+                }
+            }
+            let facing = if prim.front { f32x4::ONE } else { f32x4::ZERO };
+            for (g, f) in front.iter_mut().enumerate().take(g1).skip(g0) {
+                put(f, facing, g);
+            }
+            if !self.comps.is_empty() {
+                let t = arena
+                    .get(prim.attrs as usize..)
+                    .and_then(|t| t.get(..job.plan.attr_floats))
+                    .expect("the arena holds the primitive's attribute table");
+                let (t, _) = t.as_chunks::<3>();
+                let (p1, p2) = (&p1[g0..g1], &p2[g0..g1]);
+                for &(k, c) in &self.comps {
+                    let [v0, d1, d2] = t[k as usize];
+                    let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
+                    let c = c as usize;
+                    let dst = &mut fs_in[c + g0..c + g1];
+                    // `v0 + p1 d1 + p2 d2`, in this order, as for quads.
+                    let at = |g: usize| v0 + f32x4::new(p1[g]) * d1 + f32x4::new(p2[g]) * d2;
+                    let (head, rest) = dst.split_at_mut(1);
+                    put(&mut head[0], at(0), g0);
+                    for (g, d) in (1..).zip(rest) {
+                        *d = at(g).to_array();
+                    }
+                }
+            }
+        }
+        for &(src, j) in &self.builtins {
+            for g in 0..quads {
+                let lane = |v: &[i32; MAX_LANES]| -> [f32; 4] {
+                    std::array::from_fn(|i| v[4 * g + i] as f32 + 0.5)
+                };
+                let v = match src {
+                    // GLSL 1.10 §7.2: window x, y of the pixel centre, depth, 1/w.
+                    InSource::FragCoord => [
+                        lane(&li.x),
+                        lane(&li.y),
+                        std::array::from_fn(|i| li.z[4 * g + i]),
+                        inv_w[g],
+                    ],
+                    InSource::FrontFacing => [front[g], [0.0; 4], [0.0; 4], [0.0; 4]],
+                    InSource::PointCoord => [point[g][0], point[g][1], [0.0; 4], [0.0; 4]],
+                    InSource::Varying { .. } | InSource::Zero => continue,
+                };
+                for (c, v) in v.into_iter().enumerate() {
+                    fs_in[(4 * j + c) * quads + g] = v;
+                }
+            }
+        }
+        let fs = &*job.call.kernels.fragment;
+        let survivors =
+            fs.run(&job.call.env, &self.fs_in, &mut self.fs_out, live_mask)? & live_mask;
+        let w = job.fb_width;
+        let plain = job.ops.is_plain();
+        let color = job.plan.fs_color;
+        let ch = |c: usize, s: usize| &self.fs_out[(s * 4 + c) * lanes..][..lanes];
+        if plain {
+            let px = &mut self.px[..lanes];
+            match color {
+                Some(s) => pack_lanes(ch(0, s), ch(1, s), ch(2, s), ch(3, s), px),
+                // A shader that writes no colour leaves it undefined (GLSL 1.10 §7.2).
+                None => px.fill(u32::from_le_bytes([0, 0, 0, 255])),
+            }
+        }
+        // Locals, so that the loop keeps the state in registers.
+        let (ops, early_z, depth_slot) = (job.ops, job.early_z, self.depth_slot);
+        let mut live = survivors;
+        while live != 0 {
+            let l = live.trailing_zeros() as usize;
+            live &= live - 1;
+            let z = match depth_slot {
+                Some(s) => ch(0, s)[l],
+                None => li.z[l],
+            };
+            let at = (li.y[l] - band.y0) as usize * w + li.x[l] as usize;
+            let (Some(px), Some(d)) = (band.color.get_mut(at), band.depth.get_mut(at)) else {
+                continue;
+            };
+            self.written += if plain {
+                ops.plain_lane(self.px[l], z, px, d, early_z)
+            } else {
+                let rgba = match color {
+                    Some(s) => [ch(0, s)[l], ch(1, s)[l], ch(2, s)[l], ch(3, s)[l]],
+                    None => [0.0, 0.0, 0.0, 1.0],
+                };
+                u64::from(ops.apply(rgba, z, px, d, early_z))
+            };
+        }
+        self.lanes_in.len = 0;
+        self.lanes_in.runs.clear();
+        self.next_generation();
+        Ok(())
+    }
+}
+
+/// A packed batch: covered fragments side by side, in the order they were emitted (so never
+/// the same pixel twice: a quad already in the batch flushes it first, as for quads).
+struct Lanes<'a> {
+    /// Per lane: window x, y, depth and the lane's place in its quad (0..4).
+    x: [i32; MAX_LANES],
+    y: [i32; MAX_LANES],
+    z: [f32; MAX_LANES],
+    quad_lane: [u8; MAX_LANES],
+    len: usize,
+    /// `(first lane, primitive)`: lanes from the first up to the next run's are the
+    /// primitive's.
+    runs: Vec<(usize, PrimRef<'a>)>,
+}
+
+impl<'a> Lanes<'a> {
+    #[inline(always)]
+    fn push(&mut self, prim: PrimRef<'a>, x: i32, y: i32, z: f32, quad_lane: u8) {
+        let l = self.len;
+        if self
+            .runs
+            .last()
+            .is_none_or(|r| !std::ptr::eq(r.1.0, prim.0))
+        {
+            self.runs.push((l, prim));
+        }
+        self.x[l] = x;
+        self.y[l] = y;
+        self.z[l] = z;
+        self.quad_lane[l] = quad_lane;
+        self.len = l + 1;
     }
 }
 
