@@ -274,6 +274,19 @@ impl<'a> Worker<'a> {
         t: &TriSetup,
         r: PixRect,
     ) -> Result<(), KernelError> {
+        // Triangles about a pixel big (meshes of a million triangles): the box's candidate
+        // pixels lie in one or two quads, tested straight from the edge functions.
+        let (ox, oy) = (r.x0 & !1, r.y0 & !1);
+        let (nx, ny) = ((r.x1 - ox + 1) >> 1, (r.y1 - oy + 1) >> 1);
+        if nx * ny <= 2 {
+            for qy in (oy..r.y1).step_by(2) {
+                for qx in (ox..r.x1).step_by(2) {
+                    let live = rect_mask(r, qx, qy) & edge_mask(t, qx, qy);
+                    self.emit(band, prim, qx, qy, live)?;
+                }
+            }
+            return Ok(());
+        }
         // Small triangles (the common case of dense meshes): per-quad tests straight away.
         if (r.x1 - r.x0) <= SMALL && (r.y1 - r.y0) <= SMALL {
             return self.quads_of(band, prim, t, r);
