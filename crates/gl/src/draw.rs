@@ -125,7 +125,7 @@ impl Context {
         mode: PrimitiveMode,
         attribs: &[[f32; 4]],
         n: usize,
-        idx: Option<&[u32]>,
+        idx: Option<(&[u32], (u32, u32))>,
     ) {
         let legacy = self.legacy_state();
         let units = self.texture_units();
@@ -135,7 +135,8 @@ impl Context {
             mode,
             attribs,
             vertex_count: n,
-            indices: idx,
+            indices: idx.map(|(ix, _)| ix),
+            index_range: idx.map(|(_, r)| r),
             kernels: variant.as_ref().unwrap_or(&res.kernels),
             env: KernelEnv {
                 legacy: &legacy,
@@ -298,7 +299,9 @@ impl Context {
         self.check(r);
     }
 
-    /// Reads `count` indices into `out` (whose allocation is reused).
+    /// Reads `count` indices into `out` (whose allocation is reused) and returns their smallest
+    /// and largest (`None` if there are none), found in the same pass: each block is scanned
+    /// right after it is converted, while it is still in cache.
     fn read_indices(
         &self,
         call: &str,
@@ -306,7 +309,7 @@ impl Context {
         ty: u32,
         src: ArraySource,
         out: &mut Vec<u32>,
-    ) -> GlResult {
+    ) -> GlResult<Option<(u32, u32)>> {
         let st = match ty {
             c::UNSIGNED_BYTE => ScalarType::U8,
             c::UNSIGNED_SHORT => ScalarType::U16,
@@ -346,17 +349,34 @@ impl Context {
         }
         let b = &bytes[base..base + count * size];
         out.clear();
-        match st {
-            ScalarType::U8 => out.extend(b.iter().map(|&x| x as u32)),
-            ScalarType::U16 => out.extend(
-                b.as_chunks::<2>()
-                    .0
-                    .iter()
-                    .map(|&c| u16::from_ne_bytes(c) as u32),
-            ),
-            _ => out.extend(b.as_chunks::<4>().0.iter().map(|&c| u32::from_ne_bytes(c))),
+        out.reserve(count);
+        /// Indices converted and scanned per block.
+        const BLOCK: usize = 4096;
+        let mut bounds: Option<(u32, u32)> = None;
+        for block in b.chunks(BLOCK * size) {
+            let start = out.len();
+            match st {
+                ScalarType::U8 => out.extend(block.iter().map(|&x| x as u32)),
+                ScalarType::U16 => out.extend(
+                    block
+                        .as_chunks::<2>()
+                        .0
+                        .iter()
+                        .map(|&c| u16::from_ne_bytes(c) as u32),
+                ),
+                _ => out.extend(
+                    block
+                        .as_chunks::<4>()
+                        .0
+                        .iter()
+                        .map(|&c| u32::from_ne_bytes(c)),
+                ),
+            }
+            if let Some((lo, hi)) = vitrail_raster::index_bounds(&out[start..]) {
+                bounds = Some(bounds.map_or((lo, hi), |(l, h)| (l.min(lo), h.max(hi))));
+            }
         }
-        Ok(())
+        Ok(bounds)
     }
 
     fn draw_elements_impl(
@@ -394,11 +414,11 @@ impl Context {
         bufs: &mut DrawBuffers,
     ) -> GlResult {
         let indices = &mut bufs.indices;
-        self.read_indices(call, count, ty, src, indices)?;
-        if indices.is_empty() || !self.has_vertex_array() {
+        let bounds = self.read_indices(call, count, ty, src, indices)?;
+        if !self.has_vertex_array() {
             return Ok(());
         }
-        let Some((lo, hi)) = vitrail_raster::index_bounds(indices) else {
+        let Some((lo, hi)) = bounds else {
             return Ok(());
         };
         let res = self.resolve_program(call)?;
@@ -409,7 +429,14 @@ impl Context {
                 *i -= lo;
             }
         }
-        self.run(&res, mode, &bufs.attribs, n, Some(&bufs.indices));
+        // Rebased on `lo`: the indices span 0..=hi - lo, which the rasterizer need not scan for.
+        self.run(
+            &res,
+            mode,
+            &bufs.attribs,
+            n,
+            Some((&bufs.indices, (0, hi - lo))),
+        );
         Ok(())
     }
 

@@ -142,6 +142,7 @@ fn main() {
         attribs: &quad,
         vertex_count: 4,
         indices: None,
+        index_range: None,
         kernels: &kernels,
         env,
         state: &st,
@@ -172,6 +173,7 @@ fn main() {
         attribs: &attribs,
         vertex_count: attribs.len() / 2,
         indices: Some(&ix),
+        index_range: None,
         kernels: &kernels,
         env,
         state: &st,
@@ -196,6 +198,7 @@ fn main() {
         attribs: &attribs,
         vertex_count: attribs.len() / 2,
         indices: Some(&ix),
+        index_range: None,
         ..call
     };
     let mut dt = f64::MAX;

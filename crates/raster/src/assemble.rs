@@ -26,6 +26,8 @@ pub(crate) struct Elements<'a> {
     pub(crate) indices: Option<&'a [u32]>,
     pub(crate) len: usize,
     pub(crate) vertex_count: usize,
+    /// `index_bounds(indices)` if known (`DrawCall::index_range`).
+    pub(crate) bounds: Option<(u32, u32)>,
 }
 
 impl Elements<'_> {
@@ -45,7 +47,11 @@ impl Elements<'_> {
             None => (self.len > 0).then(|| (0, self.len - 1)),
             Some(ix) => {
                 // Usually every index is valid: the plain bounds, without the per-index filter.
-                match index_bounds(&ix[..self.len]) {
+                let bounds = match self.bounds {
+                    Some(b) if self.len == ix.len() => Some(b),
+                    _ => index_bounds(&ix[..self.len]),
+                };
+                match bounds {
                     None => return None,
                     Some((lo, hi)) if (hi as usize) < self.vertex_count => {
                         return Some((lo as usize, hi as usize));
@@ -269,6 +275,7 @@ mod tests {
                 indices: None,
                 len: n,
                 vertex_count: n,
+                bounds: None,
             },
             |p| out.push(p),
         );
@@ -346,6 +353,7 @@ mod tests {
                     indices: Some(&ix),
                     len,
                     vertex_count: 17,
+                    bounds: None,
                 };
                 let mut whole = Vec::new();
                 assemble(mode, &el, |p| whole.push(p));
@@ -386,6 +394,7 @@ mod tests {
             indices: Some(&ix),
             len: 6,
             vertex_count: 3,
+            bounds: None,
         };
         assemble(PrimitiveMode::Triangles, &el, |p| out.push(p));
         assert_eq!(out.len(), 1);
@@ -418,6 +427,7 @@ mod tests {
                         indices: Some(&ix),
                         len: ix.len(),
                         vertex_count: vc,
+                        bounds: None,
                     };
                     let valid: Vec<usize> =
                         ix.iter().map(|&v| v as usize).filter(|&v| v < vc).collect();
@@ -426,6 +436,12 @@ mod tests {
                         .min()
                         .map(|&lo| (lo, *valid.iter().max().unwrap()));
                     assert_eq!(el.range(), want, "{len} {spread} {vc}");
+                    // Bounds passed by the caller: the same range, invalid indices or not.
+                    let known = Elements {
+                        bounds: Some((lo, hi)),
+                        ..el
+                    };
+                    assert_eq!(known.range(), want, "known bounds {len} {spread} {vc}");
                 }
             }
         }

@@ -2,7 +2,7 @@
 //! `pass_prims` primitives, each cut into work items on the renderer's pool: shares (assemble,
 //! clip, set up and bin a contiguous range of the pass) and bands (rasterize the pass in one
 //! tile row). A thread takes the earliest item whose inputs are ready, so while bands
-//! rasterize pass k, passes k + 1 and k + 2 may be set up ([`SETS`] passes in flight), and no
+//! rasterize pass k, later passes may be set up (up to [`MAX_SETS`] passes in flight), and no
 //! barrier makes every thread wait for the slowest item of a step.
 //!
 //! Determinism: setting up a primitive depends on that primitive alone; each share bins its own
@@ -31,8 +31,9 @@ use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 #[derive(Default)]
 pub(crate) struct Scratch {
     verts: ShadedVertices,
-    /// Per-share buffers of the passes in flight (pass k uses set k % SETS).
-    sets: [Vec<ShareBufs>; SETS],
+    /// Per-share buffers of the passes in flight (a pass takes a free set when its set-up
+    /// starts and gives it back once all its bands are rasterized).
+    sets: Vec<Vec<ShareBufs>>,
 }
 
 #[derive(Default)]
@@ -51,9 +52,11 @@ struct Share<'a> {
     assembled: usize,
 }
 
-/// Passes whose buffers are alive at once: while bands rasterize pass k, passes k + 1 and
-/// k + 2 may be set up.
-const SETS: usize = 3;
+/// Most passes whose buffers are alive at once with several threads: while bands rasterize
+/// pass k, passes up to k + MAX_SETS - 1 may be set up (replaying the 1M-triangle sphere's
+/// measured item times on two workers, 3 sets are within 1 % of no limit). One thread takes
+/// the items in order and needs a single set, which stays warm in its caches.
+const MAX_SETS: usize = 3;
 
 /// Below this many primitives per share, a pass is set up as one share.
 const MIN_PRIMS_PER_SHARE: usize = 2048;
@@ -110,6 +113,7 @@ fn draw_with(
         indices: call.indices,
         len,
         vertex_count: call.vertex_count,
+        bounds: call.index_range,
     };
     let Some((lo, hi)) = el.range() else {
         return Ok(stats);
@@ -148,32 +152,43 @@ fn draw_with(
     } else {
         1
     };
+    let n_passes = slots(call.mode, len).div_ceil(per_pass(r, call.mode));
+    let n_sets = if pool.threads() > 1 {
+        MAX_SETS.min(n_passes).max(1)
+    } else {
+        1
+    };
+    if scratch.sets.len() < n_sets {
+        scratch.sets.resize_with(n_sets, Vec::new);
+    }
     // Builders own the reused buffers for the draw and give them back at the end.
-    let sets: [Vec<RwLock<Share<'_>>>; SETS] = std::array::from_fn(|k| {
-        let bufs = &mut scratch.sets[k];
-        bufs.resize_with(n_shares, ShareBufs::default);
-        bufs.iter_mut()
-            .map(|s| {
-                let mut bins = std::mem::take(&mut s.bins);
-                bins.resize_with(n_tiles, Vec::new);
-                bins.truncate(n_tiles);
-                RwLock::new(Share {
-                    b: PrimBuilder {
-                        ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
-                        clipper: clipper(),
-                        verts,
-                        pos,
-                        prims: std::mem::take(&mut s.prims),
-                        arena: std::mem::take(&mut s.arena),
-                        snap: &verts.snap,
-                        win: &verts.win,
-                    },
-                    bins,
-                    assembled: 0,
+    let sets: Vec<Vec<RwLock<Share<'_>>>> = (0..n_sets)
+        .map(|k| {
+            let bufs = &mut scratch.sets[k];
+            bufs.resize_with(n_shares, ShareBufs::default);
+            bufs.iter_mut()
+                .map(|s| {
+                    let mut bins = std::mem::take(&mut s.bins);
+                    bins.resize_with(n_tiles, Vec::new);
+                    bins.truncate(n_tiles);
+                    RwLock::new(Share {
+                        b: PrimBuilder {
+                            ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
+                            clipper: clipper(),
+                            verts,
+                            pos,
+                            prims: std::mem::take(&mut s.prims),
+                            arena: std::mem::take(&mut s.arena),
+                            snap: &verts.snap,
+                            win: &verts.win,
+                        },
+                        bins,
+                        assembled: 0,
+                    })
                 })
-            })
-            .collect()
-    });
+                .collect()
+        })
+        .collect();
     let result = run_passes(r, fb, call, &plan, &grid, &el, &sets, &mut stats);
     for (k, set) in sets.into_iter().enumerate() {
         for (bufs, s) in scratch.sets[k].iter_mut().zip(set) {
@@ -212,10 +227,12 @@ struct PassPlan {
 }
 
 /// Progress of a draw's work items, under the scheduler's lock. An item may start once the
-/// items it reads have finished: setting up pass k reuses the buffers of pass k - SETS (all
-/// its bands rasterized), rasterizing band b of pass k reads every share of pass k and must
-/// follow pass k - 1 in that band. Every dependency is on an earlier item of `items`, so the
-/// earliest item not yet taken can always start once the running ones finish.
+/// items it reads have finished: setting up pass k needs a buffer set, its own or a free one
+/// (a set is freed when all bands of its pass are rasterized), rasterizing band b of pass k
+/// reads every share of pass k and must follow pass k - 1 in that band. A pass takes a set
+/// only once every earlier pass has one (set-ups are taken in order), and every dependency is
+/// on an earlier item of `items`, so the earliest item not yet taken can always start once
+/// the running ones finish.
 struct Progress {
     taken: Vec<bool>,
     /// Items before this one are all taken.
@@ -225,6 +242,10 @@ struct Progress {
     raster_left: Vec<usize>,
     /// Per band: the next pass it may rasterize.
     band_next: Vec<usize>,
+    /// Per pass: its buffer set once its set-up started ([`NO_SET`] before).
+    set_of: Vec<usize>,
+    /// Buffer sets no pass holds, the last freed on top (still warm in a cache).
+    free_sets: Vec<usize>,
     /// An item failed or a worker panicked: everyone stops.
     failed: bool,
 }
@@ -235,12 +256,12 @@ impl Progress {
             Item::Raster { pass, band } => {
                 self.setup_left[pass] == 0 && self.band_next[band] == pass
             }
-            Item::Setup { pass, .. } => pass < SETS || self.raster_left[pass - SETS] == 0,
+            Item::Setup { pass, .. } => self.set_of[pass] != NO_SET || !self.free_sets.is_empty(),
         }
     }
 
-    /// The earliest item not taken that may start, taken.
-    fn take(&mut self, items: &[Item]) -> Option<usize> {
+    /// The earliest item not taken that may start, taken, and the buffer set of its pass.
+    fn take(&mut self, items: &[Item]) -> Option<(usize, usize)> {
         while self.first_open < items.len() && self.taken[self.first_open] {
             self.first_open += 1;
         }
@@ -249,8 +270,15 @@ impl Progress {
                 continue;
             }
             if self.ready(it) {
+                let pass = match it {
+                    Item::Raster { pass, .. } | Item::Setup { pass, .. } => pass,
+                };
+                if self.set_of[pass] == NO_SET {
+                    // `ready`: a set-up, and a set is free.
+                    self.set_of[pass] = self.free_sets.pop()?;
+                }
                 self.taken[i] = true;
-                return Some(i);
+                return Some((i, self.set_of[pass]));
             }
             // Items after a set-up that cannot start belong to its pass or later ones, which
             // wait for it (or for what it waits for).
@@ -266,10 +294,21 @@ impl Progress {
             Item::Raster { pass, band } => {
                 self.raster_left[pass] -= 1;
                 self.band_next[band] = pass + 1;
+                if self.raster_left[pass] == 0 {
+                    self.free_sets.push(self.set_of[pass]);
+                }
             }
             Item::Setup { pass, .. } => self.setup_left[pass] -= 1,
         }
     }
+}
+
+/// `Progress::set_of` of a pass that has no buffer set yet.
+const NO_SET: usize = usize::MAX;
+
+/// Primitive slots per pass.
+fn per_pass(r: &Renderer, mode: crate::PrimitiveMode) -> usize {
+    (r.pass_prims() / prims_per_slot(mode)).max(1)
 }
 
 /// Marks the draw failed if a worker unwinds, so that the others stop waiting.
@@ -300,13 +339,13 @@ fn run_passes(
     plan: &IoPlan,
     grid: &Grid,
     el: &Elements<'_>,
-    sets: &[Vec<RwLock<Share<'_>>>; SETS],
+    sets: &[Vec<RwLock<Share<'_>>>],
     stats: &mut DrawStats,
 ) -> Result<(), KernelError> {
     // Passes are ranges of primitive slots (assembly runs inside the setup shares).
     let mode = call.mode;
     let n_slots = slots(mode, el.len);
-    let per_pass = (r.pass_prims() / prims_per_slot(mode)).max(1);
+    let per_pass = per_pass(r, mode);
     let n_shares = sets[0].len();
     let passes: Vec<PassPlan> = (0..n_slots)
         .step_by(per_pass)
@@ -361,6 +400,8 @@ fn run_passes(
         setup_left: passes.iter().map(|p| p.shares).collect(),
         raster_left: vec![bands.len(); passes.len()],
         band_next: vec![0; bands.len()],
+        set_of: vec![NO_SET; passes.len()],
+        free_sets: (0..sets.len()).rev().collect(),
         failed: false,
     });
     let wake = Condvar::new();
@@ -378,7 +419,7 @@ fn run_passes(
         let mut merged: Vec<u32> = Vec::new();
         let mut finished: Option<Item> = None;
         loop {
-            let i = {
+            let (i, set) = {
                 let mut g = progress.lock().unwrap_or_else(|p| p.into_inner());
                 if let Some(it) = finished.take() {
                     g.done(it);
@@ -401,9 +442,7 @@ fn run_passes(
             let outcome = match it {
                 Item::Setup { pass, share } => {
                     let p = &passes[pass];
-                    let mut s = sets[pass % SETS][share]
-                        .write()
-                        .unwrap_or_else(|p| p.into_inner());
+                    let mut s = sets[set][share].write().unwrap_or_else(|p| p.into_inner());
                     let lo = (p.slots.start + share * p.per_share).min(p.slots.end);
                     let hi = (lo + p.per_share).min(p.slots.end);
                     setup_share(&mut s, mode, el, lo..hi, grid);
@@ -413,7 +452,7 @@ fn run_passes(
                     Ok(())
                 }
                 Item::Raster { pass, band } => {
-                    let shares: Vec<_> = sets[pass % SETS][..passes[pass].shares]
+                    let shares: Vec<_> = sets[set][..passes[pass].shares]
                         .iter()
                         .map(|s| s.read().unwrap_or_else(|p| p.into_inner()))
                         .collect();

@@ -64,6 +64,9 @@ pub struct DrawCall<'a> {
     pub vertex_count: usize,
     /// Optional element indices. A primitive that uses an index `>= vertex_count` is skipped.
     pub indices: Option<&'a [u32]>,
+    /// The smallest and largest of `indices` when the caller knows them (it scanned them
+    /// already): they must be exactly those. `None`: the rasterizer scans the indices itself.
+    pub index_range: Option<(u32, u32)>,
     pub kernels: &'a ProgramKernels,
     pub env: KernelEnv<'a>,
     pub state: &'a RasterState,

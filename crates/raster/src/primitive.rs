@@ -83,7 +83,9 @@ impl PrimBuilder<'_> {
                 }
                 if or == 0 {
                     let f = [s0, s1, s2].map(|s| (i64::from(s.x), i64::from(s.y)));
-                    if let Some((area2, bbox)) = self.ctx.triangle_box(f) {
+                    if let Some((area2, bbox)) = self.ctx.triangle_box(f)
+                        && !self.ctx.misses_every_centre(f, area2, bbox)
+                    {
                         self.unclipped(at, pv, f, area2, bbox, edges);
                     }
                     return;
@@ -177,7 +179,8 @@ impl PrimBuilder<'_> {
     }
 
     /// A triangle inside every plane (shaded vertex indices `at`, provoking `pv`) whose
-    /// snapped positions `f` may cover a pixel of `bbox` (`SetupCtx::triangle_box`).
+    /// snapped positions `f` may cover a pixel of `bbox` (`SetupCtx::triangle_box`, and not
+    /// `SetupCtx::misses_every_centre`).
     #[inline(never)]
     fn unclipped(
         &mut self,
@@ -190,7 +193,7 @@ impl PrimBuilder<'_> {
     ) {
         // Outcode 0: the vertex stage has the window coordinates.
         let w = at.map(|i| self.win[i]);
-        let Some((tri, bbox, swapped)) = self.ctx.triangle_setup(w, f, area2, bbox) else {
+        let Some((tri, bbox, swapped)) = self.ctx.triangle_setup(w, f, area2, bbox, true) else {
             return;
         };
         let verts = self.verts;

@@ -197,6 +197,41 @@ fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
     (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) >= 0)))
 }
 
+/// The edge functions of a counter-clockwise triangle of fixed-point vertices: `edges[i]` is
+/// the edge opposite vertex i, its true function (the barycentric's numerator) and its fill
+/// rule threshold (`E_true > thresh` inside).
+#[inline(always)]
+fn tri_edges(f: &[(i64, i64); 3]) -> [(Edge, i64); 3] {
+    let edge = |a: (i64, i64), b: (i64, i64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        // E(p) = dx (p_y - a_y) - dy (p_x - a_x) > 0 on the interior (left) side.
+        let (ea, eb) = (-dy, dx);
+        let c0 = -(ea * a.0 + eb * a.1);
+        // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
+        // counter-clockwise triangle with y up: those include their ties.
+        let inclusive = dy < 0 || (dy == 0 && dx > 0);
+        let thresh = if inclusive { -1 } else { 0 };
+        (
+            Edge {
+                a: ea * ONE,
+                b: eb * ONE,
+                c: c0 + HALF * (ea + eb),
+            },
+            thresh,
+        )
+    };
+    [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])]
+}
+
+/// The coverage form of [`tri_edges`]: the threshold folded into `c` (`E >= 0` inside).
+#[inline(always)]
+fn coverage_edges(raw: &[(Edge, i64); 3]) -> [Edge; 3] {
+    raw.map(|(e, thresh)| Edge {
+        c: e.c - thresh - 1,
+        ..e
+    })
+}
+
 /// [`WinVertex::fixed`] of a triangle's three vertices. When all six coordinates take
 /// `to_fixed`'s fast path (the common case), it runs branch-free on all six at once.
 #[inline]
@@ -262,6 +297,8 @@ pub(crate) struct SetupCtx<'a> {
     /// Whether counter-clockwise (positive window area) / clockwise triangles are culled.
     cull_ccw: bool,
     cull_cw: bool,
+    /// Both faces are filled (no `PolygonMode::Line` / `Point`).
+    filled: bool,
     /// The fragment kernel's varying inputs, in attribute-table order.
     varyings: Vec<VaryingSrc>,
 }
@@ -313,6 +350,7 @@ impl<'a> SetupCtx<'a> {
             window: ToWindow::new(state),
             cull_ccw: culled(ccw_front),
             cull_cw: culled(!ccw_front),
+            filled: state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill),
             varyings: plan
                 .fs_inputs
                 .iter()
@@ -402,7 +440,35 @@ impl<'a> SetupCtx<'a> {
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
         let f = fixed3(&w);
         let (area2, bbox) = self.triangle_box(f)?;
-        self.triangle_setup(w, f, area2, bbox)
+        self.triangle_setup(w, f, area2, bbox, false)
+    }
+
+    /// Whether a triangle with these pixel bounds gets the candidate test (a filled one whose
+    /// box holds at most [`TINY_CANDIDATES`] pixel centres).
+    #[inline(always)]
+    fn is_tiny(&self, bbox: PixRect) -> bool {
+        let (bw, bh) = (bbox.x1 - bbox.x0, bbox.y1 - bbox.y0);
+        bw * bh <= TINY_CANDIDATES && self.filled
+    }
+
+    /// Whether [`triangle_setup`](Self::triangle_setup) would reject the triangle for
+    /// covering no pixel centre of its tiny box (its first test, on the fixed-point vertices
+    /// and what [`triangle_box`](Self::triangle_box) returned): most triangles of a dense mesh
+    /// end here, before their window vertices are even read.
+    #[inline(always)]
+    pub(crate) fn misses_every_centre(
+        &self,
+        mut f: [(i64, i64); 3],
+        area2: i64,
+        bbox: PixRect,
+    ) -> bool {
+        if !self.is_tiny(bbox) {
+            return false;
+        }
+        if area2 < 0 {
+            f.swap(1, 2);
+        }
+        !covers_a_centre(&coverage_edges(&tri_edges(&f)), bbox)
     }
 
     /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
@@ -457,6 +523,7 @@ impl<'a> SetupCtx<'a> {
         mut f: [(i64, i64); 3],
         mut area2: i64,
         bbox: PixRect,
+        tested: bool,
     ) -> Option<(TriSetup, PixRect, bool)> {
         // Work on a counter-clockwise triangle; the caller swaps the varyings with `swapped`.
         let swapped = area2 < 0;
@@ -465,39 +532,14 @@ impl<'a> SetupCtx<'a> {
             w.swap(1, 2);
             area2 = -area2;
         }
-        let edge = |a: (i64, i64), b: (i64, i64)| {
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            // E(p) = dx (p_y - a_y) - dy (p_x - a_x) > 0 on the interior (left) side.
-            let (ea, eb) = (-dy, dx);
-            let c0 = -(ea * a.0 + eb * a.1);
-            // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
-            // counter-clockwise triangle with y up: those include their ties.
-            let inclusive = dy < 0 || (dy == 0 && dx > 0);
-            let thresh = if inclusive { -1 } else { 0 };
-            (
-                Edge {
-                    a: ea * ONE,
-                    b: eb * ONE,
-                    c: c0 + HALF * (ea + eb),
-                },
-                thresh,
-            )
-        };
         // The true edge functions (their values are the barycentrics' numerators) and, for
         // coverage, the same with the threshold folded in.
-        let raw = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
-        let edges = raw.map(|(e, thresh)| Edge {
-            c: e.c - thresh - 1,
-            ..e
-        });
+        let raw = tri_edges(&f);
+        let edges = coverage_edges(&raw);
         // Tiny triangles (dense meshes) often cover no pixel centre at all: test the few
         // candidates before the planes (and, in the caller, the attribute table and binning).
         // Only when filled: a polygon mode of lines or points draws its edges or vertices.
-        let (bw, bh) = (bbox.x1 - bbox.x0, bbox.y1 - bbox.y0);
-        if bw * bh <= TINY_CANDIDATES
-            && self.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill)
-            && !covers_a_centre(&edges, bbox)
-        {
+        if !tested && self.is_tiny(bbox) && !covers_a_centre(&edges, bbox) {
             return None;
         }
         // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.

@@ -281,6 +281,7 @@ fn lines_and_points_are_clipped_in_clip_space() {
         attribs: &pts,
         vertex_count: 2,
         indices: None,
+        index_range: None,
         kernels: &prog,
         env: vitrail_kernel::KernelEnv {
             legacy: &legacy,

@@ -230,6 +230,7 @@ fn kernel_errors_propagate_and_bad_batch_shapes_are_refused() {
         attribs: &pos,
         vertex_count: 3,
         indices: None,
+        index_range: None,
         kernels: p,
         env: env(),
         state: &st,

@@ -94,6 +94,7 @@ fn draw_with(
         attribs,
         vertex_count: attribs.len() / 2,
         indices: Some(indices),
+        index_range: None,
         kernels: prog,
         env: env(),
         state: &st,

@@ -454,6 +454,7 @@ fn user_clip_plane_against_clip_vertex() {
         attribs: &a,
         vertex_count: 4,
         indices: None,
+        index_range: None,
         kernels: &prog,
         env: vitrail_kernel::KernelEnv {
             legacy: &legacy,

@@ -561,10 +561,19 @@ fn draw_mesh(
     primitive: Option<PrimitiveMode>,
 ) {
     let vbo = arrays == Arrays::Vbo;
-    let normals: Vec<f32> = m.normals.iter().flatten().copied().collect();
-    let positions: Vec<f32> = m.positions.iter().flatten().copied().collect();
-    let texcoords: Vec<f32> = m.texcoords.iter().flatten().copied().collect();
-    let colors: Vec<f32> = m.colors.iter().flatten().copied().collect();
+    // Client arrays need the flat copies; with VBOs they would be built and dropped unused
+    // every frame (tens of megabytes for a 1M-triangle mesh).
+    fn flat<const N: usize>(vbo: bool, a: &[[f32; N]]) -> Vec<f32> {
+        if vbo {
+            Vec::new()
+        } else {
+            a.iter().flatten().copied().collect()
+        }
+    }
+    let normals = flat(vbo, &m.normals);
+    let positions = flat(vbo, &m.positions);
+    let texcoords = flat(vbo, &m.texcoords);
+    let colors = flat(vbo, &m.colors);
     fn ptr(vbo: bool, buffers: [u32; 5], k: usize, data: &[f32]) -> (u32, Pointer<'_>) {
         if vbo {
             (buffers[k], Pointer::Offset(0))

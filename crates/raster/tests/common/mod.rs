@@ -228,6 +228,7 @@ pub fn draw(
         attribs,
         vertex_count: attribs.len() / slots,
         indices,
+        index_range: None,
         kernels: prog,
         env: env(),
         state: st,
