@@ -232,6 +232,27 @@ fn coverage_edges(raw: &[(Edge, i64); 3]) -> [Edge; 3] {
     })
 }
 
+/// [`covers_a_centre`] of a counter-clockwise triangle's [`coverage_edges`], for a box of at
+/// most [`TINY_CANDIDATES`] pixel centres: the usual one-pixel box tests its single centre
+/// straight from the vertices (`E_true > thresh`, the same integers).
+#[inline(always)]
+fn tiny_covers_a_centre(f: &[(i64, i64); 3], r: PixRect) -> bool {
+    if r.x1 - r.x0 != 1 || r.y1 - r.y0 != 1 {
+        return covers_a_centre(&coverage_edges(&tri_edges(f)), r);
+    }
+    let (px, py) = (i64::from(r.x0) * ONE + HALF, i64::from(r.y0) * ONE + HALF);
+    let inside = |a: (i64, i64), b: (i64, i64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let e = dx * (py - a.1) - dy * (px - a.0);
+        // `tri_edges`' fill rule: left and bottom edges keep their ties (E >= 0), the others
+        // need E > 0.
+        let inclusive = dy < 0 || (dy == 0 && dx > 0);
+        e >= i64::from(!inclusive)
+    };
+    // Non-short-circuit `&`: three independent tests, no branches between them.
+    inside(f[1], f[2]) & inside(f[2], f[0]) & inside(f[0], f[1])
+}
+
 /// [`WinVertex::fixed`] of a triangle's three vertices. When all six coordinates take
 /// `to_fixed`'s fast path (the common case), it runs branch-free on all six at once.
 #[inline]
@@ -399,9 +420,23 @@ impl<'a> SetupCtx<'a> {
         front: bool,
     ) -> u32 {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+        /// Component c of a varying at `3 c` of `out`: `[v0, v1 - v0, v2 - v0]`.
+        #[inline(always)]
+        fn put<const N: usize>(out: &mut [f32], v0: [f32; 4], v1: [f32; 4], v2: [f32; 4]) {
+            let Some(out) = out.get_mut(..3 * N) else {
+                return;
+            };
+            for c in 0..N {
+                out[3 * c] = v0[c];
+                out[3 * c + 1] = v1[c] - v0[c];
+                out[3 * c + 2] = v2[c] - v0[c];
+            }
+        }
         let base = arena.len();
-        // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`).
-        arena.reserve(self.plan.attr_floats);
+        // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`),
+        // written in place.
+        arena.resize(base + self.plan.attr_floats, 0.0);
+        let mut at = base;
         for a in &self.varyings {
             let slot = if front { a.front } else { a.back };
             let val = |v: &[[f32; 4]]| match slot {
@@ -414,20 +449,16 @@ impl<'a> SetupCtx<'a> {
             } else {
                 (val(verts[0]), val(verts[1]), val(verts[2]))
             };
-            // Component c at 3 c: [v0, v1 - v0, v2 - v0].
-            let t: [f32; 12] = std::array::from_fn(|k| match k % 3 {
-                0 => v0[k / 3],
-                1 => v1[k / 3] - v0[k / 3],
-                _ => v2[k / 3] - v0[k / 3],
-            });
             // Only the components the fragment kernel declares (each length a constant: a few
             // moves, no copy loop).
+            let out = arena.get_mut(at..).unwrap_or_default();
             match a.n {
-                1 => arena.extend_from_slice(&t[..3]),
-                2 => arena.extend_from_slice(&t[..6]),
-                3 => arena.extend_from_slice(&t[..9]),
-                _ => arena.extend_from_slice(&t),
+                1 => put::<1>(out, v0, v1, v2),
+                2 => put::<2>(out, v0, v1, v2),
+                3 => put::<3>(out, v0, v1, v2),
+                _ => put::<4>(out, v0, v1, v2),
             }
+            at += 3 * a.n;
         }
         base as u32
     }
@@ -468,7 +499,7 @@ impl<'a> SetupCtx<'a> {
         if area2 < 0 {
             f.swap(1, 2);
         }
-        !covers_a_centre(&coverage_edges(&tri_edges(&f)), bbox)
+        !tiny_covers_a_centre(&f, bbox)
     }
 
     /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
