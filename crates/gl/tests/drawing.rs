@@ -269,6 +269,50 @@ fn index_types_agree() {
     assert_eq!(pixels(&d), a);
 }
 
+/// Index lists longer than the block `read_indices` converts and bounds at a time: the
+/// smallest and largest index come late, after thousands of degenerate triangles on another
+/// vertex, and the draw still fetches and draws the triangle that uses them.
+#[test]
+fn long_index_lists_are_bounded_whole() {
+    let expect = {
+        let verts = [-1.0f32, -1.0, 1.0, -1.0, -1.0, 1.0];
+        let mut c = ctx_with_program();
+        c.enable_client_state(gl::VERTEX_ARRAY);
+        c.vertex_pointer(2, gl::FLOAT, 0, &verts);
+        c.draw_arrays(gl::TRIANGLES, 0, 3);
+        pixels(&c)
+    };
+    assert!(expect.iter().any(|p| *p != [0, 0, 0, 0]));
+    let draw = |n_verts: usize, idle: u32, tri: [u32; 3], ty: u32| {
+        let mut verts = vec![0.0f32; 2 * n_verts];
+        for (v, xy) in tri.iter().zip([[-1.0, -1.0], [1.0, -1.0], [-1.0, 1.0]]) {
+            verts[2 * *v as usize..][..2].copy_from_slice(&xy);
+        }
+        let mut idx: Vec<u32> = vec![idle; 3 * 3000];
+        idx.extend(tri);
+        let src: vitrail_gl::ArraySource = match ty {
+            gl::UNSIGNED_BYTE => (&idx.iter().map(|&i| i as u8).collect::<Vec<_>>()).into(),
+            gl::UNSIGNED_SHORT => (&idx.iter().map(|&i| i as u16).collect::<Vec<_>>()).into(),
+            _ => (&idx).into(),
+        };
+        let mut c = ctx_with_program();
+        c.enable_client_state(gl::VERTEX_ARRAY);
+        c.vertex_pointer(2, gl::FLOAT, 0, &verts);
+        c.draw_elements(gl::TRIANGLES, idx.len() as i32, ty, src);
+        assert_eq!(c.get_error(), gl::NO_ERROR);
+        pixels(&c)
+    };
+    assert_eq!(draw(256, 200, [250, 101, 103], gl::UNSIGNED_BYTE), expect);
+    assert_eq!(
+        draw(20_000, 15_000, [12_000, 19_999, 11_000], gl::UNSIGNED_SHORT),
+        expect
+    );
+    assert_eq!(
+        draw(20_000, 15_000, [12_000, 19_999, 11_000], gl::UNSIGNED_INT),
+        expect
+    );
+}
+
 #[test]
 fn every_primitive_mode_draws() {
     let pts: Vec<f32> = (0..8)

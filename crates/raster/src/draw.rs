@@ -303,6 +303,32 @@ impl Progress {
     }
 }
 
+/// The work items of a draw whose pass k has `shares[k]` shares, over `n_bands` bands with
+/// `n_sets` buffer sets, in the order they are taken (step k: the bands of pass k - 1, then
+/// the shares of pass k), and their progress before any is taken.
+fn schedule(shares: &[usize], n_bands: usize, n_sets: usize) -> (Vec<Item>, Progress) {
+    let mut items = Vec::new();
+    for k in 0..=shares.len() {
+        if k > 0 {
+            items.extend((0..n_bands).map(|band| Item::Raster { pass: k - 1, band }));
+        }
+        if let Some(&n) = shares.get(k) {
+            items.extend((0..n).map(|share| Item::Setup { pass: k, share }));
+        }
+    }
+    let progress = Progress {
+        taken: vec![false; items.len()],
+        first_open: 0,
+        setup_left: shares.to_vec(),
+        raster_left: vec![n_bands; shares.len()],
+        band_next: vec![0; n_bands],
+        set_of: vec![NO_SET; shares.len()],
+        free_sets: (0..n_sets).rev().collect(),
+        failed: false,
+    };
+    (items, progress)
+}
+
 /// `Progress::set_of` of a pass that has no buffer set yet.
 const NO_SET: usize = usize::MAX;
 
@@ -384,26 +410,9 @@ fn run_passes(
             }))
         })
         .collect();
-    // Step k: the bands of pass k - 1, then the shares of pass k.
-    let mut items = Vec::new();
-    for k in 0..=passes.len() {
-        if k > 0 {
-            items.extend((0..bands.len()).map(|band| Item::Raster { pass: k - 1, band }));
-        }
-        if let Some(p) = passes.get(k) {
-            items.extend((0..p.shares).map(|share| Item::Setup { pass: k, share }));
-        }
-    }
-    let progress = Mutex::new(Progress {
-        taken: vec![false; items.len()],
-        first_open: 0,
-        setup_left: passes.iter().map(|p| p.shares).collect(),
-        raster_left: vec![bands.len(); passes.len()],
-        band_next: vec![0; bands.len()],
-        set_of: vec![NO_SET; passes.len()],
-        free_sets: (0..sets.len()).rev().collect(),
-        failed: false,
-    });
+    let shares: Vec<usize> = passes.iter().map(|p| p.shares).collect();
+    let (items, progress) = schedule(&shares, bands.len(), sets.len());
+    let progress = Mutex::new(progress);
     let wake = Condvar::new();
     let error: Mutex<Option<(usize, KernelError)>> = Mutex::new(None);
     let totals = Mutex::new((0u64, 0u64));
@@ -619,6 +628,88 @@ fn setup_share(
             for bin in &mut row[(p.bbox.x0 / ts) as usize..=((p.bbox.x1 - 1) / ts) as usize] {
                 bin.push(i as u32);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Item, schedule};
+
+    /// Workers taking and finishing items in a pseudo-random order: every item runs once,
+    /// after what it reads, and no buffer set is used by two passes at once.
+    #[test]
+    fn the_scheduler_keeps_dependencies_and_buffer_sets_apart() {
+        let mut seed = 7u32;
+        let mut next = move |n: usize| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as usize % n
+        };
+        for (passes, bands, n_sets, workers) in [
+            (1, 1, 1, 1),
+            (9, 3, 1, 1),
+            (9, 4, 3, 2),
+            (20, 5, 3, 4),
+            (7, 2, 2, 3),
+        ] {
+            let shares: Vec<usize> = (0..passes).map(|k| 1 + k % 3).collect();
+            let (items, mut g) = schedule(&shares, bands, n_sets);
+            let mut running: Vec<(usize, usize)> = Vec::new();
+            let mut done = vec![false; items.len()];
+            // Per set: the pass holding it, until its last band is rasterized.
+            let mut holder: Vec<Option<usize>> = vec![None; n_sets];
+            let mut rastered = vec![0; passes];
+            let mut set_up = vec![0; passes];
+            while done.iter().any(|d| !d) {
+                let start = running.len() < workers && next(3) != 0;
+                let took = if start { g.take(&items) } else { None };
+                match took {
+                    Some((i, set)) => {
+                        match items[i] {
+                            Item::Setup { pass, .. } => {
+                                assert!(holder[set].is_none_or(|p| p == pass), "set {set} in use");
+                                holder[set] = Some(pass);
+                            }
+                            Item::Raster { pass, band } => {
+                                assert_eq!(set_up[pass], shares[pass], "pass {pass} not set up");
+                                assert_eq!(holder[set], Some(pass));
+                                // Earlier passes of this band are done.
+                                for (j, it) in items.iter().enumerate() {
+                                    if let Item::Raster { pass: p, band: b } = *it
+                                        && b == band
+                                        && p < pass
+                                    {
+                                        assert!(done[j], "band {band}: pass {p} before {pass}");
+                                    }
+                                }
+                            }
+                        }
+                        running.push((i, set));
+                    }
+                    None => {
+                        if start {
+                            assert!(!running.is_empty(), "stuck with nothing running");
+                        }
+                        if running.is_empty() {
+                            continue;
+                        }
+                        let (i, set) = running.swap_remove(next(running.len()));
+                        g.done(items[i]);
+                        done[i] = true;
+                        match items[i] {
+                            Item::Setup { pass, .. } => set_up[pass] += 1,
+                            Item::Raster { pass, .. } => {
+                                rastered[pass] += 1;
+                                if rastered[pass] == bands {
+                                    holder[set] = None;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(g.take(&items).is_none());
+            assert_eq!(g.free_sets.len(), n_sets);
         }
     }
 }

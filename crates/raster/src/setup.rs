@@ -729,6 +729,48 @@ mod tests {
         );
     }
 
+    /// The one-pixel candidate test agrees with the edge walk's `E >= 0` on the coverage edges
+    /// (ties on shared edges and vertices included), both windings, for boxes of up to four
+    /// centres.
+    #[test]
+    fn tiny_candidate_test_matches_the_edge_functions() {
+        use super::{PixRect, coverage_edges, covers_a_centre, tiny_covers_a_centre, tri_edges};
+        let mut seed = 99u32;
+        let mut next = move |n: i64| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as i64 % n
+        };
+        let mut covered = 0;
+        for k in 0..200_000 {
+            // Vertices around pixel (5, 7) in 1/256 steps, on the pixel centre's lines often.
+            let coord = |next: &mut dyn FnMut(i64) -> i64, base: i64| {
+                let d = if next(4) == 0 { 128 } else { next(3 * 256) };
+                base * 256 + d - 256
+            };
+            let mut f: [(i64, i64); 3] =
+                std::array::from_fn(|_| (coord(&mut next, 5), coord(&mut next, 7)));
+            let area2 =
+                (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+            if area2 == 0 {
+                continue;
+            }
+            if area2 < 0 {
+                f.swap(1, 2);
+            }
+            let (w, h) = [(1, 1), (2, 1), (1, 2), (2, 2), (4, 1)][k % 5];
+            let r = PixRect {
+                x0: 5,
+                y0: 7,
+                x1: 5 + w,
+                y1: 7 + h,
+            };
+            let want = covers_a_centre(&coverage_edges(&tri_edges(&f)), r);
+            assert_eq!(tiny_covers_a_centre(&f, r), want, "{f:?} {r:?}");
+            covered += usize::from(want && w * h == 1);
+        }
+        assert!(covered > 1000, "{covered}");
+    }
+
     #[test]
     fn fixed_point_rounds_half_to_even() {
         // 1/512 is half a sub-pixel step: ties go to the even step.
