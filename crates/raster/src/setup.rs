@@ -420,23 +420,9 @@ impl<'a> SetupCtx<'a> {
         front: bool,
     ) -> u32 {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
-        /// Component c of a varying at `3 c` of `out`: `[v0, v1 - v0, v2 - v0]`.
-        #[inline(always)]
-        fn put<const N: usize>(out: &mut [f32], v0: [f32; 4], v1: [f32; 4], v2: [f32; 4]) {
-            let Some(out) = out.get_mut(..3 * N) else {
-                return;
-            };
-            for c in 0..N {
-                out[3 * c] = v0[c];
-                out[3 * c + 1] = v1[c] - v0[c];
-                out[3 * c + 2] = v2[c] - v0[c];
-            }
-        }
         let base = arena.len();
-        // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`),
-        // written in place.
-        arena.resize(base + self.plan.attr_floats, 0.0);
-        let mut at = base;
+        // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`).
+        arena.reserve(self.plan.attr_floats);
         for a in &self.varyings {
             let slot = if front { a.front } else { a.back };
             let val = |v: &[[f32; 4]]| match slot {
@@ -449,16 +435,20 @@ impl<'a> SetupCtx<'a> {
             } else {
                 (val(verts[0]), val(verts[1]), val(verts[2]))
             };
+            // Component c at 3 c: [v0, v1 - v0, v2 - v0].
+            let t: [f32; 12] = std::array::from_fn(|k| match k % 3 {
+                0 => v0[k / 3],
+                1 => v1[k / 3] - v0[k / 3],
+                _ => v2[k / 3] - v0[k / 3],
+            });
             // Only the components the fragment kernel declares (each length a constant: a few
             // moves, no copy loop).
-            let out = arena.get_mut(at..).unwrap_or_default();
             match a.n {
-                1 => put::<1>(out, v0, v1, v2),
-                2 => put::<2>(out, v0, v1, v2),
-                3 => put::<3>(out, v0, v1, v2),
-                _ => put::<4>(out, v0, v1, v2),
+                1 => arena.extend_from_slice(&t[..3]),
+                2 => arena.extend_from_slice(&t[..6]),
+                3 => arena.extend_from_slice(&t[..9]),
+                _ => arena.extend_from_slice(&t),
             }
-            at += 3 * a.n;
         }
         base as u32
     }
