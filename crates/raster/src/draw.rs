@@ -2,7 +2,7 @@
 //! `pass_prims` primitives, each cut into work items on the renderer's pool: shares (assemble,
 //! clip, set up and bin a contiguous range of the pass) and bands (rasterize the pass in one
 //! tile row). A thread takes the earliest item whose inputs are ready, so while bands
-//! rasterize pass k, passes k + 1 and k + 2 may be set up ([`SETS`] passes in flight), and no
+//! rasterize pass k, later passes may be set up (up to [`MAX_SETS`] passes in flight), and no
 //! barrier makes every thread wait for the slowest item of a step.
 //!
 //! Determinism: setting up a primitive depends on that primitive alone; each share bins its own
@@ -31,8 +31,9 @@ use crate::{DrawCall, DrawStats, Framebuffer, Renderer, vertex};
 #[derive(Default)]
 pub(crate) struct Scratch {
     verts: ShadedVertices,
-    /// Per-share buffers of the passes in flight (pass k uses set k % SETS).
-    sets: [Vec<ShareBufs>; SETS],
+    /// Per-share buffers of the passes in flight (a pass takes a free set when its set-up
+    /// starts and gives it back once all its bands are rasterized).
+    sets: Vec<Vec<ShareBufs>>,
 }
 
 #[derive(Default)]
@@ -51,9 +52,11 @@ struct Share<'a> {
     assembled: usize,
 }
 
-/// Passes whose buffers are alive at once: while bands rasterize pass k, passes k + 1 and
-/// k + 2 may be set up.
-const SETS: usize = 3;
+/// Most passes whose buffers are alive at once with several threads: while bands rasterize
+/// pass k, passes up to k + MAX_SETS - 1 may be set up (replaying the 1M-triangle sphere's
+/// measured item times on two workers, 3 sets are within 1 % of no limit). One thread takes
+/// the items in order and needs a single set, which stays warm in its caches.
+const MAX_SETS: usize = 3;
 
 /// Below this many primitives per share, a pass is set up as one share.
 const MIN_PRIMS_PER_SHARE: usize = 2048;
@@ -110,6 +113,7 @@ fn draw_with(
         indices: call.indices,
         len,
         vertex_count: call.vertex_count,
+        bounds: call.index_range,
     };
     let Some((lo, hi)) = el.range() else {
         return Ok(stats);
@@ -148,32 +152,43 @@ fn draw_with(
     } else {
         1
     };
+    let n_passes = slots(call.mode, len).div_ceil(per_pass(r, call.mode));
+    let n_sets = if pool.threads() > 1 {
+        MAX_SETS.min(n_passes).max(1)
+    } else {
+        1
+    };
+    if scratch.sets.len() < n_sets {
+        scratch.sets.resize_with(n_sets, Vec::new);
+    }
     // Builders own the reused buffers for the draw and give them back at the end.
-    let sets: [Vec<RwLock<Share<'_>>>; SETS] = std::array::from_fn(|k| {
-        let bufs = &mut scratch.sets[k];
-        bufs.resize_with(n_shares, ShareBufs::default);
-        bufs.iter_mut()
-            .map(|s| {
-                let mut bins = std::mem::take(&mut s.bins);
-                bins.resize_with(n_tiles, Vec::new);
-                bins.truncate(n_tiles);
-                RwLock::new(Share {
-                    b: PrimBuilder {
-                        ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
-                        clipper: clipper(),
-                        verts,
-                        pos,
-                        prims: std::mem::take(&mut s.prims),
-                        arena: std::mem::take(&mut s.arena),
-                        snap: &verts.snap,
-                        win: &verts.win,
-                    },
-                    bins,
-                    assembled: 0,
+    let sets: Vec<Vec<RwLock<Share<'_>>>> = (0..n_sets)
+        .map(|k| {
+            let bufs = &mut scratch.sets[k];
+            bufs.resize_with(n_shares, ShareBufs::default);
+            bufs.iter_mut()
+                .map(|s| {
+                    let mut bins = std::mem::take(&mut s.bins);
+                    bins.resize_with(n_tiles, Vec::new);
+                    bins.truncate(n_tiles);
+                    RwLock::new(Share {
+                        b: PrimBuilder {
+                            ctx: SetupCtx::new(st, &plan, (fb.width, fb.height)),
+                            clipper: clipper(),
+                            verts,
+                            pos,
+                            prims: std::mem::take(&mut s.prims),
+                            arena: std::mem::take(&mut s.arena),
+                            snap: &verts.snap,
+                            win: &verts.win,
+                        },
+                        bins,
+                        assembled: 0,
+                    })
                 })
-            })
-            .collect()
-    });
+                .collect()
+        })
+        .collect();
     let result = run_passes(r, fb, call, &plan, &grid, &el, &sets, &mut stats);
     for (k, set) in sets.into_iter().enumerate() {
         for (bufs, s) in scratch.sets[k].iter_mut().zip(set) {
@@ -212,10 +227,12 @@ struct PassPlan {
 }
 
 /// Progress of a draw's work items, under the scheduler's lock. An item may start once the
-/// items it reads have finished: setting up pass k reuses the buffers of pass k - SETS (all
-/// its bands rasterized), rasterizing band b of pass k reads every share of pass k and must
-/// follow pass k - 1 in that band. Every dependency is on an earlier item of `items`, so the
-/// earliest item not yet taken can always start once the running ones finish.
+/// items it reads have finished: setting up pass k needs a buffer set, its own or a free one
+/// (a set is freed when all bands of its pass are rasterized), rasterizing band b of pass k
+/// reads every share of pass k and must follow pass k - 1 in that band. A pass takes a set
+/// only once every earlier pass has one (set-ups are taken in order), and every dependency is
+/// on an earlier item of `items`, so the earliest item not yet taken can always start once
+/// the running ones finish.
 struct Progress {
     taken: Vec<bool>,
     /// Items before this one are all taken.
@@ -225,6 +242,10 @@ struct Progress {
     raster_left: Vec<usize>,
     /// Per band: the next pass it may rasterize.
     band_next: Vec<usize>,
+    /// Per pass: its buffer set once its set-up started ([`NO_SET`] before).
+    set_of: Vec<usize>,
+    /// Buffer sets no pass holds, the last freed on top (still warm in a cache).
+    free_sets: Vec<usize>,
     /// An item failed or a worker panicked: everyone stops.
     failed: bool,
 }
@@ -235,12 +256,12 @@ impl Progress {
             Item::Raster { pass, band } => {
                 self.setup_left[pass] == 0 && self.band_next[band] == pass
             }
-            Item::Setup { pass, .. } => pass < SETS || self.raster_left[pass - SETS] == 0,
+            Item::Setup { pass, .. } => self.set_of[pass] != NO_SET || !self.free_sets.is_empty(),
         }
     }
 
-    /// The earliest item not taken that may start, taken.
-    fn take(&mut self, items: &[Item]) -> Option<usize> {
+    /// The earliest item not taken that may start, taken, and the buffer set of its pass.
+    fn take(&mut self, items: &[Item]) -> Option<(usize, usize)> {
         while self.first_open < items.len() && self.taken[self.first_open] {
             self.first_open += 1;
         }
@@ -249,8 +270,15 @@ impl Progress {
                 continue;
             }
             if self.ready(it) {
+                let pass = match it {
+                    Item::Raster { pass, .. } | Item::Setup { pass, .. } => pass,
+                };
+                if self.set_of[pass] == NO_SET {
+                    // `ready`: a set-up, and a set is free.
+                    self.set_of[pass] = self.free_sets.pop()?;
+                }
                 self.taken[i] = true;
-                return Some(i);
+                return Some((i, self.set_of[pass]));
             }
             // Items after a set-up that cannot start belong to its pass or later ones, which
             // wait for it (or for what it waits for).
@@ -266,10 +294,47 @@ impl Progress {
             Item::Raster { pass, band } => {
                 self.raster_left[pass] -= 1;
                 self.band_next[band] = pass + 1;
+                if self.raster_left[pass] == 0 {
+                    self.free_sets.push(self.set_of[pass]);
+                }
             }
             Item::Setup { pass, .. } => self.setup_left[pass] -= 1,
         }
     }
+}
+
+/// The work items of a draw whose pass k has `shares[k]` shares, over `n_bands` bands with
+/// `n_sets` buffer sets, in the order they are taken (step k: the bands of pass k - 1, then
+/// the shares of pass k), and their progress before any is taken.
+fn schedule(shares: &[usize], n_bands: usize, n_sets: usize) -> (Vec<Item>, Progress) {
+    let mut items = Vec::new();
+    for k in 0..=shares.len() {
+        if k > 0 {
+            items.extend((0..n_bands).map(|band| Item::Raster { pass: k - 1, band }));
+        }
+        if let Some(&n) = shares.get(k) {
+            items.extend((0..n).map(|share| Item::Setup { pass: k, share }));
+        }
+    }
+    let progress = Progress {
+        taken: vec![false; items.len()],
+        first_open: 0,
+        setup_left: shares.to_vec(),
+        raster_left: vec![n_bands; shares.len()],
+        band_next: vec![0; n_bands],
+        set_of: vec![NO_SET; shares.len()],
+        free_sets: (0..n_sets).rev().collect(),
+        failed: false,
+    };
+    (items, progress)
+}
+
+/// `Progress::set_of` of a pass that has no buffer set yet.
+const NO_SET: usize = usize::MAX;
+
+/// Primitive slots per pass.
+fn per_pass(r: &Renderer, mode: crate::PrimitiveMode) -> usize {
+    (r.pass_prims() / prims_per_slot(mode)).max(1)
 }
 
 /// Marks the draw failed if a worker unwinds, so that the others stop waiting.
@@ -300,13 +365,13 @@ fn run_passes(
     plan: &IoPlan,
     grid: &Grid,
     el: &Elements<'_>,
-    sets: &[Vec<RwLock<Share<'_>>>; SETS],
+    sets: &[Vec<RwLock<Share<'_>>>],
     stats: &mut DrawStats,
 ) -> Result<(), KernelError> {
     // Passes are ranges of primitive slots (assembly runs inside the setup shares).
     let mode = call.mode;
     let n_slots = slots(mode, el.len);
-    let per_pass = (r.pass_prims() / prims_per_slot(mode)).max(1);
+    let per_pass = per_pass(r, mode);
     let n_shares = sets[0].len();
     let passes: Vec<PassPlan> = (0..n_slots)
         .step_by(per_pass)
@@ -345,24 +410,9 @@ fn run_passes(
             }))
         })
         .collect();
-    // Step k: the bands of pass k - 1, then the shares of pass k.
-    let mut items = Vec::new();
-    for k in 0..=passes.len() {
-        if k > 0 {
-            items.extend((0..bands.len()).map(|band| Item::Raster { pass: k - 1, band }));
-        }
-        if let Some(p) = passes.get(k) {
-            items.extend((0..p.shares).map(|share| Item::Setup { pass: k, share }));
-        }
-    }
-    let progress = Mutex::new(Progress {
-        taken: vec![false; items.len()],
-        first_open: 0,
-        setup_left: passes.iter().map(|p| p.shares).collect(),
-        raster_left: vec![bands.len(); passes.len()],
-        band_next: vec![0; bands.len()],
-        failed: false,
-    });
+    let shares: Vec<usize> = passes.iter().map(|p| p.shares).collect();
+    let (items, progress) = schedule(&shares, bands.len(), sets.len());
+    let progress = Mutex::new(progress);
     let wake = Condvar::new();
     let error: Mutex<Option<(usize, KernelError)>> = Mutex::new(None);
     let totals = Mutex::new((0u64, 0u64));
@@ -378,7 +428,7 @@ fn run_passes(
         let mut merged: Vec<u32> = Vec::new();
         let mut finished: Option<Item> = None;
         loop {
-            let i = {
+            let (i, set) = {
                 let mut g = progress.lock().unwrap_or_else(|p| p.into_inner());
                 if let Some(it) = finished.take() {
                     g.done(it);
@@ -401,9 +451,7 @@ fn run_passes(
             let outcome = match it {
                 Item::Setup { pass, share } => {
                     let p = &passes[pass];
-                    let mut s = sets[pass % SETS][share]
-                        .write()
-                        .unwrap_or_else(|p| p.into_inner());
+                    let mut s = sets[set][share].write().unwrap_or_else(|p| p.into_inner());
                     let lo = (p.slots.start + share * p.per_share).min(p.slots.end);
                     let hi = (lo + p.per_share).min(p.slots.end);
                     setup_share(&mut s, mode, el, lo..hi, grid);
@@ -413,7 +461,7 @@ fn run_passes(
                     Ok(())
                 }
                 Item::Raster { pass, band } => {
-                    let shares: Vec<_> = sets[pass % SETS][..passes[pass].shares]
+                    let shares: Vec<_> = sets[set][..passes[pass].shares]
                         .iter()
                         .map(|s| s.read().unwrap_or_else(|p| p.into_inner()))
                         .collect();
@@ -580,6 +628,88 @@ fn setup_share(
             for bin in &mut row[(p.bbox.x0 / ts) as usize..=((p.bbox.x1 - 1) / ts) as usize] {
                 bin.push(i as u32);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Item, schedule};
+
+    /// Workers taking and finishing items in a pseudo-random order: every item runs once,
+    /// after what it reads, and no buffer set is used by two passes at once.
+    #[test]
+    fn the_scheduler_keeps_dependencies_and_buffer_sets_apart() {
+        let mut seed = 7u32;
+        let mut next = move |n: usize| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as usize % n
+        };
+        for (passes, bands, n_sets, workers) in [
+            (1, 1, 1, 1),
+            (9, 3, 1, 1),
+            (9, 4, 3, 2),
+            (20, 5, 3, 4),
+            (7, 2, 2, 3),
+        ] {
+            let shares: Vec<usize> = (0..passes).map(|k| 1 + k % 3).collect();
+            let (items, mut g) = schedule(&shares, bands, n_sets);
+            let mut running: Vec<(usize, usize)> = Vec::new();
+            let mut done = vec![false; items.len()];
+            // Per set: the pass holding it, until its last band is rasterized.
+            let mut holder: Vec<Option<usize>> = vec![None; n_sets];
+            let mut rastered = vec![0; passes];
+            let mut set_up = vec![0; passes];
+            while done.iter().any(|d| !d) {
+                let start = running.len() < workers && next(3) != 0;
+                let took = if start { g.take(&items) } else { None };
+                match took {
+                    Some((i, set)) => {
+                        match items[i] {
+                            Item::Setup { pass, .. } => {
+                                assert!(holder[set].is_none_or(|p| p == pass), "set {set} in use");
+                                holder[set] = Some(pass);
+                            }
+                            Item::Raster { pass, band } => {
+                                assert_eq!(set_up[pass], shares[pass], "pass {pass} not set up");
+                                assert_eq!(holder[set], Some(pass));
+                                // Earlier passes of this band are done.
+                                for (j, it) in items.iter().enumerate() {
+                                    if let Item::Raster { pass: p, band: b } = *it
+                                        && b == band
+                                        && p < pass
+                                    {
+                                        assert!(done[j], "band {band}: pass {p} before {pass}");
+                                    }
+                                }
+                            }
+                        }
+                        running.push((i, set));
+                    }
+                    None => {
+                        if start {
+                            assert!(!running.is_empty(), "stuck with nothing running");
+                        }
+                        if running.is_empty() {
+                            continue;
+                        }
+                        let (i, set) = running.swap_remove(next(running.len()));
+                        g.done(items[i]);
+                        done[i] = true;
+                        match items[i] {
+                            Item::Setup { pass, .. } => set_up[pass] += 1,
+                            Item::Raster { pass, .. } => {
+                                rastered[pass] += 1;
+                                if rastered[pass] == bands {
+                                    holder[set] = None;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(g.take(&items).is_none());
+            assert_eq!(g.free_sets.len(), n_sets);
         }
     }
 }

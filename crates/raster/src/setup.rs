@@ -197,6 +197,62 @@ fn covers_a_centre(edges: &[Edge; 3], r: PixRect) -> bool {
     (r.y0..r.y1).any(|y| (r.x0..r.x1).any(|x| edges.iter().all(|e| e.at(x, y) >= 0)))
 }
 
+/// The edge functions of a counter-clockwise triangle of fixed-point vertices: `edges[i]` is
+/// the edge opposite vertex i, its true function (the barycentric's numerator) and its fill
+/// rule threshold (`E_true > thresh` inside).
+#[inline(always)]
+fn tri_edges(f: &[(i64, i64); 3]) -> [(Edge, i64); 3] {
+    let edge = |a: (i64, i64), b: (i64, i64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        // E(p) = dx (p_y - a_y) - dy (p_x - a_x) > 0 on the interior (left) side.
+        let (ea, eb) = (-dy, dx);
+        let c0 = -(ea * a.0 + eb * a.1);
+        // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
+        // counter-clockwise triangle with y up: those include their ties.
+        let inclusive = dy < 0 || (dy == 0 && dx > 0);
+        let thresh = if inclusive { -1 } else { 0 };
+        (
+            Edge {
+                a: ea * ONE,
+                b: eb * ONE,
+                c: c0 + HALF * (ea + eb),
+            },
+            thresh,
+        )
+    };
+    [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])]
+}
+
+/// The coverage form of [`tri_edges`]: the threshold folded into `c` (`E >= 0` inside).
+#[inline(always)]
+fn coverage_edges(raw: &[(Edge, i64); 3]) -> [Edge; 3] {
+    raw.map(|(e, thresh)| Edge {
+        c: e.c - thresh - 1,
+        ..e
+    })
+}
+
+/// [`covers_a_centre`] of a counter-clockwise triangle's [`coverage_edges`], for a box of at
+/// most [`TINY_CANDIDATES`] pixel centres: the usual one-pixel box tests its single centre
+/// straight from the vertices (`E_true > thresh`, the same integers).
+#[inline(always)]
+fn tiny_covers_a_centre(f: &[(i64, i64); 3], r: PixRect) -> bool {
+    if r.x1 - r.x0 != 1 || r.y1 - r.y0 != 1 {
+        return covers_a_centre(&coverage_edges(&tri_edges(f)), r);
+    }
+    let (px, py) = (i64::from(r.x0) * ONE + HALF, i64::from(r.y0) * ONE + HALF);
+    let inside = |a: (i64, i64), b: (i64, i64)| {
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let e = dx * (py - a.1) - dy * (px - a.0);
+        // `tri_edges`' fill rule: left and bottom edges keep their ties (E >= 0), the others
+        // need E > 0.
+        let inclusive = dy < 0 || (dy == 0 && dx > 0);
+        e >= i64::from(!inclusive)
+    };
+    // Non-short-circuit `&`: three independent tests, no branches between them.
+    inside(f[1], f[2]) & inside(f[2], f[0]) & inside(f[0], f[1])
+}
+
 /// [`WinVertex::fixed`] of a triangle's three vertices. When all six coordinates take
 /// `to_fixed`'s fast path (the common case), it runs branch-free on all six at once.
 #[inline]
@@ -262,6 +318,8 @@ pub(crate) struct SetupCtx<'a> {
     /// Whether counter-clockwise (positive window area) / clockwise triangles are culled.
     cull_ccw: bool,
     cull_cw: bool,
+    /// Both faces are filled (no `PolygonMode::Line` / `Point`).
+    filled: bool,
     /// The fragment kernel's varying inputs, in attribute-table order.
     varyings: Vec<VaryingSrc>,
 }
@@ -313,6 +371,7 @@ impl<'a> SetupCtx<'a> {
             window: ToWindow::new(state),
             cull_ccw: culled(ccw_front),
             cull_cw: culled(!ccw_front),
+            filled: state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill),
             varyings: plan
                 .fs_inputs
                 .iter()
@@ -402,7 +461,35 @@ impl<'a> SetupCtx<'a> {
     pub(crate) fn triangle(&self, w: [WinVertex; 3]) -> Option<(TriSetup, PixRect, bool)> {
         let f = fixed3(&w);
         let (area2, bbox) = self.triangle_box(f)?;
-        self.triangle_setup(w, f, area2, bbox)
+        self.triangle_setup(w, f, area2, bbox, false)
+    }
+
+    /// Whether a triangle with these pixel bounds gets the candidate test (a filled one whose
+    /// box holds at most [`TINY_CANDIDATES`] pixel centres).
+    #[inline(always)]
+    fn is_tiny(&self, bbox: PixRect) -> bool {
+        let (bw, bh) = (bbox.x1 - bbox.x0, bbox.y1 - bbox.y0);
+        bw * bh <= TINY_CANDIDATES && self.filled
+    }
+
+    /// Whether [`triangle_setup`](Self::triangle_setup) would reject the triangle for
+    /// covering no pixel centre of its tiny box (its first test, on the fixed-point vertices
+    /// and what [`triangle_box`](Self::triangle_box) returned): most triangles of a dense mesh
+    /// end here, before their window vertices are even read.
+    #[inline(always)]
+    pub(crate) fn misses_every_centre(
+        &self,
+        mut f: [(i64, i64); 3],
+        area2: i64,
+        bbox: PixRect,
+    ) -> bool {
+        if !self.is_tiny(bbox) {
+            return false;
+        }
+        if area2 < 0 {
+            f.swap(1, 2);
+        }
+        !tiny_covers_a_centre(&f, bbox)
     }
 
     /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
@@ -457,6 +544,7 @@ impl<'a> SetupCtx<'a> {
         mut f: [(i64, i64); 3],
         mut area2: i64,
         bbox: PixRect,
+        tested: bool,
     ) -> Option<(TriSetup, PixRect, bool)> {
         // Work on a counter-clockwise triangle; the caller swaps the varyings with `swapped`.
         let swapped = area2 < 0;
@@ -465,39 +553,14 @@ impl<'a> SetupCtx<'a> {
             w.swap(1, 2);
             area2 = -area2;
         }
-        let edge = |a: (i64, i64), b: (i64, i64)| {
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            // E(p) = dx (p_y - a_y) - dy (p_x - a_x) > 0 on the interior (left) side.
-            let (ea, eb) = (-dy, dx);
-            let c0 = -(ea * a.0 + eb * a.1);
-            // Left edges go down (dy < 0), bottom edges go right (dy == 0, dx > 0) in a
-            // counter-clockwise triangle with y up: those include their ties.
-            let inclusive = dy < 0 || (dy == 0 && dx > 0);
-            let thresh = if inclusive { -1 } else { 0 };
-            (
-                Edge {
-                    a: ea * ONE,
-                    b: eb * ONE,
-                    c: c0 + HALF * (ea + eb),
-                },
-                thresh,
-            )
-        };
         // The true edge functions (their values are the barycentrics' numerators) and, for
         // coverage, the same with the threshold folded in.
-        let raw = [edge(f[1], f[2]), edge(f[2], f[0]), edge(f[0], f[1])];
-        let edges = raw.map(|(e, thresh)| Edge {
-            c: e.c - thresh - 1,
-            ..e
-        });
+        let raw = tri_edges(&f);
+        let edges = coverage_edges(&raw);
         // Tiny triangles (dense meshes) often cover no pixel centre at all: test the few
         // candidates before the planes (and, in the caller, the attribute table and binning).
         // Only when filled: a polygon mode of lines or points draws its edges or vertices.
-        let (bw, bh) = (bbox.x1 - bbox.x0, bbox.y1 - bbox.y0);
-        if bw * bh <= TINY_CANDIDATES
-            && self.state.polygon_mode == (PolygonMode::Fill, PolygonMode::Fill)
-            && !covers_a_centre(&edges, bbox)
-        {
+        if !tested && self.is_tiny(bbox) && !covers_a_centre(&edges, bbox) {
             return None;
         }
         // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
@@ -654,6 +717,48 @@ mod tests {
             "{}",
             std::mem::size_of::<Prim>()
         );
+    }
+
+    /// The one-pixel candidate test agrees with the edge walk's `E >= 0` on the coverage edges
+    /// (ties on shared edges and vertices included), both windings, for boxes of up to four
+    /// centres.
+    #[test]
+    fn tiny_candidate_test_matches_the_edge_functions() {
+        use super::{PixRect, coverage_edges, covers_a_centre, tiny_covers_a_centre, tri_edges};
+        let mut seed = 99u32;
+        let mut next = move |n: i64| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as i64 % n
+        };
+        let mut covered = 0;
+        for k in 0..200_000 {
+            // Vertices around pixel (5, 7) in 1/256 steps, on the pixel centre's lines often.
+            let coord = |next: &mut dyn FnMut(i64) -> i64, base: i64| {
+                let d = if next(4) == 0 { 128 } else { next(3 * 256) };
+                base * 256 + d - 256
+            };
+            let mut f: [(i64, i64); 3] =
+                std::array::from_fn(|_| (coord(&mut next, 5), coord(&mut next, 7)));
+            let area2 =
+                (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+            if area2 == 0 {
+                continue;
+            }
+            if area2 < 0 {
+                f.swap(1, 2);
+            }
+            let (w, h) = [(1, 1), (2, 1), (1, 2), (2, 2), (4, 1)][k % 5];
+            let r = PixRect {
+                x0: 5,
+                y0: 7,
+                x1: 5 + w,
+                y1: 7 + h,
+            };
+            let want = covers_a_centre(&coverage_edges(&tri_edges(&f)), r);
+            assert_eq!(tiny_covers_a_centre(&f, r), want, "{f:?} {r:?}");
+            covered += usize::from(want && w * h == 1);
+        }
+        assert!(covered > 1000, "{covered}");
     }
 
     #[test]
