@@ -136,15 +136,28 @@ enum Listing {
     Asm,
 }
 
+/// The batch shape of the code `compile` makes: `q` quads (vertex: `4 q` lanes) per call, in
+/// buffers whose rows hold `lanes` lanes (a batch of several groups: `run_groups`).
+#[derive(Clone, Copy)]
+struct Shape {
+    q: usize,
+    lanes: usize,
+    /// Give up (`Ok(None)`) when the translated stage has fewer CLIF instructions than this:
+    /// a probe of the narrow shape that keeps it only for large shaders (`narrow_or_wide`).
+    min_insts: usize,
+}
+
+/// Compiles one stage (`None`: smaller than `shape.min_insts`, not compiled).
 fn compile(
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
     bindings: &BindingMap,
     spec: &Specialisation,
     stage: ShaderStage,
-    q: usize,
+    shape: Shape,
     listing: Listing,
-) -> Result<Compiled, JitError> {
+) -> Result<Option<Compiled>, JitError> {
+    let Shape { q, lanes, .. } = shape;
     let want_asm = listing == Listing::Asm;
     let cg = |e: &dyn std::fmt::Display| JitError::Codegen(e.to_string());
     let mut flags = settings::builder();
@@ -187,6 +200,7 @@ fn compile(
         spec: &spec.textures,
         stage,
         q,
+        lanes,
         ptr,
         call_conv,
         frontend,
@@ -194,6 +208,9 @@ fn compile(
     };
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
+    if ctx.func.dfg.num_insts() < shape.min_insts {
+        return Ok(None);
+    }
     // The CLIF text only for `dump_clif`: printing it costs a tenth of a compile.
     let mut clif = if listing == Listing::Clif {
         ctx.func.display().to_string()
@@ -234,7 +251,7 @@ fn compile(
     // SAFETY: `p` is the finalised code of a function with signature `kernel_signature`, which
     // matches `KernelFn` under the platform's default calling convention.
     let f: KernelFn = unsafe { std::mem::transmute::<*const u8, KernelFn>(p) };
-    Ok(Compiled {
+    Ok(Some(Compiled {
         code: Code {
             module: Some(jm),
             f,
@@ -243,7 +260,51 @@ fn compile(
         desc,
         clif,
         asm,
-    })
+    }))
+}
+
+/// Fewest CLIF instructions (of the entry function, one group of 4 lanes) for which a stage
+/// is compiled for one group of 4 lanes and run once per group of the batch, instead of for
+/// the whole batch. Code for 4 lanes is a quarter of the code for 16: a quarter of the
+/// compile time, what a new shader pair waits for (Phong: 8.8 M instructions for its fragment
+/// stage instead of 22.6 M), and fewer spills; the batch (checks, environment, the
+/// rasterizer's bookkeeping) is still shared by all of its lanes. What it costs is one call
+/// per group and the uniform loads of each call: noticeable for small shaders only (trivial
+/// full-screen shader +9 % instructions per frame with one quad per call), which compile
+/// fast at any width.
+const NARROW_MIN_INSTS: usize = 150;
+
+/// Compiles `stage` for groups of 4 lanes when it is large (`NARROW_MIN_INSTS`), else for
+/// `wide` quads (vertex: `4 wide` lanes) per call, in batches of `4 wide` lanes: the code and
+/// its group size in quads.
+fn narrow_or_wide(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    spec: &Specialisation,
+    stage: ShaderStage,
+    wide: usize,
+    listing: Listing,
+) -> Result<(Compiled, usize), JitError> {
+    let lanes = 4 * wide;
+    if wide > 1 {
+        let narrow = Shape {
+            q: 1,
+            lanes,
+            min_insts: NARROW_MIN_INSTS,
+        };
+        if let Some(c) = compile(module, info, bindings, spec, stage, narrow, listing)? {
+            return Ok((c, 1));
+        }
+    }
+    let shape = Shape {
+        q: wide,
+        lanes,
+        min_insts: 0,
+    };
+    let c = compile(module, info, bindings, spec, stage, shape, listing)?
+        .ok_or_else(|| JitError::internal("no code for a stage without a size limit"))?;
+    Ok((c, wide))
 }
 
 /// Whether `isa` lowers CLIF `fma` on `f32x4` to one instruction (x64: `vfmadd*` with AVX and
@@ -267,46 +328,93 @@ fn take_asm(ctx: &cranelift_codegen::Context, name: &str, out: &mut String) {
     }
 }
 
-fn check_buffers(what: &str, have: usize, need: usize) -> Result<(), KernelError> {
-    if have < need {
-        return Err(KernelError::Internal(format!(
-            "{what} buffer has {have} floats, the kernel needs {need}"
-        )));
-    }
-    Ok(())
-}
-
-fn call(
+/// Checks the buffers and the environment of a batch of `lanes` lanes (`Compiled` code runs on
+/// groups of them) and makes the environment block the code reads.
+#[inline]
+fn prepare(
     c: &Compiled,
     env: &KernelEnv<'_>,
     inputs: &[f32],
-    outputs: &mut [f32],
+    outputs: &[f32],
     lanes: usize,
-    live: u32,
-) -> Result<u32, KernelError> {
-    check_buffers("input", inputs.len(), c.desc.io.inputs.len() * 4 * lanes)?;
-    check_buffers("output", outputs.len(), c.desc.io.outputs.len() * 4 * lanes)?;
-    if env.uniforms.len() < c.desc.arena_bytes as usize {
-        return Err(KernelError::Internal(format!(
+) -> Result<JitEnv, KernelError> {
+    let need_in = c.desc.io.inputs.len() * 4 * lanes;
+    let need_out = c.desc.io.outputs.len() * 4 * lanes;
+    let units_ok = c.max_unit.is_none_or(|u| (u as usize) < env.units.len());
+    if inputs.len() < need_in
+        || outputs.len() < need_out
+        || env.uniforms.len() < c.desc.arena_bytes as usize
+        || !units_ok
+    {
+        return Err(bad_batch(c, env, inputs.len(), outputs.len(), lanes));
+    }
+    Ok(JitEnv::new(env))
+}
+
+/// What `prepare` found wrong (out of line: the checks pass on every call but a bug's).
+#[cold]
+#[inline(never)]
+fn bad_batch(
+    c: &Compiled,
+    env: &KernelEnv<'_>,
+    have_in: usize,
+    have_out: usize,
+    lanes: usize,
+) -> KernelError {
+    let need_in = c.desc.io.inputs.len() * 4 * lanes;
+    let need_out = c.desc.io.outputs.len() * 4 * lanes;
+    let msg = if have_in < need_in {
+        format!("input buffer has {have_in} floats, the kernel needs {need_in}")
+    } else if have_out < need_out {
+        format!("output buffer has {have_out} floats, the kernel needs {need_out}")
+    } else if env.uniforms.len() < c.desc.arena_bytes as usize {
+        format!(
             "uniform arena is {} bytes, the program reads {}",
             env.uniforms.len(),
             c.desc.arena_bytes
-        )));
-    }
-    if let Some(u) = c.max_unit
-        && env.units.len() <= u as usize
-    {
-        return Err(KernelError::Internal(format!(
-            "the kernel samples texture unit {u}, the draw has {} units",
+        )
+    } else {
+        format!(
+            "the kernel samples texture unit {}, the draw has {} units",
+            c.max_unit.unwrap_or(0),
             env.units.len()
-        )));
-    }
-    let mut je = JitEnv::new(env);
-    // SAFETY: buffers were checked to cover every slot the code touches; `je` outlives the call
-    // and points into `env`'s slices, which are borrowed for the duration; helpers never unwind.
-    let r = unsafe { (c.code.f)(&mut je, inputs.as_ptr(), outputs.as_mut_ptr(), live) };
+        )
+    };
+    KernelError::Internal(msg)
+}
+
+/// Runs the code of `c` on the group of lanes that starts at lane `first` of the batch (the
+/// code was compiled for the batch's row width, see `compile`): the lanes of `live` (relative
+/// to the group) that survive. A stop (`je.abort`) is for the caller to check.
+#[inline(always)]
+fn call_group(
+    c: &Compiled,
+    je: &mut JitEnv,
+    inputs: &[f32],
+    outputs: &mut [f32],
+    first: usize,
+    live: u32,
+) -> u32 {
+    // SAFETY: `prepare` checked that both buffers hold every row of the batch; the code reads
+    // and writes lanes `first..first + group` of each row, inside the batch (callers pass
+    // groups that tile it). `je` outlives the call and points into the `KernelEnv`'s slices,
+    // borrowed for its duration; helpers never unwind.
+    let r = unsafe {
+        (c.code.f)(
+            je,
+            inputs.as_ptr().wrapping_add(first),
+            outputs.as_mut_ptr().wrapping_add(first),
+            live,
+        )
+    };
+    r & live
+}
+
+/// The batch's result once its groups have run: an error if one of them stopped.
+#[inline(always)]
+fn finish(je: &JitEnv, r: u32) -> Result<u32, KernelError> {
     match je.abort {
-        ABORT_NONE => Ok(r & live),
+        ABORT_NONE => Ok(r),
         ABORT_LOOP_BUDGET => Err(KernelError::LoopBudget),
         ABORT_HELPER_PANIC => Err(KernelError::Internal("texture sampling panicked".into())),
         other => Err(KernelError::Internal(format!("unknown abort code {other}"))),
@@ -316,6 +424,8 @@ fn call(
 struct JitVertex {
     c: Compiled,
     lanes: usize,
+    /// Lanes per call of the compiled code.
+    group: usize,
 }
 
 impl VertexKernel for JitVertex {
@@ -338,13 +448,24 @@ impl VertexKernel for JitVertex {
                 self.lanes
             )));
         }
-        call(&self.c, env, inputs, outputs, self.lanes, u32::MAX).map(|_| ())
+        let mut je = prepare(&self.c, env, inputs, outputs, self.lanes)?;
+        // Groups past `count` hold no vertex: their outputs are unspecified. A group that
+        // stops leaves `je.abort` set; the next ones may run, their outputs are unspecified
+        // after an error anyway.
+        let mut first = 0;
+        while first < count {
+            call_group(&self.c, &mut je, inputs, outputs, first, u32::MAX);
+            first += self.group;
+        }
+        finish(&je, 0).map(|_| ())
     }
 }
 
 struct JitFragment {
     c: Compiled,
     quads: usize,
+    /// Quads per call of the compiled code.
+    group: usize,
 }
 
 impl FragmentKernel for JitFragment {
@@ -367,7 +488,23 @@ impl FragmentKernel for JitFragment {
         outputs: &mut [f32],
         live: u32,
     ) -> Result<u32, KernelError> {
-        call(&self.c, env, inputs, outputs, 4 * self.quads, live)
+        let lanes = 4 * self.quads;
+        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
+        if self.group == self.quads {
+            let r = call_group(&self.c, &mut je, inputs, outputs, 0, live);
+            return finish(&je, r);
+        }
+        // One call per quad with a live lane (a quad without one writes nothing the caller
+        // reads), found from the mask's lowest set bit; `lanes` ≤ 16.
+        let mut rest = live & ((1u32 << lanes) - 1);
+        let mut out = 0;
+        while rest != 0 {
+            let first = rest.trailing_zeros() & !3;
+            let sub = (rest >> first) & 0xf;
+            rest &= !(0xf << first);
+            out |= call_group(&self.c, &mut je, inputs, outputs, first as usize, sub) << first;
+        }
+        finish(&je, out)
     }
 }
 
@@ -399,7 +536,7 @@ pub fn vertex_kernel(
     opts: &JitOptions,
 ) -> Result<Arc<dyn VertexKernel>, JitError> {
     let q = check_lanes(opts.lanes)?;
-    let c = compile(
+    let (c, group) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -411,6 +548,7 @@ pub fn vertex_kernel(
     Ok(Arc::new(JitVertex {
         c,
         lanes: opts.lanes,
+        group: 4 * group,
     }))
 }
 
@@ -436,7 +574,7 @@ pub fn fragment_kernel_specialised(
     spec: &Specialisation,
 ) -> Result<Arc<dyn FragmentKernel>, JitError> {
     let q = check_quads(opts.quads)?;
-    let c = compile(
+    let (c, group) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -445,7 +583,7 @@ pub fn fragment_kernel_specialised(
         q,
         Listing::None,
     )?;
-    Ok(Arc::new(JitFragment { c, quads: q }))
+    Ok(Arc::new(JitFragment { c, quads: q, group }))
 }
 
 /// The CLIF text (before Cranelift's optimisation passes) of the module's first entry point,
@@ -482,11 +620,12 @@ fn dump(
         .entry_points
         .first()
         .ok_or_else(|| JitError::unsupported("a module without entry point"))?;
+    // The code the kernels run (for one group of lanes of a batch, if the stage is large).
     let q = match ep.stage {
         ShaderStage::Vertex => check_lanes(opts.lanes)?,
         _ => check_quads(opts.quads)?,
     };
-    compile(
+    let (c, _) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -494,5 +633,6 @@ fn dump(
         ep.stage,
         q,
         listing,
-    )
+    )?;
+    Ok(c)
 }

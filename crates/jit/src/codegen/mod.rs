@@ -377,6 +377,9 @@ pub(crate) struct Target<'a> {
     pub(crate) spec: &'a [crate::SpecTexture],
     pub(crate) stage: ShaderStage,
     pub(crate) q: usize,
+    /// Lanes per row of the SoA input and output buffers (at least `4 * q`): a kernel may
+    /// process the first `4 * q` lanes of a wider batch, called once per group of lanes.
+    pub(crate) lanes: usize,
     pub(crate) ptr: Type,
     pub(crate) call_conv: CallConv,
     pub(crate) frontend: cranelift_codegen::isa::TargetFrontendConfig,
@@ -438,7 +441,7 @@ fn start<'a, 'b>(
         b,
         ptr,
         q,
-        lanes: 4 * q,
+        lanes: t.lanes,
         env: params[0],
         outputs: params[params.len().min(3) - 1],
         legacy_ptr,
