@@ -461,11 +461,67 @@ impl VertexKernel for JitVertex {
     }
 }
 
+/// Batches a fragment kernel of narrow code runs before it compiles its wide code: 32 768
+/// batches, half a million fragments, two frames of a 512x512 scene at about 40 %
+/// coverage. A shader pair's first frames (what a new program waits for: its compile and
+/// first draw) run on the narrow code, a quarter of the compile; a program that keeps
+/// drawing that much gets the code that shades all quads of a batch in one call (Phong 20k:
+/// 1.6 % fewer instructions per frame), compiled once, by the thread that reaches the count.
+const HOT_BATCHES: u32 = 1 << 15;
+
+/// What a fragment kernel of narrow code needs to compile its wide code when it is hot.
+struct Tier {
+    module: naga::Module,
+    info: naga::valid::ModuleInfo,
+    bindings: BindingMap,
+    spec: Specialisation,
+    batches: std::sync::atomic::AtomicU32,
+    /// The wide code (`None`: it failed to compile; the narrow code keeps running).
+    wide: std::sync::OnceLock<Option<Compiled>>,
+}
+
+impl Tier {
+    fn compile_wide(&self, quads: usize) -> Option<Compiled> {
+        let shape = Shape {
+            q: quads,
+            lanes: 4 * quads,
+            min_insts: 0,
+        };
+        compile(
+            &self.module,
+            &self.info,
+            &self.bindings,
+            &self.spec,
+            ShaderStage::Fragment,
+            shape,
+            Listing::None,
+        )
+        .ok()
+        .flatten()
+    }
+}
+
 struct JitFragment {
     c: Compiled,
     quads: usize,
-    /// Quads per call of the compiled code.
-    group: usize,
+    /// With narrow code (one quad per call of `c`): the source, and the wide code once hot.
+    tier: Option<Box<Tier>>,
+}
+
+impl JitFragment {
+    /// One call of `c`, compiled for whole batches.
+    fn run_wide(
+        c: &Compiled,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        lanes: usize,
+        live: u32,
+    ) -> Result<u32, KernelError> {
+        let mut je = prepare(c, env, inputs, outputs, lanes)?;
+        let r = call_group(c, &mut je, inputs, outputs, 0, live);
+        finish(&je, r)
+    }
 }
 
 impl FragmentKernel for JitFragment {
@@ -489,11 +545,17 @@ impl FragmentKernel for JitFragment {
         live: u32,
     ) -> Result<u32, KernelError> {
         let lanes = 4 * self.quads;
-        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
-        if self.group == self.quads {
-            let r = call_group(&self.c, &mut je, inputs, outputs, 0, live);
-            return finish(&je, r);
+        let Some(t) = &self.tier else {
+            return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
+        };
+        if let Some(Some(w)) = t.wide.get() {
+            return Self::run_wide(w, env, inputs, outputs, lanes, live);
         }
+        if t.batches.fetch_add(1, std::sync::atomic::Ordering::Relaxed) == HOT_BATCHES {
+            // Other threads keep running the narrow code meanwhile (`get` does not wait).
+            t.wide.get_or_init(|| t.compile_wide(self.quads));
+        }
+        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
         // One call per quad with a live lane (a quad without one writes nothing the caller
         // reads), found from the mask's lowest set bit; `lanes` ≤ 16.
         let mut rest = live & ((1u32 << lanes) - 1);
@@ -583,7 +645,17 @@ pub fn fragment_kernel_specialised(
         q,
         Listing::None,
     )?;
-    Ok(Arc::new(JitFragment { c, quads: q, group }))
+    let tier = (group < q).then(|| {
+        Box::new(Tier {
+            module: module.clone(),
+            info: info.clone(),
+            bindings: bindings.clone(),
+            spec: spec.clone(),
+            batches: std::sync::atomic::AtomicU32::new(0),
+            wide: std::sync::OnceLock::new(),
+        })
+    });
+    Ok(Arc::new(JitFragment { c, quads: q, tier }))
 }
 
 /// The CLIF text (before Cranelift's optimisation passes) of the module's first entry point,
