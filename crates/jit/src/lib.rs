@@ -4,7 +4,9 @@
 //!
 //! Shape of the generated code (notes `naga-cranelift.md` §3.4): one native function per stage;
 //! user functions inlined up to a budget, the rest as out-of-line functions of the same module;
-//! every varying GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call, uniform values
+//! every varying GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call (a large stage:
+//! one quad, called once per live quad of the batch, see `narrow_or_wide`; its fragment
+//! kernel compiles the whole-batch code once hot, `HOT_BATCHES`), uniform values
 //! scalars; uniform control flow as plain branches, divergent control flow under execution masks; sin/cos/exp/log/pow inline as polynomials, the
 //! other transcendental functions and texture sampling in Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
 //! freed when the last `Arc` to the kernel drops (program deleted or relinked).
@@ -465,8 +467,11 @@ impl VertexKernel for JitVertex {
 /// batches, half a million fragments, two frames of a 512x512 scene at about 40 %
 /// coverage. A shader pair's first frames (what a new program waits for: its compile and
 /// first draw) run on the narrow code, a quarter of the compile; a program that keeps
-/// drawing that much gets the code that shades all quads of a batch in one call (Phong 20k:
-/// 1.6 % fewer instructions per frame), compiled once, by the thread that reaches the count.
+/// drawing that much also gets the code that shades all quads of a batch in one call, for
+/// the batches whose quads are all live (Phong 20k: 1.6 % fewer instructions per frame),
+/// compiled once, by the thread that reaches the count. Batches with dead quads keep the
+/// narrow code, which skips them (Phong 1M, tiny triangles, 2.4 live quads per batch: 38 %
+/// fewer kernel instructions than the whole-batch code).
 const HOT_BATCHES: u32 = 1 << 15;
 
 /// What a fragment kernel of narrow code needs to compile its wide code when it is hot.
@@ -549,9 +554,14 @@ impl FragmentKernel for JitFragment {
             return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
         };
         if let Some(Some(w)) = t.wide.get() {
-            return Self::run_wide(w, env, inputs, outputs, lanes, live);
-        }
-        if t.batches.fetch_add(1, std::sync::atomic::Ordering::Relaxed) == HOT_BATCHES {
+            // The whole-batch code computes every quad: for batches with a live lane in each
+            // (most of a large triangle's), else one call per live quad.
+            let quads = live | (live >> 1) | (live >> 2) | (live >> 3);
+            let each = 0x1111 & ((1u32 << lanes) - 1);
+            if quads & each == each {
+                return Self::run_wide(w, env, inputs, outputs, lanes, live);
+            }
+        } else if t.batches.fetch_add(1, std::sync::atomic::Ordering::Relaxed) == HOT_BATCHES {
             // Other threads keep running the narrow code meanwhile (`get` does not wait).
             t.wide.get_or_init(|| t.compile_wide(self.quads));
         }
