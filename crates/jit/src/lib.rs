@@ -426,8 +426,11 @@ fn finish(je: &JitEnv, r: u32) -> Result<u32, KernelError> {
 struct JitVertex {
     c: Compiled,
     lanes: usize,
-    /// Lanes per call of the compiled code.
+    /// Lanes per call of `c`.
     group: usize,
+    /// With narrow code (`group` < `lanes`): the source, and the wide code once hot (for
+    /// full batches).
+    tier: Option<Box<Tier>>,
 }
 
 impl VertexKernel for JitVertex {
@@ -450,6 +453,13 @@ impl VertexKernel for JitVertex {
                 self.lanes
             )));
         }
+        if let Some(w) = self.tier.as_ref().and_then(|t| t.wide(self.lanes / 4))
+            && count == self.lanes
+        {
+            let mut je = prepare(w, env, inputs, outputs, self.lanes)?;
+            call_group(w, &mut je, inputs, outputs, 0, u32::MAX);
+            return finish(&je, 0).map(|_| ());
+        }
         let mut je = prepare(&self.c, env, inputs, outputs, self.lanes)?;
         // Groups past `count` hold no vertex: their outputs are unspecified. A group that
         // stops leaves `je.abort` set; the next ones may run, their outputs are unspecified
@@ -463,19 +473,23 @@ impl VertexKernel for JitVertex {
     }
 }
 
-/// Batches a fragment kernel of narrow code runs before it compiles its wide code: 32 768
+/// Batches a kernel of narrow code runs before it compiles its wide code: 32 768
 /// batches, half a million fragments, two frames of a 512x512 scene at about 40 %
 /// coverage. A shader pair's first frames (what a new program waits for: its compile and
 /// first draw) run on the narrow code, a quarter of the compile; a program that keeps
 /// drawing that much also gets the code that shades all quads of a batch in one call, for
-/// the batches whose quads are all live (Phong 20k: 1.6 % fewer instructions per frame),
-/// compiled once, by the thread that reaches the count. Batches with dead quads keep the
-/// narrow code, which skips them (Phong 1M, tiny triangles, 2.4 live quads per batch: 38 %
-/// fewer kernel instructions than the whole-batch code).
+/// the batches whose quads are all live (Phong 20k: the narrow code alone costs 1.6 % more
+/// instructions per frame, with the switch a frame costs what it did with the whole-batch
+/// code only), compiled once, by the thread that reaches the count. Batches with dead quads
+/// keep the narrow code, which skips them (Phong 1M, tiny triangles, 2.4 live quads per
+/// batch: 38 % fewer kernel instructions than the whole-batch code). Vertex kernels count
+/// batches too and run full batches on the wide code once hot (Phong 1M: 44.5 instructions
+/// per vertex on 4-lane code, 38.9 on 16-lane code).
 const HOT_BATCHES: u32 = 1 << 15;
 
-/// What a fragment kernel of narrow code needs to compile its wide code when it is hot.
+/// What a kernel of narrow code needs to compile its wide code when it is hot.
 struct Tier {
+    stage: ShaderStage,
     module: naga::Module,
     info: naga::valid::ModuleInfo,
     bindings: BindingMap,
@@ -486,6 +500,41 @@ struct Tier {
 }
 
 impl Tier {
+    fn new(
+        stage: ShaderStage,
+        module: &naga::Module,
+        info: &naga::valid::ModuleInfo,
+        bindings: &BindingMap,
+        spec: &Specialisation,
+    ) -> Box<Tier> {
+        Box::new(Tier {
+            stage,
+            module: module.clone(),
+            info: info.clone(),
+            bindings: bindings.clone(),
+            spec: spec.clone(),
+            batches: std::sync::atomic::AtomicU32::new(0),
+            wide: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// The wide code once hot (compiled by the caller that makes it hot, `q` quads or
+    /// `4 q` vertex lanes); `None` before, and when it failed to compile.
+    fn wide(&self, q: usize) -> Option<&Compiled> {
+        if let Some(w) = self.wide.get() {
+            return w.as_ref();
+        }
+        if self
+            .batches
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+            == HOT_BATCHES
+        {
+            // Other threads keep running the narrow code meanwhile (`get` does not wait).
+            self.wide.get_or_init(|| self.compile_wide(q));
+        }
+        None
+    }
+
     fn compile_wide(&self, quads: usize) -> Option<Compiled> {
         let shape = Shape {
             q: quads,
@@ -497,7 +546,7 @@ impl Tier {
             &self.info,
             &self.bindings,
             &self.spec,
-            ShaderStage::Fragment,
+            self.stage,
             shape,
             Listing::None,
         )
@@ -553,7 +602,7 @@ impl FragmentKernel for JitFragment {
         let Some(t) = &self.tier else {
             return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
         };
-        if let Some(Some(w)) = t.wide.get() {
+        if let Some(w) = t.wide(self.quads) {
             // The whole-batch code computes every quad: for batches with a live lane in each
             // (most of a large triangle's), else one call per live quad.
             let quads = live | (live >> 1) | (live >> 2) | (live >> 3);
@@ -561,9 +610,6 @@ impl FragmentKernel for JitFragment {
             if quads & each == each {
                 return Self::run_wide(w, env, inputs, outputs, lanes, live);
             }
-        } else if t.batches.fetch_add(1, std::sync::atomic::Ordering::Relaxed) == HOT_BATCHES {
-            // Other threads keep running the narrow code meanwhile (`get` does not wait).
-            t.wide.get_or_init(|| t.compile_wide(self.quads));
         }
         let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
         // One call per quad with a live lane (a quad without one writes nothing the caller
@@ -617,10 +663,15 @@ pub fn vertex_kernel(
         q,
         Listing::None,
     )?;
+    let tier = (group < q).then(|| {
+        let spec = Specialisation::default();
+        Tier::new(ShaderStage::Vertex, module, info, bindings, &spec)
+    });
     Ok(Arc::new(JitVertex {
         c,
         lanes: opts.lanes,
         group: 4 * group,
+        tier,
     }))
 }
 
@@ -655,16 +706,7 @@ pub fn fragment_kernel_specialised(
         q,
         Listing::None,
     )?;
-    let tier = (group < q).then(|| {
-        Box::new(Tier {
-            module: module.clone(),
-            info: info.clone(),
-            bindings: bindings.clone(),
-            spec: spec.clone(),
-            batches: std::sync::atomic::AtomicU32::new(0),
-            wide: std::sync::OnceLock::new(),
-        })
-    });
+    let tier = (group < q).then(|| Tier::new(ShaderStage::Fragment, module, info, bindings, spec));
     Ok(Arc::new(JitFragment { c, quads: q, tier }))
 }
 

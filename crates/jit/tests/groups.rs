@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use vitrail_kernel::{BindingMap, FragmentKernel, IoKind, StageIo, VertexKernel, soa_index};
+use vitrail_kernel::{BindingMap, FragmentKernel, IoKind, StageIo, soa_index};
 
 /// A Phong-like shader with `pow`, `exp`, `log` inline and a `discard`: well past the size
 /// from which the narrow code is used.
@@ -131,7 +131,7 @@ fn large_fragment_stage_matches_one_quad_code_before_and_after_it_is_hot() {
 }
 
 #[test]
-fn large_vertex_stage_matches_four_lane_code_for_partial_batches() {
+fn large_vertex_stage_matches_four_lane_code_before_and_after_it_is_hot() {
     let b = BindingMap::default();
     let wide = vs(LARGE_VS, &b, 16);
     let four = vs(LARGE_VS, &b, 4);
@@ -139,7 +139,19 @@ fn large_vertex_stage_matches_four_lane_code_for_partial_batches() {
     let env = Env::new(Vec::new());
     let e = env.kernel_env();
     let mut rng = Rng(42);
-    for count in [16, 13, 5, 4, 1] {
+    let mut batches = Vec::new();
+    for _ in 0..2 {
+        batches.extend([16, 13, 5, 4, 1]);
+    }
+    for (i, count) in batches.into_iter().enumerate() {
+        if i == 5 {
+            // Past the count after which full batches run the code for 16 lanes.
+            let inp = random_inputs(&io, 16, &mut rng);
+            let mut out = vec![0.0; io.outputs.len() * 4 * 16];
+            for _ in 0..(1 << 15) + 2 {
+                wide.run(&e, &inp, &mut out, 16).expect("run");
+            }
+        }
         let inp = random_inputs(&io, 16, &mut rng);
         let mut ow = vec![f32::NAN; io.outputs.len() * 4 * 16];
         wide.run(&e, &inp, &mut ow, count).expect("16-lane run");
