@@ -520,6 +520,7 @@ impl Tier {
 
     /// The wide code once hot (compiled by the caller that makes it hot, `q` quads or
     /// `4 q` vertex lanes); `None` before, and when it failed to compile.
+    #[inline(always)]
     fn wide(&self, q: usize) -> Option<&Compiled> {
         if let Some(w) = self.wide.get() {
             return w.as_ref();
@@ -564,6 +565,7 @@ struct JitFragment {
 
 impl JitFragment {
     /// One call of `c`, compiled for whole batches.
+    #[inline(always)]
     fn run_wide(
         c: &Compiled,
         env: &KernelEnv<'_>,
