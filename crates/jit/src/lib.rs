@@ -4,7 +4,9 @@
 //!
 //! Shape of the generated code (notes `naga-cranelift.md` §3.4): one native function per stage;
 //! user functions inlined up to a budget, the rest as out-of-line functions of the same module;
-//! every varying GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call, uniform values
+//! every varying GLSL scalar is one `f32x4` per 2x2 quad, `Q` quads per call (a large stage:
+//! one quad, called once per live quad of the batch, see `narrow_or_wide`; its fragment
+//! kernel compiles the whole-batch code once hot, `HOT_BATCHES`), uniform values
 //! scalars; uniform control flow as plain branches, divergent control flow under execution masks; sin/cos/exp/log/pow inline as polynomials, the
 //! other transcendental functions and texture sampling in Rust helpers ([`env`]). The machine code lives in one `JITModule` per kernel object and is
 //! freed when the last `Arc` to the kernel drops (program deleted or relinked).
@@ -136,15 +138,28 @@ enum Listing {
     Asm,
 }
 
+/// The batch shape of the code `compile` makes: `q` quads (vertex: `4 q` lanes) per call, in
+/// buffers whose rows hold `lanes` lanes (a batch of several groups: `run_groups`).
+#[derive(Clone, Copy)]
+struct Shape {
+    q: usize,
+    lanes: usize,
+    /// Give up (`Ok(None)`) when the translated stage has fewer CLIF instructions than this:
+    /// a probe of the narrow shape that keeps it only for large shaders (`narrow_or_wide`).
+    min_insts: usize,
+}
+
+/// Compiles one stage (`None`: smaller than `shape.min_insts`, not compiled).
 fn compile(
     module: &naga::Module,
     info: &naga::valid::ModuleInfo,
     bindings: &BindingMap,
     spec: &Specialisation,
     stage: ShaderStage,
-    q: usize,
+    shape: Shape,
     listing: Listing,
-) -> Result<Compiled, JitError> {
+) -> Result<Option<Compiled>, JitError> {
+    let Shape { q, lanes, .. } = shape;
     let want_asm = listing == Listing::Asm;
     let cg = |e: &dyn std::fmt::Display| JitError::Codegen(e.to_string());
     let mut flags = settings::builder();
@@ -187,6 +202,7 @@ fn compile(
         spec: &spec.textures,
         stage,
         q,
+        lanes,
         ptr,
         call_conv,
         frontend,
@@ -194,6 +210,9 @@ fn compile(
     };
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
+    if ctx.func.dfg.num_insts() < shape.min_insts {
+        return Ok(None);
+    }
     // The CLIF text only for `dump_clif`: printing it costs a tenth of a compile.
     let mut clif = if listing == Listing::Clif {
         ctx.func.display().to_string()
@@ -234,7 +253,7 @@ fn compile(
     // SAFETY: `p` is the finalised code of a function with signature `kernel_signature`, which
     // matches `KernelFn` under the platform's default calling convention.
     let f: KernelFn = unsafe { std::mem::transmute::<*const u8, KernelFn>(p) };
-    Ok(Compiled {
+    Ok(Some(Compiled {
         code: Code {
             module: Some(jm),
             f,
@@ -243,7 +262,51 @@ fn compile(
         desc,
         clif,
         asm,
-    })
+    }))
+}
+
+/// Fewest CLIF instructions (of the entry function, one group of 4 lanes) for which a stage
+/// is compiled for one group of 4 lanes and run once per group of the batch, instead of for
+/// the whole batch. Code for 4 lanes is a quarter of the code for 16: a quarter of the
+/// compile time, what a new shader pair waits for (Phong: 8.8 M instructions for its fragment
+/// stage instead of 22.6 M), and fewer spills; the batch (checks, environment, the
+/// rasterizer's bookkeeping) is still shared by all of its lanes. What it costs is one call
+/// per group and the uniform loads of each call: noticeable for small shaders only (trivial
+/// full-screen shader +9 % instructions per frame with one quad per call), which compile
+/// fast at any width.
+const NARROW_MIN_INSTS: usize = 150;
+
+/// Compiles `stage` for groups of 4 lanes when it is large (`NARROW_MIN_INSTS`), else for
+/// `wide` quads (vertex: `4 wide` lanes) per call, in batches of `4 wide` lanes: the code and
+/// its group size in quads.
+fn narrow_or_wide(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    spec: &Specialisation,
+    stage: ShaderStage,
+    wide: usize,
+    listing: Listing,
+) -> Result<(Compiled, usize), JitError> {
+    let lanes = 4 * wide;
+    if wide > 1 {
+        let narrow = Shape {
+            q: 1,
+            lanes,
+            min_insts: NARROW_MIN_INSTS,
+        };
+        if let Some(c) = compile(module, info, bindings, spec, stage, narrow, listing)? {
+            return Ok((c, 1));
+        }
+    }
+    let shape = Shape {
+        q: wide,
+        lanes,
+        min_insts: 0,
+    };
+    let c = compile(module, info, bindings, spec, stage, shape, listing)?
+        .ok_or_else(|| JitError::internal("no code for a stage without a size limit"))?;
+    Ok((c, wide))
 }
 
 /// Whether `isa` lowers CLIF `fma` on `f32x4` to one instruction (x64: `vfmadd*` with AVX and
@@ -267,46 +330,93 @@ fn take_asm(ctx: &cranelift_codegen::Context, name: &str, out: &mut String) {
     }
 }
 
-fn check_buffers(what: &str, have: usize, need: usize) -> Result<(), KernelError> {
-    if have < need {
-        return Err(KernelError::Internal(format!(
-            "{what} buffer has {have} floats, the kernel needs {need}"
-        )));
-    }
-    Ok(())
-}
-
-fn call(
+/// Checks the buffers and the environment of a batch of `lanes` lanes (`Compiled` code runs on
+/// groups of them) and makes the environment block the code reads.
+#[inline]
+fn prepare(
     c: &Compiled,
     env: &KernelEnv<'_>,
     inputs: &[f32],
-    outputs: &mut [f32],
+    outputs: &[f32],
     lanes: usize,
-    live: u32,
-) -> Result<u32, KernelError> {
-    check_buffers("input", inputs.len(), c.desc.io.inputs.len() * 4 * lanes)?;
-    check_buffers("output", outputs.len(), c.desc.io.outputs.len() * 4 * lanes)?;
-    if env.uniforms.len() < c.desc.arena_bytes as usize {
-        return Err(KernelError::Internal(format!(
+) -> Result<JitEnv, KernelError> {
+    let need_in = c.desc.io.inputs.len() * 4 * lanes;
+    let need_out = c.desc.io.outputs.len() * 4 * lanes;
+    let units_ok = c.max_unit.is_none_or(|u| (u as usize) < env.units.len());
+    if inputs.len() < need_in
+        || outputs.len() < need_out
+        || env.uniforms.len() < c.desc.arena_bytes as usize
+        || !units_ok
+    {
+        return Err(bad_batch(c, env, inputs.len(), outputs.len(), lanes));
+    }
+    Ok(JitEnv::new(env))
+}
+
+/// What `prepare` found wrong (out of line: the checks pass on every call but a bug's).
+#[cold]
+#[inline(never)]
+fn bad_batch(
+    c: &Compiled,
+    env: &KernelEnv<'_>,
+    have_in: usize,
+    have_out: usize,
+    lanes: usize,
+) -> KernelError {
+    let need_in = c.desc.io.inputs.len() * 4 * lanes;
+    let need_out = c.desc.io.outputs.len() * 4 * lanes;
+    let msg = if have_in < need_in {
+        format!("input buffer has {have_in} floats, the kernel needs {need_in}")
+    } else if have_out < need_out {
+        format!("output buffer has {have_out} floats, the kernel needs {need_out}")
+    } else if env.uniforms.len() < c.desc.arena_bytes as usize {
+        format!(
             "uniform arena is {} bytes, the program reads {}",
             env.uniforms.len(),
             c.desc.arena_bytes
-        )));
-    }
-    if let Some(u) = c.max_unit
-        && env.units.len() <= u as usize
-    {
-        return Err(KernelError::Internal(format!(
-            "the kernel samples texture unit {u}, the draw has {} units",
+        )
+    } else {
+        format!(
+            "the kernel samples texture unit {}, the draw has {} units",
+            c.max_unit.unwrap_or(0),
             env.units.len()
-        )));
-    }
-    let mut je = JitEnv::new(env);
-    // SAFETY: buffers were checked to cover every slot the code touches; `je` outlives the call
-    // and points into `env`'s slices, which are borrowed for the duration; helpers never unwind.
-    let r = unsafe { (c.code.f)(&mut je, inputs.as_ptr(), outputs.as_mut_ptr(), live) };
+        )
+    };
+    KernelError::Internal(msg)
+}
+
+/// Runs the code of `c` on the group of lanes that starts at lane `first` of the batch (the
+/// code was compiled for the batch's row width, see `compile`): the lanes of `live` (relative
+/// to the group) that survive. A stop (`je.abort`) is for the caller to check.
+#[inline(always)]
+fn call_group(
+    c: &Compiled,
+    je: &mut JitEnv,
+    inputs: &[f32],
+    outputs: &mut [f32],
+    first: usize,
+    live: u32,
+) -> u32 {
+    // SAFETY: `prepare` checked that both buffers hold every row of the batch; the code reads
+    // and writes lanes `first..first + group` of each row, inside the batch (callers pass
+    // groups that tile it). `je` outlives the call and points into the `KernelEnv`'s slices,
+    // borrowed for its duration; helpers never unwind.
+    let r = unsafe {
+        (c.code.f)(
+            je,
+            inputs.as_ptr().wrapping_add(first),
+            outputs.as_mut_ptr().wrapping_add(first),
+            live,
+        )
+    };
+    r & live
+}
+
+/// The batch's result once its groups have run: an error if one of them stopped.
+#[inline(always)]
+fn finish(je: &JitEnv, r: u32) -> Result<u32, KernelError> {
     match je.abort {
-        ABORT_NONE => Ok(r & live),
+        ABORT_NONE => Ok(r),
         ABORT_LOOP_BUDGET => Err(KernelError::LoopBudget),
         ABORT_HELPER_PANIC => Err(KernelError::Internal("texture sampling panicked".into())),
         other => Err(KernelError::Internal(format!("unknown abort code {other}"))),
@@ -316,6 +426,11 @@ fn call(
 struct JitVertex {
     c: Compiled,
     lanes: usize,
+    /// Lanes per call of `c`.
+    group: usize,
+    /// With narrow code (`group` < `lanes`): the source, and the wide code once hot (for
+    /// full batches).
+    tier: Option<Box<Tier>>,
 }
 
 impl VertexKernel for JitVertex {
@@ -338,7 +453,106 @@ impl VertexKernel for JitVertex {
                 self.lanes
             )));
         }
-        call(&self.c, env, inputs, outputs, self.lanes, u32::MAX).map(|_| ())
+        if let Some(w) = self.tier.as_ref().and_then(|t| t.wide(self.lanes / 4))
+            && count == self.lanes
+        {
+            let mut je = prepare(w, env, inputs, outputs, self.lanes)?;
+            call_group(w, &mut je, inputs, outputs, 0, u32::MAX);
+            return finish(&je, 0).map(|_| ());
+        }
+        let mut je = prepare(&self.c, env, inputs, outputs, self.lanes)?;
+        // Groups past `count` hold no vertex: their outputs are unspecified. A group that
+        // stops leaves `je.abort` set; the next ones may run, their outputs are unspecified
+        // after an error anyway.
+        let mut first = 0;
+        while first < count {
+            call_group(&self.c, &mut je, inputs, outputs, first, u32::MAX);
+            first += self.group;
+        }
+        finish(&je, 0).map(|_| ())
+    }
+}
+
+/// Batches a kernel of narrow code runs before it compiles its wide code: 32 768
+/// batches, half a million fragments, two frames of a 512x512 scene at about 40 %
+/// coverage. A shader pair's first frames (what a new program waits for: its compile and
+/// first draw) run on the narrow code, a quarter of the compile; a program that keeps
+/// drawing that much also gets the code that shades all quads of a batch in one call, for
+/// the batches whose quads are all live (Phong 20k: the narrow code alone costs 1.6 % more
+/// instructions per frame, with the switch a frame costs what it did with the whole-batch
+/// code only), compiled once, by the thread that reaches the count. Batches with dead quads
+/// keep the narrow code, which skips them (Phong 1M, tiny triangles, 2.4 live quads per
+/// batch: 38 % fewer kernel instructions than the whole-batch code). Vertex kernels count
+/// batches too and run full batches on the wide code once hot (Phong 1M: 44.5 instructions
+/// per vertex on 4-lane code, 38.9 on 16-lane code).
+const HOT_BATCHES: u32 = 1 << 15;
+
+/// What a kernel of narrow code needs to compile its wide code when it is hot.
+struct Tier {
+    stage: ShaderStage,
+    module: naga::Module,
+    info: naga::valid::ModuleInfo,
+    bindings: BindingMap,
+    spec: Specialisation,
+    batches: std::sync::atomic::AtomicU32,
+    /// The wide code (`None`: it failed to compile; the narrow code keeps running).
+    wide: std::sync::OnceLock<Option<Compiled>>,
+}
+
+impl Tier {
+    fn new(
+        stage: ShaderStage,
+        module: &naga::Module,
+        info: &naga::valid::ModuleInfo,
+        bindings: &BindingMap,
+        spec: &Specialisation,
+    ) -> Box<Tier> {
+        Box::new(Tier {
+            stage,
+            module: module.clone(),
+            info: info.clone(),
+            bindings: bindings.clone(),
+            spec: spec.clone(),
+            batches: std::sync::atomic::AtomicU32::new(0),
+            wide: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// The wide code once hot (compiled by the caller that makes it hot, `q` quads or
+    /// `4 q` vertex lanes); `None` before, and when it failed to compile.
+    #[inline(always)]
+    fn wide(&self, q: usize) -> Option<&Compiled> {
+        if let Some(w) = self.wide.get() {
+            return w.as_ref();
+        }
+        if self
+            .batches
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+            == HOT_BATCHES
+        {
+            // Other threads keep running the narrow code meanwhile (`get` does not wait).
+            self.wide.get_or_init(|| self.compile_wide(q));
+        }
+        None
+    }
+
+    fn compile_wide(&self, quads: usize) -> Option<Compiled> {
+        let shape = Shape {
+            q: quads,
+            lanes: 4 * quads,
+            min_insts: 0,
+        };
+        compile(
+            &self.module,
+            &self.info,
+            &self.bindings,
+            &self.spec,
+            self.stage,
+            shape,
+            Listing::None,
+        )
+        .ok()
+        .flatten()
     }
 }
 
@@ -347,6 +561,25 @@ struct JitFragment {
     quads: usize,
     /// The stage reads its quad's other lanes (`FragmentKernel::needs_quads`).
     needs_quads: bool,
+    /// With narrow code (one quad per call of `c`): the source, and the wide code once hot.
+    tier: Option<Box<Tier>>,
+}
+
+impl JitFragment {
+    /// One call of `c`, compiled for whole batches.
+    #[inline(always)]
+    fn run_wide(
+        c: &Compiled,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        lanes: usize,
+        live: u32,
+    ) -> Result<u32, KernelError> {
+        let mut je = prepare(c, env, inputs, outputs, lanes)?;
+        let r = call_group(c, &mut je, inputs, outputs, 0, live);
+        finish(&je, r)
+    }
 }
 
 impl FragmentKernel for JitFragment {
@@ -372,7 +605,31 @@ impl FragmentKernel for JitFragment {
         outputs: &mut [f32],
         live: u32,
     ) -> Result<u32, KernelError> {
-        call(&self.c, env, inputs, outputs, 4 * self.quads, live)
+        let lanes = 4 * self.quads;
+        let Some(t) = &self.tier else {
+            return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
+        };
+        if let Some(w) = t.wide(self.quads) {
+            // The whole-batch code computes every quad: for batches with a live lane in each
+            // (most of a large triangle's), else one call per live quad.
+            let quads = live | (live >> 1) | (live >> 2) | (live >> 3);
+            let each = 0x1111 & ((1u32 << lanes) - 1);
+            if quads & each == each {
+                return Self::run_wide(w, env, inputs, outputs, lanes, live);
+            }
+        }
+        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
+        // One call per quad with a live lane (a quad without one writes nothing the caller
+        // reads), found from the mask's lowest set bit; `lanes` ≤ 16.
+        let mut rest = live & ((1u32 << lanes) - 1);
+        let mut out = 0;
+        while rest != 0 {
+            let first = rest.trailing_zeros() & !3;
+            let sub = (rest >> first) & 0xf;
+            rest &= !(0xf << first);
+            out |= call_group(&self.c, &mut je, inputs, outputs, first as usize, sub) << first;
+        }
+        finish(&je, out)
     }
 }
 
@@ -404,7 +661,7 @@ pub fn vertex_kernel(
     opts: &JitOptions,
 ) -> Result<Arc<dyn VertexKernel>, JitError> {
     let q = check_lanes(opts.lanes)?;
-    let c = compile(
+    let (c, group) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -413,9 +670,15 @@ pub fn vertex_kernel(
         q,
         Listing::None,
     )?;
+    let tier = (group < q).then(|| {
+        let spec = Specialisation::default();
+        Tier::new(ShaderStage::Vertex, module, info, bindings, &spec)
+    });
     Ok(Arc::new(JitVertex {
         c,
         lanes: opts.lanes,
+        group: 4 * group,
+        tier,
     }))
 }
 
@@ -441,7 +704,7 @@ pub fn fragment_kernel_specialised(
     spec: &Specialisation,
 ) -> Result<Arc<dyn FragmentKernel>, JitError> {
     let q = check_quads(opts.quads)?;
-    let c = compile(
+    let (c, group) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -450,10 +713,12 @@ pub fn fragment_kernel_specialised(
         q,
         Listing::None,
     )?;
+    let tier = (group < q).then(|| Tier::new(ShaderStage::Fragment, module, info, bindings, spec));
     Ok(Arc::new(JitFragment {
         c,
         quads: q,
         needs_quads: vitrail_kernel::needs_helper_lanes(module),
+        tier,
     }))
 }
 
@@ -491,11 +756,12 @@ fn dump(
         .entry_points
         .first()
         .ok_or_else(|| JitError::unsupported("a module without entry point"))?;
+    // The code the kernels run (for one group of lanes of a batch, if the stage is large).
     let q = match ep.stage {
         ShaderStage::Vertex => check_lanes(opts.lanes)?,
         _ => check_quads(opts.quads)?,
     };
-    compile(
+    let (c, _) = narrow_or_wide(
         module,
         info,
         bindings,
@@ -503,5 +769,6 @@ fn dump(
         ep.stage,
         q,
         listing,
-    )
+    )?;
+    Ok(c)
 }
