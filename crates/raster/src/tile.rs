@@ -153,7 +153,8 @@ pub(crate) struct Worker<'a> {
     /// shaded so far: packing costs more per fragment and pays when quads are mostly empty
     /// (meshes of triangles about a pixel big). Both ways give the same bits.
     packed: bool,
-    /// (quads, covered fragments) shaded by this worker in this draw.
+    /// (quads, covered fragments) shaded by this worker in this draw, in quad batches (a worker
+    /// that packs stays packed for the draw).
     occupancy: (u64, u64),
     /// `pixel_stamp[p] == generation`: pixel p of the current tile is in the packed batch.
     pixel_stamp: Vec<u32>,
@@ -501,8 +502,6 @@ impl<'a> Worker<'a> {
                 return Ok(());
             }
         }
-        self.occupancy.0 += 1;
-        self.occupancy.1 += live4(live);
         if self.packed {
             let zs = z.to_array();
             while live != 0 {
@@ -608,9 +607,12 @@ impl<'a> Worker<'a> {
             }
             q0 = q1;
         }
+        let frags: u64 = self.batch.iter().map(|b| live4(b.live)).sum();
+        self.shaded += frags;
+        self.occupancy.0 += n as u64;
+        self.occupancy.1 += frags;
         for (q, quad) in self.batch.iter().enumerate() {
             live_mask |= quad.live << (4 * q);
-            self.shaded += live4(quad.live);
             for &(src, j) in &self.builtins {
                 let at = j * 4 * quads + q;
                 let v = match src {

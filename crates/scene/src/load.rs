@@ -561,19 +561,11 @@ fn draw_mesh(
     primitive: Option<PrimitiveMode>,
 ) {
     let vbo = arrays == Arrays::Vbo;
-    // Client arrays need the flat copies; with VBOs they would be built and dropped unused
-    // every frame (tens of megabytes for a 1M-triangle mesh).
-    fn flat<const N: usize>(vbo: bool, a: &[[f32; N]]) -> Vec<f32> {
-        if vbo {
-            Vec::new()
-        } else {
-            a.iter().flatten().copied().collect()
-        }
-    }
-    let normals = flat(vbo, &m.normals);
-    let positions = flat(vbo, &m.positions);
-    let texcoords = flat(vbo, &m.texcoords);
-    let colors = flat(vbo, &m.colors);
+    // Client arrays point into the mesh itself (no copy; with VBOs they are not read).
+    let normals = m.normals.as_flattened();
+    let positions = m.positions.as_flattened();
+    let texcoords = m.texcoords.as_flattened();
+    let colors = m.colors.as_flattened();
     fn ptr(vbo: bool, buffers: [u32; 5], k: usize, data: &[f32]) -> (u32, Pointer<'_>) {
         if vbo {
             (buffers[k], Pointer::Offset(0))
@@ -582,7 +574,7 @@ fn draw_mesh(
         }
     }
     // Position.
-    let (b, p) = ptr(vbo, buffers, 0, &positions);
+    let (b, p) = ptr(vbo, buffers, 0, positions);
     gl.bind_buffer(gl::ARRAY_BUFFER, b);
     gl.enable_client_state(gl::VERTEX_ARRAY);
     gl.vertex_pointer(3, 0, p);
@@ -591,7 +583,7 @@ fn draw_mesh(
         gl.disable_client_state(gl::NORMAL_ARRAY);
         gl.normal_3f(0.0, 0.0, 1.0);
     } else {
-        let (b, p) = ptr(vbo, buffers, 1, &normals);
+        let (b, p) = ptr(vbo, buffers, 1, normals);
         gl.bind_buffer(gl::ARRAY_BUFFER, b);
         gl.enable_client_state(gl::NORMAL_ARRAY);
         gl.normal_pointer(0, p);
@@ -601,7 +593,7 @@ fn draw_mesh(
         gl.disable_client_state(gl::TEXTURE_COORD_ARRAY);
         gl.multi_tex_coord_4f(gl::TEXTURE0, 0.0, 0.0, 0.0, 1.0);
     } else {
-        let (b, p) = ptr(vbo, buffers, 2, &texcoords);
+        let (b, p) = ptr(vbo, buffers, 2, texcoords);
         gl.bind_buffer(gl::ARRAY_BUFFER, b);
         gl.enable_client_state(gl::TEXTURE_COORD_ARRAY);
         gl.tex_coord_pointer(2, 0, p);
@@ -609,7 +601,7 @@ fn draw_mesh(
     if m.colors.is_empty() {
         gl.disable_client_state(gl::COLOR_ARRAY);
     } else {
-        let (b, p) = ptr(vbo, buffers, 3, &colors);
+        let (b, p) = ptr(vbo, buffers, 3, colors);
         gl.bind_buffer(gl::ARRAY_BUFFER, b);
         gl.enable_client_state(gl::COLOR_ARRAY);
         gl.color_pointer(4, 0, p);
