@@ -822,6 +822,28 @@ impl Worker<'_> {
                     .and_then(|t| t.get(..job.plan.attr_floats))
                     .expect("the arena holds the primitive's attribute table");
                 let (t, _) = t.as_chunks::<3>();
+                // A run in one group (triangles about a pixel big): one vector per component,
+                // blended or not, decided once for the run.
+                if g1 == g0 + 1 {
+                    let (a, b) = (f32x4::new(p1[g0]), f32x4::new(p2[g0]));
+                    let lerp = |[v0, d1, d2]: [f32; 3]| {
+                        f32x4::splat(v0) + a * f32x4::splat(d1) + b * f32x4::splat(d2)
+                    };
+                    match first {
+                        None => {
+                            for &(k, c) in &self.comps {
+                                fs_in[c as usize + g0] = lerp(t[k as usize]).to_array();
+                            }
+                        }
+                        Some(m) => {
+                            for &(k, c) in &self.comps {
+                                let d = &mut fs_in[c as usize + g0];
+                                *d = m.blend(lerp(t[k as usize]), f32x4::new(*d)).to_array();
+                            }
+                        }
+                    }
+                    continue;
+                }
                 let (p1, p2) = (&p1[g0..g1], &p2[g0..g1]);
                 for &(k, c) in &self.comps {
                     let [v0, d1, d2] = t[k as usize];
