@@ -589,11 +589,7 @@ impl<'a> Worker<'a> {
                 }
             }
             if !self.comps.is_empty() {
-                let t = arena
-                    .get(prim.attrs as usize..)
-                    .and_then(|t| t.get(..job.plan.attr_floats))
-                    .expect("the arena holds the primitive's attribute table");
-                let (t, _) = t.as_chunks::<3>();
+                let t = attr_table(arena, prim, job.plan.attr_floats);
                 let (p1, p2) = (&p1[q0..q1], &p2[q0..q1]);
                 for &(k, g) in &self.comps {
                     let [v0, d1, d2] = t[k as usize];
@@ -817,11 +813,7 @@ impl Worker<'_> {
                 put(f, facing, g);
             }
             if !self.comps.is_empty() {
-                let t = arena
-                    .get(prim.attrs as usize..)
-                    .and_then(|t| t.get(..job.plan.attr_floats))
-                    .expect("the arena holds the primitive's attribute table");
-                let (t, _) = t.as_chunks::<3>();
+                let t = attr_table(arena, prim, job.plan.attr_floats);
                 // A run in one group (triangles about a pixel big): one vector per component,
                 // blended or not, decided once for the run.
                 if g1 == g0 + 1 {
@@ -959,6 +951,17 @@ impl<'a> Lanes<'a> {
         self.quad_lane[l] = quad_lane;
         self.len = l + 1;
     }
+}
+
+/// A primitive's attribute table in its arena: `[v0, v1 - v0, v2 - v0]` per interpolated
+/// component.
+#[inline(always)]
+fn attr_table<'t>(arena: &'t [f32], prim: &Prim, floats: usize) -> &'t [[f32; 3]] {
+    let t = arena
+        .get(prim.attrs as usize..)
+        .and_then(|t| t.get(..floats))
+        .expect("the arena holds the primitive's attribute table");
+    t.as_chunks::<3>().0
 }
 
 /// The per-fragment operations of a quad in general (blending, alpha test, masks, a quad at
@@ -1168,7 +1171,7 @@ fn quad_depth(prim: &Prim, qx: i32, qy: i32) -> F4 {
 fn other_weights(prim: &Prim, qx: i32, qy: i32) -> (QuadWeights, F4) {
     let (mut p1, mut z, mut inv_w, mut pc) = ([0.0; 4], [0.0; 4], [0.0; 4], [[0.0; 4]; 2]);
     match &prim.kind {
-        PrimKind::Tri(_) => unreachable!("triangles are handled by quad_weights"),
+        PrimKind::Tri(_) => unreachable!("triangles are interpolated from their planes in `flush`"),
         PrimKind::Line(l) => {
             for i in 0..4 {
                 let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
