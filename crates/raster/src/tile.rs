@@ -128,9 +128,11 @@ pub(crate) struct Worker<'a> {
     /// The batch's colours as RGBA8 (plain path), one per lane.
     px: [u32; 32],
     batch: Vec<QuadRef<'a>>,
-    /// `stamp[q] == generation`: quad q of the current tile is in the batch (pixel q, for
-    /// packed batches).
+    /// `stamp[q] >> 4 == generation`: quad q of the current tile is in the batch, with the
+    /// pixels `stamp[q] & 0xf` (all four for quad batches, the pushed ones for packed
+    /// batches).
     stamp: Vec<u32>,
+    /// Below 2^28 (the stamps keep 4 bits of pixels).
     generation: u32,
     tile: PixRect,
     stamp_stride: usize,
@@ -156,8 +158,6 @@ pub(crate) struct Worker<'a> {
     /// (quads, covered fragments) shaded by this worker in this draw, in quad batches (a worker
     /// that packs stays packed for the draw).
     occupancy: (u64, u64),
-    /// `pixel_stamp[p] == generation`: pixel p of the current tile is in the packed batch.
-    pixel_stamp: Vec<u32>,
     lanes_in: Lanes<'a>,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
@@ -190,11 +190,6 @@ impl<'a> Worker<'a> {
             px: [0; 32],
             batch: Vec::with_capacity(quads),
             stamp: vec![0; stamp_stride * stamp_stride],
-            pixel_stamp: if fs.needs_quads() {
-                Vec::new()
-            } else {
-                vec![0; 4 * stamp_stride * stamp_stride]
-            },
             generation: 1,
             tile: PixRect {
                 x0: 0,
@@ -435,10 +430,9 @@ impl<'a> Worker<'a> {
     }
 
     fn next_generation(&mut self) {
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
+        self.generation += 1;
+        if self.generation == 1 << 28 {
             self.stamp.fill(0);
-            self.pixel_stamp.fill(0);
             self.generation = 1;
         }
     }
@@ -458,27 +452,14 @@ impl<'a> Worker<'a> {
         }
         // Tiles start at even coordinates and contain the quad: the offsets are even, >= 0.
         let (sx, sy) = ((qx - self.tile.x0) as usize, (qy - self.tile.y0) as usize);
-        let pixel_stride = 2 * self.stamp_stride;
-        let q = if self.packed {
-            // A stamp per pixel: tiny triangles that share a quad rarely share a pixel.
-            let p = sy * pixel_stride + sx;
-            let mut m = live;
-            while m != 0 {
-                let i = m.trailing_zeros() as usize;
-                m &= m - 1;
-                if self.pixel_stamp[p + (i >> 1) * pixel_stride + (i & 1)] == self.generation {
-                    self.flush(band)?;
-                    break;
-                }
-            }
-            p
-        } else {
-            let q = (sy >> 1) * self.stamp_stride + (sx >> 1);
-            if self.stamp[q] == self.generation {
-                self.flush(band)?;
-            }
-            q
-        };
+        let q = (sy >> 1) * self.stamp_stride + (sx >> 1);
+        // Quad batches flush when the quad is in the batch; packed ones only when one of its
+        // pixels is (tiny triangles that share a quad rarely share a pixel).
+        let s = self.stamp[q];
+        let need = if self.packed { live } else { 0xf };
+        if s >> 4 == self.generation && s & need != 0 {
+            self.flush(band)?;
+        }
         let job = self.job;
         let z = quad_depth(prim.0, qx, qy);
         if job.early_z {
@@ -504,19 +485,34 @@ impl<'a> Worker<'a> {
         }
         if self.packed {
             let zs = z.to_array();
+            self.lanes_in.start_run(prim);
+            // The pixels of this quad pushed since the last flush.
+            let mut pushed = 0;
             while live != 0 {
-                let i = live.trailing_zeros() as usize;
+                let i = live.trailing_zeros();
                 live &= live - 1;
-                self.pixel_stamp[q + (i >> 1) * pixel_stride + (i & 1)] = self.generation;
+                pushed |= 1 << i;
                 let (x, y) = (qx + (i as i32 & 1), qy + (i as i32 >> 1));
-                self.lanes_in.push(prim, x, y, zs[i], i as u8);
-                if self.lanes_in.len == self.lanes {
+                let l = self.lanes_in.len;
+                self.lanes_in.put(l, x, y, zs[i as usize], i as u8);
+                if l + 1 == self.lanes {
                     self.flush(band)?;
+                    pushed = 0;
+                    if live != 0 {
+                        self.lanes_in.start_run(prim);
+                    }
                 }
             }
+            let s = self.stamp[q];
+            let old = if s >> 4 == self.generation {
+                s & 0xf
+            } else {
+                0
+            };
+            self.stamp[q] = self.generation << 4 | old | pushed;
             return Ok(());
         }
-        self.stamp[q] = self.generation;
+        self.stamp[q] = self.generation << 4 | 0xf;
         self.batch.push(QuadRef {
             x: qx,
             y: qy,
@@ -935,16 +931,21 @@ struct Lanes<'a> {
 }
 
 impl<'a> Lanes<'a> {
+    /// The next lanes are `prim`'s.
     #[inline(always)]
-    fn push(&mut self, prim: PrimRef<'a>, x: i32, y: i32, z: f32, quad_lane: u8) {
-        let l = self.len;
+    fn start_run(&mut self, prim: PrimRef<'a>) {
         if self
             .runs
             .last()
             .is_none_or(|r| !std::ptr::eq(r.1.0, prim.0))
         {
-            self.runs.push((l, prim));
+            self.runs.push((self.len, prim));
         }
+    }
+
+    /// Lane `l` (`self.len`) of the current run.
+    #[inline(always)]
+    fn put(&mut self, l: usize, x: i32, y: i32, z: f32, quad_lane: u8) {
         self.x[l] = x;
         self.y[l] = y;
         self.z[l] = z;
