@@ -105,8 +105,10 @@ const MAX_LANES: usize = 4 * MAX_QUADS;
 /// Triangles are classified per block of this many pixels square before per-quad tests.
 const BLOCK: i32 = 8;
 /// Triangles whose clipped box is at most this many pixels square skip the block
-/// classification: per-quad edge tests straight away.
-const SMALL: i32 = 8;
+/// classification: per-quad edge tests straight away, a row of at most 16 quads at a time
+/// (one 64-bit word of quad masks). Phong 20k at 1024x768 (boxes up to ~24x12 pixels), per
+/// frame against 8: −5.8 % instructions.
+const SMALL: i32 = 30;
 
 /// Per-quad interpolation weights: perspective-correct `p1`, `p2` for varyings
 /// (`v = v0 + p1 (v1 - v0) + p2 (v2 - v0)`), 1/w (linear in screen space) and
@@ -345,7 +347,7 @@ impl<'a> Worker<'a> {
             }
             return Ok(());
         };
-        // Quads per row: qx = ox, ox + 2, … < x1 (at most 5 for the callers' 8-pixel squares).
+        // Quads per row: qx = ox, ox + 2, … < x1 (at most 16 for the callers' 30-pixel squares).
         let n = (r.x1 - ox + 1) / 2;
         if n > 16 {
             for qy in (oy..r.y1).step_by(2) {
