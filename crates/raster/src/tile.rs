@@ -589,13 +589,25 @@ impl<'a> Worker<'a> {
             if !self.comps.is_empty() {
                 let t = attr_table(arena, prim, job.plan.attr_floats);
                 let (p1, p2) = (&p1[q0..q1], &p2[q0..q1]);
-                for &(k, g) in &self.comps {
-                    let [v0, d1, d2] = t[k as usize];
-                    let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
-                    let g = g as usize;
-                    for ((dst, &a), &b) in fs_in[g + q0..g + q1].iter_mut().zip(p1).zip(p2) {
-                        // `v0 + p1 d1 + p2 d2`, in this order (exact for constant varyings).
-                        *dst = (v0 + a * d1 + b * d2).to_array();
+                // Runs are short (a 4-quad batch of a mesh's triangles): unrolled per length.
+                match q1 - q0 {
+                    1 => lerp_run::<1>(fs_in, &self.comps, t, p1, p2, q0),
+                    2 => lerp_run::<2>(fs_in, &self.comps, t, p1, p2, q0),
+                    3 => lerp_run::<3>(fs_in, &self.comps, t, p1, p2, q0),
+                    4 => lerp_run::<4>(fs_in, &self.comps, t, p1, p2, q0),
+                    _ => {
+                        for &(k, g) in &self.comps {
+                            let [v0, d1, d2] = t[k as usize];
+                            let (v0, d1, d2) =
+                                (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
+                            let g = g as usize;
+                            let dst = fs_in[g + q0..g + q1].iter_mut();
+                            for ((dst, &a), &b) in dst.zip(p1).zip(p2) {
+                                // `v0 + p1 d1 + p2 d2`, in this order (exact for constant
+                                // varyings).
+                                *dst = (v0 + a * d1 + b * d2).to_array();
+                            }
+                        }
                     }
                 }
             }
@@ -953,6 +965,37 @@ impl<'a> Lanes<'a> {
         self.z[l] = z;
         self.quad_lane[l] = quad_lane;
         self.len = l + 1;
+    }
+}
+
+/// The varying components of a run of `N` quads of one primitive from its attribute table
+/// `t`: lanes `v0 + p1 d1 + p2 d2`, in this order (exact for constant varyings), into the
+/// groups `g + q0..g + q0 + N` of each component's first group `g`.
+#[inline(always)]
+fn lerp_run<const N: usize>(
+    fs_in: &mut [[f32; 4]],
+    comps: &[(u32, u32)],
+    t: &[[f32; 3]],
+    p1: &[f32x4],
+    p2: &[f32x4],
+    q0: usize,
+) {
+    // The callers pass runs of N quads of a batch, whose groups `fs_in` holds: the `else`
+    // branches are not taken (they replace a panicking index check).
+    let (Some(p1), Some(p2)) = (p1.first_chunk::<N>(), p2.first_chunk::<N>()) else {
+        debug_assert!(false, "a run of {N} quads");
+        return;
+    };
+    for &(k, g) in comps {
+        let [v0, d1, d2] = t[k as usize];
+        let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
+        let Some(dst) = fs_in[g as usize + q0..].first_chunk_mut::<N>() else {
+            debug_assert!(false, "component groups of {N} quads");
+            return;
+        };
+        for i in 0..N {
+            dst[i] = (v0 + p1[i] * d1 + p2[i] * d2).to_array();
+        }
     }
 }
 
