@@ -591,10 +591,10 @@ impl<'a> Worker<'a> {
                 let (p1, p2) = (&p1[q0..q1], &p2[q0..q1]);
                 // Runs are short (a 4-quad batch of a mesh's triangles): unrolled per length.
                 match q1 - q0 {
-                    1 => lerp_run::<1>(fs_in, &self.comps, t, p1, p2, q0),
-                    2 => lerp_run::<2>(fs_in, &self.comps, t, p1, p2, q0),
-                    3 => lerp_run::<3>(fs_in, &self.comps, t, p1, p2, q0),
-                    4 => lerp_run::<4>(fs_in, &self.comps, t, p1, p2, q0),
+                    1 => lerp_run::<1>(fs_in, &self.comps, t, (p1, p2), q0, None),
+                    2 => lerp_run::<2>(fs_in, &self.comps, t, (p1, p2), q0, None),
+                    3 => lerp_run::<3>(fs_in, &self.comps, t, (p1, p2), q0, None),
+                    4 => lerp_run::<4>(fs_in, &self.comps, t, (p1, p2), q0, None),
                     _ => {
                         for &(k, g) in &self.comps {
                             let [v0, d1, d2] = t[k as usize];
@@ -762,8 +762,8 @@ impl Worker<'_> {
         self.shaded += n as u64;
         let (fs_in, _) = self.fs_in.as_chunks_mut::<4>();
         // Per 4-lane group: perspective weights, 1/w, facing and point coordinates.
-        let mut p1 = [[0.0f32; 4]; MAX_QUADS];
-        let mut p2 = [[0.0f32; 4]; MAX_QUADS];
+        let mut p1 = [f32x4::ZERO; MAX_QUADS];
+        let mut p2 = [f32x4::ZERO; MAX_QUADS];
         let mut inv_w = [[0.0f32; 4]; MAX_QUADS];
         let mut front = [[0.0f32; 4]; MAX_QUADS];
         let mut point = [[[0.0f32; 4]; 2]; MAX_QUADS];
@@ -800,9 +800,10 @@ impl Worker<'_> {
                     let sw = s.at(x, y);
                     put(&mut inv_w[g], sw, g);
                     if self.varyings {
+                        // Whole groups: only `fs_in` keeps the previous run's lanes.
                         let inv_s = f32x4::ONE / sw;
-                        put(&mut p1[g], pa.at(x, y) * inv_s, g);
-                        put(&mut p2[g], pb.at(x, y) * inv_s, g);
+                        p1[g] = pa.at(x, y) * inv_s;
+                        p2[g] = pb.at(x, y) * inv_s;
                     }
                 }
             } else {
@@ -811,8 +812,8 @@ impl Worker<'_> {
                     let (qx, qy) = (li.x[l] - (i as i32 & 1), li.y[l] - (i as i32 >> 1));
                     let w = other_weights(prim, qx, qy).0;
                     let (g, j) = (l / 4, l % 4);
-                    p1[g][j] = w.p1.to_array()[i];
-                    p2[g][j] = w.p2.to_array()[i];
+                    p1[g].as_array_mut()[j] = w.p1.to_array()[i];
+                    p2[g].as_array_mut()[j] = w.p2.to_array()[i];
                     inv_w[g][j] = w.inv_w.to_array()[i];
                     point[g][0][j] = w.point[0].to_array()[i];
                     point[g][1][j] = w.point[1].to_array()[i];
@@ -824,40 +825,29 @@ impl Worker<'_> {
             }
             if !self.comps.is_empty() {
                 let t = attr_table(arena, prim, job.plan.attr_floats);
-                // A run in one group (triangles about a pixel big): one vector per component,
-                // blended or not, decided once for the run.
-                if g1 == g0 + 1 {
-                    let (a, b) = (f32x4::new(p1[g0]), f32x4::new(p2[g0]));
-                    let lerp = |[v0, d1, d2]: [f32; 3]| {
-                        f32x4::splat(v0) + a * f32x4::splat(d1) + b * f32x4::splat(d2)
-                    };
-                    match first {
-                        None => {
-                            for &(k, c) in &self.comps {
-                                fs_in[c as usize + g0] = lerp(t[k as usize]).to_array();
-                            }
-                        }
-                        Some(m) => {
-                            for &(k, c) in &self.comps {
-                                let d = &mut fs_in[c as usize + g0];
-                                *d = m.blend(lerp(t[k as usize]), f32x4::new(*d)).to_array();
-                            }
-                        }
-                    }
-                    continue;
-                }
                 let (p1, p2) = (&p1[g0..g1], &p2[g0..g1]);
-                for &(k, c) in &self.comps {
-                    let [v0, d1, d2] = t[k as usize];
-                    let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
-                    let c = c as usize;
-                    let dst = &mut fs_in[c + g0..c + g1];
-                    // `v0 + p1 d1 + p2 d2`, in this order, as for quads.
-                    let at = |g: usize| v0 + f32x4::new(p1[g]) * d1 + f32x4::new(p2[g]) * d2;
-                    let (head, rest) = dst.split_at_mut(1);
-                    put(&mut head[0], at(0), g0);
-                    for (g, d) in (1..).zip(rest) {
-                        *d = at(g).to_array();
+                let comps = &self.comps;
+                // 1 group: triangles about a pixel big; up to 4: a batch of 16 lanes.
+                match g1 - g0 {
+                    1 => lerp_run::<1>(fs_in, comps, t, (p1, p2), g0, first),
+                    2 => lerp_run::<2>(fs_in, comps, t, (p1, p2), g0, first),
+                    3 => lerp_run::<3>(fs_in, comps, t, (p1, p2), g0, first),
+                    4 => lerp_run::<4>(fs_in, comps, t, (p1, p2), g0, first),
+                    _ => {
+                        for &(k, c) in comps {
+                            let [v0, d1, d2] = t[k as usize];
+                            let (v0, d1, d2) =
+                                (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
+                            let c = c as usize;
+                            let dst = &mut fs_in[c + g0..c + g1];
+                            // `v0 + p1 d1 + p2 d2`, in this order, as for quads.
+                            let at = |g: usize| v0 + p1[g] * d1 + p2[g] * d2;
+                            let (head, rest) = dst.split_at_mut(1);
+                            put(&mut head[0], at(0), g0);
+                            for (g, d) in (1..).zip(rest) {
+                                *d = at(g).to_array();
+                            }
+                        }
                     }
                 }
             }
@@ -968,33 +958,40 @@ impl<'a> Lanes<'a> {
     }
 }
 
-/// The varying components of a run of `N` quads of one primitive from its attribute table
-/// `t`: lanes `v0 + p1 d1 + p2 d2`, in this order (exact for constant varyings), into the
-/// groups `g + q0..g + q0 + N` of each component's first group `g`.
+/// The varying components of a run of `N` 4-lane groups of one primitive from its attribute
+/// table `t`: lanes `v0 + p1 d1 + p2 d2`, in this order (exact for constant varyings), into
+/// the groups `g + g0..g + g0 + N` of each component's first group `g`. With `first`, the
+/// first group only takes the lanes `first` selects (a packed run that starts inside it).
 #[inline(always)]
 fn lerp_run<const N: usize>(
     fs_in: &mut [[f32; 4]],
     comps: &[(u32, u32)],
     t: &[[f32; 3]],
-    p1: &[f32x4],
-    p2: &[f32x4],
-    q0: usize,
+    (p1, p2): (&[f32x4], &[f32x4]),
+    g0: usize,
+    first: Option<f32x4>,
 ) {
-    // The callers pass runs of N quads of a batch, whose groups `fs_in` holds: the `else`
+    // The callers pass runs of N groups of a batch, whose groups `fs_in` holds: the `else`
     // branches are not taken (they replace a panicking index check).
     let (Some(p1), Some(p2)) = (p1.first_chunk::<N>(), p2.first_chunk::<N>()) else {
-        debug_assert!(false, "a run of {N} quads");
+        debug_assert!(false, "a run of {N} groups");
         return;
     };
     for &(k, g) in comps {
         let [v0, d1, d2] = t[k as usize];
         let (v0, d1, d2) = (f32x4::splat(v0), f32x4::splat(d1), f32x4::splat(d2));
-        let Some(dst) = fs_in[g as usize + q0..].first_chunk_mut::<N>() else {
-            debug_assert!(false, "component groups of {N} quads");
+        let Some(dst) = fs_in[g as usize + g0..].first_chunk_mut::<N>() else {
+            debug_assert!(false, "component groups of {N} groups");
             return;
         };
-        for i in 0..N {
-            dst[i] = (v0 + p1[i] * d1 + p2[i] * d2).to_array();
+        let at = |i: usize| v0 + p1[i] * d1 + p2[i] * d2;
+        dst[0] = match first {
+            Some(m) => m.blend(at(0), f32x4::new(dst[0])),
+            None => at(0),
+        }
+        .to_array();
+        for i in 1..N {
+            dst[i] = at(i).to_array();
         }
     }
 }
