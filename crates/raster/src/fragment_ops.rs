@@ -179,6 +179,11 @@ impl FragOps {
         self.depth.is_some()
     }
 
+    /// Whether passing fragments write the depth buffer.
+    pub(crate) fn writes_depth(&self) -> bool {
+        self.depth_write
+    }
+
     /// The depth test alone (used for early-Z).
     #[inline]
     pub(crate) fn depth_pass(&self, z: f32, stored: f32) -> bool {

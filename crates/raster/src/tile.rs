@@ -161,6 +161,17 @@ pub(crate) struct Worker<'a> {
     /// that packs stays packed for the draw).
     occupancy: (u64, u64),
     lanes_in: Lanes<'a>,
+    /// Hidden-surface removal is possible for this draw: batches may be packed, the depth
+    /// test runs before shading and the fragment operations are plain (no blending, no alpha
+    /// test, all channels written). A tile is then rasterized and depth-tested whole before
+    /// any shading, and only each pixel's last passing fragment, the one whose colour GL
+    /// keeps, is shaded.
+    can_hide: bool,
+    /// The current tile is rasterized that way ([`Hidden`]).
+    hiding: bool,
+    hidden: Hidden,
+    /// Position in the tile's bin of the primitive being rasterized.
+    cur: u32,
     pub(crate) shaded: u64,
     pub(crate) written: u64,
 }
@@ -213,6 +224,20 @@ impl<'a> Worker<'a> {
                 None
             },
             can_pack: !fs.needs_quads(),
+            can_hide: !fs.needs_quads() && job.early_z && job.ops.is_plain(),
+            hiding: false,
+            hidden: Hidden {
+                prim: vec![0; 4 * stamp_stride * stamp_stride],
+                z: vec![0.0; 4 * stamp_stride * stamp_stride],
+                mask: vec![0; stamp_stride * stamp_stride],
+                count: Vec::new(),
+                order: vec![0; 4 * stamp_stride * stamp_stride],
+                sorted: vec![0; 4 * stamp_stride * stamp_stride],
+                passed: 0,
+                shaded: 0,
+                tiles: 0,
+            },
+            cur: 0,
             packed: false,
             occupancy: (0, 0),
             lanes_in: Lanes {
@@ -243,7 +268,22 @@ impl<'a> Worker<'a> {
         // quad) −9 % instructions, the 20k one (2.9 per quad) +2 %.
         let (quads, frags) = self.occupancy;
         self.packed = self.can_pack && quads > 0 && frags < 2 * quads;
-        for &i in bin {
+        // Hidden-surface removal pays where fragments hide others (the back of a closed mesh
+        // drawn before its front): it stays on while a worker's passing fragments outnumber
+        // the shaded ones by 1/8 or more, and every 8th tile tries it again.
+        let h = &mut self.hidden;
+        h.tiles += 1;
+        self.hiding = self.can_hide
+            && (h.passed < 4096 || h.passed * 8 >= h.shaded * 9 || h.tiles.is_multiple_of(8));
+        if self.hiding {
+            let stride = self.stamp_stride;
+            let (w, h) = ((tile.x1 - tile.x0) as usize, (tile.y1 - tile.y0) as usize);
+            for row in self.hidden.mask.chunks_mut(stride).take(h.div_ceil(2)) {
+                row[..w.div_ceil(2)].fill(0);
+            }
+        }
+        for (k, &i) in bin.iter().enumerate() {
+            self.cur = k as u32;
             let pr = self.job.prims.get(i);
             let prim = pr.0;
             let r = prim.bbox.intersect(tile);
@@ -261,6 +301,9 @@ impl<'a> Worker<'a> {
                 }
                 PrimKind::Line(l) => self.line(band, pr, l, r)?,
             }
+        }
+        if self.hiding {
+            return self.shade_hidden(band, bin);
         }
         self.flush(band)
     }
@@ -455,6 +498,10 @@ impl<'a> Worker<'a> {
         // Tiles start at even coordinates and contain the quad: the offsets are even, >= 0.
         let (sx, sy) = ((qx - self.tile.x0) as usize, (qy - self.tile.y0) as usize);
         let q = (sy >> 1) * self.stamp_stride + (sx >> 1);
+        if self.hiding {
+            self.hide(band, prim.0, qx, qy, q, live);
+            return Ok(());
+        }
         // Quad batches flush when the quad is in the batch; packed ones only when one of its
         // pixels is (tiny triangles that share a quad rarely share a pixel).
         let s = self.stamp[q];
@@ -465,22 +512,9 @@ impl<'a> Worker<'a> {
         let job = self.job;
         let z = quad_depth(prim.0, qx, qy);
         if job.early_z {
-            // Lane 0's pixel; lane i is (i & 1) to the right and (i >> 1) rows up. Lanes past
-            // the framebuffer's right edge are not live: what they read (the next row's first
-            // pixel, still in the band) is masked off.
-            let w = job.fb_width;
-            let at0 = (qy - band.y0) as usize * w + qx as usize;
-            let d = &*band.depth;
-            let stored = match (d.get(at0..at0 + 2), d.get(at0 + w..at0 + w + 2)) {
-                (Some(r0), Some(r1)) => F4::new([r0[0], r0[1], r1[0], r1[1]]),
-                // The band's last row or pixel: read the live lanes only.
-                _ => {
-                    let at = |i: usize| at0 + (i >> 1) * w + (i & 1);
-                    let get = |i: usize| if live & (1 << i) != 0 { d[at(i)] } else { 0.0 };
-                    F4::new([get(0), get(1), get(2), get(3)])
-                }
-            };
-            live &= job.ops.depth_pass4(z, stored);
+            live &= job
+                .ops
+                .depth_pass4(z, stored_depth(band, job.fb_width, qx, qy, live));
             if live == 0 {
                 return Ok(());
             }
@@ -525,6 +559,93 @@ impl<'a> Worker<'a> {
         if self.batch.len() * 4 == self.lanes {
             self.flush(band)?;
         }
+        Ok(())
+    }
+
+    /// Hidden-surface removal, first pass: the depth test (and depth write) of a covered quad
+    /// of the current primitive, which becomes its passing pixels' last fragment.
+    #[inline(always)]
+    fn hide(&mut self, band: &mut Band<'_>, prim: &Prim, qx: i32, qy: i32, q: usize, live: u32) {
+        let job = self.job;
+        let w = job.fb_width;
+        let z = quad_depth(prim, qx, qy);
+        let live = live & job.ops.depth_pass4(z, stored_depth(band, w, qx, qy, live));
+        if live == 0 {
+            return;
+        }
+        let n = live4(live);
+        self.written += n;
+        self.hidden.passed += n;
+        let (zs, zc) = (z.to_array(), z.clamp01().to_array());
+        let writes = job.ops.writes_depth();
+        let at0 = (qy - band.y0) as usize * w + qx as usize;
+        // The quad's pixels in the tile: rows of 2 stamp_stride pixels.
+        let stride = 2 * self.stamp_stride;
+        let p0 = (qy - self.tile.y0) as usize * stride + (qx - self.tile.x0) as usize;
+        let mut m = live;
+        while m != 0 {
+            let i = m.trailing_zeros() as usize;
+            m &= m - 1;
+            if writes && let Some(d) = band.depth.get_mut(at0 + (i >> 1) * w + (i & 1)) {
+                *d = zc[i];
+            }
+            let p = p0 + (i >> 1) * stride + (i & 1);
+            self.hidden.prim[p] = self.cur;
+            self.hidden.z[p] = zs[i];
+        }
+        self.hidden.mask[q] |= live as u8;
+    }
+
+    /// Hidden-surface removal, second pass: shade each pixel's last passing fragment, in
+    /// packed batches (the same lanes, with the same operations, as without removal), grouped
+    /// by primitive in draw order.
+    fn shade_hidden(&mut self, band: &mut Band<'_>, bin: &[u32]) -> Result<(), KernelError> {
+        let tile = self.tile;
+        let stride = self.stamp_stride;
+        let row_px = 2 * stride;
+        let (w, h) = ((tile.x1 - tile.x0) as usize, (tile.y1 - tile.y0) as usize);
+        let hd = &mut self.hidden;
+        hd.count.clear();
+        hd.count.resize(bin.len() + 1, 0);
+        let n = sort_winners(
+            &hd.prim,
+            &hd.mask,
+            (stride, w, h),
+            &mut hd.count,
+            &mut hd.order,
+            &mut hd.sorted,
+        );
+        self.hidden.shaded += n as u64;
+        // The fragments were counted as written when they passed the depth test.
+        let written = self.written;
+        // Primitive k's winners are `sorted[count[k - 1]..count[k]]`.
+        let mut j = 0;
+        for (k, &i) in bin.iter().enumerate() {
+            let end = self.hidden.count[k] as usize;
+            if j == end {
+                continue;
+            }
+            let pr = self.job.prims.get(i);
+            self.lanes_in.start_run(pr);
+            while j < end {
+                let at = self.hidden.sorted[j];
+                j += 1;
+                let (sx, sy) = ((at & 0xffff) as usize, (at >> 16) as usize);
+                let z = self.hidden.z[sy * row_px + sx];
+                let l = self.lanes_in.len;
+                let (x, y) = (tile.x0 + sx as i32, tile.y0 + sy as i32);
+                self.lanes_in
+                    .put(l, x, y, z, ((sy & 1) << 1 | (sx & 1)) as u8);
+                if l + 1 == self.lanes {
+                    self.flush_lanes(band)?;
+                    if j < end {
+                        self.lanes_in.start_run(pr);
+                    }
+                }
+            }
+        }
+        self.flush_lanes(band)?;
+        self.written = written;
         Ok(())
     }
 
@@ -892,6 +1013,18 @@ impl Worker<'_> {
         // Locals, so that the loop keeps the state in registers.
         let (ops, early_z, depth_slot) = (job.ops, job.early_z, self.depth_slot);
         let mut live = survivors;
+        if self.hiding {
+            // Hidden-surface removal tested and wrote the depth (plain operations): the
+            // colours are all that is left.
+            while live != 0 {
+                let l = live.trailing_zeros() as usize;
+                live &= live - 1;
+                let at = (li.y[l] - band.y0) as usize * w + li.x[l] as usize;
+                if let Some(px) = band.color.get_mut(at) {
+                    *px = self.px[l].to_le_bytes();
+                }
+            }
+        }
         while live != 0 {
             let l = live.trailing_zeros() as usize;
             live &= live - 1;
@@ -918,6 +1051,26 @@ impl Worker<'_> {
         self.next_generation();
         Ok(())
     }
+}
+
+/// Per tile, for hidden-surface removal: each pixel's last fragment that passed the depth test
+/// (its primitive and depth), and per quad the pixels that have one.
+struct Hidden {
+    /// Per pixel of the tile (rows of `2 stamp_stride`): the fragment's primitive (position
+    /// in the bin) and depth.
+    prim: Vec<u32>,
+    z: Vec<f32>,
+    mask: Vec<u8>,
+    /// Scratch for the second pass: winners per primitive (then the end of each one's
+    /// slots), the winners' tile coordinates `y << 16 | x` in scan order, then by primitive.
+    count: Vec<u32>,
+    order: Vec<u32>,
+    sorted: Vec<u32>,
+    /// Fragments that passed the depth test and fragments shaded, in this draw.
+    passed: u64,
+    shaded: u64,
+    /// Tiles started by this worker in this draw.
+    tiles: u64,
 }
 
 /// A packed batch: covered fragments side by side, in the order they were emitted (so never
@@ -990,8 +1143,67 @@ fn lerp_run<const N: usize>(
             None => at(0),
         }
         .to_array();
-        for i in 1..N {
-            dst[i] = at(i).to_array();
+        for (i, d) in dst.iter_mut().enumerate().skip(1) {
+            *d = at(i).to_array();
+        }
+    }
+}
+
+/// The pixels of a tile that have a last passing fragment ([`Hidden`]), as `y << 16 | x` in
+/// `sorted[..n]` grouped by the fragment's primitive in bin order (a counting sort: then
+/// primitive k's are `sorted[count[k - 1]..count[k]]`), and n. `mask` has
+/// `stride` quads per row, the pixel arrays `2 stride` pixels per row, the tile is `w` x `h`
+/// pixels; `count` is zeroed, one longer than the bin.
+fn sort_winners(
+    prim: &[u32],
+    mask: &[u8],
+    (stride, w, h): (usize, usize, usize),
+    count: &mut [u32],
+    order: &mut [u32],
+    sorted: &mut [u32],
+) -> usize {
+    let row_px = 2 * stride;
+    let mut n = 0;
+    for (qy, masks) in mask.chunks(stride).take(h.div_ceil(2)).enumerate() {
+        for (qx, &m) in masks[..w.div_ceil(2)].iter().enumerate() {
+            let mut m = u32::from(m);
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let (sx, sy) = (2 * qx + (i & 1), 2 * qy + (i >> 1));
+                count[prim[sy * row_px + sx] as usize + 1] += 1;
+                order[n] = (sy << 16 | sx) as u32;
+                n += 1;
+            }
+        }
+    }
+    for k in 1..count.len() {
+        count[k] += count[k - 1];
+    }
+    for &at in &order[..n] {
+        let p = (at >> 16) as usize * row_px + (at & 0xffff) as usize;
+        let slot = &mut count[prim[p] as usize];
+        sorted[*slot as usize] = at;
+        *slot += 1;
+    }
+    n
+}
+
+/// The stored depths of the quad at (qx, qy) of `band` (`w` pixels wide). Lane 0's pixel;
+/// lane i is (i & 1) to the right and (i >> 1) rows up. Lanes past the framebuffer's right
+/// edge are not live: what they read (the next row's first pixel, still in the band) is masked
+/// off.
+#[inline(always)]
+fn stored_depth(band: &Band<'_>, w: usize, qx: i32, qy: i32, live: u32) -> F4 {
+    let at0 = (qy - band.y0) as usize * w + qx as usize;
+    let d = &*band.depth;
+    match d.get(at0..at0 + w + 2) {
+        Some(r) => F4::new([r[0], r[1], r[w], r[w + 1]]),
+        // The band's last row or pixel: read the live lanes only.
+        None => {
+            let at = |i: usize| at0 + (i >> 1) * w + (i & 1);
+            let get = |i: usize| if live & (1 << i) != 0 { d[at(i)] } else { 0.0 };
+            F4::new([get(0), get(1), get(2), get(3)])
         }
     }
 }

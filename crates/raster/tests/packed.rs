@@ -210,3 +210,91 @@ fn packed_batches_give_the_same_bits_in_fewer_calls() {
         }
     }
 }
+
+/// Layers of big triangles drawn back to front (each passes the depth test where it lies over
+/// the previous ones), then a few in front of everything and some behind: with a packable
+/// kernel and plain fragment operations, hidden-surface removal shades each pixel's last
+/// passing fragment only. Same bits as shading every passing fragment, as many fragments
+/// written, far fewer shaded.
+#[test]
+fn hidden_surface_removal_shades_only_the_visible_fragments() {
+    let mut rng = Lcg(0x51de);
+    let mut tris = Vec::new();
+    for layer in 0..40 {
+        let z = 0.9 - layer as f32 * 0.04;
+        for _ in 0..3 {
+            let w = rng.range(0.7, 1.6);
+            tris.push([rng.range(-1.6, 1.6) * w, rng.range(-1.6, 1.6) * w, z * w, w]);
+            tris.push([
+                rng.next_f32(),
+                rng.next_f32(),
+                rng.next_f32(),
+                rng.range(0.3, 1.0),
+            ]);
+        }
+    }
+    let render = |threads: usize, tile: u32, packable: bool| {
+        let base = program_with(
+            &[IoKind::Position, IoKind::Location(0)],
+            &[IoKind::Location(0), IoKind::FragCoord],
+            4,
+            4,
+            false,
+            false,
+            |i| Some([i[0][0], i[0][1], (i[0][2] + i[1][2]).fract(), i[0][3]]),
+        );
+        let fs = Arc::new(Counted {
+            inner: base.fragment.clone(),
+            needs_quads: !packable,
+            calls: AtomicUsize::new(0),
+        });
+        let prog = ProgramKernels {
+            vertex: base.vertex.clone(),
+            fragment: fs,
+        };
+        let st = RasterState {
+            depth_test: true,
+            depth_func: CompareFunc::Less,
+            ..state(W, H)
+        };
+        let mut fb = Framebuffer::new(W, H);
+        fb.clear_color([0.0, 0.0, 0.0, 1.0], [true; 4], None);
+        let r = Renderer::new(threads).with_tile_size(tile);
+        let s = draw(
+            &r,
+            &mut fb,
+            &prog,
+            &st,
+            PrimitiveMode::Triangles,
+            &tris,
+            None,
+        );
+        (fb, s)
+    };
+    let (reference, all) = render(1, 32, false);
+    let covered = reference
+        .color
+        .iter()
+        .filter(|p| p[..3] != [0, 0, 0])
+        .count() as u64;
+    assert!(
+        all.fragments_shaded > 5 * covered,
+        "too little overdraw: {} fragments shaded for {covered} pixels",
+        all.fragments_shaded
+    );
+    for (threads, tile) in [(1, 32), (2, 16), (3, 64)] {
+        let (fb, s) = render(threads, tile, true);
+        assert!(
+            fb == reference,
+            "{threads} threads, tile {tile}: the frame differs"
+        );
+        assert_eq!(s.fragments_written, all.fragments_written);
+        // Each pixel's winner once (removal stays on with this much overdraw).
+        assert!(
+            s.fragments_shaded * 3 < all.fragments_shaded,
+            "{threads} threads, tile {tile}: {} fragments shaded against {}",
+            s.fragments_shaded,
+            all.fragments_shaded
+        );
+    }
+}
