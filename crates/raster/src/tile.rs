@@ -227,15 +227,17 @@ impl<'a> Worker<'a> {
             can_hide: !fs.needs_quads() && job.early_z && job.ops.is_plain(),
             hiding: false,
             hidden: Hidden {
-                prim: vec![0; 4 * stamp_stride * stamp_stride],
-                z: vec![0.0; 4 * stamp_stride * stamp_stride],
-                mask: vec![0; stamp_stride * stamp_stride],
+                // Allocated by the first tile that hides (a worker is made per band and share).
+                prim: Vec::new(),
+                z: Vec::new(),
+                mask: Vec::new(),
                 count: Vec::new(),
-                order: vec![0; 4 * stamp_stride * stamp_stride],
-                sorted: vec![0; 4 * stamp_stride * stamp_stride],
+                order: Vec::new(),
+                sorted: Vec::new(),
                 passed: 0,
                 shaded: 0,
                 tiles: 0,
+                qbox: [0; 4],
             },
             cur: 0,
             packed: false,
@@ -269,18 +271,43 @@ impl<'a> Worker<'a> {
         let (quads, frags) = self.occupancy;
         self.packed = self.can_pack && quads > 0 && frags < 2 * quads;
         // Hidden-surface removal pays where fragments hide others (the back of a closed mesh
-        // drawn before its front): it stays on while a worker's passing fragments outnumber
-        // the shaded ones by 1/8 or more, and every 8th tile tries it again.
+        // drawn before its front), with primitives big enough for their shaded fragments to
+        // make runs of lanes (judged from the first ones' boxes). It stays on
+        // while a worker's passing fragments outnumber the shaded ones by 1/8 or more, and
+        // every 16th tile tries it again. Phong 20k (about 15 pixels per triangle): −6 %
+        // instructions per frame; Phong 1M (under 1): +5 % if it were on.
         let h = &mut self.hidden;
         h.tiles += 1;
         self.hiding = self.can_hide
-            && (h.passed < 4096 || h.passed * 8 >= h.shaded * 9 || h.tiles.is_multiple_of(8));
+            && (h.passed < 4096 || h.passed * 8 >= h.shaded * 9 || h.tiles.is_multiple_of(16))
+            && {
+                // The first primitives' boxes in the tile, 8 pixels each or more on average.
+                let boxes = bin.iter().take(8).map(|&i| {
+                    let r = self.job.prims.get(i).0.bbox.intersect(tile);
+                    if r.is_empty() {
+                        0
+                    } else {
+                        i64::from(r.x1 - r.x0) * i64::from(r.y1 - r.y0)
+                    }
+                });
+                boxes.sum::<i64>() >= 8 * bin.len().min(8) as i64
+            };
         if self.hiding {
-            let stride = self.stamp_stride;
-            let (w, h) = ((tile.x1 - tile.x0) as usize, (tile.y1 - tile.y0) as usize);
-            for row in self.hidden.mask.chunks_mut(stride).take(h.div_ceil(2)) {
-                row[..w.div_ceil(2)].fill(0);
+            let hd = &mut self.hidden;
+            if hd.mask.is_empty() {
+                let quads = self.stamp_stride * self.stamp_stride;
+                hd.prim = vec![0; 4 * quads];
+                hd.z = vec![0.0; 4 * quads];
+                hd.mask = vec![0; quads];
+                hd.order = vec![0; 4 * quads];
+                hd.sorted = vec![0; 4 * quads];
             }
+            // The masks set by the last hiding tile are all in its box of quads.
+            let [x0, y0, x1, y1] = hd.qbox;
+            for row in hd.mask.chunks_mut(self.stamp_stride).take(y1).skip(y0) {
+                row[x0..x1].fill(0);
+            }
+            hd.qbox = [usize::MAX, usize::MAX, 0, 0];
         }
         for (k, &i) in bin.iter().enumerate() {
             self.cur = k as u32;
@@ -594,6 +621,14 @@ impl<'a> Worker<'a> {
             self.hidden.z[p] = zs[i];
         }
         self.hidden.mask[q] |= live as u8;
+        let (bx, by) = (q % self.stamp_stride, q / self.stamp_stride);
+        let b = &mut self.hidden.qbox;
+        *b = [
+            b[0].min(bx),
+            b[1].min(by),
+            b[2].max(bx + 1),
+            b[3].max(by + 1),
+        ];
     }
 
     /// Hidden-surface removal, second pass: shade each pixel's last passing fragment, in
@@ -603,14 +638,14 @@ impl<'a> Worker<'a> {
         let tile = self.tile;
         let stride = self.stamp_stride;
         let row_px = 2 * stride;
-        let (w, h) = ((tile.x1 - tile.x0) as usize, (tile.y1 - tile.y0) as usize);
         let hd = &mut self.hidden;
         hd.count.clear();
         hd.count.resize(bin.len() + 1, 0);
         let n = sort_winners(
             &hd.prim,
             &hd.mask,
-            (stride, w, h),
+            stride,
+            hd.qbox,
             &mut hd.count,
             &mut hd.order,
             &mut hd.sorted,
@@ -1069,6 +1104,8 @@ struct Hidden {
     /// Fragments that passed the depth test and fragments shaded, in this draw.
     passed: u64,
     shaded: u64,
+    /// The quads with a mask set: `[x0, y0, x1, y1)` in the tile's quads.
+    qbox: [usize; 4],
     /// Tiles started by this worker in this draw.
     tiles: u64,
 }
@@ -1151,21 +1188,22 @@ fn lerp_run<const N: usize>(
 
 /// The pixels of a tile that have a last passing fragment ([`Hidden`]), as `y << 16 | x` in
 /// `sorted[..n]` grouped by the fragment's primitive in bin order (a counting sort: then
-/// primitive k's are `sorted[count[k - 1]..count[k]]`), and n. `mask` has
-/// `stride` quads per row, the pixel arrays `2 stride` pixels per row, the tile is `w` x `h`
-/// pixels; `count` is zeroed, one longer than the bin.
+/// primitive k's are `sorted[count[k - 1]..count[k]]`), and n. `mask` has `stride` quads per
+/// row and is 0 outside the box of quads `[x0, y0, x1, y1)`, the pixel arrays have `2 stride`
+/// pixels per row; `count` is zeroed, one longer than the bin.
 fn sort_winners(
     prim: &[u32],
     mask: &[u8],
-    (stride, w, h): (usize, usize, usize),
+    stride: usize,
+    [x0, y0, x1, y1]: [usize; 4],
     count: &mut [u32],
     order: &mut [u32],
     sorted: &mut [u32],
 ) -> usize {
     let row_px = 2 * stride;
     let mut n = 0;
-    for (qy, masks) in mask.chunks(stride).take(h.div_ceil(2)).enumerate() {
-        for (qx, &m) in masks[..w.div_ceil(2)].iter().enumerate() {
+    for (qy, masks) in mask.chunks(stride).enumerate().take(y1).skip(y0) {
+        for (qx, &m) in masks.iter().enumerate().take(x1).skip(x0) {
             let mut m = u32::from(m);
             while m != 0 {
                 let i = m.trailing_zeros() as usize;
