@@ -621,7 +621,10 @@ impl<'a> Worker<'a> {
             self.hidden.z[p] = zs[i];
         }
         self.hidden.mask[q] |= live as u8;
-        let (bx, by) = (q % self.stamp_stride, q / self.stamp_stride);
+        let (bx, by) = (
+            (qx - self.tile.x0) as usize >> 1,
+            (qy - self.tile.y0) as usize >> 1,
+        );
         let b = &mut self.hidden.qbox;
         *b = [
             b[0].min(bx),
