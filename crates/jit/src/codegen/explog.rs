@@ -30,10 +30,11 @@ impl Gen<'_, '_> {
     }
 
     pub(super) fn exp_lane(&mut self, x0: Value) -> Value {
+        // x0 > hi ? hi : x0, then x < lo ? lo : x (a NaN lane stays x0): minps, maxps.
         let hi = self.kf(88.376_26);
-        let x = self.fsel(FloatCC::GreaterThan, x0, hi, hi, x0);
+        let x = self.pick_min(hi, x0);
         let lo = self.kf(-88.376_26);
-        let x = self.fsel(FloatCC::LessThan, x, lo, lo, x);
+        let x = self.pick_max(lo, x);
         // t = x·log2(e) + 1.5·2²³ + 127 rounds x·log2(e) to the nearest integer n, which sits
         // in the low bits of t as n + 127 ∈ [0, 255] (x is clamped above): t − (1.5·2²³ + 127)
         // is n exactly, and t's bits shifted left by 23 are those of 2ⁿ (the bits above the
@@ -77,8 +78,9 @@ impl Gen<'_, '_> {
 
     /// Natural log; `negative_nan: false` leaves lanes x < 0 unspecified (pow overrides them).
     pub(super) fn ln_lane(&mut self, x0: Value, negative_nan: bool) -> Value {
+        // x0 < min_norm ? min_norm : x0 (a NaN lane stays x0): maxps.
         let min_norm = self.kf(f32::MIN_POSITIVE);
-        let x = self.fsel(FloatCC::LessThan, x0, min_norm, min_norm, x0);
+        let x = self.pick_max(min_norm, x0);
         let xi = self.bitcast(I32X4, x);
         let sh = self.b.ins().iconst(I32, 23);
         let e = self.b.ins().ushr(xi, sh);
@@ -141,6 +143,92 @@ impl Gen<'_, '_> {
             r
         };
         self.fsel(FloatCC::Unordered, x0, x0, x0, r)
+    }
+
+    /// `pow(x, y)` for a uniform `y` (the scalar `ys`, splatted as `yv` for every quad). When
+    /// 0 < |y| < ∞ (decided once per call, or at compile time for a constant) the edge cases
+    /// of `pow_lane` that depend on y (y = 0, and x = 1 with an infinite or NaN y) cannot
+    /// occur and x < 0 is ln's NaN: ln, one multiply, exp, the same bits as `pow_lane`
+    /// (ln 1 is +0, and exp(±0) is exactly 1). Other exponents take a short path whose
+    /// exponent y·(x − 1) has the sign, zero and NaN lanes of y·ln x, all that exp(±∞, NaN,
+    /// 0) depends on. The exponent reaches exp as a block parameter, which stops Cranelift's
+    /// use counts of exp's operands there: ln's single-use constant loads then fold into
+    /// their instructions.
+    pub(super) fn pow_uniform(&mut self, x: &[Value], ys: Value, yv: Value) -> Vec<Value> {
+        use cranelift_codegen::ir::condcodes::IntCC;
+        use cranelift_codegen::ir::{InstructionData, MemFlagsData, Opcode, ValueDef};
+        let known = match self.b.func.dfg.value_def(ys) {
+            ValueDef::Result(inst, 0) => match self.b.func.dfg.insts[inst] {
+                InstructionData::UnaryIeee32 {
+                    opcode: Opcode::F32const,
+                    imm,
+                } => Some(f32::from_bits(imm.bits())),
+                _ => None,
+            },
+            _ => None,
+        };
+        let fast = |g: &mut Self, v: Value| {
+            let l = g.ln_lane(v, true);
+            g.b.ins().fmul(yv, l)
+        };
+        match known {
+            Some(y) if y.is_finite() && y != 0.0 => {
+                return x
+                    .iter()
+                    .map(|&v| {
+                        let t = fast(self, v);
+                        self.exp_lane(t)
+                    })
+                    .collect();
+            }
+            Some(_) => return x.iter().map(|&v| self.pow_lane(v, yv)).collect(),
+            None => {}
+        }
+        // 0 < |y| < ∞ as an unsigned compare of the magnitude bits less one.
+        let bits = self.b.ins().bitcast(I32, MemFlagsData::new(), ys);
+        let mag = self.b.ins().band_imm_u(bits, 0x7fff_ffff);
+        let m1 = self.b.ins().iadd_imm_s(mag, -1);
+        let normal = self
+            .b
+            .ins()
+            .icmp_imm_u(IntCC::UnsignedLessThan, m1, 0x7f7f_ffff);
+        // The fast exponent in the current block (what the other lanes computed before stays
+        // where it is; in a block of its own Cranelift would compute it there), replaced on
+        // the slow path.
+        let vars: Vec<_> = x.iter().map(|_| self.b.declare_var(F32X4)).collect();
+        for (&v, &var) in x.iter().zip(&vars) {
+            let t = fast(self, v);
+            self.b.def_var(var, t);
+        }
+        let slow_b = self.b.create_block();
+        let done = self.b.create_block();
+        self.b.ins().brif(normal, done, &[], slow_b, &[]);
+        self.b.switch_to_block(slow_b);
+        for (&v, &var) in x.iter().zip(&vars) {
+            // pow(x, 0) = pow(1, y) = 1: exponent 0; x < 0: NaN.
+            let one = self.kf(1.0);
+            let is_one = self.b.ins().fcmp(FloatCC::Equal, v, one);
+            let zero = self.kf(0.0);
+            let y_zero = self.b.ins().fcmp(FloatCC::Equal, yv, zero);
+            let m = self.b.ins().bor(is_one, y_zero);
+            let one = self.kf(1.0);
+            let xm1 = self.b.ins().fsub(v, one);
+            let t = self.b.ins().fmul(yv, xm1);
+            let zero = self.kf(0.0);
+            let t = self.blend(m, zero, t);
+            let zero = self.kf(0.0);
+            let nan = self.kf(f32::NAN);
+            let t = self.fsel(FloatCC::LessThan, v, zero, nan, t);
+            self.b.def_var(var, t);
+        }
+        self.b.ins().jump(done, &[]);
+        self.b.switch_to_block(done);
+        vars.iter()
+            .map(|&var| {
+                let t = self.b.use_var(var);
+                self.exp_lane(t)
+            })
+            .collect()
     }
 
     pub(super) fn pow_lane(&mut self, x: Value, y: Value) -> Value {

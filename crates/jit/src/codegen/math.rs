@@ -19,8 +19,7 @@ impl Gen<'_, '_> {
     // `bitselect(fcmp lt)` becomes one minps/maxps (notes §3.5); the unordered test fixes the
     // case where the second operand is NaN.
     fn fmin(&mut self, a: Value, b: Value) -> Value {
-        let c = self.b.ins().fcmp(FloatCC::LessThan, a, b);
-        let r = self.blend(c, a, b);
+        let r = self.pick_min(a, b);
         if self.is_number_const(b) {
             return r;
         }
@@ -29,8 +28,7 @@ impl Gen<'_, '_> {
     }
 
     fn fmax(&mut self, a: Value, b: Value) -> Value {
-        let c = self.b.ins().fcmp(FloatCC::LessThan, b, a);
-        let r = self.blend(c, a, b);
+        let r = self.pick_max(a, b);
         if self.is_number_const(b) {
             return r;
         }
@@ -307,7 +305,23 @@ impl Gen<'_, '_> {
         }
         Ok(match fun {
             Mf::Atan2 => self.helper2(MathOp::Atan2, x, arg(1)?),
-            Mf::Pow => self.map2(x, arg(1)?, None, |g, _, a, b| g.pow_lane(a, b)),
+            Mf::Pow => {
+                let y = arg(1)?;
+                match (y.0.len(), y.0.first().and_then(|c| self.scalar_of(c))) {
+                    (1, Some(ys)) => {
+                        let yv = y.0[0].q[0];
+                        Val(x
+                            .0
+                            .iter()
+                            .map(|c| Comp {
+                                kind: c.kind,
+                                q: self.pow_uniform(&c.q, ys, yv),
+                            })
+                            .collect())
+                    }
+                    _ => self.map2(x, y, None, |g, _, a, b| g.pow_lane(a, b)),
+                }
+            }
             Mf::Exp => self.map1(x, |g, _, v| g.exp_lane(v)),
             Mf::Log => self.map1(x, |g, _, v| g.ln_lane(v, true)),
             Mf::Abs => self.map1(x, |g, k, v| {

@@ -27,6 +27,7 @@ pub(crate) mod uniform;
 use std::collections::HashMap;
 use std::rc::Rc;
 
+use cranelift_codegen::ir::condcodes::FloatCC;
 use cranelift_codegen::ir::types::{F32, F32X4, I8X16, I32, I32X4, I64};
 use cranelift_codegen::ir::{
     AbiParam, Block, Endianness, FuncRef, GlobalValueData, InstBuilder, MemFlagsData, SigRef,
@@ -766,6 +767,26 @@ impl<'a> Gen<'a, '_> {
         }
         let m = self.bitcast(ty, mask);
         self.b.ins().bitselect(m, a, b)
+    }
+
+    /// `x < y ? x : y` per lane (`y` where either is NaN, and for two zeros): one `minps` on
+    /// x64. The back end matches only this bit select of the comparison (as `blend` it would be
+    /// the compare and a `blendvps`); elsewhere it is the bit select `blend` makes without
+    /// `blendv`. Same bits as `blend(fcmp lt x y, x, y)`.
+    fn pick_min(&mut self, x: Value, y: Value) -> Value {
+        let ty = self.b.func.dfg.value_type(x);
+        let c = self.b.ins().fcmp(FloatCC::LessThan, x, y);
+        let m = self.bitcast(ty, c);
+        self.b.ins().bitselect(m, x, y)
+    }
+
+    /// `y < x ? x : y` per lane (`y` where either is NaN, and for two zeros): one `maxps` on
+    /// x64 (see `pick_min`).
+    fn pick_max(&mut self, x: Value, y: Value) -> Value {
+        let ty = self.b.func.dfg.value_type(x);
+        let c = self.b.ins().fcmp(FloatCC::LessThan, y, x);
+        let m = self.bitcast(ty, c);
+        self.b.ins().bitselect(m, x, y)
     }
 
     /// A call of `env::math_helper` that clobbers no register (the `preserve_all` trampoline):
