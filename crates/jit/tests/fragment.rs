@@ -727,3 +727,89 @@ void main() { o = vec4(max(a.x, 0.0), min(a.x, 1.0), clamp(a.x, -0.5, 0.5), -a.x
         }
     }
 }
+
+#[test]
+fn pow_with_a_uniform_or_constant_exponent_is_the_per_lane_pow() {
+    // o.x: the exponent is a uniform (one scalar test per call picks the path), o.y: a
+    // constant, o.z: the same exponent per lane (the general code). Same bits, or both NaN;
+    // for the exponents with edge cases (0, ±∞, NaN) also what the interpreter gives.
+    let src = "#version 450
+layout(location = 0) in vec4 a;
+layout(location = 0) out vec4 o;
+layout(binding = 1) uniform float y;
+void main() { o = vec4(pow(a.x, y), pow(a.x, 40.0), pow(a.x, a.y), 0.0); }";
+    let bindings = BindingMap {
+        entries: vec![(1, BindingTarget::Arena { offset: 0 })],
+    };
+    let xs = [
+        0.0,
+        -0.0,
+        1.0,
+        -2.0,
+        0.5,
+        2.0,
+        f32::INFINITY,
+        f32::NAN,
+        1e-40,
+        1.0 + f32::EPSILON,
+        1.0 - f32::EPSILON / 2.0,
+        3e38,
+        1e-30,
+        0.999,
+        f32::NEG_INFINITY,
+        0.01,
+    ];
+    let ys = [
+        40.0,
+        -3.0,
+        0.5,
+        1e-40,
+        -1e-40,
+        f32::MAX,
+        0.0,
+        -0.0,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        f32::NAN,
+    ];
+    let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+    for q in QUADS {
+        let k = fs(src, &bindings, q);
+        let lanes = 4 * q;
+        let io = k.io().clone();
+        for &y in &ys {
+            let env = Env::new(arena(16, &[(0, y)]));
+            for base in (0..xs.len()).step_by(lanes) {
+                let x = |l: usize| xs[(base + l) % xs.len()];
+                let inp = inputs(&io, lanes, |_, c, l| match c {
+                    0 => x(l),
+                    1 => y,
+                    _ => 0.0,
+                });
+                let mut out = vec![0.0; 4 * lanes];
+                k.run(&env.kernel_env(), &inp, &mut out, (1 << lanes) - 1)
+                    .unwrap();
+                for l in 0..lanes {
+                    let got = |c| output(&io, &out, IoKind::Location(0), c, l, lanes);
+                    let (uni, lane) = (got(0), got(2));
+                    assert!(
+                        same(uni, lane),
+                        "q={q} pow({}, uniform {y}) = {uni}, per lane {lane}",
+                        x(l)
+                    );
+                    if y == 40.0 {
+                        assert!(same(got(1), lane), "q={q} pow({}, 40.0)", x(l));
+                    }
+                    if !(y.is_finite() && y != 0.0) {
+                        let want = vitrail_kernel::math::pow(x(l), y);
+                        assert!(
+                            same(uni, want),
+                            "q={q} pow({}, {y}) = {uni}, interpreter {want}",
+                            x(l)
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
