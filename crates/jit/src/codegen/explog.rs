@@ -96,14 +96,15 @@ impl Gen<'_, '_> {
         let mut ef = self.b.ins().fadd(ef, one);
         // m in [0.5, 1): below √½ use 2m − 1 and one less in the exponent.
         let sqrthf = self.kf(std::f32::consts::FRAC_1_SQRT_2);
+        // `small ? v : +0` as the mask's `and` with v (the mask is all ones or all zeros): no
+        // zero constant to load.
         let small = self.b.ins().fcmp(FloatCC::LessThan, x, sqrthf);
-        let zero = self.kf(0.0);
-        let tmp = self.blend(small, x, zero);
+        let small_f = self.bitcast(F32X4, small);
+        let tmp = self.b.ins().band(small_f, x);
         let one = self.kf(1.0);
         x = self.b.ins().fsub(x, one);
-        let zero = self.kf(0.0);
         let one = self.kf(1.0);
-        let dec = self.blend(small, one, zero);
+        let dec = self.b.ins().band(small_f, one);
         ef = self.b.ins().fsub(ef, dec);
         x = self.b.ins().fadd(x, tmp);
         let z = self.b.ins().fmul(x, x);
@@ -167,9 +168,11 @@ impl Gen<'_, '_> {
             },
             _ => None,
         };
+        // l · y, not y · l (the same bits: y is a number here): Cranelift places the operands'
+        // code in their order, so y's splat is made after ln, not kept in a register across it.
         let fast = |g: &mut Self, v: Value| {
             let l = g.ln_lane(v, true);
-            g.b.ins().fmul(yv, l)
+            g.b.ins().fmul(l, yv)
         };
         match known {
             Some(y) if y.is_finite() && y != 0.0 => {
@@ -184,8 +187,28 @@ impl Gen<'_, '_> {
             Some(_) => return x.iter().map(|&v| self.pow_lane(v, yv)).collect(),
             None => {}
         }
-        // 0 < |y| < ∞ as an unsigned compare of the magnitude bits less one.
-        let bits = self.b.ins().bitcast(I32, MemFlagsData::new(), ys);
+        // 0 < |y| < ∞ as an unsigned compare of the magnitude bits less one. The bits of a
+        // loaded y are loaded again as an integer: the float load then stays with its splat
+        // (`vbroadcastss` from memory) instead of living across ln in a register.
+        let bits = match self.b.func.dfg.value_def(ys) {
+            ValueDef::Result(inst, 0) => match self.b.func.dfg.insts[inst] {
+                InstructionData::Load {
+                    opcode: Opcode::Load,
+                    arg,
+                    offset,
+                    ..
+                } => {
+                    let flags = MemFlagsData::trusted().with_readonly().with_can_move();
+                    Some(self.b.ins().load(I32, flags, arg, offset))
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        let bits = match bits {
+            Some(b) => b,
+            None => self.b.ins().bitcast(I32, MemFlagsData::new(), ys),
+        };
         let mag = self.b.ins().band_imm_u(bits, 0x7fff_ffff);
         let m1 = self.b.ins().iadd_imm_s(mag, -1);
         let normal = self
