@@ -18,6 +18,10 @@ use vitrail_kernel::{KernelEnv, SamplerKind};
 pub(crate) const ABORT_NONE: u32 = 0;
 pub(crate) const ABORT_LOOP_BUDGET: u32 = 1;
 pub(crate) const ABORT_HELPER_PANIC: u32 = 2;
+/// A uniform `pow` exponent is 0, ±∞ or NaN, which the code assumed it is not
+/// (`codegen::Target::pow_fast`): its outputs are unspecified, the batch is to be run again
+/// on code without the assumption. The call itself runs to its end.
+pub(crate) const ABORT_POW_EXPONENT: u32 = 3;
 
 /// What a kernel call reads besides its lane buffers. Built per call from a `KernelEnv`.
 #[repr(C)]

@@ -29,7 +29,7 @@ use naga::ShaderStage;
 use vitrail_kernel::texture::TexClass;
 use vitrail_kernel::{BindingMap, FragmentKernel, KernelEnv, KernelError, StageIo, VertexKernel};
 
-use crate::env::{ABORT_HELPER_PANIC, ABORT_LOOP_BUDGET, ABORT_NONE, JitEnv};
+use crate::env::{ABORT_HELPER_PANIC, ABORT_LOOP_BUDGET, ABORT_NONE, ABORT_POW_EXPONENT, JitEnv};
 
 /// Batch shapes of the generated kernels.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -128,6 +128,9 @@ struct Compiled {
     clif: String,
     /// Cranelift's machine code listing (VCode after register allocation), when asked for.
     asm: String,
+    /// The code assumes ordinary uniform `pow` exponents (`codegen::Target::pow_fast`) and
+    /// may stop a batch with `ABORT_POW_EXPONENT`.
+    pow_checked: bool,
 }
 
 /// Which listing a compile keeps for the `vitrail check --dump` options (none for kernels).
@@ -147,6 +150,8 @@ struct Shape {
     /// Give up (`Ok(None)`) when the translated stage has fewer CLIF instructions than this:
     /// a probe of the narrow shape that keeps it only for large shaders (`narrow_or_wide`).
     min_insts: usize,
+    /// `codegen::Target::pow_fast`.
+    pow_fast: bool,
 }
 
 /// Compiles one stage (`None`: smaller than `shape.min_insts`, not compiled).
@@ -207,6 +212,7 @@ fn compile(
         call_conv,
         frontend,
         fma,
+        pow_fast: shape.pow_fast,
     };
     let b = FunctionBuilder::new(&mut ctx.func, &mut fctx);
     let mut desc = codegen::translate(&t, b, &mut ol)?;
@@ -247,6 +253,7 @@ fn compile(
     }
     ol.define_trampolines(&mut ctx, &mut fctx, ptr, call_conv, frontend)?;
     ol.define_pool()?;
+    let pow_checked = ol.pow_checked;
     let mut jm = ol.jm;
     jm.finalize_definitions().map_err(|e| cg(&e))?;
     let p = jm.get_finalized_function(id);
@@ -262,6 +269,7 @@ fn compile(
         desc,
         clif,
         asm,
+        pow_checked,
     }))
 }
 
@@ -287,6 +295,7 @@ fn narrow_or_wide(
     stage: ShaderStage,
     wide: usize,
     listing: Listing,
+    pow_fast: bool,
 ) -> Result<(Compiled, usize), JitError> {
     let lanes = 4 * wide;
     if wide > 1 {
@@ -294,6 +303,7 @@ fn narrow_or_wide(
             q: 1,
             lanes,
             min_insts: NARROW_MIN_INSTS,
+            pow_fast,
         };
         if let Some(c) = compile(module, info, bindings, spec, stage, narrow, listing)? {
             return Ok((c, 1));
@@ -303,6 +313,7 @@ fn narrow_or_wide(
         q: wide,
         lanes,
         min_insts: 0,
+        pow_fast,
     };
     let c = compile(module, info, bindings, spec, stage, shape, listing)?
         .ok_or_else(|| JitError::internal("no code for a stage without a size limit"))?;
@@ -412,14 +423,63 @@ fn call_group(
     r & live
 }
 
-/// The batch's result once its groups have run: an error if one of them stopped.
+/// The batch's result once its groups have run: an error if one of them stopped, `None` if
+/// the batch is to be run again on the general code (`ABORT_POW_EXPONENT`).
 #[inline(always)]
-fn finish(je: &JitEnv, r: u32) -> Result<u32, KernelError> {
+fn finish(je: &JitEnv, r: u32) -> Result<Option<u32>, KernelError> {
     match je.abort {
-        ABORT_NONE => Ok(r),
+        ABORT_NONE => Ok(Some(r)),
+        ABORT_POW_EXPONENT => Ok(None),
         ABORT_LOOP_BUDGET => Err(KernelError::LoopBudget),
         ABORT_HELPER_PANIC => Err(KernelError::Internal("texture sampling panicked".into())),
         other => Err(KernelError::Internal(format!("unknown abort code {other}"))),
+    }
+}
+
+/// The source of a kernel whose code assumes ordinary uniform `pow` exponents
+/// (`codegen::Target::pow_fast`): the same kernel without the assumption, compiled for the
+/// first batch that breaks it (a uniform exponent of 0, ±∞ or NaN), runs such batches.
+struct General<K> {
+    module: naga::Module,
+    info: naga::valid::ModuleInfo,
+    bindings: BindingMap,
+    spec: Specialisation,
+    opts: JitOptions,
+    kernel: std::sync::OnceLock<Result<K, KernelError>>,
+}
+
+impl<K> General<K> {
+    fn new(
+        module: &naga::Module,
+        info: &naga::valid::ModuleInfo,
+        bindings: &BindingMap,
+        spec: &Specialisation,
+        opts: &JitOptions,
+    ) -> Box<General<K>> {
+        Box::new(General {
+            module: module.clone(),
+            info: info.clone(),
+            bindings: bindings.clone(),
+            spec: spec.clone(),
+            opts: *opts,
+            kernel: std::sync::OnceLock::new(),
+        })
+    }
+
+    /// The general kernel, compiled by `build` on first use.
+    fn get(
+        general: &Option<Box<General<K>>>,
+        build: impl FnOnce(&General<K>) -> Result<K, JitError>,
+    ) -> Result<&K, KernelError> {
+        let g = general.as_ref().ok_or_else(|| {
+            KernelError::Internal("a pow exponent stop from a kernel without general code".into())
+        })?;
+        g.kernel
+            .get_or_init(|| {
+                build(g).map_err(|e| KernelError::Internal(format!("general pow code: {e}")))
+            })
+            .as_ref()
+            .map_err(Clone::clone)
     }
 }
 
@@ -431,6 +491,26 @@ struct JitVertex {
     /// With narrow code (`group` < `lanes`): the source, and the wide code once hot (for
     /// full batches).
     tier: Option<Box<Tier>>,
+    /// When the code checks uniform `pow` exponents: the kernel for the batches that fail.
+    general: Option<Box<General<JitVertex>>>,
+}
+
+impl JitVertex {
+    /// The batch again on the general code (see `JitFragment::rerun`).
+    #[cold]
+    #[inline(never)]
+    fn rerun(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        count: usize,
+    ) -> Result<(), KernelError> {
+        let k = General::get(&self.general, |g| {
+            build_vertex(&g.module, &g.info, &g.bindings, &g.opts, false)
+        })?;
+        k.run(env, inputs, outputs, count)
+    }
 }
 
 impl VertexKernel for JitVertex {
@@ -458,7 +538,10 @@ impl VertexKernel for JitVertex {
         {
             let mut je = prepare(w, env, inputs, outputs, self.lanes)?;
             call_group(w, &mut je, inputs, outputs, 0, u32::MAX);
-            return finish(&je, 0).map(|_| ());
+            if finish(&je, 0)?.is_none() {
+                return self.rerun(env, inputs, outputs, count);
+            }
+            return Ok(());
         }
         let mut je = prepare(&self.c, env, inputs, outputs, self.lanes)?;
         // Groups past `count` hold no vertex: their outputs are unspecified. A group that
@@ -469,7 +552,10 @@ impl VertexKernel for JitVertex {
             call_group(&self.c, &mut je, inputs, outputs, first, u32::MAX);
             first += self.group;
         }
-        finish(&je, 0).map(|_| ())
+        if finish(&je, 0)?.is_none() {
+            return self.rerun(env, inputs, outputs, count);
+        }
+        Ok(())
     }
 }
 
@@ -494,6 +580,7 @@ struct Tier {
     info: naga::valid::ModuleInfo,
     bindings: BindingMap,
     spec: Specialisation,
+    pow_fast: bool,
     batches: std::sync::atomic::AtomicU32,
     /// The wide code (`None`: it failed to compile; the narrow code keeps running).
     wide: std::sync::OnceLock<Option<Compiled>>,
@@ -506,6 +593,7 @@ impl Tier {
         info: &naga::valid::ModuleInfo,
         bindings: &BindingMap,
         spec: &Specialisation,
+        pow_fast: bool,
     ) -> Box<Tier> {
         Box::new(Tier {
             stage,
@@ -513,6 +601,7 @@ impl Tier {
             info: info.clone(),
             bindings: bindings.clone(),
             spec: spec.clone(),
+            pow_fast,
             batches: std::sync::atomic::AtomicU32::new(0),
             wide: std::sync::OnceLock::new(),
         })
@@ -541,6 +630,7 @@ impl Tier {
             q: quads,
             lanes: 4 * quads,
             min_insts: 0,
+            pow_fast: self.pow_fast,
         };
         compile(
             &self.module,
@@ -563,10 +653,12 @@ struct JitFragment {
     needs_quads: bool,
     /// With narrow code (one quad per call of `c`): the source, and the wide code once hot.
     tier: Option<Box<Tier>>,
+    /// When the code checks uniform `pow` exponents: the kernel for the batches that fail.
+    general: Option<Box<General<JitFragment>>>,
 }
 
 impl JitFragment {
-    /// One call of `c`, compiled for whole batches.
+    /// One call of `c`, compiled for whole batches (`None`: see `finish`).
     #[inline(always)]
     fn run_wide(
         c: &Compiled,
@@ -575,10 +667,63 @@ impl JitFragment {
         outputs: &mut [f32],
         lanes: usize,
         live: u32,
-    ) -> Result<u32, KernelError> {
+    ) -> Result<Option<u32>, KernelError> {
         let mut je = prepare(c, env, inputs, outputs, lanes)?;
         let r = call_group(c, &mut je, inputs, outputs, 0, live);
         finish(&je, r)
+    }
+
+    /// The batch again on the general code (out of line: a uniform `pow` exponent of 0, ±∞
+    /// or NaN only).
+    #[cold]
+    #[inline(never)]
+    fn rerun(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        live: u32,
+    ) -> Result<u32, KernelError> {
+        let k = General::get(&self.general, |g| {
+            build_fragment(&g.module, &g.info, &g.bindings, &g.opts, &g.spec, false)
+        })?;
+        k.run(env, inputs, outputs, live)
+    }
+
+    /// The batch on the code of this kernel (`None`: see `finish`).
+    #[inline(always)]
+    fn run_code(
+        &self,
+        env: &KernelEnv<'_>,
+        inputs: &[f32],
+        outputs: &mut [f32],
+        live: u32,
+    ) -> Result<Option<u32>, KernelError> {
+        let lanes = 4 * self.quads;
+        let Some(t) = &self.tier else {
+            return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
+        };
+        if let Some(w) = t.wide(self.quads) {
+            // The whole-batch code computes every quad: for batches with a live lane in each
+            // (most of a large triangle's), else one call per live quad.
+            let quads = live | (live >> 1) | (live >> 2) | (live >> 3);
+            let each = 0x1111 & ((1u32 << lanes) - 1);
+            if quads & each == each {
+                return Self::run_wide(w, env, inputs, outputs, lanes, live);
+            }
+        }
+        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
+        // One call per quad with a live lane (a quad without one writes nothing the caller
+        // reads), found from the mask's lowest set bit; `lanes` ≤ 16.
+        let mut rest = live & ((1u32 << lanes) - 1);
+        let mut out = 0;
+        while rest != 0 {
+            let first = rest.trailing_zeros() & !3;
+            let sub = (rest >> first) & 0xf;
+            rest &= !(0xf << first);
+            out |= call_group(&self.c, &mut je, inputs, outputs, first as usize, sub) << first;
+        }
+        finish(&je, out)
     }
 }
 
@@ -605,31 +750,10 @@ impl FragmentKernel for JitFragment {
         outputs: &mut [f32],
         live: u32,
     ) -> Result<u32, KernelError> {
-        let lanes = 4 * self.quads;
-        let Some(t) = &self.tier else {
-            return Self::run_wide(&self.c, env, inputs, outputs, lanes, live);
-        };
-        if let Some(w) = t.wide(self.quads) {
-            // The whole-batch code computes every quad: for batches with a live lane in each
-            // (most of a large triangle's), else one call per live quad.
-            let quads = live | (live >> 1) | (live >> 2) | (live >> 3);
-            let each = 0x1111 & ((1u32 << lanes) - 1);
-            if quads & each == each {
-                return Self::run_wide(w, env, inputs, outputs, lanes, live);
-            }
+        match self.run_code(env, inputs, outputs, live)? {
+            Some(r) => Ok(r),
+            None => self.rerun(env, inputs, outputs, live),
         }
-        let mut je = prepare(&self.c, env, inputs, outputs, lanes)?;
-        // One call per quad with a live lane (a quad without one writes nothing the caller
-        // reads), found from the mask's lowest set bit; `lanes` ≤ 16.
-        let mut rest = live & ((1u32 << lanes) - 1);
-        let mut out = 0;
-        while rest != 0 {
-            let first = rest.trailing_zeros() & !3;
-            let sub = (rest >> first) & 0xf;
-            rest &= !(0xf << first);
-            out |= call_group(&self.c, &mut je, inputs, outputs, first as usize, sub) << first;
-        }
-        finish(&je, out)
     }
 }
 
@@ -660,26 +784,41 @@ pub fn vertex_kernel(
     bindings: &BindingMap,
     opts: &JitOptions,
 ) -> Result<Arc<dyn VertexKernel>, JitError> {
+    Ok(Arc::new(build_vertex(module, info, bindings, opts, true)?))
+}
+
+/// The vertex kernel, its code assuming ordinary uniform `pow` exponents if `pow_fast`.
+fn build_vertex(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+    pow_fast: bool,
+) -> Result<JitVertex, JitError> {
     let q = check_lanes(opts.lanes)?;
+    let spec = Specialisation::default();
     let (c, group) = narrow_or_wide(
         module,
         info,
         bindings,
-        &Specialisation::default(),
+        &spec,
         ShaderStage::Vertex,
         q,
         Listing::None,
+        pow_fast,
     )?;
-    let tier = (group < q).then(|| {
-        let spec = Specialisation::default();
-        Tier::new(ShaderStage::Vertex, module, info, bindings, &spec)
-    });
-    Ok(Arc::new(JitVertex {
+    let tier = (group < q)
+        .then(|| Tier::new(ShaderStage::Vertex, module, info, bindings, &spec, pow_fast));
+    let general = c
+        .pow_checked
+        .then(|| General::new(module, info, bindings, &spec, opts));
+    Ok(JitVertex {
         c,
         lanes: opts.lanes,
         group: 4 * group,
         tier,
-    }))
+        general,
+    })
 }
 
 /// Compile the module's fragment entry point.
@@ -703,6 +842,20 @@ pub fn fragment_kernel_specialised(
     opts: &JitOptions,
     spec: &Specialisation,
 ) -> Result<Arc<dyn FragmentKernel>, JitError> {
+    Ok(Arc::new(build_fragment(
+        module, info, bindings, opts, spec, true,
+    )?))
+}
+
+/// The fragment kernel, its code assuming ordinary uniform `pow` exponents if `pow_fast`.
+fn build_fragment(
+    module: &naga::Module,
+    info: &naga::valid::ModuleInfo,
+    bindings: &BindingMap,
+    opts: &JitOptions,
+    spec: &Specialisation,
+    pow_fast: bool,
+) -> Result<JitFragment, JitError> {
     let q = check_quads(opts.quads)?;
     let (c, group) = narrow_or_wide(
         module,
@@ -712,14 +865,28 @@ pub fn fragment_kernel_specialised(
         ShaderStage::Fragment,
         q,
         Listing::None,
+        pow_fast,
     )?;
-    let tier = (group < q).then(|| Tier::new(ShaderStage::Fragment, module, info, bindings, spec));
-    Ok(Arc::new(JitFragment {
+    let tier = (group < q).then(|| {
+        Tier::new(
+            ShaderStage::Fragment,
+            module,
+            info,
+            bindings,
+            spec,
+            pow_fast,
+        )
+    });
+    let general = c
+        .pow_checked
+        .then(|| General::new(module, info, bindings, spec, opts));
+    Ok(JitFragment {
         c,
         quads: q,
         needs_quads: vitrail_kernel::needs_helper_lanes(module),
         tier,
-    }))
+        general,
+    })
 }
 
 /// The CLIF text (before Cranelift's optimisation passes) of the module's first entry point,
@@ -769,6 +936,7 @@ fn dump(
         ep.stage,
         q,
         listing,
+        true,
     )?;
     Ok(c)
 }

@@ -144,3 +144,55 @@ void main() {
         }
     }
 }
+
+#[test]
+fn pow_with_a_uniform_exponent_of_zero_infinity_or_nan_runs_the_general_code() {
+    // The code assumes 0 < |y| < ∞ for a uniform exponent and checks it once per call; a
+    // batch that breaks it runs again on code compiled without the assumption: then the same
+    // values as the per-lane exponent (v.y) and the interpreter, batch after batch.
+    let src = "#version 450
+layout(binding = 1) uniform float y;
+layout(location = 0) in vec4 p;
+layout(location = 16) out vec4 v;
+void main() {
+    gl_Position = p;
+    v = vec4(pow(p.x, y), pow(p.x, p.y), 0.0, 1.0);
+}";
+    let bindings = BindingMap {
+        entries: vec![(1, BindingTarget::Arena { offset: 0 })],
+    };
+    let xs = [0.0, 1.0, -2.0, 0.5, 2.0, f32::INFINITY, f32::NAN, 1e-40];
+    let k = vs(src, &bindings, 8);
+    let io = k.io().clone();
+    for y in [
+        2.5,
+        0.0,
+        f32::INFINITY,
+        2.5,
+        f32::NEG_INFINITY,
+        f32::NAN,
+        -0.5,
+    ] {
+        let env = Env::new(arena(16, &[(0, y)]));
+        let inp = inputs(&io, 8, |_, c, l| match c {
+            0 => xs[l],
+            1 => y,
+            _ => 1.0,
+        });
+        let mut out = vec![0.0; io.outputs.len() * 32];
+        k.run(&env.kernel_env(), &inp, &mut out, 8).unwrap();
+        for (l, &x) in xs.iter().enumerate() {
+            let uni = output(&io, &out, IoKind::Location(16), 0, l, 8);
+            let lane = output(&io, &out, IoKind::Location(16), 1, l, 8);
+            let same = |a: f32, b: f32| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+            assert!(
+                same(uni, lane),
+                "pow({x}, uniform {y}) = {uni}, per lane {lane}"
+            );
+            if !(y.is_finite() && y != 0.0) {
+                let want = vitrail_kernel::math::pow(x, y);
+                assert!(same(uni, want), "pow({x}, {y}) = {uni}, interpreter {want}");
+            }
+        }
+    }
+}

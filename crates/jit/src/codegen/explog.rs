@@ -147,14 +147,11 @@ impl Gen<'_, '_> {
     }
 
     /// `pow(x, y)` for a uniform `y` (the scalar `ys`, splatted as `yv` for every quad). When
-    /// 0 < |y| < ∞ (decided once per call, or at compile time for a constant) the edge cases
-    /// of `pow_lane` that depend on y (y = 0, and x = 1 with an infinite or NaN y) cannot
-    /// occur and x < 0 is ln's NaN: ln, one multiply, exp, the same bits as `pow_lane`
-    /// (ln 1 is +0, and exp(±0) is exactly 1). Other exponents take a short path whose
-    /// exponent y·(x − 1) has the sign, zero and NaN lanes of y·ln x, all that exp(±∞, NaN,
-    /// 0) depends on. The exponent reaches exp as a block parameter, which stops Cranelift's
-    /// use counts of exp's operands there: ln's single-use constant loads then fold into
-    /// their instructions.
+    /// 0 < |y| < ∞ the edge cases of `pow_lane` that depend on y (y = 0, and x = 1 with an
+    /// infinite or NaN y) cannot occur and x < 0 is ln's NaN: ln, one multiply, exp, the same
+    /// bits as `pow_lane` (ln 1 is +0, and exp(±0) is exactly 1). A constant y is decided
+    /// here; a uniform one once per call (`Target::pow_fast`), and a call whose y is 0, ±∞ or
+    /// NaN stops its batch for the general code, which has only `pow_lane` (`ABORT_POW_EXPONENT`).
     pub(super) fn pow_uniform(&mut self, x: &[Value], ys: Value, yv: Value) -> Vec<Value> {
         use cranelift_codegen::ir::condcodes::IntCC;
         use cranelift_codegen::ir::{InstructionData, MemFlagsData, Opcode, ValueDef};
@@ -187,9 +184,11 @@ impl Gen<'_, '_> {
             Some(_) => return x.iter().map(|&v| self.pow_lane(v, yv)).collect(),
             None => {}
         }
+        if !self.pow_fast {
+            return x.iter().map(|&v| self.pow_lane(v, yv)).collect();
+        }
         // 0 < |y| < ∞ as an unsigned compare of the magnitude bits less one. The bits of a
-        // loaded y are loaded again as an integer: the float load then stays with its splat
-        // (`vbroadcastss` from memory) instead of living across ln in a register.
+        // loaded y are loaded again as an integer: the float load then stays with its splat.
         let bits = match self.b.func.dfg.value_def(ys) {
             ValueDef::Result(inst, 0) => match self.b.func.dfg.insts[inst] {
                 InstructionData::Load {
@@ -215,40 +214,29 @@ impl Gen<'_, '_> {
             .b
             .ins()
             .icmp_imm_u(IntCC::UnsignedLessThan, m1, 0x7f7f_ffff);
-        // The fast exponent in the current block (what the other lanes computed before stays
-        // where it is; in a block of its own Cranelift would compute it there), replaced on
-        // the slow path.
-        let vars: Vec<_> = x.iter().map(|_| self.b.declare_var(F32X4)).collect();
-        for (&v, &var) in x.iter().zip(&vars) {
-            let t = fast(self, v);
-            self.b.def_var(var, t);
-        }
-        let slow_b = self.b.create_block();
-        let done = self.b.create_block();
-        self.b.ins().brif(normal, done, &[], slow_b, &[]);
-        self.b.switch_to_block(slow_b);
-        for (&v, &var) in x.iter().zip(&vars) {
-            // pow(x, 0) = pow(1, y) = 1: exponent 0; x < 0: NaN.
-            let one = self.kf(1.0);
-            let is_one = self.b.ins().fcmp(FloatCC::Equal, v, one);
-            let zero = self.kf(0.0);
-            let y_zero = self.b.ins().fcmp(FloatCC::Equal, yv, zero);
-            let m = self.b.ins().bor(is_one, y_zero);
-            let one = self.kf(1.0);
-            let xm1 = self.b.ins().fsub(v, one);
-            let t = self.b.ins().fmul(yv, xm1);
-            let zero = self.kf(0.0);
-            let t = self.blend(m, zero, t);
-            let zero = self.kf(0.0);
-            let nan = self.kf(f32::NAN);
-            let t = self.fsel(FloatCC::LessThan, v, zero, nan, t);
-            self.b.def_var(var, t);
-        }
-        self.b.ins().jump(done, &[]);
-        self.b.switch_to_block(done);
-        vars.iter()
-            .map(|&var| {
-                let t = self.b.use_var(var);
+        // Otherwise flag the call and go on: the caller runs the batch again on code compiled
+        // without `pow_fast`. No value crosses the branch, so Cranelift still places the
+        // shader's arithmetic where it is used, as in one block.
+        let flag = self.b.create_block();
+        let cont = self.b.create_block();
+        self.b.ins().brif(normal, cont, &[], flag, &[]);
+        self.b.switch_to_block(flag);
+        let code = self
+            .b
+            .ins()
+            .iconst(I32, crate::env::ABORT_POW_EXPONENT as i64);
+        self.b.ins().store(
+            MemFlagsData::trusted(),
+            code,
+            self.env,
+            crate::env::OFF_ABORT,
+        );
+        self.b.ins().jump(cont, &[]);
+        self.b.switch_to_block(cont);
+        self.ol.pow_checked = true;
+        x.iter()
+            .map(|&v| {
+                let t = fast(self, v);
                 self.exp_lane(t)
             })
             .collect()

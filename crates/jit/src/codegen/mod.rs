@@ -202,6 +202,8 @@ pub(crate) struct Gen<'a, 'b> {
     math_fref: Option<FuncRef>,
     /// Scalar masks made from an `i8` comparison: (comparison, negated) (`brif_mask`).
     cond_of: HashMap<Value, (Value, bool)>,
+    /// `Target::pow_fast`.
+    pow_fast: bool,
 }
 
 /// An out-of-line function: the callee and the globals bound to its image arguments.
@@ -226,6 +228,9 @@ pub(crate) struct Outlines {
     math_pa: Option<FuncId>,
     /// The ISA supports the `preserve_all` calling convention for the trampoline (x64).
     preserve_all: bool,
+    /// Some function checks a uniform `pow` exponent (`Target::pow_fast`): its batches may
+    /// stop with `ABORT_POW_EXPONENT`.
+    pub(crate) pow_checked: bool,
 }
 
 /// A 16-byte slot of the constant pool.
@@ -258,6 +263,7 @@ impl Outlines {
             pool: Vec::new(),
             math_pa: None,
             preserve_all: false,
+            pow_checked: false,
         })
     }
 
@@ -386,6 +392,10 @@ pub(crate) struct Target<'a> {
     pub(crate) frontend: cranelift_codegen::isa::TargetFrontendConfig,
     /// The ISA has a native fused multiply-add (`fma` is one instruction, not a libcall).
     pub(crate) fma: bool,
+    /// `pow` with a uniform exponent may assume 0 < |y| < ∞, checked once per call: otherwise
+    /// the call sets `ABORT_POW_EXPONENT` (and computes unspecified values) for the caller to
+    /// run the batch on code compiled without the assumption (`explog::pow_uniform`).
+    pub(crate) pow_fast: bool,
 }
 
 /// Open the entry block of the function `b` builds and set up the per-function state. The
@@ -471,6 +481,7 @@ fn start<'a, 'b>(
         kblocks: HashMap::new(),
         math_fref: None,
         cond_of: HashMap::new(),
+        pow_fast: t.pow_fast,
         desc: StageDesc {
             io: StageIo::default(),
             may_discard: t.info.get_entry_point(ep_index).may_kill,
