@@ -30,10 +30,11 @@ impl Gen<'_, '_> {
     }
 
     pub(super) fn exp_lane(&mut self, x0: Value) -> Value {
+        // x0 > hi ? hi : x0, then x < lo ? lo : x (a NaN lane stays x0): minps, maxps.
         let hi = self.kf(88.376_26);
-        let x = self.fsel(FloatCC::GreaterThan, x0, hi, hi, x0);
+        let x = self.pick_min(hi, x0);
         let lo = self.kf(-88.376_26);
-        let x = self.fsel(FloatCC::LessThan, x, lo, lo, x);
+        let x = self.pick_max(lo, x);
         // t = x·log2(e) + 1.5·2²³ + 127 rounds x·log2(e) to the nearest integer n, which sits
         // in the low bits of t as n + 127 ∈ [0, 255] (x is clamped above): t − (1.5·2²³ + 127)
         // is n exactly, and t's bits shifted left by 23 are those of 2ⁿ (the bits above the
@@ -77,8 +78,9 @@ impl Gen<'_, '_> {
 
     /// Natural log; `negative_nan: false` leaves lanes x < 0 unspecified (pow overrides them).
     pub(super) fn ln_lane(&mut self, x0: Value, negative_nan: bool) -> Value {
+        // x0 < min_norm ? min_norm : x0 (a NaN lane stays x0): maxps.
         let min_norm = self.kf(f32::MIN_POSITIVE);
-        let x = self.fsel(FloatCC::LessThan, x0, min_norm, min_norm, x0);
+        let x = self.pick_max(min_norm, x0);
         let xi = self.bitcast(I32X4, x);
         let sh = self.b.ins().iconst(I32, 23);
         let e = self.b.ins().ushr(xi, sh);
@@ -94,14 +96,15 @@ impl Gen<'_, '_> {
         let mut ef = self.b.ins().fadd(ef, one);
         // m in [0.5, 1): below √½ use 2m − 1 and one less in the exponent.
         let sqrthf = self.kf(std::f32::consts::FRAC_1_SQRT_2);
+        // `small ? v : +0` as the mask's `and` with v (the mask is all ones or all zeros): no
+        // zero constant to load.
         let small = self.b.ins().fcmp(FloatCC::LessThan, x, sqrthf);
-        let zero = self.kf(0.0);
-        let tmp = self.blend(small, x, zero);
+        let small_f = self.bitcast(F32X4, small);
+        let tmp = self.b.ins().band(small_f, x);
         let one = self.kf(1.0);
         x = self.b.ins().fsub(x, one);
-        let zero = self.kf(0.0);
         let one = self.kf(1.0);
-        let dec = self.blend(small, one, zero);
+        let dec = self.b.ins().band(small_f, one);
         ef = self.b.ins().fsub(ef, dec);
         x = self.b.ins().fadd(x, tmp);
         let z = self.b.ins().fmul(x, x);
@@ -141,6 +144,102 @@ impl Gen<'_, '_> {
             r
         };
         self.fsel(FloatCC::Unordered, x0, x0, x0, r)
+    }
+
+    /// `pow(x, y)` for a uniform `y` (the scalar `ys`, splatted as `yv` for every quad). When
+    /// 0 < |y| < ∞ the edge cases of `pow_lane` that depend on y (y = 0, and x = 1 with an
+    /// infinite or NaN y) cannot occur and x < 0 is ln's NaN: ln, one multiply, exp, the same
+    /// bits as `pow_lane` (ln 1 is +0, and exp(±0) is exactly 1). A constant y is decided
+    /// here; a uniform one once per call (`Target::pow_fast`), and a call whose y is 0, ±∞ or
+    /// NaN stops its batch for the general code, which has only `pow_lane` (`ABORT_POW_EXPONENT`).
+    pub(super) fn pow_uniform(&mut self, x: &[Value], ys: Value, yv: Value) -> Vec<Value> {
+        use cranelift_codegen::ir::condcodes::IntCC;
+        use cranelift_codegen::ir::{InstructionData, MemFlagsData, Opcode, ValueDef};
+        let known = match self.b.func.dfg.value_def(ys) {
+            ValueDef::Result(inst, 0) => match self.b.func.dfg.insts[inst] {
+                InstructionData::UnaryIeee32 {
+                    opcode: Opcode::F32const,
+                    imm,
+                } => Some(f32::from_bits(imm.bits())),
+                _ => None,
+            },
+            _ => None,
+        };
+        // l · y, not y · l (the same bits: y is a number here): Cranelift places the operands'
+        // code in their order, so y's splat is made after ln, not kept in a register across it.
+        let fast = |g: &mut Self, v: Value| {
+            let l = g.ln_lane(v, true);
+            g.b.ins().fmul(l, yv)
+        };
+        match known {
+            Some(y) if y.is_finite() && y != 0.0 => {
+                return x
+                    .iter()
+                    .map(|&v| {
+                        let t = fast(self, v);
+                        self.exp_lane(t)
+                    })
+                    .collect();
+            }
+            Some(_) => return x.iter().map(|&v| self.pow_lane(v, yv)).collect(),
+            None => {}
+        }
+        if !self.pow_fast {
+            return x.iter().map(|&v| self.pow_lane(v, yv)).collect();
+        }
+        // 0 < |y| < ∞ as an unsigned compare of the magnitude bits less one. The bits of a
+        // loaded y are loaded again as an integer: the float load then stays with its splat.
+        let bits = match self.b.func.dfg.value_def(ys) {
+            ValueDef::Result(inst, 0) => match self.b.func.dfg.insts[inst] {
+                InstructionData::Load {
+                    opcode: Opcode::Load,
+                    arg,
+                    offset,
+                    ..
+                } => {
+                    let flags = MemFlagsData::trusted().with_readonly().with_can_move();
+                    Some(self.b.ins().load(I32, flags, arg, offset))
+                }
+                _ => None,
+            },
+            _ => None,
+        };
+        let bits = match bits {
+            Some(b) => b,
+            None => self.b.ins().bitcast(I32, MemFlagsData::new(), ys),
+        };
+        let mag = self.b.ins().band_imm_u(bits, 0x7fff_ffff);
+        let m1 = self.b.ins().iadd_imm_s(mag, -1);
+        let normal = self
+            .b
+            .ins()
+            .icmp_imm_u(IntCC::UnsignedLessThan, m1, 0x7f7f_ffff);
+        // Otherwise flag the call and go on: the caller runs the batch again on code compiled
+        // without `pow_fast`. No value crosses the branch, so Cranelift still places the
+        // shader's arithmetic where it is used, as in one block.
+        let flag = self.b.create_block();
+        let cont = self.b.create_block();
+        self.b.ins().brif(normal, cont, &[], flag, &[]);
+        self.b.switch_to_block(flag);
+        let code = self
+            .b
+            .ins()
+            .iconst(I32, crate::env::ABORT_POW_EXPONENT as i64);
+        self.b.ins().store(
+            MemFlagsData::trusted(),
+            code,
+            self.env,
+            crate::env::OFF_ABORT,
+        );
+        self.b.ins().jump(cont, &[]);
+        self.b.switch_to_block(cont);
+        self.ol.pow_checked = true;
+        x.iter()
+            .map(|&v| {
+                let t = fast(self, v);
+                self.exp_lane(t)
+            })
+            .collect()
     }
 
     pub(super) fn pow_lane(&mut self, x: Value, y: Value) -> Value {
