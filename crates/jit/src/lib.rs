@@ -446,6 +446,10 @@ struct General<K> {
     spec: Specialisation,
     opts: JitOptions,
     kernel: std::sync::OnceLock<Result<K, KernelError>>,
+    /// A batch broke the assumption: from then on every batch goes straight to the general
+    /// code (a program whose exponent is 0, GL's default shininess, would otherwise run each
+    /// batch twice).
+    used: std::sync::atomic::AtomicBool,
 }
 
 impl<K> General<K> {
@@ -463,7 +467,16 @@ impl<K> General<K> {
             spec: spec.clone(),
             opts: *opts,
             kernel: std::sync::OnceLock::new(),
+            used: std::sync::atomic::AtomicBool::new(false),
         })
+    }
+
+    /// Whether batches go straight to the general code (`used`).
+    #[inline(always)]
+    fn in_use(general: &Option<Box<General<K>>>) -> bool {
+        general
+            .as_ref()
+            .is_some_and(|g| g.used.load(std::sync::atomic::Ordering::Relaxed))
     }
 
     /// The general kernel, compiled by `build` on first use.
@@ -474,6 +487,7 @@ impl<K> General<K> {
         let g = general.as_ref().ok_or_else(|| {
             KernelError::Internal("a pow exponent stop from a kernel without general code".into())
         })?;
+        g.used.store(true, std::sync::atomic::Ordering::Relaxed);
         g.kernel
             .get_or_init(|| {
                 build(g).map_err(|e| KernelError::Internal(format!("general pow code: {e}")))
@@ -532,6 +546,9 @@ impl VertexKernel for JitVertex {
                 "{count} vertices for a {}-lane kernel",
                 self.lanes
             )));
+        }
+        if General::in_use(&self.general) {
+            return self.rerun(env, inputs, outputs, count);
         }
         if let Some(w) = self.tier.as_ref().and_then(|t| t.wide(self.lanes / 4))
             && count == self.lanes
@@ -673,8 +690,8 @@ impl JitFragment {
         finish(&je, r)
     }
 
-    /// The batch again on the general code (out of line: a uniform `pow` exponent of 0, ±∞
-    /// or NaN only).
+    /// The batch again on the general code (out of line: after a uniform `pow` exponent of
+    /// 0, ±∞ or NaN only; then every batch, `General::used`).
     #[cold]
     #[inline(never)]
     fn rerun(
@@ -750,6 +767,9 @@ impl FragmentKernel for JitFragment {
         outputs: &mut [f32],
         live: u32,
     ) -> Result<u32, KernelError> {
+        if General::in_use(&self.general) {
+            return self.rerun(env, inputs, outputs, live);
+        }
         match self.run_code(env, inputs, outputs, live)? {
             Some(r) => Ok(r),
             None => self.rerun(env, inputs, outputs, live),
