@@ -612,12 +612,23 @@ fn setup_share(
     let most = part.len() * prims_per_slot(mode);
     b.prims.reserve(most);
     b.arena.reserve(most * b.ctx.plan.attr_floats);
-    let mut assembled = 0;
-    assemble_range(mode, el, part, |a| {
-        assembled += 1;
-        b.push(a);
-    });
-    s.assembled = assembled;
+    // Indexed triangle lists (`assemble_range`'s whole-triples case) are tested four at a time.
+    let end = part.end.min(slots(mode, el.len));
+    let part = part.start.min(end)..end;
+    s.assembled = match el.indices {
+        Some(ix) if mode == crate::PrimitiveMode::Triangles && 3 * part.end <= ix.len() => {
+            let (triples, _) = ix[3 * part.start..3 * part.end].as_chunks::<3>();
+            b.push_triangles(triples, el.vertex_count)
+        }
+        _ => {
+            let mut assembled = 0;
+            assemble_range(mode, el, part, |a| {
+                assembled += 1;
+                b.push(a);
+            });
+            assembled
+        }
+    };
     for bin in &mut s.bins {
         bin.clear();
     }

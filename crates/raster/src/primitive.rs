@@ -6,6 +6,7 @@ use crate::clip::{Clipper, MAX_PLANES};
 use crate::setup::{PixRect, Prim, PrimKind, SetupCtx, WinVertex};
 use crate::state::PolygonMode;
 use crate::vertex::ShadedVertices;
+use wide::i32x4;
 
 pub(crate) struct PrimBuilder<'a> {
     pub(crate) ctx: SetupCtx<'a>,
@@ -105,6 +106,98 @@ impl PrimBuilder<'_> {
                 }
             }
         }
+    }
+
+    /// The triangles of an indexed `GL_TRIANGLES` draw, index triples `triples` (what
+    /// `assemble_range` emits for them, in the same order, pushed as [`push`](Self::push)
+    /// would), four at a time: their first tests ([`SetupCtx::classify4`]) run in vector
+    /// lanes, branch-free. Returns how many triples were assembled (all three indices below
+    /// `vertex_count`).
+    pub(crate) fn push_triangles(&mut self, triples: &[[u32; 3]], vertex_count: usize) -> usize {
+        let (groups, rest) = triples.as_chunks::<4>();
+        let mut assembled = 0;
+        for g in groups {
+            assembled += self.push_group(g, vertex_count);
+        }
+        for &[a, b, c] in rest {
+            if [a, b, c].iter().all(|&v| (v as usize) < vertex_count) {
+                assembled += 1;
+                self.push(Assembled::Tri {
+                    v: [a, b, c],
+                    provoking: c,
+                    edges: 0b111,
+                });
+            }
+        }
+        assembled
+    }
+
+    /// Four triangles of [`push_triangles`](Self::push_triangles).
+    #[inline(always)]
+    fn push_group(&mut self, g: &[[u32; 3]; 4], vertex_count: usize) -> usize {
+        // An index that is not shaded reads as a non-finite vertex: the scalar path.
+        const UNSHADED: Snap = Snap {
+            code: NON_FINITE,
+            x: 0,
+            y: 0,
+        };
+        let first = self.verts.first;
+        let snap = self.snap;
+        // Plain loops into fixed arrays (array `map`s of these were left as calls).
+        let mut at = [[0usize; 3]; 4];
+        let (mut x, mut y) = ([[0i32; 4]; 3], [[0i32; 4]; 3]);
+        let (mut valid, mut scalar) = (0u32, 0u32);
+        for l in 0..4 {
+            let mut or = 0;
+            let mut ok = true;
+            for k in 0..3 {
+                let v = g[l][k];
+                ok &= (v as usize) < vertex_count;
+                let i = (v as usize).wrapping_sub(first);
+                at[l][k] = i;
+                let s = match snap.get(i) {
+                    Some(s) => *s,
+                    None => UNSHADED,
+                };
+                (x[k][l], y[k][l]) = (s.x, s.y);
+                or |= s.code;
+            }
+            valid |= u32::from(ok) << l;
+            scalar |= u32::from(or != 0) << l;
+        }
+        let lanes = |v: &[[i32; 4]; 3]| [i32x4::new(v[0]), i32x4::new(v[1]), i32x4::new(v[2])];
+        let q = self.ctx.classify4(lanes(&x), lanes(&y));
+        // Lanes with a vertex outside a plane (or not shaded), or too big for the lanes, take
+        // the scalar path; the others that `classify4` rejected end here. In draw order.
+        let scalar = valid & (scalar | !q.exact);
+        let mut todo = scalar | (valid & !q.reject);
+        while todo != 0 {
+            let l = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            let t = g[l];
+            if scalar & (1 << l) != 0 {
+                self.push(Assembled::Tri {
+                    v: t,
+                    provoking: t[2],
+                    edges: 0b111,
+                });
+                continue;
+            }
+            let p = |k: usize| (i64::from(x[k][l]), i64::from(y[k][l]));
+            let f = [p(0), p(1), p(2)];
+            let area2 = i64::from(q.area[l]);
+            let bbox = PixRect {
+                x0: q.bbox[0][l],
+                y0: q.bbox[1][l],
+                x1: q.bbox[2][l],
+                y1: q.bbox[3][l],
+            };
+            if q.tested & (1 << l) == 0 && self.ctx.misses_every_centre(f, area2, bbox) {
+                continue;
+            }
+            self.unclipped(at[l], at[l][2], f, area2, bbox, 0b111);
+        }
+        valid.count_ones() as usize
     }
 
     /// A point; `provoking` and `front` differ from (v, true) for polygons drawn as points.

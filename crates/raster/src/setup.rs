@@ -9,6 +9,7 @@
 use crate::framebuffer::clamp01;
 use crate::interface::{InSource, IoPlan};
 use crate::state::{Face, FrontFace, PolygonMode, RasterState};
+use wide::{CmpEq, CmpGt, CmpLt, f32x4, f64x4, i32x4};
 
 /// Sub-pixel bits of the fixed-point window coordinates.
 pub(crate) const SUBPIXEL_BITS: u32 = 8;
@@ -145,6 +146,20 @@ pub(crate) struct Prim {
     pub(crate) attrs: u32,
     pub(crate) front: bool,
     pub(crate) kind: PrimKind,
+}
+
+/// What [`SetupCtx::classify4`] found of four triangles, as lane bit masks (bit l: lane l).
+pub(crate) struct Quad4 {
+    /// Lanes it answered; the others need the scalar tests.
+    pub(crate) exact: u32,
+    /// Answered lanes that `triangle_box` or `misses_every_centre` rejects.
+    pub(crate) reject: u32,
+    /// Answered lanes kept whose one-pixel box was tested (its centre is covered);
+    /// `misses_every_centre` needs to run only on the other kept lanes.
+    pub(crate) tested: u32,
+    /// Per lane: the doubled signed area, and the box `[x0, y0, x1, y1]` of `triangle_box`.
+    pub(crate) area: [i32; 4],
+    pub(crate) bbox: [[i32; 4]; 4],
 }
 
 /// A vertex after the perspective divide and viewport transform.
@@ -422,7 +437,9 @@ impl<'a> SetupCtx<'a> {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
         let base = arena.len();
         // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`).
-        arena.reserve(self.plan.attr_floats);
+        // Each varying is written as a whole 12-float group (constant size: three vector
+        // stores), then the length is cut back to its `3 n`: room for the table and one group.
+        arena.reserve(self.plan.attr_floats + 12);
         for a in &self.varyings {
             let slot = if front { a.front } else { a.back };
             let val = |v: &[[f32; 4]]| match slot {
@@ -430,25 +447,21 @@ impl<'a> SetupCtx<'a> {
                 None => MISSING,
             };
             let (v0, v1, v2) = if a.flat {
-                let p = val(provoking);
+                let p = f32x4::new(val(provoking));
                 (p, p, p)
             } else {
-                (val(verts[0]), val(verts[1]), val(verts[2]))
+                let [v0, v1, v2] = verts.map(|v| f32x4::new(val(v)));
+                (v0, v1, v2)
             };
+            let (d1, d2) = ((v1 - v0).to_array(), (v2 - v0).to_array());
+            let v0 = v0.to_array();
             // Component c at 3 c: [v0, v1 - v0, v2 - v0].
-            let t: [f32; 12] = std::array::from_fn(|k| match k % 3 {
-                0 => v0[k / 3],
-                1 => v1[k / 3] - v0[k / 3],
-                _ => v2[k / 3] - v0[k / 3],
-            });
-            // Only the components the fragment kernel declares (each length a constant: a few
-            // moves, no copy loop).
-            match a.n {
-                1 => arena.extend_from_slice(&t[..3]),
-                2 => arena.extend_from_slice(&t[..6]),
-                3 => arena.extend_from_slice(&t[..9]),
-                _ => arena.extend_from_slice(&t),
-            }
+            let t: [f32; 12] = [
+                v0[0], d1[0], d2[0], v0[1], d1[1], d2[1], v0[2], d1[2], d2[2], v0[3], d1[3], d2[3],
+            ];
+            let end = arena.len() + 3 * a.n;
+            arena.extend_from_slice(&t);
+            arena.truncate(end);
         }
         base as u32
     }
@@ -490,6 +503,77 @@ impl<'a> SetupCtx<'a> {
             f.swap(1, 2);
         }
         !tiny_covers_a_centre(&f, bbox)
+    }
+
+    /// [`triangle_box`](Self::triangle_box) and [`misses_every_centre`](Self::misses_every_centre)
+    /// of four triangles at once, in i32 lanes, from their snapped vertices (`x[k]`, `y[k]`:
+    /// vertex k of each lane, [`Snap`](crate::primitive::Snap) coordinates within ±2^28).
+    /// Exact where it answers: a lane whose box spans 2^15 sub-pixels or more in x or y
+    /// (products could leave i32) is left to the scalar tests. See [`Quad4`].
+    #[inline(always)]
+    pub(crate) fn classify4(&self, x: [i32x4; 3], y: [i32x4; 3]) -> Quad4 {
+        let lanes = |m: i32x4| m.move_mask() as u32;
+        let min3 = |v: [i32x4; 3]| v[0].min(v[1]).min(v[2]);
+        let max3 = |v: [i32x4; 3]| v[0].max(v[1]).max(v[2]);
+        let (minx, maxx, miny, maxy) = (min3(x), max3(x), min3(y), max3(y));
+        // Spans below 2^15 (the coordinates are within ±2^28: no overflow here): every
+        // difference below is under 2^15 in magnitude, every product under 2^30.
+        let limit = i32x4::splat(1 << 15);
+        let exact = lanes((maxx - minx).cmp_lt(limit) & (maxy - miny).cmp_lt(limit));
+        let (dx1, dy1) = (x[1] - x[0], y[1] - y[0]);
+        let (dx2, dy2) = (x[2] - x[0], y[2] - y[0]);
+        let area = dx1 * dy2 - dx2 * dy1;
+        let zero = i32x4::splat(0);
+        let (ccw, cw) = (area.cmp_gt(zero), area.cmp_lt(zero));
+        let culled = (ccw & i32x4::splat(-i32::from(self.cull_ccw)))
+            | (cw & i32x4::splat(-i32::from(self.cull_cw)));
+        // `triangle_box`'s candidate pixels: lo(m) = floor((m - HALF + ONE - 1) / ONE),
+        // hi(m) = floor((m - HALF) / ONE) + 1 (arithmetic shifts are floor divisions).
+        let c = self.tri_clip;
+        let lo = |m: i32x4, clip: i32| {
+            ((m + i32x4::splat((ONE - HALF - 1) as i32)) >> SUBPIXEL_BITS).max(i32x4::splat(clip))
+        };
+        let hi = |m: i32x4, clip: i32| {
+            (((m - i32x4::splat(HALF as i32)) >> SUBPIXEL_BITS) + i32x4::splat(1))
+                .min(i32x4::splat(clip))
+        };
+        let (x0, y0, x1, y1) = (
+            lo(minx, c.x0),
+            lo(miny, c.y0),
+            hi(maxx, c.x1),
+            hi(maxy, c.y1),
+        );
+        let empty = !(x1.cmp_gt(x0) & y1.cmp_gt(y0));
+        let one = i32x4::splat(1);
+        let one_px = lanes((x1 - x0).cmp_eq(one) & (y1 - y0).cmp_eq(one))
+            & if self.filled { 0xf } else { 0 };
+        // `tiny_covers_a_centre` of a one-pixel box: the centre against the three edges of
+        // the counter-clockwise triangle (vertices 1 and 2 swapped where the area is
+        // negative), `E > -1` on left and bottom edges, `E > 0` on the others.
+        let (px, py) = (
+            x0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
+            y0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
+        );
+        let v = [
+            (x[0], y[0]),
+            (cw.blend(x[2], x[1]), cw.blend(y[2], y[1])),
+            (cw.blend(x[1], x[2]), cw.blend(y[1], y[2])),
+        ];
+        let inside = |a: (i32x4, i32x4), b: (i32x4, i32x4)| {
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let e = dx * (py - a.1) - dy * (px - a.0);
+            let inclusive = dy.cmp_lt(zero) | (dy.cmp_eq(zero) & dx.cmp_gt(zero));
+            e.cmp_gt(inclusive)
+        };
+        let covers = lanes(inside(v[1], v[2]) & inside(v[2], v[0]) & inside(v[0], v[1]));
+        let reject = lanes(area.cmp_eq(zero) | culled | empty) | (one_px & !covers);
+        Quad4 {
+            exact,
+            reject: reject & exact,
+            tested: one_px & exact,
+            area: area.to_array(),
+            bbox: [x0.to_array(), y0.to_array(), x1.to_array(), y1.to_array()],
+        }
     }
 
     /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
@@ -563,41 +647,71 @@ impl<'a> SetupCtx<'a> {
         if !tested && self.is_tiny(bbox) && !covers_a_centre(&edges, bbox) {
             return None;
         }
-        // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
         let ref_px = (bbox.x0, bbox.y0);
-        let inv_a = 1.0 / area2 as f64;
-        let bary: [[f64; 3]; 3] = raw.map(|(e, _)| {
-            [
-                e.at(ref_px.0, ref_px.1) as f64 * inv_a,
-                e.a as f64 * inv_a,
-                e.b as f64 * inv_a,
-            ]
+        let tri = TriSetup {
+            edges,
+            ref_px,
+            ..self.planes(&raw, ref_px, area2, &w)
+        };
+        Some((tri, bbox, swapped))
+    }
+
+    /// The planes of a counter-clockwise triangle (`area2 > 0`) of true edge functions `raw`
+    /// ([`tri_edges`]) around pixel `ref_px`: barycentrics `b_i = E_i / area2` in f64, the
+    /// planes `sum k_i b_i` in f64 then rounded to f32 (`edges` and `ref_px` of the result are
+    /// placeholders). One f64x4 per barycentric plane, lanes (r, dx, dy, 0): each lane does
+    /// the scalar operations in the scalar order, so the same bits.
+    #[inline(always)]
+    fn planes(
+        &self,
+        raw: &[(Edge, i64); 3],
+        ref_px: (i32, i32),
+        area2: i64,
+        w: &[WinVertex; 3],
+    ) -> TriSetup {
+        let inv_a = f64x4::splat(1.0 / area2 as f64);
+        let bary = raw.map(|(e, _)| {
+            f64x4::new([e.at(ref_px.0, ref_px.1) as f64, e.a as f64, e.b as f64, 0.0]) * inv_a
         });
-        let combine = |k: [f64; 3]| -> Plane {
-            let v = |c: usize| k[0] * bary[0][c] + k[1] * bary[1][c] + k[2] * bary[2][c];
+        let plane = |v: f64x4| {
+            let v = v.to_array();
             Plane {
-                r: v(0) as f32,
-                dx: v(1) as f32,
-                dy: v(2) as f32,
+                r: v[0] as f32,
+                dx: v[1] as f32,
+                dy: v[2] as f32,
             }
         };
-        let iw = w.map(|v| v.inv_w as f64);
-        let zs = w.map(|v| v.z as f64);
-        let mut z = combine(zs);
+        let combine = |k: [f32; 3]| {
+            let k = k.map(|k| f64x4::splat(f64::from(k)));
+            plane(k[0] * bary[0] + k[1] * bary[1] + k[2] * bary[2])
+        };
+        // q_i = 0 b_0 + .. + (1/w_i) b_i + .. : the zero terms change no bit when 1/w_i > 0
+        // (b_i is +0 or non-zero, and so is its product; x + ±0 = x for x non-zero, and
+        // +0 + ±0 = +0). 1/w_i is 0 only for w_i = inf (a clipped vertex far out).
+        let q = |i: usize| {
+            let iw = w[i].inv_w;
+            if iw != 0.0 {
+                plane(f64x4::splat(f64::from(iw)) * bary[i])
+            } else {
+                let mut k = [0.0; 3];
+                k[i] = iw;
+                combine(k)
+            }
+        };
+        let mut z = combine(w.map(|v| v.z));
         if let Some((factor, units)) = self.state.polygon_offset {
             // GL 2.1 §3.5.5: o = m * factor + r * units, m = max(|dz/dx|, |dz/dy|).
             let m = z.dx.abs().max(z.dy.abs());
             z.r += m * factor + DEPTH_UNIT * units;
         }
-        let tri = TriSetup {
-            edges,
+        TriSetup {
+            edges: [Edge { a: 0, b: 0, c: 0 }; 3],
             ref_px,
-            q1: combine([0.0, iw[1], 0.0]),
-            q2: combine([0.0, 0.0, iw[2]]),
-            s: combine(iw),
+            q1: q(1),
+            q2: q(2),
+            s: combine(w.map(|v| v.inv_w)),
             z,
-        };
-        Some((tri, bbox, swapped))
+        }
     }
 
     /// Set up a line between two window vertices (GL 2.1 §3.4.2 non-antialiased wide-line rule:
