@@ -6,7 +6,7 @@ use crate::clip::{Clipper, MAX_PLANES};
 use crate::setup::{PixRect, Prim, PrimKind, SetupCtx, WinVertex};
 use crate::state::PolygonMode;
 use crate::vertex::ShadedVertices;
-use wide::i32x4;
+use wide::{CmpEq, i32x4};
 
 pub(crate) struct PrimBuilder<'a> {
     pub(crate) ctx: SetupCtx<'a>,
@@ -24,12 +24,24 @@ pub(crate) struct PrimBuilder<'a> {
 
 /// What set-up reads first of a shaded vertex: its clip outcode (a bit per plane it is
 /// outside of, or [`NON_FINITE`], or [`W_NOT_POSITIVE`]) and, when that is 0, its
-/// `WinVertex::fixed` x, y.
+/// `WinVertex::fixed` x, y. 16 bytes, aligned: one vector load
+/// ([`PrimBuilder::push_triangles`] reads four triangles' vertices so).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(16))]
 pub(crate) struct Snap {
     pub(crate) code: u32,
     pub(crate) x: i32,
     pub(crate) y: i32,
+    /// Unused (0): makes the record a whole vector.
+    pub(crate) pad: i32,
+}
+
+impl Snap {
+    /// `[code, x, y, pad]` as lanes.
+    #[inline(always)]
+    fn lanes(&self) -> i32x4 {
+        i32x4::new([self.code as i32, self.x, self.y, self.pad])
+    }
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
@@ -140,33 +152,33 @@ impl PrimBuilder<'_> {
             code: NON_FINITE,
             x: 0,
             y: 0,
+            pad: 0,
         };
         let first = self.verts.first;
         let snap = self.snap;
-        // Plain loops into fixed arrays (array `map`s of these were left as calls).
         let mut at = [[0usize; 3]; 4];
-        let (mut x, mut y) = ([[0i32; 4]; 3], [[0i32; 4]; 3]);
-        let (mut valid, mut scalar) = (0u32, 0u32);
+        let mut valid = 0u32;
+        // Vertex k of the four triangles: four records, transposed into code, x, y lanes.
+        let mut rec = [[i32x4::splat(0); 4]; 3];
         for l in 0..4 {
-            let mut or = 0;
             let mut ok = true;
             for k in 0..3 {
                 let v = g[l][k];
                 ok &= (v as usize) < vertex_count;
                 let i = (v as usize).wrapping_sub(first);
                 at[l][k] = i;
-                let s = match snap.get(i) {
-                    Some(s) => *s,
-                    None => UNSHADED,
-                };
-                (x[k][l], y[k][l]) = (s.x, s.y);
-                or |= s.code;
+                rec[k][l] = snap.get(i).unwrap_or(&UNSHADED).lanes();
             }
             valid |= u32::from(ok) << l;
-            scalar |= u32::from(or != 0) << l;
         }
-        let lanes = |v: &[[i32; 4]; 3]| [i32x4::new(v[0]), i32x4::new(v[1]), i32x4::new(v[2])];
-        let q = self.ctx.classify4(lanes(&x), lanes(&y));
+        let [v0, v1, v2] = rec.map(i32x4::transpose);
+        let or = v0[0] | v1[0] | v2[0];
+        let scalar = !(or.cmp_eq(i32x4::splat(0)).move_mask() as u32) & 0xf;
+        let q = self
+            .ctx
+            .classify4([v0[1], v1[1], v2[1]], [v0[2], v1[2], v2[2]]);
+        let x = [v0[1].to_array(), v1[1].to_array(), v2[1].to_array()];
+        let y = [v0[2].to_array(), v1[2].to_array(), v2[2].to_array()];
         // Lanes with a vertex outside a plane (or not shaded), or too big for the lanes, take
         // the scalar path; the others that `classify4` rejected end here. In draw order.
         let scalar = valid & (scalar | !q.exact);

@@ -78,8 +78,7 @@ pub(crate) fn shade(
     if count == 0 || n_out == 0 {
         out.snap.fill(Snap {
             code: NON_FINITE,
-            x: 0,
-            y: 0,
+            ..Snap::default()
         });
         return Ok(());
     }
@@ -233,7 +232,10 @@ fn shade_range(
             } else {
                 NON_FINITE
             };
-            let mut s = Snap { code, x: 0, y: 0 };
+            let mut s = Snap {
+                code,
+                ..Snap::default()
+            };
             if let (0, Some(p)) = (code, pos) {
                 // Inside every plane, so w >= |z| >= 0: only (0, 0, 0, 0) has no projection.
                 if dst[p][3] > 0.0 {
