@@ -620,8 +620,9 @@ impl<'a> SetupCtx<'a> {
     }
 
     /// The rest of [`triangle`](Self::triangle) once [`triangle_box`](Self::triangle_box)
-    /// passed (out of line: most triangles of a dense mesh never get here).
-    #[inline(never)]
+    /// passed (inlined into `PrimBuilder::unclipped`, out of line itself: most triangles of a
+    /// dense mesh never get here).
+    #[inline(always)]
     pub(crate) fn triangle_setup(
         &self,
         mut w: [WinVertex; 3],
