@@ -632,11 +632,25 @@ fn setup_share(
     for bin in &mut s.bins {
         bin.clear();
     }
+    // Boxes are within the framebuffer (non-negative): a power-of-two tile size divides by a
+    // shift (four integer divisions per primitive otherwise).
     let ts = grid.ts;
-    for (i, p) in b.prims.iter().enumerate() {
-        for ty in p.bbox.y0 / ts..=(p.bbox.y1 - 1) / ts {
-            let row = &mut s.bins[(ty * grid.tiles_x) as usize..][..grid.tiles_x as usize];
-            for bin in &mut row[(p.bbox.x0 / ts) as usize..=((p.bbox.x1 - 1) / ts) as usize] {
+    if ts > 0 && ts.count_ones() == 1 {
+        let shift = ts.trailing_zeros();
+        bin_prims(&b.prims, &mut s.bins, grid, |v| v >> shift);
+    } else {
+        bin_prims(&b.prims, &mut s.bins, grid, |v| v / ts);
+    }
+}
+
+/// Append each primitive's index to the bins of the tiles its box touches (`tile(v)`: the
+/// tile row or column of pixel coordinate v).
+#[inline(always)]
+fn bin_prims(prims: &[Prim], bins: &mut [Vec<u32>], grid: &Grid, tile: impl Fn(i32) -> i32) {
+    for (i, p) in prims.iter().enumerate() {
+        for ty in tile(p.bbox.y0)..=tile(p.bbox.y1 - 1) {
+            let row = &mut bins[(ty * grid.tiles_x) as usize..][..grid.tiles_x as usize];
+            for bin in &mut row[tile(p.bbox.x0) as usize..=tile(p.bbox.x1 - 1) as usize] {
                 bin.push(i as u32);
             }
         }
