@@ -876,6 +876,343 @@ mod tests {
         assert!(covered > 1000, "{covered}");
     }
 
+    /// A plan whose fragment kernel reads `varyings` (source, components), for set-up alone.
+    fn plan_of(varyings: &[(super::InSource, usize)]) -> super::IoPlan {
+        let mut at = 0;
+        super::IoPlan {
+            fs_inputs: varyings.iter().map(|v| v.0).collect(),
+            varying_at: varyings
+                .iter()
+                .map(|&(_, n)| {
+                    at += 3 * n;
+                    (at - 3 * n, n)
+                })
+                .collect(),
+            attr_floats: at,
+            vs_position: Some(0),
+            vs_point_size: None,
+            vs_clip_vertex: None,
+            vs_colors: Vec::new(),
+            fs_color: Some(0),
+            fs_depth: None,
+        }
+    }
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            self.0 >> 33
+        }
+        fn below(&mut self, n: i64) -> i64 {
+            (self.next() % n as u64) as i64
+        }
+        /// Mostly ordinary values, sometimes zeros of both signs, huge, tiny or non-finite.
+        fn float(&mut self) -> f32 {
+            match self.below(40) {
+                0 => 0.0,
+                1 => -0.0,
+                2 => f32::NAN,
+                3 => f32::INFINITY,
+                4 => 1e-30,
+                5 => -3e33,
+                _ => (self.below(1 << 20) as f32 / (1 << 16) as f32 - 8.0) * 1.37,
+            }
+        }
+    }
+
+    /// The planes as set-up computed them before they went to f64x4 lanes: one f64 sum per
+    /// plane and component, every term included.
+    fn reference_planes(
+        raw: &[(super::Edge, i64); 3],
+        ref_px: (i32, i32),
+        area2: i64,
+        w: &[super::WinVertex; 3],
+        polygon_offset: Option<(f32, f32)>,
+    ) -> [super::Plane; 4] {
+        let inv_a = 1.0 / area2 as f64;
+        let bary: [[f64; 3]; 3] = raw.map(|(e, _)| {
+            [
+                e.at(ref_px.0, ref_px.1) as f64 * inv_a,
+                e.a as f64 * inv_a,
+                e.b as f64 * inv_a,
+            ]
+        });
+        let combine = |k: [f64; 3]| {
+            let v = |c: usize| k[0] * bary[0][c] + k[1] * bary[1][c] + k[2] * bary[2][c];
+            super::Plane {
+                r: v(0) as f32,
+                dx: v(1) as f32,
+                dy: v(2) as f32,
+            }
+        };
+        let iw = w.map(|v| v.inv_w as f64);
+        let mut z = combine(w.map(|v| v.z as f64));
+        if let Some((factor, units)) = polygon_offset {
+            let m = z.dx.abs().max(z.dy.abs());
+            z.r += m * factor + super::DEPTH_UNIT * units;
+        }
+        [
+            combine([0.0, iw[1], 0.0]),
+            combine([0.0, 0.0, iw[2]]),
+            combine(iw),
+            z,
+        ]
+    }
+
+    /// The f64x4 planes, with the zero terms of q1 and q2 left out, give the very bits of the
+    /// full scalar sums, for any 1/w (0 for w = inf, huge for tiny w) and depth.
+    #[test]
+    fn lane_planes_match_the_scalar_sums() {
+        use crate::state::RasterState;
+        let mut rng = Rng(5);
+        let plan = plan_of(&[]);
+        for k in 0..60_000 {
+            let state = RasterState {
+                polygon_offset: (k % 3 == 0).then(|| (rng.float(), rng.float())),
+                ..RasterState::default()
+            };
+            let ctx = super::SetupCtx::new(&state, &plan, (64, 64));
+            // Vertices of a few pixels to the whole fixed-point range.
+            let scale = [1 << 6, 1 << 10, 1 << 16, 1 << 28][k % 4];
+            let mut f: [(i64, i64); 3] = std::array::from_fn(|_| {
+                (rng.below(2 * scale) - scale, rng.below(2 * scale) - scale)
+            });
+            let mut area2 =
+                (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+            if area2 == 0 {
+                continue;
+            }
+            if area2 < 0 {
+                f.swap(1, 2);
+                area2 = -area2;
+            }
+            let raw = super::tri_edges(&f);
+            let ref_px = (
+                (f[0].0 >> 8) as i32 + rng.below(3) as i32,
+                (f[0].1 >> 8) as i32 - rng.below(3) as i32,
+            );
+            let inv_w = |r: &mut Rng| match r.below(8) {
+                0 => 0.0,
+                1 => 1e30,
+                2 => 1e-30,
+                _ => r.below(1 << 20) as f32 / (1 << 18) as f32 + 1e-3,
+            };
+            let w: [super::WinVertex; 3] = std::array::from_fn(|_| super::WinVertex {
+                x: 0.0,
+                y: 0.0,
+                z: rng.float(),
+                inv_w: inv_w(&mut rng),
+            });
+            let t = ctx.planes(&raw, ref_px, area2, &w);
+            let want = reference_planes(&raw, ref_px, area2, &w, state.polygon_offset);
+            for (got, want) in [t.q1, t.q2, t.s, t.z].iter().zip(&want) {
+                let bits = |p: &super::Plane| [p.r, p.dx, p.dy].map(f32::to_bits);
+                assert_eq!(bits(got), bits(want), "{f:?} {w:?} {ref_px:?}");
+            }
+        }
+    }
+
+    /// The attribute table as set-up wrote it before (component by component, only the `3 n`
+    /// floats of each varying).
+    fn reference_attrs(
+        ctx: &super::SetupCtx<'_>,
+        verts: [&[[f32; 4]]; 3],
+        provoking: &[[f32; 4]],
+        front: bool,
+    ) -> Vec<f32> {
+        const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+        let mut out = Vec::new();
+        for a in &ctx.varyings {
+            let slot = if front { a.front } else { a.back };
+            let val = |v: &[[f32; 4]]| match slot {
+                Some(s) => v.get(s).copied().unwrap_or(MISSING),
+                None => MISSING,
+            };
+            let (v0, v1, v2) = if a.flat {
+                let p = val(provoking);
+                (p, p, p)
+            } else {
+                (val(verts[0]), val(verts[1]), val(verts[2]))
+            };
+            for c in 0..a.n {
+                out.extend([v0[c], v1[c] - v0[c], v2[c] - v0[c]]);
+            }
+        }
+        out
+    }
+
+    /// Whole 12-float groups cut back to `3 n`, from f32x4 differences: the same table, bit
+    /// for bit, after what was already in the arena; missing and flat varyings, both faces.
+    #[test]
+    fn attribute_tables_match_the_component_loop() {
+        use super::InSource;
+        use crate::state::RasterState;
+        let mut rng = Rng(11);
+        let state = RasterState::default();
+        let srcs = [
+            InSource::Varying {
+                front: Some(1),
+                back: Some(1),
+                flat: false,
+            },
+            InSource::Varying {
+                front: Some(2),
+                back: Some(3),
+                flat: false,
+            },
+            InSource::Varying {
+                front: Some(3),
+                back: None,
+                flat: true,
+            },
+            InSource::Varying {
+                front: Some(9),
+                back: Some(0),
+                flat: false,
+            },
+        ];
+        for k in 0..4000 {
+            let m = 1 + k % 5;
+            let vars: Vec<(InSource, usize)> = (0..m)
+                .map(|_| (srcs[rng.below(4) as usize], 1 + rng.below(4) as usize))
+                .collect();
+            let plan = plan_of(&vars);
+            let ctx = super::SetupCtx::new(&state, &plan, (8, 8));
+            let v: Vec<Vec<[f32; 4]>> = (0..4)
+                .map(|_| {
+                    (0..4)
+                        .map(|_| std::array::from_fn(|_| rng.float()))
+                        .collect()
+                })
+                .collect();
+            let front = k % 2 == 0;
+            let mut arena: Vec<f32> = (0..k % 7).map(|i| i as f32).collect();
+            let before = arena.clone();
+            let at = ctx.push_attrs(&mut arena, [&v[0], &v[1], &v[2]], &v[3], front);
+            assert_eq!(at as usize, before.len());
+            let mut want = before;
+            want.extend(reference_attrs(&ctx, [&v[0], &v[1], &v[2]], &v[3], front));
+            assert_eq!(arena.len(), want.len());
+            assert_eq!(plan.attr_floats, want.len() - at as usize);
+            let bits = |a: &[f32]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&arena), bits(&want), "{vars:?}");
+        }
+    }
+
+    /// `classify4` answers like `triangle_box` and `misses_every_centre` wherever it answers,
+    /// and answers for every triangle spanning under 2^15 sub-pixels: all windings, culling
+    /// and fill modes, boxes clipped by the viewport, vertices anywhere in the fixed-point
+    /// range, centres on edges and vertices.
+    #[test]
+    fn four_lane_tests_match_the_scalar_ones() {
+        use crate::state::{Face, FrontFace, PolygonMode, RasterState, Rect};
+        use wide::i32x4;
+        let mut rng = Rng(3);
+        let plan = plan_of(&[]);
+        let (mut answered, mut kept, mut tested) = (0, 0, 0);
+        for k in 0..40_000 {
+            let state = RasterState {
+                viewport: Rect::new(rng.below(20) as i32 - 10, 3, 50, 40),
+                cull: [
+                    None,
+                    Some(Face::Back),
+                    Some(Face::Front),
+                    Some(Face::FrontAndBack),
+                ][(k / 7) % 4],
+                front_face: if k % 3 == 0 {
+                    FrontFace::Cw
+                } else {
+                    FrontFace::Ccw
+                },
+                polygon_mode: if k % 13 == 0 {
+                    (PolygonMode::Fill, PolygonMode::Line)
+                } else {
+                    (PolygonMode::Fill, PolygonMode::Fill)
+                },
+                ..RasterState::default()
+            };
+            let ctx = super::SetupCtx::new(&state, &plan, (48, 40));
+            let tri: [[(i64, i64); 3]; 4] = std::array::from_fn(|l| {
+                let (span, base) = match (k + l) % 6 {
+                    0..=2 => (3 * 256, 256 * rng.below(50)),
+                    3 => (40 * 256, 256 * rng.below(50)),
+                    4 => ((1 << 15) + rng.below(4) - 2, 256 * rng.below(50)),
+                    _ => (1 << 28, 0),
+                };
+                let c = |r: &mut Rng| {
+                    // On pixel centres often.
+                    let d = if r.below(3) == 0 {
+                        128 + 256 * r.below(3)
+                    } else {
+                        r.below(span)
+                    };
+                    (base + d - span / 2).clamp(-(1 << 28), 1 << 28)
+                };
+                std::array::from_fn(|_| (c(&mut rng), c(&mut rng)))
+            });
+            let lanes = |c: usize| {
+                std::array::from_fn::<_, 3, _>(|v| {
+                    i32x4::new(std::array::from_fn(|l| {
+                        let p = tri[l][v];
+                        (if c == 0 { p.0 } else { p.1 }) as i32
+                    }))
+                })
+            };
+            let q = ctx.classify4(lanes(0), lanes(1));
+            for (l, f) in tri.iter().enumerate() {
+                let bit = 1 << l;
+                let xs = f.map(|p| p.0);
+                let ys = f.map(|p| p.1);
+                let span = |v: [i64; 3]| v.iter().max().unwrap() - v.iter().min().unwrap();
+                let small = span(xs) < 1 << 15 && span(ys) < 1 << 15;
+                assert_eq!(q.exact & bit != 0, small, "{f:?}");
+                if !small {
+                    continue;
+                }
+                answered += 1;
+                let boxed = ctx.triangle_box(*f);
+                let want = boxed.filter(|&(area2, bbox)| !ctx.misses_every_centre(*f, area2, bbox));
+                // Rejected by the lanes: by the box tests or, for a one-pixel box, its centre.
+                if q.reject & bit != 0 {
+                    assert!(want.is_none(), "{f:?} {state:?}");
+                    continue;
+                }
+                let Some((area2, bbox)) = boxed else {
+                    panic!("kept by the lanes, not by triangle_box: {f:?} {state:?}");
+                };
+                assert_eq!(i64::from(q.area[l]), area2, "{f:?}");
+                let b = super::PixRect {
+                    x0: q.bbox[0][l],
+                    y0: q.bbox[1][l],
+                    x1: q.bbox[2][l],
+                    y1: q.bbox[3][l],
+                };
+                assert_eq!(b, bbox, "{f:?}");
+                if q.tested & bit != 0 {
+                    // Its centre was found covered: no scalar test left to run.
+                    tested += 1;
+                    assert_eq!((b.x1 - b.x0, b.y1 - b.y0), (1, 1));
+                    assert!(ctx.filled && want.is_some(), "{f:?} {state:?}");
+                } else {
+                    // One-pixel filled boxes are always tested in the lanes.
+                    assert!(
+                        !(ctx.filled && (b.x1 - b.x0, b.y1 - b.y0) == (1, 1)),
+                        "{f:?}"
+                    );
+                }
+                kept += usize::from(want.is_some());
+            }
+        }
+        assert!(
+            answered > 80_000 && kept > 20_000 && tested > 1_000,
+            "{answered} {kept} {tested}"
+        );
+    }
+
     #[test]
     fn fixed_point_rounds_half_to_even() {
         // 1/512 is half a sub-pixel step: ties go to the even step.
