@@ -20,7 +20,7 @@ fn render(
     let (w, h) = (st.viewport.w, st.viewport.h);
     let mut fb = Framebuffer::new(w, h);
     let r = Renderer::new(2);
-    let stats = draw(
+    draw(
         &r,
         &mut fb,
         &color_program(),
@@ -29,7 +29,7 @@ fn render(
         attribs,
         indices,
     );
-    let _ = stats;
+
     (
         fb.color.clone(),
         fb.depth.iter().map(|d| d.to_bits()).collect(),
@@ -140,7 +140,7 @@ fn indexed_triangle_lists_are_set_up_like_every_other_draw() {
                 "seed {seed}, identity indices, {st:?}"
             );
             let perm: Vec<usize> = (0..verts).map(|i| (i * 7919) % verts).collect();
-            if verts % 7919 != 0 {
+            if !verts.is_multiple_of(7919) {
                 let mut shuffled = vec![[0.0; 4]; list.len()];
                 let mut ix = vec![0u32; verts];
                 for (i, &p) in perm.iter().enumerate() {
