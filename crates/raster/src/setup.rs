@@ -154,8 +154,8 @@ pub(crate) struct Quad4 {
     pub(crate) exact: u32,
     /// Answered lanes that `triangle_box` or `misses_every_centre` rejects.
     pub(crate) reject: u32,
-    /// Answered lanes kept whose one-pixel box was tested (its centre is covered);
-    /// `misses_every_centre` needs to run only on the other kept lanes.
+    /// Answered lanes kept whose box (filled, at most 2 x 2 pixels) was tested: a centre is
+    /// covered; `misses_every_centre` needs to run only on the other kept lanes.
     pub(crate) tested: u32,
     /// Per lane: the doubled signed area, and the box `[x0, y0, x1, y1]` of `triangle_box`.
     pub(crate) area: [i32; 4],
@@ -544,12 +544,16 @@ impl<'a> SetupCtx<'a> {
             hi(maxy, c.y1),
         );
         let empty = !(x1.cmp_gt(x0) & y1.cmp_gt(y0));
-        let one = i32x4::splat(1);
-        let one_px = lanes((x1 - x0).cmp_eq(one) & (y1 - y0).cmp_eq(one))
-            & if self.filled { 0xf } else { 0 };
-        // `tiny_covers_a_centre` of a one-pixel box: the centre against the three edges of
-        // the counter-clockwise triangle (vertices 1 and 2 swapped where the area is
-        // negative), `E > -1` on left and bottom edges, `E > 0` on the others.
+        // Boxes of at most 2 x 2 pixels, filled: `tiny_covers_a_centre` here, on each of the
+        // box's centres against the three edges of the counter-clockwise triangle (vertices
+        // 1 and 2 swapped where the area is negative), `E > -1` on left and bottom edges,
+        // `E > 0` on the others. Steps of one pixel add the edge's `a` or `b` (exact: the
+        // centres inside the box are within the triangle's span of every vertex; values at
+        // centres outside a one-pixel-wide box are ignored).
+        let (bw, bh) = (x1 - x0, y1 - y0);
+        let (two, three) = (i32x4::splat(2), i32x4::splat(3));
+        let (wide, tall) = (bw.cmp_eq(two), bh.cmp_eq(two));
+        let small = lanes(bw.cmp_lt(three) & bh.cmp_lt(three)) & if self.filled { 0xf } else { 0 };
         let (px, py) = (
             x0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
             y0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
@@ -559,18 +563,29 @@ impl<'a> SetupCtx<'a> {
             (cw.blend(x[2], x[1]), cw.blend(y[2], y[1])),
             (cw.blend(x[1], x[2]), cw.blend(y[1], y[2])),
         ];
+        // Per edge: inside at centres (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1).
         let inside = |a: (i32x4, i32x4), b: (i32x4, i32x4)| {
             let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            let e = dx * (py - a.1) - dy * (px - a.0);
+            let e00 = dx * (py - a.1) - dy * (px - a.0);
+            let (step_x, step_y) = (dy << SUBPIXEL_BITS, dx << SUBPIXEL_BITS);
+            let (e10, e01) = (e00 - step_x, e00 + step_y);
+            let e11 = e01 - step_x;
             let inclusive = dy.cmp_lt(zero) | (dy.cmp_eq(zero) & dx.cmp_gt(zero));
-            e.cmp_gt(inclusive)
+            [
+                e00.cmp_gt(inclusive),
+                e10.cmp_gt(inclusive),
+                e01.cmp_gt(inclusive),
+                e11.cmp_gt(inclusive),
+            ]
         };
-        let covers = lanes(inside(v[1], v[2]) & inside(v[2], v[0]) & inside(v[0], v[1]));
-        let reject = lanes(area.cmp_eq(zero) | culled | empty) | (one_px & !covers);
+        let (e0, e1, e2) = (inside(v[1], v[2]), inside(v[2], v[0]), inside(v[0], v[1]));
+        let at = |k: usize| e0[k] & e1[k] & e2[k];
+        let covers = lanes(at(0) | (at(1) & wide) | (at(2) & tall) | (at(3) & wide & tall));
+        let reject = lanes(area.cmp_eq(zero) | culled | empty) | (small & !covers);
         Quad4 {
             exact,
             reject: reject & exact,
-            tested: one_px & exact,
+            tested: small & exact,
             area: area.to_array(),
             bbox: [x0.to_array(), y0.to_array(), x1.to_array(), y1.to_array()],
         }
@@ -1176,7 +1191,7 @@ mod tests {
                 answered += 1;
                 let boxed = ctx.triangle_box(*f);
                 let want = boxed.filter(|&(area2, bbox)| !ctx.misses_every_centre(*f, area2, bbox));
-                // Rejected by the lanes: by the box tests or, for a one-pixel box, its centre.
+                // Rejected by the lanes: by the box tests or, for a small box, its centres.
                 if q.reject & bit != 0 {
                     assert!(want.is_none(), "{f:?} {state:?}");
                     continue;
@@ -1195,14 +1210,12 @@ mod tests {
                 if q.tested & bit != 0 {
                     // Its centre was found covered: no scalar test left to run.
                     tested += 1;
-                    assert_eq!((b.x1 - b.x0, b.y1 - b.y0), (1, 1));
+                    assert!(b.x1 - b.x0 <= 2 && b.y1 - b.y0 <= 2, "{b:?}");
                     assert!(ctx.filled && want.is_some(), "{f:?} {state:?}");
                 } else {
-                    // One-pixel filled boxes are always tested in the lanes.
-                    assert!(
-                        !(ctx.filled && (b.x1 - b.x0, b.y1 - b.y0) == (1, 1)),
-                        "{f:?}"
-                    );
+                    // Filled boxes of up to 2 x 2 pixels are always tested in the lanes.
+                    let small = b.x1 - b.x0 <= 2 && b.y1 - b.y0 <= 2;
+                    assert!(!(ctx.filled && small), "{f:?}");
                 }
                 kept += usize::from(want.is_some());
             }
