@@ -10,6 +10,8 @@
 /// sub-pixel bits, 2^14 px keeps fixed-point coordinates within 2^22 and edge products in i64.
 const GUARD_BAND_PX: f32 = 8192.0;
 
+use wide::{CmpGe, f32x4};
+
 /// A clip plane: `dot(coef, vertex[slot]) >= 0` is inside.
 #[derive(Clone, Copy, Debug)]
 struct Plane {
@@ -128,6 +130,30 @@ impl Clipper {
         code
     }
 
+    /// [`Self::outcode_finite`] of four vertices whose position components are the lanes of
+    /// `x`, `y`, `z`, `w` (all finite), when no user plane is enabled ([`Self::view_only`]):
+    /// the same six sums, lane by lane, and the same `NaN or < 0` test as `!(d >= 0)`.
+    #[inline(always)]
+    pub(crate) fn outcodes4(&self, x: f32x4, y: f32x4, z: f32x4, w: f32x4) -> [u32; 4] {
+        debug_assert!(self.view_only());
+        let gw = f32x4::splat(self.guard) * w;
+        let d = [z + w, w - z, gw - x, x + gw, gw - y, y + gw];
+        let zero = f32x4::ZERO;
+        let mut code = [0u32; 4];
+        for (i, d) in d.into_iter().enumerate() {
+            let out = !d.cmp_ge(zero).move_mask() as u32;
+            for (l, c) in code.iter_mut().enumerate() {
+                *c |= ((out >> l) & 1) << i;
+            }
+        }
+        code
+    }
+
+    /// Whether only the view volume's six planes clip (no user plane is enabled).
+    pub(crate) fn view_only(&self) -> bool {
+        self.planes.len() == 6
+    }
+
     /// Whether a point survives clipping (exact view volume and user planes).
     pub(crate) fn point_inside(&self, v: &[[f32; 4]]) -> bool {
         self.finite(v)
@@ -213,6 +239,48 @@ impl Clipper {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn four_lane_outcodes_agree_with_outcode() {
+        use wide::f32x4;
+        let c = Clipper::new(1, 0, None, std::iter::empty(), (640, 480));
+        assert!(c.view_only());
+        let user = [[1.0, 0.0, 0.0, 0.0]];
+        assert!(!Clipper::new(1, 0, Some(0), user.into_iter(), (64, 64)).view_only());
+        let mut seed = 777u32;
+        let mut r = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = (seed >> 8) as f32 / (1 << 24) as f32 * 40.0 - 20.0;
+            match seed % 13 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => v * 1e30,
+                _ => v,
+            }
+        };
+        let mut outside = 0;
+        for _ in 0..20_000 {
+            let v: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                let mut p = [r(), r(), r(), r()];
+                // On the planes now and then: z = ±w, x = ±G w.
+                match (k + p[0].to_bits() as usize) % 5 {
+                    0 => p[2] = p[3],
+                    1 => p[2] = -p[3],
+                    2 => p[0] = c.guard * p[3],
+                    _ => {}
+                }
+                p
+            });
+            let lanes = f32x4::transpose(v.map(f32x4::new));
+            let got = c.outcodes4(lanes[0], lanes[1], lanes[2], lanes[3]);
+            for (k, p) in v.iter().enumerate() {
+                let want = c.outcode(&[*p]);
+                assert_eq!(got[k], want, "{p:?}");
+                outside |= want;
+            }
+        }
+        assert_eq!(outside, 0x3f);
+    }
 
     #[test]
     fn outcode_finite_agrees_with_outcode() {

@@ -319,6 +319,21 @@ impl ToWindow {
             inv_w,
         }
     }
+
+    /// [`apply`](Self::apply) to four positions given as component lanes: the window
+    /// vertices as lanes `[x, y, z, inv_w]`, the same operations in the same order.
+    #[inline(always)]
+    pub(crate) fn apply4(&self, x: f32x4, y: f32x4, z: f32x4, w: f32x4) -> [f32x4; 4] {
+        let inv_w = f32x4::ONE / w;
+        let s = self.scale.map(f32x4::splat);
+        let o = self.offset.map(f32x4::splat);
+        [
+            x * inv_w * s[0] + o[0],
+            y * inv_w * s[1] + o[1],
+            z * inv_w * s[2] + o[2],
+            inv_w,
+        ]
+    }
 }
 
 /// Per-draw constants of setup.
@@ -1224,6 +1239,31 @@ mod tests {
             answered > 80_000 && kept > 20_000 && tested > 1_000,
             "{answered} {kept} {tested}"
         );
+    }
+
+    /// The window transform of four positions in lanes is the scalar one, bit for bit.
+    #[test]
+    fn four_lane_window_transform_matches_apply() {
+        use crate::state::{RasterState, Rect};
+        use wide::f32x4;
+        let mut rng = Rng(17);
+        for k in 0..5000 {
+            let state = RasterState {
+                viewport: Rect::new(rng.below(100) as i32 - 50, 7, 1 + k as u32 % 999, 333),
+                depth_range: (rng.float(), rng.float()),
+                ..RasterState::default()
+            };
+            let t = super::ToWindow::new(&state);
+            let p: [[f32; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| rng.float()));
+            let [x, y, z, w] = f32x4::transpose(p.map(f32x4::new));
+            let lanes = t.apply4(x, y, z, w).map(f32x4::to_array);
+            for (l, p) in p.iter().enumerate() {
+                let v = t.apply(*p);
+                let want = [v.x, v.y, v.z, v.inv_w].map(f32::to_bits);
+                let got = [0, 1, 2, 3].map(|c| lanes[c][l].to_bits());
+                assert_eq!(got, want, "{p:?}");
+            }
+        }
     }
 
     #[test]

@@ -16,6 +16,7 @@ use crate::interface::IoPlan;
 use crate::pool::Pool;
 use crate::primitive::{NON_FINITE, Snap, W_NOT_POSITIVE};
 use crate::setup::{ToWindow, WinVertex};
+use wide::f32x4;
 
 /// Shaded vertices `first..first + count`: vertex `v`'s output slot `s` is
 /// `data[(v - first) * n_out + s]`, its clip outcode `snap[v - first].code`. Kept by the renderer
@@ -220,7 +221,59 @@ fn shade_range(
                 }
             }
         }
-        for l in 0..n {
+        // Four vertices at a time when only the view volume clips: their positions
+        // transposed into lanes for the finiteness test, the outcodes and the window
+        // transform; the same results as the loop below, which takes the rest.
+        let mut first = 0;
+        if let Some(p) = pos.filter(|_| clipper.view_only()) {
+            while first + 4 <= n {
+                let vs = &mut batch[first * n_out..(first + 4) * n_out];
+                if call.state.clamp_color {
+                    for dst in vs.chunks_exact_mut(n_out) {
+                        for &s in &plan.vs_colors {
+                            dst[s] = dst[s].map(clamp01);
+                        }
+                    }
+                }
+                let lane = |k: usize| f32x4::new(vs[k * n_out + p]);
+                let [x, y, z, w] = f32x4::transpose([lane(0), lane(1), lane(2), lane(3)]);
+                let finite =
+                    (x.is_finite() & y.is_finite() & z.is_finite() & w.is_finite()).move_mask();
+                let codes = clipper.outcodes4(x, y, z, w);
+                let [wx, wy, wz, iw] = to_window.apply4(x, y, z, w).map(f32x4::to_array);
+                let w = w.to_array();
+                for k in 0..4 {
+                    let mut s = Snap {
+                        code: if finite & (1 << k) != 0 {
+                            codes[k]
+                        } else {
+                            NON_FINITE
+                        },
+                        ..Snap::default()
+                    };
+                    if s.code == 0 {
+                        // Inside every plane, so w >= |z| >= 0: only (0, 0, 0, 0) has no
+                        // projection.
+                        if w[k] > 0.0 {
+                            let v = WinVertex {
+                                x: wx[k],
+                                y: wy[k],
+                                z: wz[k],
+                                inv_w: iw[k],
+                            };
+                            let (x, y) = v.fixed();
+                            win[done + first + k] = v;
+                            (s.x, s.y) = (x as i32, y as i32);
+                        } else {
+                            s.code = W_NOT_POSITIVE;
+                        }
+                    }
+                    snap[done + first + k] = s;
+                }
+                first += 4;
+            }
+        }
+        for l in first..n {
             let dst = &mut batch[l * n_out..(l + 1) * n_out];
             if call.state.clamp_color {
                 for &s in &plan.vs_colors {
