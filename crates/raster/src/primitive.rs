@@ -6,6 +6,7 @@ use crate::clip::{Clipper, MAX_PLANES};
 use crate::setup::{PixRect, Prim, PrimKind, SetupCtx, WinVertex};
 use crate::state::PolygonMode;
 use crate::vertex::ShadedVertices;
+use wide::{CmpEq, i32x4};
 
 pub(crate) struct PrimBuilder<'a> {
     pub(crate) ctx: SetupCtx<'a>,
@@ -23,12 +24,24 @@ pub(crate) struct PrimBuilder<'a> {
 
 /// What set-up reads first of a shaded vertex: its clip outcode (a bit per plane it is
 /// outside of, or [`NON_FINITE`], or [`W_NOT_POSITIVE`]) and, when that is 0, its
-/// `WinVertex::fixed` x, y.
+/// `WinVertex::fixed` x, y. 16 bytes, aligned: one vector load
+/// ([`PrimBuilder::push_triangles`] reads four triangles' vertices so).
 #[derive(Clone, Copy, Debug, Default)]
+#[repr(C, align(16))]
 pub(crate) struct Snap {
     pub(crate) code: u32,
     pub(crate) x: i32,
     pub(crate) y: i32,
+    /// Unused (0): makes the record a whole vector.
+    pub(crate) pad: i32,
+}
+
+impl Snap {
+    /// `[code, x, y, pad]` as lanes.
+    #[inline(always)]
+    fn lanes(&self) -> i32x4 {
+        i32x4::new([self.code as i32, self.x, self.y, self.pad])
+    }
 }
 
 /// Outcode of a vertex whose position has a NaN or infinite component.
@@ -105,6 +118,98 @@ impl PrimBuilder<'_> {
                 }
             }
         }
+    }
+
+    /// The triangles of an indexed `GL_TRIANGLES` draw, index triples `triples` (what
+    /// `assemble_range` emits for them, in the same order, pushed as [`push`](Self::push)
+    /// would), four at a time: their first tests ([`SetupCtx::classify4`]) run in vector
+    /// lanes, branch-free. Returns how many triples were assembled (all three indices below
+    /// `vertex_count`).
+    pub(crate) fn push_triangles(&mut self, triples: &[[u32; 3]], vertex_count: usize) -> usize {
+        let (groups, rest) = triples.as_chunks::<4>();
+        let mut assembled = 0;
+        for g in groups {
+            assembled += self.push_group(g, vertex_count);
+        }
+        for &[a, b, c] in rest {
+            if [a, b, c].iter().all(|&v| (v as usize) < vertex_count) {
+                assembled += 1;
+                self.push(Assembled::Tri {
+                    v: [a, b, c],
+                    provoking: c,
+                    edges: 0b111,
+                });
+            }
+        }
+        assembled
+    }
+
+    /// Four triangles of [`push_triangles`](Self::push_triangles).
+    #[inline(always)]
+    fn push_group(&mut self, g: &[[u32; 3]; 4], vertex_count: usize) -> usize {
+        // An index that is not shaded reads as a non-finite vertex: the scalar path.
+        const UNSHADED: Snap = Snap {
+            code: NON_FINITE,
+            x: 0,
+            y: 0,
+            pad: 0,
+        };
+        let first = self.verts.first;
+        let snap = self.snap;
+        let mut at = [[0usize; 3]; 4];
+        let mut valid = 0u32;
+        // Vertex k of the four triangles: four records, transposed into code, x, y lanes.
+        let mut rec = [[i32x4::splat(0); 4]; 3];
+        for l in 0..4 {
+            let mut ok = true;
+            for k in 0..3 {
+                let v = g[l][k];
+                ok &= (v as usize) < vertex_count;
+                let i = (v as usize).wrapping_sub(first);
+                at[l][k] = i;
+                rec[k][l] = snap.get(i).unwrap_or(&UNSHADED).lanes();
+            }
+            valid |= u32::from(ok) << l;
+        }
+        let [v0, v1, v2] = rec.map(i32x4::transpose);
+        let or = v0[0] | v1[0] | v2[0];
+        let scalar = !(or.cmp_eq(i32x4::splat(0)).move_mask() as u32) & 0xf;
+        let q = self
+            .ctx
+            .classify4([v0[1], v1[1], v2[1]], [v0[2], v1[2], v2[2]]);
+        let x = [v0[1].to_array(), v1[1].to_array(), v2[1].to_array()];
+        let y = [v0[2].to_array(), v1[2].to_array(), v2[2].to_array()];
+        // Lanes with a vertex outside a plane (or not shaded), or too big for the lanes, take
+        // the scalar path; the others that `classify4` rejected end here. In draw order.
+        let scalar = valid & (scalar | !q.exact);
+        let mut todo = scalar | (valid & !q.reject);
+        while todo != 0 {
+            let l = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            let t = g[l];
+            if scalar & (1 << l) != 0 {
+                self.push(Assembled::Tri {
+                    v: t,
+                    provoking: t[2],
+                    edges: 0b111,
+                });
+                continue;
+            }
+            let p = |k: usize| (i64::from(x[k][l]), i64::from(y[k][l]));
+            let f = [p(0), p(1), p(2)];
+            let area2 = i64::from(q.area[l]);
+            let bbox = PixRect {
+                x0: q.bbox[0][l],
+                y0: q.bbox[1][l],
+                x1: q.bbox[2][l],
+                y1: q.bbox[3][l],
+            };
+            if q.tested & (1 << l) == 0 && self.ctx.misses_every_centre(f, area2, bbox) {
+                continue;
+            }
+            self.unclipped(at[l], at[l][2], f, area2, bbox, 0b111);
+        }
+        valid.count_ones() as usize
     }
 
     /// A point; `provoking` and `front` differ from (v, true) for polygons drawn as points.

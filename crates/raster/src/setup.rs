@@ -9,6 +9,7 @@
 use crate::framebuffer::clamp01;
 use crate::interface::{InSource, IoPlan};
 use crate::state::{Face, FrontFace, PolygonMode, RasterState};
+use wide::{CmpEq, CmpGt, CmpLt, f32x4, f64x4, i32x4};
 
 /// Sub-pixel bits of the fixed-point window coordinates.
 pub(crate) const SUBPIXEL_BITS: u32 = 8;
@@ -145,6 +146,20 @@ pub(crate) struct Prim {
     pub(crate) attrs: u32,
     pub(crate) front: bool,
     pub(crate) kind: PrimKind,
+}
+
+/// What [`SetupCtx::classify4`] found of four triangles, as lane bit masks (bit l: lane l).
+pub(crate) struct Quad4 {
+    /// Lanes it answered; the others need the scalar tests.
+    pub(crate) exact: u32,
+    /// Answered lanes that `triangle_box` or `misses_every_centre` rejects.
+    pub(crate) reject: u32,
+    /// Answered lanes kept whose box (filled, at most 2 x 2 pixels) was tested: a centre is
+    /// covered; `misses_every_centre` needs to run only on the other kept lanes.
+    pub(crate) tested: u32,
+    /// Per lane: the doubled signed area, and the box `[x0, y0, x1, y1]` of `triangle_box`.
+    pub(crate) area: [i32; 4],
+    pub(crate) bbox: [[i32; 4]; 4],
 }
 
 /// A vertex after the perspective divide and viewport transform.
@@ -304,6 +319,21 @@ impl ToWindow {
             inv_w,
         }
     }
+
+    /// [`apply`](Self::apply) to four positions given as component lanes: the window
+    /// vertices as lanes `[x, y, z, inv_w]`, the same operations in the same order.
+    #[inline(always)]
+    pub(crate) fn apply4(&self, x: f32x4, y: f32x4, z: f32x4, w: f32x4) -> [f32x4; 4] {
+        let inv_w = f32x4::ONE / w;
+        let s = self.scale.map(f32x4::splat);
+        let o = self.offset.map(f32x4::splat);
+        [
+            x * inv_w * s[0] + o[0],
+            y * inv_w * s[1] + o[1],
+            z * inv_w * s[2] + o[2],
+            inv_w,
+        ]
+    }
 }
 
 /// Per-draw constants of setup.
@@ -422,7 +452,9 @@ impl<'a> SetupCtx<'a> {
         const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
         let base = arena.len();
         // The table is the varyings' `3 n` floats one after the other (`IoPlan::varying_at`).
-        arena.reserve(self.plan.attr_floats);
+        // Each varying is written as a whole 12-float group (constant size: three vector
+        // stores), then the length is cut back to its `3 n`: room for the table and one group.
+        arena.reserve(self.plan.attr_floats + 12);
         for a in &self.varyings {
             let slot = if front { a.front } else { a.back };
             let val = |v: &[[f32; 4]]| match slot {
@@ -430,25 +462,21 @@ impl<'a> SetupCtx<'a> {
                 None => MISSING,
             };
             let (v0, v1, v2) = if a.flat {
-                let p = val(provoking);
+                let p = f32x4::new(val(provoking));
                 (p, p, p)
             } else {
-                (val(verts[0]), val(verts[1]), val(verts[2]))
+                let [v0, v1, v2] = verts.map(|v| f32x4::new(val(v)));
+                (v0, v1, v2)
             };
+            let (d1, d2) = ((v1 - v0).to_array(), (v2 - v0).to_array());
+            let v0 = v0.to_array();
             // Component c at 3 c: [v0, v1 - v0, v2 - v0].
-            let t: [f32; 12] = std::array::from_fn(|k| match k % 3 {
-                0 => v0[k / 3],
-                1 => v1[k / 3] - v0[k / 3],
-                _ => v2[k / 3] - v0[k / 3],
-            });
-            // Only the components the fragment kernel declares (each length a constant: a few
-            // moves, no copy loop).
-            match a.n {
-                1 => arena.extend_from_slice(&t[..3]),
-                2 => arena.extend_from_slice(&t[..6]),
-                3 => arena.extend_from_slice(&t[..9]),
-                _ => arena.extend_from_slice(&t),
-            }
+            let t: [f32; 12] = [
+                v0[0], d1[0], d2[0], v0[1], d1[1], d2[1], v0[2], d1[2], d2[2], v0[3], d1[3], d2[3],
+            ];
+            let end = arena.len() + 3 * a.n;
+            arena.extend_from_slice(&t);
+            arena.truncate(end);
         }
         base as u32
     }
@@ -490,6 +518,92 @@ impl<'a> SetupCtx<'a> {
             f.swap(1, 2);
         }
         !tiny_covers_a_centre(&f, bbox)
+    }
+
+    /// [`triangle_box`](Self::triangle_box) and [`misses_every_centre`](Self::misses_every_centre)
+    /// of four triangles at once, in i32 lanes, from their snapped vertices (`x[k]`, `y[k]`:
+    /// vertex k of each lane, [`Snap`](crate::primitive::Snap) coordinates within ±2^28).
+    /// Exact where it answers: a lane whose box spans 2^15 sub-pixels or more in x or y
+    /// (products could leave i32) is left to the scalar tests. See [`Quad4`].
+    #[inline(always)]
+    pub(crate) fn classify4(&self, x: [i32x4; 3], y: [i32x4; 3]) -> Quad4 {
+        let lanes = |m: i32x4| m.move_mask() as u32;
+        let min3 = |v: [i32x4; 3]| v[0].min(v[1]).min(v[2]);
+        let max3 = |v: [i32x4; 3]| v[0].max(v[1]).max(v[2]);
+        let (minx, maxx, miny, maxy) = (min3(x), max3(x), min3(y), max3(y));
+        // Spans below 2^15 (the coordinates are within ±2^28: no overflow here): every
+        // difference below is under 2^15 in magnitude, every product under 2^30.
+        let limit = i32x4::splat(1 << 15);
+        let exact = lanes((maxx - minx).cmp_lt(limit) & (maxy - miny).cmp_lt(limit));
+        let (dx1, dy1) = (x[1] - x[0], y[1] - y[0]);
+        let (dx2, dy2) = (x[2] - x[0], y[2] - y[0]);
+        let area = dx1 * dy2 - dx2 * dy1;
+        let zero = i32x4::splat(0);
+        let (ccw, cw) = (area.cmp_gt(zero), area.cmp_lt(zero));
+        let culled = (ccw & i32x4::splat(-i32::from(self.cull_ccw)))
+            | (cw & i32x4::splat(-i32::from(self.cull_cw)));
+        // `triangle_box`'s candidate pixels: lo(m) = floor((m - HALF + ONE - 1) / ONE),
+        // hi(m) = floor((m - HALF) / ONE) + 1 (arithmetic shifts are floor divisions).
+        let c = self.tri_clip;
+        let lo = |m: i32x4, clip: i32| {
+            ((m + i32x4::splat((ONE - HALF - 1) as i32)) >> SUBPIXEL_BITS).max(i32x4::splat(clip))
+        };
+        let hi = |m: i32x4, clip: i32| {
+            (((m - i32x4::splat(HALF as i32)) >> SUBPIXEL_BITS) + i32x4::splat(1))
+                .min(i32x4::splat(clip))
+        };
+        let (x0, y0, x1, y1) = (
+            lo(minx, c.x0),
+            lo(miny, c.y0),
+            hi(maxx, c.x1),
+            hi(maxy, c.y1),
+        );
+        let empty = !(x1.cmp_gt(x0) & y1.cmp_gt(y0));
+        // Boxes of at most 2 x 2 pixels, filled: `tiny_covers_a_centre` here, on each of the
+        // box's centres against the three edges of the counter-clockwise triangle (vertices
+        // 1 and 2 swapped where the area is negative), `E > -1` on left and bottom edges,
+        // `E > 0` on the others. Steps of one pixel add the edge's `a` or `b` (exact: the
+        // centres inside the box are within the triangle's span of every vertex; values at
+        // centres outside a one-pixel-wide box are ignored).
+        let (bw, bh) = (x1 - x0, y1 - y0);
+        let (two, three) = (i32x4::splat(2), i32x4::splat(3));
+        let (wide, tall) = (bw.cmp_eq(two), bh.cmp_eq(two));
+        let small = lanes(bw.cmp_lt(three) & bh.cmp_lt(three)) & if self.filled { 0xf } else { 0 };
+        let (px, py) = (
+            x0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
+            y0 * i32x4::splat(ONE as i32) + i32x4::splat(HALF as i32),
+        );
+        let v = [
+            (x[0], y[0]),
+            (cw.blend(x[2], x[1]), cw.blend(y[2], y[1])),
+            (cw.blend(x[1], x[2]), cw.blend(y[1], y[2])),
+        ];
+        // Per edge: inside at centres (x0, y0), (x0 + 1, y0), (x0, y0 + 1), (x0 + 1, y0 + 1).
+        let inside = |a: (i32x4, i32x4), b: (i32x4, i32x4)| {
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let e00 = dx * (py - a.1) - dy * (px - a.0);
+            let (step_x, step_y) = (dy << SUBPIXEL_BITS, dx << SUBPIXEL_BITS);
+            let (e10, e01) = (e00 - step_x, e00 + step_y);
+            let e11 = e01 - step_x;
+            let inclusive = dy.cmp_lt(zero) | (dy.cmp_eq(zero) & dx.cmp_gt(zero));
+            [
+                e00.cmp_gt(inclusive),
+                e10.cmp_gt(inclusive),
+                e01.cmp_gt(inclusive),
+                e11.cmp_gt(inclusive),
+            ]
+        };
+        let (e0, e1, e2) = (inside(v[1], v[2]), inside(v[2], v[0]), inside(v[0], v[1]));
+        let at = |k: usize| e0[k] & e1[k] & e2[k];
+        let covers = lanes(at(0) | (at(1) & wide) | (at(2) & tall) | (at(3) & wide & tall));
+        let reject = lanes(area.cmp_eq(zero) | culled | empty) | (small & !covers);
+        Quad4 {
+            exact,
+            reject: reject & exact,
+            tested: small & exact,
+            area: area.to_array(),
+            bbox: [x0.to_array(), y0.to_array(), x1.to_array(), y1.to_array()],
+        }
     }
 
     /// The first tests of [`triangle`](Self::triangle), on the vertices' `WinVertex::fixed`
@@ -536,8 +650,9 @@ impl<'a> SetupCtx<'a> {
     }
 
     /// The rest of [`triangle`](Self::triangle) once [`triangle_box`](Self::triangle_box)
-    /// passed (out of line: most triangles of a dense mesh never get here).
-    #[inline(never)]
+    /// passed (inlined into `PrimBuilder::unclipped`, out of line itself: most triangles of a
+    /// dense mesh never get here).
+    #[inline(always)]
     pub(crate) fn triangle_setup(
         &self,
         mut w: [WinVertex; 3],
@@ -563,41 +678,71 @@ impl<'a> SetupCtx<'a> {
         if !tested && self.is_tiny(bbox) && !covers_a_centre(&edges, bbox) {
             return None;
         }
-        // Barycentric planes b_i = E_i / area2 around the reference pixel, in f64 then f32.
         let ref_px = (bbox.x0, bbox.y0);
-        let inv_a = 1.0 / area2 as f64;
-        let bary: [[f64; 3]; 3] = raw.map(|(e, _)| {
-            [
-                e.at(ref_px.0, ref_px.1) as f64 * inv_a,
-                e.a as f64 * inv_a,
-                e.b as f64 * inv_a,
-            ]
+        let tri = TriSetup {
+            edges,
+            ref_px,
+            ..self.planes(&raw, ref_px, area2, &w)
+        };
+        Some((tri, bbox, swapped))
+    }
+
+    /// The planes of a counter-clockwise triangle (`area2 > 0`) of true edge functions `raw`
+    /// ([`tri_edges`]) around pixel `ref_px`: barycentrics `b_i = E_i / area2` in f64, the
+    /// planes `sum k_i b_i` in f64 then rounded to f32 (`edges` and `ref_px` of the result are
+    /// placeholders). One f64x4 per barycentric plane, lanes (r, dx, dy, 0): each lane does
+    /// the scalar operations in the scalar order, so the same bits.
+    #[inline(always)]
+    fn planes(
+        &self,
+        raw: &[(Edge, i64); 3],
+        ref_px: (i32, i32),
+        area2: i64,
+        w: &[WinVertex; 3],
+    ) -> TriSetup {
+        let inv_a = f64x4::splat(1.0 / area2 as f64);
+        let bary = raw.map(|(e, _)| {
+            f64x4::new([e.at(ref_px.0, ref_px.1) as f64, e.a as f64, e.b as f64, 0.0]) * inv_a
         });
-        let combine = |k: [f64; 3]| -> Plane {
-            let v = |c: usize| k[0] * bary[0][c] + k[1] * bary[1][c] + k[2] * bary[2][c];
+        let plane = |v: f64x4| {
+            let v = v.to_array();
             Plane {
-                r: v(0) as f32,
-                dx: v(1) as f32,
-                dy: v(2) as f32,
+                r: v[0] as f32,
+                dx: v[1] as f32,
+                dy: v[2] as f32,
             }
         };
-        let iw = w.map(|v| v.inv_w as f64);
-        let zs = w.map(|v| v.z as f64);
-        let mut z = combine(zs);
+        let combine = |k: [f32; 3]| {
+            let k = k.map(|k| f64x4::splat(f64::from(k)));
+            plane(k[0] * bary[0] + k[1] * bary[1] + k[2] * bary[2])
+        };
+        // q_i = 0 b_0 + .. + (1/w_i) b_i + .. : the zero terms change no bit when 1/w_i > 0
+        // (b_i is +0 or non-zero, and so is its product; x + ±0 = x for x non-zero, and
+        // +0 + ±0 = +0). 1/w_i is 0 only for w_i = inf (a clipped vertex far out).
+        let q = |i: usize| {
+            let iw = w[i].inv_w;
+            if iw != 0.0 {
+                plane(f64x4::splat(f64::from(iw)) * bary[i])
+            } else {
+                let mut k = [0.0; 3];
+                k[i] = iw;
+                combine(k)
+            }
+        };
+        let mut z = combine(w.map(|v| v.z));
         if let Some((factor, units)) = self.state.polygon_offset {
             // GL 2.1 §3.5.5: o = m * factor + r * units, m = max(|dz/dx|, |dz/dy|).
             let m = z.dx.abs().max(z.dy.abs());
             z.r += m * factor + DEPTH_UNIT * units;
         }
-        let tri = TriSetup {
-            edges,
+        TriSetup {
+            edges: [Edge { a: 0, b: 0, c: 0 }; 3],
             ref_px,
-            q1: combine([0.0, iw[1], 0.0]),
-            q2: combine([0.0, 0.0, iw[2]]),
-            s: combine(iw),
+            q1: q(1),
+            q2: q(2),
+            s: combine(w.map(|v| v.inv_w)),
             z,
-        };
-        Some((tri, bbox, swapped))
+        }
     }
 
     /// Set up a line between two window vertices (GL 2.1 §3.4.2 non-antialiased wide-line rule:
@@ -759,6 +904,366 @@ mod tests {
             covered += usize::from(want && w * h == 1);
         }
         assert!(covered > 1000, "{covered}");
+    }
+
+    /// A plan whose fragment kernel reads `varyings` (source, components), for set-up alone.
+    fn plan_of(varyings: &[(super::InSource, usize)]) -> super::IoPlan {
+        let mut at = 0;
+        super::IoPlan {
+            fs_inputs: varyings.iter().map(|v| v.0).collect(),
+            varying_at: varyings
+                .iter()
+                .map(|&(_, n)| {
+                    at += 3 * n;
+                    (at - 3 * n, n)
+                })
+                .collect(),
+            attr_floats: at,
+            vs_position: Some(0),
+            vs_point_size: None,
+            vs_clip_vertex: None,
+            vs_colors: Vec::new(),
+            fs_color: Some(0),
+            fs_depth: None,
+        }
+    }
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            self.0 >> 33
+        }
+        fn below(&mut self, n: i64) -> i64 {
+            (self.next() % n as u64) as i64
+        }
+        /// Mostly ordinary values, sometimes zeros of both signs, huge, tiny or non-finite.
+        fn float(&mut self) -> f32 {
+            match self.below(40) {
+                0 => 0.0,
+                1 => -0.0,
+                2 => f32::NAN,
+                3 => f32::INFINITY,
+                4 => 1e-30,
+                5 => -3e33,
+                _ => (self.below(1 << 20) as f32 / (1 << 16) as f32 - 8.0) * 1.37,
+            }
+        }
+    }
+
+    /// The planes as set-up computed them before they went to f64x4 lanes: one f64 sum per
+    /// plane and component, every term included.
+    fn reference_planes(
+        raw: &[(super::Edge, i64); 3],
+        ref_px: (i32, i32),
+        area2: i64,
+        w: &[super::WinVertex; 3],
+        polygon_offset: Option<(f32, f32)>,
+    ) -> [super::Plane; 4] {
+        let inv_a = 1.0 / area2 as f64;
+        let bary: [[f64; 3]; 3] = raw.map(|(e, _)| {
+            [
+                e.at(ref_px.0, ref_px.1) as f64 * inv_a,
+                e.a as f64 * inv_a,
+                e.b as f64 * inv_a,
+            ]
+        });
+        let combine = |k: [f64; 3]| {
+            let v = |c: usize| k[0] * bary[0][c] + k[1] * bary[1][c] + k[2] * bary[2][c];
+            super::Plane {
+                r: v(0) as f32,
+                dx: v(1) as f32,
+                dy: v(2) as f32,
+            }
+        };
+        let iw = w.map(|v| v.inv_w as f64);
+        let mut z = combine(w.map(|v| v.z as f64));
+        if let Some((factor, units)) = polygon_offset {
+            let m = z.dx.abs().max(z.dy.abs());
+            z.r += m * factor + super::DEPTH_UNIT * units;
+        }
+        [
+            combine([0.0, iw[1], 0.0]),
+            combine([0.0, 0.0, iw[2]]),
+            combine(iw),
+            z,
+        ]
+    }
+
+    /// The f64x4 planes, with the zero terms of q1 and q2 left out, give the very bits of the
+    /// full scalar sums, for any 1/w (0 for w = inf, huge for tiny w) and depth.
+    #[test]
+    fn lane_planes_match_the_scalar_sums() {
+        use crate::state::RasterState;
+        let mut rng = Rng(5);
+        let plan = plan_of(&[]);
+        for k in 0..60_000 {
+            let state = RasterState {
+                polygon_offset: (k % 3 == 0).then(|| (rng.float(), rng.float())),
+                ..RasterState::default()
+            };
+            let ctx = super::SetupCtx::new(&state, &plan, (64, 64));
+            // Vertices of a few pixels to the whole fixed-point range.
+            let scale = [1 << 6, 1 << 10, 1 << 16, 1 << 28][k % 4];
+            let mut f: [(i64, i64); 3] = std::array::from_fn(|_| {
+                (rng.below(2 * scale) - scale, rng.below(2 * scale) - scale)
+            });
+            let mut area2 =
+                (f[1].0 - f[0].0) * (f[2].1 - f[0].1) - (f[2].0 - f[0].0) * (f[1].1 - f[0].1);
+            if area2 == 0 {
+                continue;
+            }
+            if area2 < 0 {
+                f.swap(1, 2);
+                area2 = -area2;
+            }
+            let raw = super::tri_edges(&f);
+            let ref_px = (
+                (f[0].0 >> 8) as i32 + rng.below(3) as i32,
+                (f[0].1 >> 8) as i32 - rng.below(3) as i32,
+            );
+            let inv_w = |r: &mut Rng| match r.below(8) {
+                0 => 0.0,
+                1 => 1e30,
+                2 => 1e-30,
+                _ => r.below(1 << 20) as f32 / (1 << 18) as f32 + 1e-3,
+            };
+            let w: [super::WinVertex; 3] = std::array::from_fn(|_| super::WinVertex {
+                x: 0.0,
+                y: 0.0,
+                z: rng.float(),
+                inv_w: inv_w(&mut rng),
+            });
+            let t = ctx.planes(&raw, ref_px, area2, &w);
+            let want = reference_planes(&raw, ref_px, area2, &w, state.polygon_offset);
+            for (got, want) in [t.q1, t.q2, t.s, t.z].iter().zip(&want) {
+                let bits = |p: &super::Plane| [p.r, p.dx, p.dy].map(f32::to_bits);
+                assert_eq!(bits(got), bits(want), "{f:?} {w:?} {ref_px:?}");
+            }
+        }
+    }
+
+    /// The attribute table as set-up wrote it before (component by component, only the `3 n`
+    /// floats of each varying).
+    fn reference_attrs(
+        ctx: &super::SetupCtx<'_>,
+        verts: [&[[f32; 4]]; 3],
+        provoking: &[[f32; 4]],
+        front: bool,
+    ) -> Vec<f32> {
+        const MISSING: [f32; 4] = [0.0, 0.0, 0.0, 1.0];
+        let mut out = Vec::new();
+        for a in &ctx.varyings {
+            let slot = if front { a.front } else { a.back };
+            let val = |v: &[[f32; 4]]| match slot {
+                Some(s) => v.get(s).copied().unwrap_or(MISSING),
+                None => MISSING,
+            };
+            let (v0, v1, v2) = if a.flat {
+                let p = val(provoking);
+                (p, p, p)
+            } else {
+                (val(verts[0]), val(verts[1]), val(verts[2]))
+            };
+            for c in 0..a.n {
+                out.extend([v0[c], v1[c] - v0[c], v2[c] - v0[c]]);
+            }
+        }
+        out
+    }
+
+    /// Whole 12-float groups cut back to `3 n`, from f32x4 differences: the same table, bit
+    /// for bit, after what was already in the arena; missing and flat varyings, both faces.
+    #[test]
+    fn attribute_tables_match_the_component_loop() {
+        use super::InSource;
+        use crate::state::RasterState;
+        let mut rng = Rng(11);
+        let state = RasterState::default();
+        let srcs = [
+            InSource::Varying {
+                front: Some(1),
+                back: Some(1),
+                flat: false,
+            },
+            InSource::Varying {
+                front: Some(2),
+                back: Some(3),
+                flat: false,
+            },
+            InSource::Varying {
+                front: Some(3),
+                back: None,
+                flat: true,
+            },
+            InSource::Varying {
+                front: Some(9),
+                back: Some(0),
+                flat: false,
+            },
+        ];
+        for k in 0..4000 {
+            let m = 1 + k % 5;
+            let vars: Vec<(InSource, usize)> = (0..m)
+                .map(|_| (srcs[rng.below(4) as usize], 1 + rng.below(4) as usize))
+                .collect();
+            let plan = plan_of(&vars);
+            let ctx = super::SetupCtx::new(&state, &plan, (8, 8));
+            let v: Vec<Vec<[f32; 4]>> = (0..4)
+                .map(|_| {
+                    (0..4)
+                        .map(|_| std::array::from_fn(|_| rng.float()))
+                        .collect()
+                })
+                .collect();
+            let front = k % 2 == 0;
+            let mut arena: Vec<f32> = (0..k % 7).map(|i| i as f32).collect();
+            let before = arena.clone();
+            let at = ctx.push_attrs(&mut arena, [&v[0], &v[1], &v[2]], &v[3], front);
+            assert_eq!(at as usize, before.len());
+            let mut want = before;
+            want.extend(reference_attrs(&ctx, [&v[0], &v[1], &v[2]], &v[3], front));
+            assert_eq!(arena.len(), want.len());
+            assert_eq!(plan.attr_floats, want.len() - at as usize);
+            let bits = |a: &[f32]| a.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&arena), bits(&want), "{vars:?}");
+        }
+    }
+
+    /// `classify4` answers like `triangle_box` and `misses_every_centre` wherever it answers,
+    /// and answers for every triangle spanning under 2^15 sub-pixels: all windings, culling
+    /// and fill modes, boxes clipped by the viewport, vertices anywhere in the fixed-point
+    /// range, centres on edges and vertices.
+    #[test]
+    fn four_lane_tests_match_the_scalar_ones() {
+        use crate::state::{Face, FrontFace, PolygonMode, RasterState, Rect};
+        use wide::i32x4;
+        let mut rng = Rng(3);
+        let plan = plan_of(&[]);
+        let (mut answered, mut kept, mut tested) = (0, 0, 0);
+        for k in 0..40_000 {
+            let state = RasterState {
+                viewport: Rect::new(rng.below(20) as i32 - 10, 3, 50, 40),
+                cull: [
+                    None,
+                    Some(Face::Back),
+                    Some(Face::Front),
+                    Some(Face::FrontAndBack),
+                ][(k / 7) % 4],
+                front_face: if k % 3 == 0 {
+                    FrontFace::Cw
+                } else {
+                    FrontFace::Ccw
+                },
+                polygon_mode: if k % 13 == 0 {
+                    (PolygonMode::Fill, PolygonMode::Line)
+                } else {
+                    (PolygonMode::Fill, PolygonMode::Fill)
+                },
+                ..RasterState::default()
+            };
+            let ctx = super::SetupCtx::new(&state, &plan, (48, 40));
+            let tri: [[(i64, i64); 3]; 4] = std::array::from_fn(|l| {
+                let (span, base) = match (k + l) % 6 {
+                    0..=2 => (3 * 256, 256 * rng.below(50)),
+                    3 => (40 * 256, 256 * rng.below(50)),
+                    4 => ((1 << 15) + rng.below(4) - 2, 256 * rng.below(50)),
+                    _ => (1 << 28, 0),
+                };
+                let c = |r: &mut Rng| {
+                    // On pixel centres often.
+                    let d = if r.below(3) == 0 {
+                        128 + 256 * r.below(3)
+                    } else {
+                        r.below(span)
+                    };
+                    (base + d - span / 2).clamp(-(1 << 28), 1 << 28)
+                };
+                std::array::from_fn(|_| (c(&mut rng), c(&mut rng)))
+            });
+            let lanes = |c: usize| {
+                std::array::from_fn::<_, 3, _>(|v| {
+                    i32x4::new(std::array::from_fn(|l| {
+                        let p = tri[l][v];
+                        (if c == 0 { p.0 } else { p.1 }) as i32
+                    }))
+                })
+            };
+            let q = ctx.classify4(lanes(0), lanes(1));
+            for (l, f) in tri.iter().enumerate() {
+                let bit = 1 << l;
+                let xs = f.map(|p| p.0);
+                let ys = f.map(|p| p.1);
+                let span = |v: [i64; 3]| v.iter().max().unwrap() - v.iter().min().unwrap();
+                let small = span(xs) < 1 << 15 && span(ys) < 1 << 15;
+                assert_eq!(q.exact & bit != 0, small, "{f:?}");
+                if !small {
+                    continue;
+                }
+                answered += 1;
+                let boxed = ctx.triangle_box(*f);
+                let want = boxed.filter(|&(area2, bbox)| !ctx.misses_every_centre(*f, area2, bbox));
+                // Rejected by the lanes: by the box tests or, for a small box, its centres.
+                if q.reject & bit != 0 {
+                    assert!(want.is_none(), "{f:?} {state:?}");
+                    continue;
+                }
+                let Some((area2, bbox)) = boxed else {
+                    panic!("kept by the lanes, not by triangle_box: {f:?} {state:?}");
+                };
+                assert_eq!(i64::from(q.area[l]), area2, "{f:?}");
+                let b = super::PixRect {
+                    x0: q.bbox[0][l],
+                    y0: q.bbox[1][l],
+                    x1: q.bbox[2][l],
+                    y1: q.bbox[3][l],
+                };
+                assert_eq!(b, bbox, "{f:?}");
+                if q.tested & bit != 0 {
+                    // Its centre was found covered: no scalar test left to run.
+                    tested += 1;
+                    assert!(b.x1 - b.x0 <= 2 && b.y1 - b.y0 <= 2, "{b:?}");
+                    assert!(ctx.filled && want.is_some(), "{f:?} {state:?}");
+                } else {
+                    // Filled boxes of up to 2 x 2 pixels are always tested in the lanes.
+                    let small = b.x1 - b.x0 <= 2 && b.y1 - b.y0 <= 2;
+                    assert!(!(ctx.filled && small), "{f:?}");
+                }
+                kept += usize::from(want.is_some());
+            }
+        }
+        assert!(
+            answered > 80_000 && kept > 20_000 && tested > 1_000,
+            "{answered} {kept} {tested}"
+        );
+    }
+
+    /// The window transform of four positions in lanes is the scalar one, bit for bit.
+    #[test]
+    fn four_lane_window_transform_matches_apply() {
+        use crate::state::{RasterState, Rect};
+        use wide::f32x4;
+        let mut rng = Rng(17);
+        for k in 0..5000 {
+            let state = RasterState {
+                viewport: Rect::new(rng.below(100) as i32 - 50, 7, 1 + k as u32 % 999, 333),
+                depth_range: (rng.float(), rng.float()),
+                ..RasterState::default()
+            };
+            let t = super::ToWindow::new(&state);
+            let p: [[f32; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| rng.float()));
+            let [x, y, z, w] = f32x4::transpose(p.map(f32x4::new));
+            let lanes = t.apply4(x, y, z, w).map(f32x4::to_array);
+            for (l, p) in p.iter().enumerate() {
+                let v = t.apply(*p);
+                let want = [v.x, v.y, v.z, v.inv_w].map(f32::to_bits);
+                let got = [0, 1, 2, 3].map(|c| lanes[c][l].to_bits());
+                assert_eq!(got, want, "{p:?}");
+            }
+        }
     }
 
     #[test]
