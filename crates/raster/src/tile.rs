@@ -227,7 +227,7 @@ impl<'a> Worker<'a> {
             can_hide: !fs.needs_quads() && job.early_z && job.ops.is_plain(),
             hiding: false,
             hidden: Hidden {
-                // Allocated by the first tile that hides (a worker is made per band and share).
+                // Allocated by the first tile that hides (a worker is made per band of a pass).
                 prim: Vec::new(),
                 z: Vec::new(),
                 mask: Vec::new(),
@@ -272,10 +272,10 @@ impl<'a> Worker<'a> {
         self.packed = self.can_pack && quads > 0 && frags < 2 * quads;
         // Hidden-surface removal pays where fragments hide others (the back of a closed mesh
         // drawn before its front), with primitives big enough for their shaded fragments to
-        // make runs of lanes (judged from the first ones' boxes). It stays on
-        // while a worker's passing fragments outnumber the shaded ones by 1/8 or more, and
-        // every 16th tile tries it again. Phong 20k (about 15 pixels per triangle): −6 %
-        // instructions per frame; Phong 1M (under 1): +5 % if it were on.
+        // make runs of lanes (judged from the first ones' boxes). It stays on while the
+        // worker's passing fragments outnumber the shaded ones by 1/8 or more, and every 16th
+        // tile tries it again. Phong 20k (about 15 pixels per triangle): −4 % instructions per
+        // frame; Phong 1M (under 1): +5 % if it were on.
         let h = &mut self.hidden;
         h.tiles += 1;
         self.hiding = self.can_hide
@@ -1104,12 +1104,13 @@ struct Hidden {
     count: Vec<u32>,
     order: Vec<u32>,
     sorted: Vec<u32>,
-    /// Fragments that passed the depth test and fragments shaded, in this draw.
+    /// Fragments that passed the depth test and fragments shaded by this worker (one band of
+    /// a pass).
     passed: u64,
     shaded: u64,
     /// The quads with a mask set: `[x0, y0, x1, y1)` in the tile's quads.
     qbox: [usize; 4],
-    /// Tiles started by this worker in this draw.
+    /// Tiles started by this worker.
     tiles: u64,
 }
 
