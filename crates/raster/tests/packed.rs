@@ -49,6 +49,20 @@ impl FragmentKernel for Counted {
     }
 }
 
+/// `base` with its fragment kernel counted, needing quads unless `packable`.
+fn counted(base: &ProgramKernels, packable: bool) -> (ProgramKernels, Arc<Counted>) {
+    let fs = Arc::new(Counted {
+        inner: base.fragment.clone(),
+        needs_quads: !packable,
+        calls: AtomicUsize::new(0),
+    });
+    let prog = ProgramKernels {
+        vertex: base.vertex.clone(),
+        fragment: fs.clone(),
+    };
+    (prog, fs)
+}
+
 const W: u32 = 96;
 const H: u32 = 80;
 
@@ -117,15 +131,7 @@ fn render(
             ])
         },
     );
-    let fs = Arc::new(Counted {
-        inner: base.fragment.clone(),
-        needs_quads: !packable,
-        calls: AtomicUsize::new(0),
-    });
-    let prog = ProgramKernels {
-        vertex: base.vertex.clone(),
-        fragment: fs.clone(),
-    };
+    let (prog, fs) = counted(&base, packable);
     let (tris, others) = scene();
     let r = Renderer::new(threads).with_tile_size(tile);
     let st = RasterState {
@@ -243,15 +249,7 @@ fn hidden_surface_removal_shades_only_the_visible_fragments() {
             false,
             |i| Some([i[0][0], i[0][1], (i[0][2] + i[1][2]).fract(), i[0][3]]),
         );
-        let fs = Arc::new(Counted {
-            inner: base.fragment.clone(),
-            needs_quads: !packable,
-            calls: AtomicUsize::new(0),
-        });
-        let prog = ProgramKernels {
-            vertex: base.vertex.clone(),
-            fragment: fs,
-        };
+        let (prog, _) = counted(&base, packable);
         let st = RasterState {
             depth_test: true,
             depth_func: CompareFunc::Less,
